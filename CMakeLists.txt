@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.22)
+
+# The one place the version number lives; every program reports it through colav/core/version.hpp.
+project(colav VERSION 0.1.0 DESCRIPTION "Laser-based collision avoidance for mobile robots"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COLAV_BUILD_SIM "Build the simulator and the colav-sim runner" ON)
+option(COLAV_BUILD_GUI "Build the Qt studio (not written yet)" OFF)
+option(COLAV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(COLAV_BUILD_BENCHMARKS "Build colav-bench (Google Benchmark)" ON)
+option(COLAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COLAV_WERROR "Treat warnings as errors" OFF)
+set(COLAV_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder holding the shared benchmark data (benchmarks/, design/)")
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+add_library(colav_warnings INTERFACE)
+target_compile_options(colav_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+                       $<$<BOOL:${COLAV_WERROR}>:-Werror>)
+
+if(COLAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+configure_file(core/include/colav/core/version.hpp.in
+               "${CMAKE_BINARY_DIR}/generated/colav/core/version.hpp" @ONLY)
+
+add_subdirectory(core)
+if(COLAV_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
+if(COLAV_BUILD_GUI)
+  add_subdirectory(gui)
+endif()
+if(COLAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

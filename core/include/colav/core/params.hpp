@@ -1,0 +1,123 @@
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "colav/core/result.hpp"
+
+namespace colav::core {
+
+enum class DriveType { kDifferential, kOmni };
+enum class Heuristic { kOctile, kManhattan };
+
+/// A sector of the laser's field in which beams are skipped (a mounting, say), in the robot frame.
+struct AngleSector {
+  double from_rad = 0.0;
+  double to_rad = 0.0;
+};
+
+/// Every parameter of the planner. The in-class initialisers are the defaults, the only place
+/// they are written; parameterTable() adds a range, a unit and a description to each.
+struct Params {
+  // Security distance, velocity gains and grid shift: the ones a tuner reaches for first.
+  double l_sec_m = 0.05;
+  double l_sec_min_m = 0.01;
+  double k_v = 0.5;
+  double k_omega = 0.5;
+  double k_shift = 1.0;
+  double shift_max = 0.5;
+
+  // Robot.
+  DriveType drive = DriveType::kDifferential;
+  double length_m = 0.508;
+  double width_m = 0.430;
+  double radius_m = 0.0;
+  double track_width_m = 0.0;
+  double max_v_mps = 2.0;
+  double max_vy_mps = 1.0;
+  double max_omega_radps = 3.0;
+  double max_acc_v_mps2 = 2.0;
+  double max_acc_omega_radps2 = 4.0;
+  double escape_v_mps = 0.2;
+  double escape_omega_radps = 0.8;
+
+  // Grid and ellipses.
+  int grid_width_cells = 200;
+  int grid_height_cells = 200;
+  double cell_size_m = 0.05;
+  double range_cutoff_m = 0.0;
+  double memory_s = 3.0;
+  std::vector<AngleSector> blind_sectors;
+
+  // Search.
+  Heuristic heuristic = Heuristic::kOctile;
+  double target_relocation_m = 0.6;
+  double reuse_start_tolerance_m = 0.25;
+  double reuse_end_tolerance_m = 0.3;
+  double dead_end_s = 8.0;
+
+  // Smoothing.
+  int eps_max_cells = 15;
+  int smooth_stride_cells = 4;
+
+  // Velocities and the command search.
+  double dt_s = 0.1;
+  double reaction_time_s = 0.05;
+  double margin_m = 0.03;
+  double horizon_s = 3.0;
+  int search_max_nodes = 4000;
+  int escape_hold_cycles = 5;
+
+  // Goal.
+  double goal_tolerance_m = 0.1;
+  double goal_angle_tolerance_rad = 0.1;
+
+  /// Half the footprint's extent along the heading (l1) and across it (l2).
+  [[nodiscard]] double halfLength() const { return radius_m > 0 ? radius_m : 0.5 * length_m; }
+  [[nodiscard]] double halfWidth() const { return radius_m > 0 ? radius_m : 0.5 * width_m; }
+  /// Time from a scan until the robot can act on a new command: one cycle plus the rest.
+  [[nodiscard]] double reactionTime() const { return dt_s + reaction_time_s; }
+};
+
+enum class ParamKind { kReal, kInt, kEnum, kSectors };
+
+/// One row of the parameter table.
+struct ParamSpec {
+  std::string_view name;
+  std::string_view group;
+  std::string_view unit;
+  std::string_view description;
+  ParamKind kind = ParamKind::kReal;
+  double min = 0.0;
+  double max = 0.0;
+  std::variant<double Params::*, int Params::*, DriveType Params::*, Heuristic Params::*,
+               std::vector<AngleSector> Params::*>
+      field;
+  std::span<const std::string_view> choices;  ///< names of an enum's values, in order
+};
+
+/// The parameter table, in the order a person should meet them (the GUI builds from it).
+[[nodiscard]] std::span<const ParamSpec> parameterTable();
+/// The row named `name`, or nullptr.
+[[nodiscard]] const ParamSpec* findParam(std::string_view name);
+
+/// A numeric view of a parameter (an enum as the index of its value); sectors have none.
+[[nodiscard]] double paramValue(const Params& params, const ParamSpec& spec);
+/// Sets a numeric parameter, rejecting a value outside its range with its name and range.
+Status setParamValue(Params& params, const ParamSpec& spec, double value);
+/// Sets a parameter from text: a number, an enum's name, or for sectors "a:b,c:d" in degrees.
+Status setParamFromString(Params& params, std::string_view name, std::string_view text);
+/// The value as text, in the form setParamFromString reads.
+[[nodiscard]] std::string formatParam(const Params& params, const ParamSpec& spec);
+/// Checks every range and the rules that tie parameters together.
+Status validate(const Params& params);
+
+/// Names of the enum values, for parsing and display.
+[[nodiscard]] std::string_view toString(DriveType drive);
+[[nodiscard]] std::string_view toString(Heuristic heuristic);
+
+}  // namespace colav::core

@@ -1,0 +1,275 @@
+#include "colav/io/movingai.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <string_view>
+#include <system_error>
+
+namespace colav::io {
+namespace {
+
+constexpr int kMaxSide = 100000;  // a sanity bound on a map's width and height
+
+std::string_view trimEnd(std::string_view s) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) {
+    s.remove_suffix(1);
+  }
+  return s;
+}
+
+std::string_view trim(std::string_view s) {
+  s = trimEnd(s);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  return s;
+}
+
+std::optional<int> toInt(std::string_view t) {
+  t = trim(t);
+  int v = 0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc{} || ptr != t.data() + t.size()) return std::nullopt;
+  return v;
+}
+
+std::optional<double> toDouble(std::string_view t) {
+  t = trim(t);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc{} || ptr != t.data() + t.size()) return std::nullopt;
+  return v;
+}
+
+std::vector<std::string_view> split(std::string_view s, char sep) {
+  std::vector<std::string_view> out;
+  size_t start = 0;
+  while (true) {
+    const size_t at = s.find(sep, start);
+    out.push_back(
+        s.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
+    if (at == std::string_view::npos) break;
+    start = at + 1;
+  }
+  return out;
+}
+
+std::vector<std::string_view> splitBlanks(std::string_view s) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+    const size_t start = i;
+    while (i < s.size() && s[i] != ' ' && s[i] != '\t') ++i;
+    if (i > start) out.push_back(s.substr(start, i - start));
+  }
+  return out;
+}
+
+class Source {
+ public:
+  explicit Source(const std::filesystem::path& path) : name_(path.string()), in_(path) {}
+
+  [[nodiscard]] bool open() const { return in_.is_open(); }
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] int line() const { return line_; }
+
+  /// The next line without its end-of-line characters, or nullopt at the end.
+  std::optional<std::string_view> next() {
+    if (!std::getline(in_, text_)) return std::nullopt;
+    ++line_;
+    std::string_view v(text_);
+    while (!v.empty() && v.back() == '\r') v.remove_suffix(1);
+    return v;
+  }
+
+  [[nodiscard]] Error error(const std::string& what) const {
+    return Error{name_ + ":" + std::to_string(line_) + ": " + what};
+  }
+
+ private:
+  std::string name_;
+  std::ifstream in_;
+  std::string text_;
+  int line_ = 0;
+};
+
+}  // namespace
+
+Result<MovingAiMap> readMovingAiMap(const std::filesystem::path& path) {
+  Source src(path);
+  if (!src.open()) return Error{src.name() + ": cannot open the map file"};
+
+  MovingAiMap map;
+  bool have_type = false;
+  std::optional<int> width, height;
+  bool in_map = false;
+  while (!in_map) {
+    const auto line = src.next();
+    if (!line) {
+      return src.error(
+          "the file ends in its header: expected 'type octile', 'height H', "
+          "'width W', then 'map'");
+    }
+    const auto words = splitBlanks(*line);
+    if (words.empty()) continue;
+    const std::string_view key = words[0];
+    if (key == "map" && words.size() == 1) {
+      if (!have_type || !width || !height) {
+        return src.error(std::string("'map' before the header's ") +
+                         (!have_type ? "'type octile'"
+                          : !height  ? "'height H'"
+                                     : "'width W'") +
+                         " line");
+      }
+      in_map = true;
+    } else if (key == "type") {
+      if (words.size() != 2 || words[1] != "octile") {
+        return src.error("expected 'type octile', found '" + std::string(trim(*line)) + "'");
+      }
+      have_type = true;
+    } else if (key == "height" || key == "width") {
+      const auto v = words.size() == 2 ? toInt(words[1]) : std::nullopt;
+      if (!v || *v < 1 || *v > kMaxSide) {
+        return src.error("expected '" + std::string(key) + " N' with N a whole number in [1, " +
+                         std::to_string(kMaxSide) + "], found '" + std::string(trim(*line)) + "'");
+      }
+      (key == "height" ? height : width) = *v;
+    } else {
+      return src.error(
+          "expected a header line ('type octile', 'height H', 'width W' or 'map'), "
+          "found '" +
+          std::string(trim(*line)) + "'");
+    }
+  }
+
+  map.width = *width;
+  map.height = *height;
+  map.blocked.assign(static_cast<size_t>(map.width) * static_cast<size_t>(map.height), 0);
+  for (int r = 0; r < map.height; ++r) {
+    const auto line = src.next();
+    if (!line) {
+      return src.error("the file ends after " + std::to_string(r) + " of the " +
+                       std::to_string(map.height) + " map rows");
+    }
+    if (static_cast<int>(line->size()) != map.width) {
+      return src.error("map row " + std::to_string(r) + " has " + std::to_string(line->size()) +
+                       " characters, expected " + std::to_string(map.width));
+    }
+    std::uint8_t* row = &map.blocked[static_cast<size_t>(r) * static_cast<size_t>(map.width)];
+    for (int x = 0; x < map.width; ++x) {
+      switch ((*line)[static_cast<size_t>(x)]) {
+        case '.':
+        case 'G':
+          row[x] = 0;
+          break;
+        case '@':
+        case 'O':
+        case 'T':
+        case 'W':
+          row[x] = 1;
+          break;
+        default: {
+          const char c = (*line)[static_cast<size_t>(x)];
+          return src.error("column " + std::to_string(x + 1) + ": unsupported map character '" +
+                           std::string(1, c) + "', expected one of . G (free) @ O T W (blocked)");
+        }
+      }
+    }
+  }
+  while (const auto line = src.next()) {
+    if (!trim(*line).empty()) {
+      return src.error("unexpected text after the " + std::to_string(map.height) + " map rows");
+    }
+  }
+  return map;
+}
+
+Result<std::vector<MovingAiProblem>> readMovingAiScen(const std::filesystem::path& path) {
+  Source src(path);
+  if (!src.open()) return Error{src.name() + ": cannot open the scenario file"};
+
+  std::vector<MovingAiProblem> problems;
+  bool have_version = false;
+  while (const auto line = src.next()) {
+    if (trim(*line).empty()) continue;
+    if (!have_version) {
+      const auto words = splitBlanks(*line);
+      if (words.size() != 2 || words[0] != "version" || !toDouble(words[1])) {
+        return src.error("expected 'version 1' on the first line, found '" +
+                         std::string(trim(*line)) + "'");
+      }
+      have_version = true;
+      continue;
+    }
+    auto fields = split(trimEnd(*line), '\t');
+    if (fields.size() == 1) fields = splitBlanks(*line);  // tolerate space-separated files
+    if (fields.size() != 9) {
+      return src.error(
+          "expected 9 tab-separated fields (bucket map width height start_x "
+          "start_y goal_x goal_y optimal_length), found " +
+          std::to_string(fields.size()));
+    }
+    static constexpr const char* kNames[] = {"bucket",  "map",     "width",  "height",
+                                             "start_x", "start_y", "goal_x", "goal_y"};
+    int ints[8] = {};
+    for (size_t i = 0; i < 8; ++i) {
+      if (i == 1) continue;
+      const auto v = toInt(fields[i]);
+      if (!v) {
+        return src.error("field " + std::to_string(i + 1) + " (" + kNames[i] + ") is '" +
+                         std::string(fields[i]) + "', expected a whole number");
+      }
+      ints[i] = *v;
+    }
+    const auto length = toDouble(fields[8]);
+    if (!length || !std::isfinite(*length) || *length < 0.0) {
+      return src.error("field 9 (optimal_length) is '" + std::string(fields[8]) +
+                       "', expected a number >= 0");
+    }
+    MovingAiProblem p;
+    p.bucket = ints[0];
+    p.map_name = std::string(trim(fields[1]));
+    p.map_width = ints[2];
+    p.map_height = ints[3];
+    p.start_x = ints[4];
+    p.start_y = ints[5];
+    p.goal_x = ints[6];
+    p.goal_y = ints[7];
+    p.optimal_length = *length;
+    p.line = src.line();
+    if (p.map_width < 1 || p.map_height < 1) {
+      return src.error("the map size " + std::to_string(p.map_width) + "x" +
+                       std::to_string(p.map_height) + " is not positive");
+    }
+    const auto inside = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < p.map_width && y < p.map_height;
+    };
+    if (!inside(p.start_x, p.start_y) || !inside(p.goal_x, p.goal_y)) {
+      return src.error("start (" + std::to_string(p.start_x) + ", " + std::to_string(p.start_y) +
+                       ") or goal (" + std::to_string(p.goal_x) + ", " + std::to_string(p.goal_y) +
+                       ") lies outside the stated " + std::to_string(p.map_width) + "x" +
+                       std::to_string(p.map_height) + " map");
+    }
+    problems.push_back(std::move(p));
+  }
+  if (!have_version) return Error{src.name() + ": empty scenario file, expected 'version 1'"};
+  return problems;
+}
+
+core::OccupancyGrid toGrid(const MovingAiMap& map) {
+  core::OccupancyGrid grid(map.width, map.height, 1.0);
+  for (int r = 0; r < map.height; ++r) {
+    const int y = map.height - 1 - r;
+    for (int x = 0; x < map.width; ++x) {
+      grid.set(x, y, map.isBlocked(x, r) ? core::kOccupied : core::kFree);
+    }
+  }
+  return grid;
+}
+
+core::Cell toCell(const MovingAiMap& map, int x, int y) {
+  return {x, map.height - 1 - y};
+}
+
+}  // namespace colav::io

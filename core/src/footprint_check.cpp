@@ -1,0 +1,118 @@
+#include "colav/core/footprint_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace colav::core {
+namespace {
+
+double approach(double from, double to, double max_delta) {
+  return from + std::clamp(to - from, -max_delta, max_delta);
+}
+
+// Smallest signed distance from the footprint at `pose` to the points. The hot loop of the
+// check: trigonometry once per pose, and points that cannot beat the best so far are skipped on
+// their squared centre distance.
+double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2> points,
+                   double /*unused*/) {
+  double best = std::numeric_limits<double>::infinity();
+  const double circ = fp.circumradius();
+  if (fp.isCircle()) {
+    double best2 = best;
+    for (const Vec2& p : points) {
+      const double dx = p.x() - pose.x, dy = p.y() - pose.y;
+      best2 = std::min(best2, dx * dx + dy * dy);
+    }
+    return std::sqrt(best2) - fp.radius;
+  }
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double hl = fp.half_length, hw = fp.half_width;
+  for (const Vec2& p : points) {
+    const double dx = p.x() - pose.x, dy = p.y() - pose.y;
+    const double reach = circ + best;
+    if (best > 0 && dx * dx + dy * dy > reach * reach) continue;
+    const double u = std::abs(c * dx + s * dy) - hl;
+    const double w = std::abs(-s * dx + c * dy) - hw;
+    double d;
+    if (u <= 0.0 && w <= 0.0) {
+      d = std::max(u, w);
+    } else {
+      const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
+      d = std::sqrt(uu * uu + ww * ww);
+    }
+    best = std::min(best, d);
+  }
+  return best;
+}
+
+}  // namespace
+
+Footprint footprintOf(const Params& params) {
+  Footprint fp;
+  fp.half_length = 0.5 * params.length_m;
+  fp.half_width = 0.5 * params.width_m;
+  fp.radius = params.radius_m;
+  return fp;
+}
+
+SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
+                                   const Velocity& velocity, const Command& command,
+                                   const SweepSettings& s, std::span<const Vec2> points) {
+  SweepResult out;
+  const double circ = fp.circumradius();
+  out.clearance_now = clearanceAt(fp, start, points, std::numeric_limits<double>::infinity());
+  double worst = out.clearance_now;
+  // A point farther from the start than clearance_now + travel + circ cannot lower the minimum:
+  // keep only the others. Travel is bounded by the fastest speed held, then braked from.
+  const double v_peak =
+      std::max(std::hypot(velocity.v, velocity.vy), std::hypot(command.v, command.vy));
+  const double travel = v_peak * s.hold_s + v_peak * v_peak / (2 * s.acc_v) + s.max_step_m;
+  const double keep = std::max(out.clearance_now, 0.0) + travel + circ;
+  near_.clear();
+  for (const Vec2& p : points) {
+    if ((p - start.position()).squaredNorm() <= keep * keep) near_.push_back(p);
+  }
+  const std::span<const Vec2> near = near_;
+  const double cap2 = std::numeric_limits<double>::infinity();
+  Pose2 pose = start;
+  Velocity vel = velocity;
+  double t = 0.0;
+  // Integrate until at rest after the hold, in steps short enough that no point of the
+  // footprint moves more than max_step_m.
+  for (int guard = 0; guard < 100000; ++guard) {
+    const bool holding = t < s.hold_s;
+    const Velocity want = holding ? command : Velocity{};
+    const double spin = fp.isCircle() ? 0.0 : circ;  // a turning disk sweeps nothing new
+    const double speed = std::hypot(vel.v, vel.vy) + std::abs(vel.omega) * spin;
+    const double speed_want = std::hypot(want.v, want.vy) + std::abs(want.omega) * spin;
+    const double fastest = std::max(speed, speed_want);
+    if (!holding && std::hypot(vel.v, vel.vy) < 1e-12 && std::abs(vel.omega) < 1e-12) break;
+    const double t_stop = std::max({std::abs(vel.v) / s.acc_v, std::abs(vel.vy) / s.acc_v,
+                                    std::abs(vel.omega) / s.acc_omega});
+    double dt = fastest > 1e-9 ? s.max_step_m / fastest : 1e9;
+    // Hold exactly until the hold ends, and end the last braking step exactly at rest.
+    dt = std::min(dt, holding ? s.hold_s - t : t_stop);
+    dt = std::max(dt, 1e-4);
+    const double dvmax = s.acc_v * dt, dwmax = s.acc_omega * dt;
+    Velocity next{approach(vel.v, want.v, dvmax), approach(vel.vy, want.vy, dvmax),
+                  approach(vel.omega, want.omega, dwmax)};
+    const Velocity mean{0.5 * (vel.v + next.v), 0.5 * (vel.vy + next.vy),
+                        0.5 * (vel.omega + next.omega)};
+    const Pose2 next_pose = integrate(pose, mean, dt);
+    // Between two samples a point of the footprint moves at most `moved`; a point sampled at
+    // clearance c can have been at c - moved/2 in between.
+    const double moved = std::hypot(next_pose.x - pose.x, next_pose.y - pose.y) +
+                         (fp.isCircle() ? 0.0 : std::abs(wrapAngle(next_pose.theta - pose.theta)) * circ);
+    pose = next_pose;
+    vel = next;
+    t += dt;
+    ++out.samples;
+    worst = std::min(worst, clearanceAt(fp, pose, near, cap2) - 0.5 * moved);
+  }
+  out.min_clearance = worst;
+  out.stop_pose = pose;
+  return out;
+}
+
+}  // namespace colav::core

@@ -1,0 +1,179 @@
+#include "colav/core/grid_astar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace colav::core {
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+
+// A node goes before another when its f is smaller; on equal f, when it is nearer the goal.
+inline bool before(double fa, double ha, double fb, double hb) {
+  return fa < fb || (fa == fb && ha < hb);
+}
+}  // namespace
+
+double gridHeuristic(Heuristic h, int dx, int dy) {
+  dx = std::abs(dx);
+  dy = std::abs(dy);
+  if (h == Heuristic::kManhattan) return dx + dy;
+  const int lo = std::min(dx, dy), hi = std::max(dx, dy);
+  return (hi - lo) + kSqrt2 * lo;
+}
+
+void GridAStar::prepare(const OccupancyGrid& grid) {
+  const int w = grid.width() + 2, h = grid.height() + 2;
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  if (w != width_ || h != height_) {
+    width_ = w;
+    height_ = h;
+    passable_.assign(n, 0);
+    g_.assign(n, 0.0);
+    parent_.assign(n, -1);
+    seen_.assign(n, 0);
+    closed_.assign(n, 0);
+    generation_ = 0;
+  }
+  if (++generation_ == 0) {  // wrapped: the stamps are stale
+    std::fill(seen_.begin(), seen_.end(), 0);
+    std::fill(closed_.begin(), closed_.end(), 0);
+    generation_ = 1;
+  }
+  const std::uint8_t* src = grid.data();
+  for (int y = 0; y < grid.height(); ++y) {
+    std::uint8_t* dst = &passable_[static_cast<size_t>(y + 1) * w + 1];
+    const std::uint8_t* row = src + static_cast<size_t>(y) * grid.width();
+    for (int x = 0; x < grid.width(); ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
+  }
+  heap_.clear();
+}
+
+void GridAStar::push(Node n) {
+  heap_.push_back(n);
+  size_t i = heap_.size() - 1;
+  while (i > 0) {
+    const size_t p = (i - 1) / 2;
+    if (!before(n.f, n.h, heap_[p].f, heap_[p].h)) break;
+    heap_[i] = heap_[p];
+    i = p;
+  }
+  heap_[i] = n;
+}
+
+GridAStar::Node GridAStar::pop() {
+  const Node top = heap_.front();
+  const Node last = heap_.back();
+  heap_.pop_back();
+  const size_t n = heap_.size();
+  if (n == 0) return top;
+  size_t i = 0;
+  while (true) {
+    size_t c = 2 * i + 1;
+    if (c >= n) break;
+    if (c + 1 < n && before(heap_[c + 1].f, heap_[c + 1].h, heap_[c].f, heap_[c].h)) ++c;
+    if (!before(heap_[c].f, heap_[c].h, last.f, last.h)) break;
+    heap_[i] = heap_[c];
+    i = c;
+  }
+  heap_[i] = last;
+  return top;
+}
+
+AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
+                              Heuristic heuristic, std::vector<Cell>& path) {
+  AStarResult result;
+  path.clear();
+  if (!grid.contains(start) || grid.width() == 0) return result;
+  prepare(grid);
+  const int w = width_;
+  auto padded = [w](Cell c) { return (c.y + 1) * w + (c.x + 1); };
+  const int s = padded(start);
+  const bool goal_inside = grid.contains(goal);
+  const int t = goal_inside ? padded(goal) : -1;
+  const int gx = goal.x + 1, gy = goal.y + 1;
+  auto h_of = [&](int idx) { return gridHeuristic(heuristic, idx % w - gx, idx / w - gy); };
+
+  // The start is a passable cell for this search wherever the robot stands.
+  const std::uint8_t start_passable = passable_[s];
+  passable_[s] = 1;
+
+  g_[s] = 0.0;
+  parent_[s] = -1;
+  seen_[s] = generation_;
+  const double hs = h_of(s);
+  push({hs, hs, s});
+  int best = s;
+  double best_dist = std::hypot(start.x - goal.x, start.y - goal.y);
+  double best_g = 0.0;
+
+  const int off[8] = {1, -1, w, -w, w + 1, w - 1, -w + 1, -w - 1};
+  const std::uint8_t* pass = passable_.data();
+  const int hp = height_;
+  bool exited = false;
+  while (!heap_.empty()) {
+    const Node n = pop();
+    if (n.index < 0) {  // the way out of the grid towards a goal outside it: done
+      best = -n.index - 2;
+      exited = true;
+      result.reached_goal = true;
+      break;
+    }
+    const int u = n.index;
+    if (closed_[u] == generation_) continue;
+    closed_[u] = generation_;
+    ++result.expansions;
+    if (u == t) {
+      best = u;
+      result.reached_goal = true;
+      break;
+    }
+    const int ux = u % w, uy = u / w;
+    const double dist = std::hypot(ux - gx, uy - gy);
+    if (dist < best_dist || (dist == best_dist && g_[u] < best_g)) {
+      best = u;
+      best_dist = dist;
+      best_g = g_[u];
+    }
+    const double gu = g_[u];
+    if (!goal_inside && (ux == 1 || uy == 1 || ux == w - 2 || uy == hp - 2)) {
+      // A border cell: leaving the grid here costs the rest of the way, measured with the
+      // heuristic's own metric (so it stays admissible and consistent).
+      const double exit = gu + h_of(u);
+      push({exit, 0.0, -u - 2});
+    }
+    const bool e = pass[u + 1], west = pass[u - 1], north = pass[u + w], south = pass[u - w];
+    const bool ok[8] = {e,
+                        west,
+                        north,
+                        south,
+                        north && e && pass[u + w + 1],
+                        north && west && pass[u + w - 1],
+                        south && e && pass[u - w + 1],
+                        south && west && pass[u - w - 1]};
+    for (int k = 0; k < 8; ++k) {
+      if (!ok[k]) continue;
+      const int v = u + off[k];
+      if (closed_[v] == generation_) continue;
+      const double gv = gu + (k < 4 ? 1.0 : kSqrt2);
+      if (seen_[v] == generation_ && g_[v] <= gv) continue;
+      seen_[v] = generation_;
+      g_[v] = gv;
+      parent_[v] = u;
+      const double hv = h_of(v);
+      push({gv + hv, hv, v});
+    }
+  }
+  passable_[s] = start_passable;
+
+  result.found = true;
+  result.cost = g_[best];
+  result.left_grid = exited;
+  result.total = exited ? result.cost + h_of(best) : result.cost;
+  for (int v = best; v != -1; v = parent_[v]) path.push_back({v % w - 1, v / w - 1});
+  std::reverse(path.begin(), path.end());
+  result.end = path.back();
+  return result;
+}
+
+}  // namespace colav::core

@@ -1,0 +1,86 @@
+#include "colav/core/hit_memory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace colav::core {
+
+void HitMemory::reset(int window_cells, double cell_m) {
+  window_ = std::max(window_cells, 1);
+  cell_ = cell_m;
+  slots_.assign(static_cast<size_t>(window_) * static_cast<size_t>(window_), Slot{});
+  list_.clear();
+  scratch_.clear();
+}
+
+std::int64_t HitMemory::keyOf(const Vec2& p, int* slot) const {
+  const std::int64_t gx = static_cast<std::int64_t>(std::floor(p.x() / cell_));
+  const std::int64_t gy = static_cast<std::int64_t>(std::floor(p.y() / cell_));
+  const std::int64_t w = window_;
+  const std::int64_t sx = ((gx % w) + w) % w, sy = ((gy % w) + w) % w;
+  *slot = static_cast<int>(sy * w + sx);
+  return (gx + (std::int64_t{1} << 31)) << 32 | ((gy + (std::int64_t{1} << 31)) & 0xffffffff);
+}
+
+bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
+                            bool sorted) const {
+  const size_t n = scan.angles.size();
+  if (!sorted || n < 2) return false;
+  const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
+  const double r = std::hypot(dx, dy);
+  const double bearing = wrapAngle(std::atan2(dy, dx) - laser_pose.theta);
+  const auto it = std::lower_bound(scan.angles.begin(), scan.angles.end(), bearing);
+  size_t i = static_cast<size_t>(it - scan.angles.begin());
+  if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
+  const double spacing = (scan.angles.back() - scan.angles.front()) / static_cast<double>(n - 1);
+  if (std::abs(scan.angles[i] - bearing) > 0.5 * spacing + 1e-12) return false;  // no beam there
+  const double ri = scan.ranges[i];
+  // Only a valid return farther away proves the space free; NaN, inf and blind beams do not.
+  if (!std::isfinite(ri) || ri <= 0.0 || ri > scan.max_range_m) return false;
+  const double tolerance = 2.0 * cell_ + r * spacing;
+  return ri > r + tolerance;
+}
+
+void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
+                       const LaserScan& scan, std::span<const Hit> fresh,
+                       const Vec2& window_center) {
+  if (slots_.empty()) reset(window_, cell_);
+  const bool sorted = std::is_sorted(scan.angles.begin(), scan.angles.end());
+  const double half = 0.5 * window_ * cell_ - cell_;
+  auto in_window = [&](const Vec2& p) {
+    return std::abs(p.x() - window_center.x()) < half && std::abs(p.y() - window_center.y()) < half;
+  };
+  scratch_.clear();
+  for (const Hit& h : list_) {
+    int slot = 0;
+    (void)keyOf(h.point, &slot);
+    slots_[slot] = Slot{};
+    if (h.stamp < stamp - duration_s || h.stamp > stamp || !in_window(h.point)) continue;
+    if (seenThrough(h, laser_pose, scan, sorted)) continue;
+    scratch_.push_back(h);
+  }
+  list_.clear();
+  auto insert = [&](const Hit& h) {
+    int slot = 0;
+    const std::int64_t key = keyOf(h.point, &slot);
+    Slot& s = slots_[slot];
+    if (s.key == key) {
+      if (h.stamp >= list_[s.list_index].stamp) list_[s.list_index] = h;
+      return;
+    }
+    if (s.key != -1) {
+      list_[s.list_index] = h;  // a toroidal alias of a cell outside the window: replace it
+      s.key = key;
+      return;
+    }
+    s.key = key;
+    s.list_index = static_cast<int>(list_.size());
+    list_.push_back(h);
+  };
+  for (const Hit& h : scratch_) insert(h);
+  for (const Hit& h : fresh) {
+    if (in_window(h.point)) insert(h);
+  }
+}
+
+}  // namespace colav::core

@@ -1,0 +1,617 @@
+#include "colav/core/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "colav/core/grid_lines.hpp"
+
+namespace colav::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+double approach(double from, double to, double max_delta) {
+  return from + std::clamp(to - from, -max_delta, max_delta);
+}
+
+bool inSector(double angle, const AngleSector& s) {
+  // Sectors are given from -> to counter-clockwise; both bounds wrap.
+  const double span = std::remainder(s.to_rad - s.from_rad, 2.0 * M_PI);
+  const double width = span < 0 ? span + 2.0 * M_PI : span;
+  double rel = std::remainder(angle - s.from_rad, 2.0 * M_PI);
+  if (rel < 0) rel += 2.0 * M_PI;
+  return rel <= width;
+}
+
+std::string format(const char* fmt, double a, double b = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
+
+}  // namespace
+
+std::string_view toString(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kDriving: return "driving";
+    case Outcome::kReached: return "reached";
+    case Outcome::kNarrowPassage: return "narrow_passage";
+    case Outcome::kEscaping: return "escaping";
+    case Outcome::kNoPath: return "no_path";
+    case Outcome::kBadInput: return "bad_input";
+  }
+  return "unknown";
+}
+
+Planner::Planner(const Params& params) {
+  if (Status s = validate(params); !s.ok()) {
+    throw std::invalid_argument("colav::core::Planner: " + s.error().message);
+  }
+  params_ = params;
+  reset();
+}
+
+Status Planner::setParams(const Params& params) {
+  if (Status s = validate(params); !s.ok()) return s;
+  pending_ = params;
+  params_dirty_ = true;
+  return {};
+}
+
+void Planner::reset() {
+  footprint_ = footprintOf(params_);
+  const int window = std::max(params_.grid_width_cells, params_.grid_height_cells) + 40;
+  memory_.reset(window, params_.cell_size_m);
+  previous_path_.clear();
+  has_stamp_ = false;
+  last_command_ = {};
+  held_cycles_ = 0;
+  partial_active_ = false;
+  // Cell offsets by distance, for moving a target out of an obstacle.
+  relocation_offsets_.clear();
+  const int r = static_cast<int>(std::ceil(params_.target_relocation_m / params_.cell_size_m));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (dx * dx + dy * dy <= r * r) relocation_offsets_.push_back({dx, dy});
+    }
+  }
+  std::stable_sort(relocation_offsets_.begin(), relocation_offsets_.end(),
+                   [](Cell a, Cell b) { return a.x * a.x + a.y * a.y < b.x * b.x + b.y * b.y; });
+}
+
+const StepResult& Planner::fail(std::string message) {
+  result_.command = {};
+  result_.outcome = Outcome::kBadInput;
+  result_.message = std::move(message);
+  return result_;
+}
+
+MotionLimits Planner::limits(bool narrow) const {
+  MotionLimits lim;
+  lim.max_v = narrow ? params_.escape_v_mps : params_.max_v_mps;
+  lim.acc_v = params_.max_acc_v_mps2;
+  lim.acc_omega = params_.max_acc_omega_radps2;
+  lim.max_omega = narrow ? params_.escape_omega_radps : params_.max_omega_radps;
+  if (params_.drive == DriveType::kDifferential && params_.track_width_m > 0) {
+    lim.wheel_half_track = 0.5 * params_.track_width_m;
+    lim.max_omega = std::min(lim.max_omega, params_.max_v_mps / lim.wheel_half_track);
+  }
+  lim.dt = params_.dt_s;
+  lim.horizon = params_.horizon_s;
+  lim.max_nodes = params_.search_max_nodes;
+  return lim;
+}
+
+bool Planner::seen(double angle) const {
+  const auto& a = sanitized_.angles;
+  if (a.size() < 2) return false;
+  const double spacing = std::abs(a.back() - a.front()) / static_cast<double>(a.size() - 1);
+  const bool full = spacing * static_cast<double>(a.size()) >= 2.0 * M_PI - 1e-6;
+  const double rel = wrapAngle(angle - sanitized_.mount.theta);
+  if (!full && (rel < a.front() - spacing || rel > a.back() + spacing)) return false;
+  for (const auto& s : params_.blind_sectors) {
+    if (inSector(angle, s)) return false;
+  }
+  return true;
+}
+
+void Planner::integrateScan(double stamp, const LaserScan& scan, const Pose2& pose) {
+  Diagnostics& d = result_.diagnostics;
+  const Pose2 laser = {pose.x + std::cos(pose.theta) * scan.mount.x - std::sin(pose.theta) * scan.mount.y,
+                       pose.y + std::sin(pose.theta) * scan.mount.x + std::cos(pose.theta) * scan.mount.y,
+                       pose.theta + scan.mount.theta};
+  sanitized_.angles.assign(scan.angles.begin(), scan.angles.end());
+  sanitized_.ranges.assign(scan.ranges.begin(), scan.ranges.end());
+  sanitized_.max_range_m = scan.max_range_m;
+  sanitized_.mount = scan.mount;
+  fresh_.clear();
+  const double cutoff = params_.range_cutoff_m;
+  d.beams = static_cast<int>(scan.ranges.size());
+  for (size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    bool blind = false;
+    for (const auto& s : params_.blind_sectors) blind = blind || inSector(scan.mount.theta + scan.angles[i], s);
+    if (blind) {
+      ++d.blind_beams;
+      sanitized_.ranges[i] = std::nan("");
+      continue;
+    }
+    if (!std::isfinite(r) || r <= 0.0 || r > scan.max_range_m) {
+      ++d.invalid_beams;
+      continue;
+    }
+    if (cutoff > 0 && r > cutoff) continue;
+    const double a = laser.theta + scan.angles[i];
+    fresh_.push_back({{laser.x + r * std::cos(a), laser.y + r * std::sin(a)}, stamp});
+  }
+  d.hits = static_cast<int>(fresh_.size());
+  memory_.update(stamp, params_.memory_s, laser, sanitized_, fresh_, pose.position());
+
+  // The footprint check works on the raw hits of this scan and the remembered older ones.
+  points_.clear();
+  points_robot_.clear();
+  for (const Hit& h : fresh_) points_.push_back(h.point);
+  for (const Hit& h : memory_.hits()) {
+    if (h.stamp < stamp) points_.push_back(h.point);
+  }
+  d.remembered_hits = static_cast<int>(points_.size() - fresh_.size());
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (const Vec2& p : points_) {
+    const Vec2 q = p - pose.position();
+    points_robot_.push_back({c * q.x() + s * q.y(), -s * q.x() + c * q.y()});
+  }
+}
+
+void Planner::buildGrid(OccupancyGrid& grid, const Inflation& inflation, const Pose2& pose,
+                        const Vec2& travel_dir, double speed, std::vector<EllipseInfo>* ellipses,
+                        Cell* robot_cell) {
+  const GridPlacement place = placeGrid(params_, pose, travel_dir, speed);
+  grid.reset(params_.grid_width_cells, params_.grid_height_cells, params_.cell_size_m,
+             place.origin);
+  drawObstacles(params_, inflation, pose, memory_.hits(), params_.range_cutoff_m, grid, ellipses);
+  *robot_cell = place.robot;
+  result_.diagnostics.shift_fraction = place.shift_fraction;
+  if (!grid.passable(place.robot)) markExits(grid, place.robot);
+}
+
+void Planner::markExits(OccupancyGrid& grid, Cell start) {
+  // The robot stands inside an ellipse: open a way out through cells each no closer to the
+  // nearest hit than the one before, up to the first free cells.
+  const double reach = 2.0 * std::max(params_.halfLength(), params_.halfWidth()) + 1.0;
+  const Vec2 robot = grid.center(start);
+  path_scratch_.clear();
+  for (const Vec2& p : points_) {
+    if ((p - robot).norm() < reach + 1.0) path_scratch_.push_back(p);
+  }
+  auto clearance = [&](Cell c) {
+    const Vec2 q = grid.center(c);
+    double best = 1e300;
+    for (const Vec2& p : path_scratch_) best = std::min(best, (p - q).squaredNorm());
+    return std::sqrt(best);
+  };
+  const int max_cells = 4000;
+  bfs_.clear();
+  if (grid.at(start) == kHit) return;
+  bfs_.push_back(grid.index(start));
+  grid.set(start, kExit);
+  for (size_t head = 0; head < bfs_.size() && bfs_.size() < static_cast<size_t>(max_cells); ++head) {
+    const Cell c = grid.cellOf(bfs_[head]);
+    const double cc = clearance(c);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if ((dx == 0 && dy == 0) || !grid.contains(n) || grid.at(n) != kOccupied) continue;
+        if (clearance(n) + 1e-9 < cc) continue;
+        grid.set(n, kExit);
+        bfs_.push_back(grid.index(n));
+      }
+    }
+  }
+}
+
+bool Planner::relocateTarget(const OccupancyGrid& grid, Vec2& target) const {
+  const Cell c = grid.cellAt(target);
+  for (const Cell& o : relocation_offsets_) {
+    const Cell n{c.x + o.x, c.y + o.y};
+    if (grid.contains(n) && grid.at(n) == kFree) {
+      if (o.x != 0 || o.y != 0) target = grid.center(n);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Planner::planPath(OccupancyGrid& grid, Cell robot_cell, const Vec2& robot, const Vec2& aim,
+                       bool aim_in_grid, std::vector<Vec2>& path, bool* reached,
+                       int* expansions, double* total_m) {
+  const AStarResult r =
+      astar_.search(grid, robot_cell, grid.cellAt(aim), params_.heuristic, cells_);
+  *expansions += r.expansions;
+  *reached = r.reached_goal;
+  *total_m = r.total * grid.cellSize();
+  if (!r.found || cells_.size() < 2) {
+    path.clear();
+    return false;
+  }
+  cellsToPoints(grid, cells_, path);
+  path.front() = robot;
+  if (r.reached_goal && aim_in_grid) path.back() = aim;
+  return true;
+}
+
+Command Planner::alignCommand(const Pose2& pose, const Velocity& vel, double alpha) {
+  Diagnostics& d = result_.diagnostics;
+  const MotionLimits lim = limits(false);
+  const MotionPlan rot = rotation_.search(alpha, vel.omega, lim);
+  d.rotation_sequence = rot.velocities;
+  d.rotation_expansions = rot.expansions;
+  Command cmd;
+  cmd.v = approach(vel.v, 0.0, lim.acc_v * lim.dt);
+  cmd.omega = rot.velocities.empty() ? (rot.reached ? 0.0 : approach(vel.omega, 0.0, lim.acc_omega * lim.dt))
+                                     : rot.velocities.front();
+  (void)pose;
+  return cmd;
+}
+
+Command Planner::driveCommand(const OccupancyGrid& grid, const Pose2& pose, const Velocity& vel,
+                              bool final_goal, bool narrow) {
+  Diagnostics& d = result_.diagnostics;
+  const MotionLimits lim = limits(narrow);
+  const std::vector<Vec2>& path = d.smoothed_path;
+  const Vec2 robot = pose.position();
+  const bool omni = params_.drive == DriveType::kOmni;
+  Command cmd;
+
+  double heading = pose.theta;
+  if (omni) {
+    // An omni base translates straight at the last visible point; its heading follows.
+    CollisionTriangle probe;
+    buildTriangle(grid, robot, pose.theta, path, probe);
+    const Vec2 to_w = probe.visible - robot;
+    if (to_w.norm() > 1e-6) heading = std::atan2(to_w.y(), to_w.x());
+  }
+  d.has_triangle = buildTriangle(grid, robot, heading, path, d.triangle);
+  const CollisionTriangle& tri = d.triangle;
+
+  // Rotation: towards p_w (differential), or to face the direction of travel (omni).
+  const double alpha = omni ? wrapAngle(heading - pose.theta) : tri.alpha;
+  const MotionPlan rot = rotation_.search(alpha, vel.omega, lim);
+  d.rotation_sequence = rot.velocities;
+  d.rotation_expansions = rot.expansions;
+  cmd.omega = rot.velocities.empty()
+                  ? (rot.reached ? 0.0 : approach(vel.omega, 0.0, lim.acc_omega * lim.dt))
+                  : rot.velocities.front();
+
+  // Translation along the heading line (along the line to p_w for an omni base).
+  MotionLimits tl = lim;
+  const double beta = wrapAngle(heading - pose.theta);  // direction of travel, robot frame
+  if (omni) {
+    const double c = std::abs(std::cos(beta)), s = std::abs(std::sin(beta));
+    double vmax = lim.max_v;
+    if (c > 1e-6) vmax = std::min(vmax, lim.max_v / c);
+    if (s > 1e-6) vmax = std::min(vmax, params_.max_vy_mps / s);
+    tl.max_v = std::min(vmax, lim.max_v);
+    tl.wheel_half_track = 0.0;
+  }
+  const double v0 = omni ? vel.v * std::cos(beta) + vel.vy * std::sin(beta) : vel.v;
+  TranslationGoal goal;
+  const bool ends_at_goal = final_goal && tri.visible_index + 1 == static_cast<int>(path.size());
+  goal.distance = std::min(tri.d_p, tri.d_c - params_.margin_m);
+  goal.hit_distance = tri.hit_distance;
+  goal.margin = params_.margin_m;
+  goal.reaction_time = params_.reactionTime();
+  goal.arrive_at_rest = ends_at_goal;
+  goal.rest_tolerance = std::max(0.5 * params_.goal_tolerance_m, 0.02);
+  const MotionPlan tr = translation_.search(goal, std::max(v0, 0.0), rot.velocities, tl);
+  d.translation_sequence = tr.velocities;
+  d.translation_expansions = tr.expansions;
+  // No sequence (nothing to cover, or none that can still brake in time): a zero set-point,
+  // which the robot meets at its full deceleration.
+  const double speed = tr.velocities.empty() ? 0.0 : tr.velocities.front();
+  if (omni) {
+    cmd.v = speed * std::cos(beta);
+    cmd.vy = speed * std::sin(beta);
+  } else {
+    cmd.v = speed;
+  }
+  return cmd;
+}
+
+Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& wanted,
+                         bool* replaced) {
+  SweepSettings s;
+  s.hold_s = params_.reactionTime();
+  s.acc_v = params_.max_acc_v_mps2;
+  s.acc_omega = params_.max_acc_omega_radps2;
+  const Command candidates[] = {wanted,
+                                {wanted.v * 2.0 / 3.0, wanted.vy * 2.0 / 3.0, wanted.omega},
+                                {wanted.v / 3.0, wanted.vy / 3.0, wanted.omega},
+                                {0.0, 0.0, wanted.omega},
+                                {wanted.v, wanted.vy, 0.0},
+                                {}};
+  *replaced = false;
+  for (const Command& c : candidates) {
+    const SweepResult r = footprint_check_.sweep(footprint_, pose, vel, c, s, points_);
+    if (sweepPasses(r, params_.margin_m) || c.isZero()) {
+      result_.diagnostics.sweep = r;
+      return c;
+    }
+    *replaced = true;
+  }
+  return {};
+}
+
+Command Planner::escapeNow(const Pose2& pose, const Velocity& vel) {
+  Diagnostics& d = result_.diagnostics;
+  d.escape = chooseEscape(params_, points_robot_, sanitized_.max_range_m,
+                          [this](double a) { return seen(a); });
+  bool replaced = false;
+  return checked(pose, vel, d.escape.command, &replaced);
+}
+
+const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2& pose,
+                                const Velocity& vel, const Target& target) {
+  const auto t_start = Clock::now();
+  if (params_dirty_) {
+    const bool geometry = pending_.cell_size_m != params_.cell_size_m ||
+                          pending_.grid_width_cells != params_.grid_width_cells ||
+                          pending_.grid_height_cells != params_.grid_height_cells ||
+                          pending_.target_relocation_m != params_.target_relocation_m;
+    params_ = pending_;
+    params_dirty_ = false;
+    footprint_ = footprintOf(params_);
+    if (geometry) {
+      const double last = last_stamp_;
+      const bool had = has_stamp_;
+      reset();
+      last_stamp_ = last;
+      has_stamp_ = had;
+    }
+  }
+  StepResult& r = result_;
+  Diagnostics& d = r.diagnostics;
+  d.stamp = stamp;
+  d.ellipses.clear();
+  d.raw_path.clear();
+  d.smoothed_path.clear();
+  d.rotation_sequence.clear();
+  d.translation_sequence.clear();
+  d.beams = d.invalid_beams = d.blind_beams = d.hits = d.remembered_hits = 0;
+  d.astar_expansions = d.rotation_expansions = d.translation_expansions = 0;
+  d.has_triangle = d.path_reused = d.command_replaced = false;
+  d.target_in_grid = d.target_relocated = d.target_reachable = false;
+  d.reuse = ReuseVerdict::kNoPath;
+  d.planned = {};
+  d.sweep = {};
+  d.escape = {};
+  d.times = {};
+  r.message.clear();
+
+  // Bad input: a zero command and a reason, never a guess.
+  if (!std::isfinite(stamp)) return fail("time stamp is not finite");
+  if (has_stamp_ && stamp < last_stamp_) {
+    return fail(format("time stamp went backwards, from %.6f s to %.6f s", last_stamp_, stamp));
+  }
+  if (!pose.finite()) return fail("odometry pose is not finite");
+  if (!vel.finite()) return fail("velocity is not finite");
+  if (!target.pose.position().allFinite() || (target.has_heading && !std::isfinite(target.pose.theta))) {
+    return fail("target is not finite");
+  }
+  if (scan.ranges.size() != scan.angles.size()) {
+    return fail(format("scan has %.0f ranges but %.0f angles", static_cast<double>(scan.ranges.size()),
+                       static_cast<double>(scan.angles.size())));
+  }
+  if (!scan.mount.finite() || !std::isfinite(scan.max_range_m) || scan.max_range_m <= 0) {
+    return fail("scan's mounting pose or maximum range is not finite and positive");
+  }
+  for (double a : scan.angles) {
+    if (!std::isfinite(a)) return fail("scan has a beam angle that is not finite");
+  }
+  has_stamp_ = true;
+  last_stamp_ = stamp;
+
+  // 1. The grid, with ellipses grown by the speed the robot may keep (not blindly the measured
+  // one: that damps the brake-open-accelerate oscillation).
+  auto t0 = Clock::now();
+  integrateScan(stamp, scan, pose);
+  d.inflation = {std::min(std::hypot(vel.v, vel.vy), std::hypot(last_command_.v, last_command_.vy)),
+                 std::min(std::abs(vel.omega), std::abs(last_command_.omega)), params_.l_sec_m,
+                 params_.k_v, params_.k_omega};
+  Vec2 travel{std::cos(pose.theta), std::sin(pose.theta)};
+  if (params_.drive == DriveType::kOmni && std::hypot(vel.v, vel.vy) > 1e-6) {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    travel = Vec2{c * vel.v - s * vel.vy, s * vel.v + c * vel.vy}.normalized();
+  } else if (vel.v < 0) {
+    travel = -travel;
+  }
+  const double speed = std::hypot(vel.v, vel.vy);
+  buildGrid(d.grid, d.inflation, pose, travel, speed, &d.ellipses, &d.robot_cell);
+  d.times.grid_us = microsSince(t0);
+
+  auto finish = [&](Outcome outcome, const Command& cmd) -> const StepResult& {
+    r.outcome = outcome;
+    r.command = cmd;
+    last_command_ = cmd;
+    d.times.total_us = microsSince(t_start);
+    return r;
+  };
+
+  // atGoal: within the tolerance, then turn to the goal's heading.
+  const Vec2 robot = pose.position();
+  const double goal_dist = (target.pose.position() - robot).norm();
+  if (goal_dist <= params_.goal_tolerance_m) {
+    previous_path_.clear();
+    const double alpha = wrapAngle(target.pose.theta - pose.theta);
+    if (!target.has_heading || std::abs(alpha) <= params_.goal_angle_tolerance_rad) {
+      bool replaced = false;
+      const Command stop = checked(pose, vel, {}, &replaced);
+      return finish(Outcome::kReached, stop);
+    }
+    t0 = Clock::now();
+    d.planned = alignCommand(pose, vel, alpha);
+    const Command cmd = checked(pose, vel, d.planned, &d.command_replaced);
+    d.times.command_us = microsSince(t0);
+    return finish(Outcome::kDriving, cmd);
+  }
+
+  // 2. The local target, and the path to it: the previous one while it is valid, else A*.
+  // A goal outside the grid is searched for through the grid's best border exit towards it.
+  t0 = Clock::now();
+  const Vec2 goal = target.pose.position();
+  bool in_grid = false;
+  Vec2 local = projectTarget(d.grid, robot, goal, &in_grid);
+  d.target_in_grid = in_grid;
+  if (in_grid && !d.grid.passable(d.grid.cellAt(local))) {
+    d.target_relocated = relocateTarget(d.grid, local);
+  }
+  d.local_target = local;
+  if (d.target_relocated && (local - robot).norm() <= params_.goal_tolerance_m) {
+    previous_path_.clear();
+    r.message = "the target lies inside an obstacle; stopped at the nearest free place";
+    bool replaced = false;
+    return finish(Outcome::kNoPath, checked(pose, vel, {}, &replaced));
+  }
+  // What A* aims at: the local target, or a point towards a goal outside the grid that is near
+  // enough for cell arithmetic (a goal at 1e300 m has no cell).
+  const Vec2 aim = [&] {
+    if (in_grid) return local;
+    const Vec2 dir = goal - robot;
+    const double len = std::hypot(dir.x(), dir.y());
+    const double reach = 2.0 * (d.grid.width() + d.grid.height()) * d.grid.cellSize();
+    return Vec2(robot + dir / len * std::min(len, reach));
+  }();
+
+  bool narrow = false;
+  bool have_path = false;
+  d.raw_path = previous_path_;
+  d.reuse = reusePath(d.grid, robot, aim, in_grid, params_, d.raw_path);
+  Cell narrow_cell;
+  const Inflation bare{0.0, 0.0, params_.l_sec_min_m, 0.0, 0.0};
+  bool narrow_built = false;
+  const bool free_again = d.grid.at(d.robot_cell) == kFree;
+  if ((d.reuse != ReuseVerdict::kReused || !free_again) && previous_narrow_ &&
+      !previous_path_.empty()) {
+    // Stay in a narrow passage while its path holds on the bare-ellipse grid, until the robot
+    // stands on free cells of the full grid again with a valid path there.
+    buildGrid(narrow_grid_, bare, pose, travel, 0.0, nullptr, &narrow_cell);
+    narrow_built = true;
+    path_scratch_ = previous_path_;
+    if (reusePath(narrow_grid_, robot, aim, in_grid, params_, path_scratch_) ==
+        ReuseVerdict::kReused) {
+      std::swap(d.grid, narrow_grid_);
+      d.robot_cell = narrow_cell;
+      d.raw_path.swap(path_scratch_);
+      d.reuse = ReuseVerdict::kReused;
+      narrow = true;
+    }
+  }
+  if (d.reuse == ReuseVerdict::kReused) {
+    d.path_reused = true;
+    d.target_reachable = true;
+    have_path = true;
+  } else {
+    bool reached = false;
+    double total = 0.0;
+    have_path = planPath(d.grid, d.robot_cell, robot, aim, in_grid, d.raw_path, &reached,
+                         &d.astar_expansions, &total);
+    d.target_reachable = reached;
+    // Narrow passages close under the speed-grown ellipses: try the bare robot ellipse when
+    // there is no way, or only a long detour (out of the grid the wrong way, say).
+    const double straight =
+        gridHeuristic(params_.heuristic, d.grid.cellAt(aim).x - d.robot_cell.x,
+                      d.grid.cellAt(aim).y - d.robot_cell.y) * params_.cell_size_m;
+    const double detour_m = 1.0;
+    if (!reached || total > 1.25 * straight + detour_m) {
+      if (!narrow_built) buildGrid(narrow_grid_, bare, pose, travel, 0.0, nullptr, &narrow_cell);
+      bool narrow_reached = false;
+      double narrow_total = 0.0;
+      if (planPath(narrow_grid_, narrow_cell, robot, aim, in_grid, path_scratch_,
+                   &narrow_reached, &d.astar_expansions, &narrow_total) &&
+          narrow_reached && (!reached || narrow_total < total - detour_m)) {
+        std::swap(d.grid, narrow_grid_);
+        d.robot_cell = narrow_cell;
+        d.raw_path.swap(path_scratch_);
+        d.target_reachable = true;
+        have_path = true;
+        narrow = true;
+      }
+    }
+  }
+  if (have_path && !in_grid) d.local_target = d.raw_path.back();
+  // A path to the reachable cell nearest an unreachable target is worth driving only when it
+  // gets meaningfully nearer; otherwise the robot is boxed in.
+  if (have_path && !d.target_reachable) {
+    const Vec2 goal_point = target.pose.position();
+    const double progress = (goal_point - robot).norm() - (goal_point - d.raw_path.back()).norm();
+    if (progress < std::max(2.0 * params_.cell_size_m, 0.5 * params_.halfLength())) have_path = false;
+  }
+  d.times.search_us = microsSince(t0);
+
+  // Dead ends: heading for the reachable cell nearest an unreachable target, or escaping,
+  // without getting nearer for a while, is a dead end, not a reason to drive in circles.
+  if (!d.target_reachable) {
+    const double dist = (target.pose.position() - robot).norm();
+    if (!partial_active_ || (partial_target_ - target.pose.position()).norm() > 0.5) {
+      partial_active_ = true;
+      partial_best_dist_ = dist;
+      partial_since_ = stamp;
+      partial_target_ = target.pose.position();
+    } else if (dist < partial_best_dist_ - 0.1) {
+      partial_best_dist_ = dist;
+      partial_since_ = stamp;
+    } else if (stamp - partial_since_ > params_.dead_end_s) {
+      previous_path_.clear();
+      r.message = "dead end: no progress towards an unreachable target";
+      bool replaced = false;
+      return finish(Outcome::kNoPath, checked(pose, vel, {}, &replaced));
+    }
+  } else {
+    partial_active_ = false;
+  }
+
+  if (!have_path) {
+    previous_path_.clear();
+    t0 = Clock::now();
+    const Command cmd = escapeNow(pose, vel);
+    d.times.command_us = microsSince(t0);
+    r.message = "no path, even with the bare robot ellipse: escaping";
+    return finish(Outcome::kEscaping, cmd);
+  }
+
+  // 3. Smoothing a thinned copy of the path.
+  t0 = Clock::now();
+  d.smoothed_path = d.raw_path;
+  if (!d.path_reused) thinPath(d.grid, d.smoothed_path, params_.smooth_stride_cells * params_.cell_size_m);
+  smoothPath(d.grid, params_.eps_max_cells, d.smoothed_path);
+  previous_path_ = d.smoothed_path;
+  previous_narrow_ = narrow;
+  d.times.smooth_us = microsSince(t0);
+
+  // 4. The motor command, through the exact footprint check.
+  t0 = Clock::now();
+  const bool final_goal = in_grid && d.target_reachable && !d.target_relocated;
+  d.planned = driveCommand(d.grid, pose, vel, final_goal, narrow);
+  Command cmd = checked(pose, vel, d.planned, &d.command_replaced);
+  // Held still, not at the goal: by the footprint check, or with no way to move in the triangle.
+  const bool moving = std::hypot(vel.v, vel.vy) > 0.02 || std::abs(vel.omega) > 0.05;
+  if (cmd.isZero() && !moving) {
+    ++held_cycles_;
+  } else if (!cmd.isZero()) {
+    held_cycles_ = 0;
+  }
+  Outcome outcome = narrow ? Outcome::kNarrowPassage : Outcome::kDriving;
+  if (held_cycles_ >= params_.escape_hold_cycles) {
+    cmd = escapeNow(pose, vel);
+    r.message = "held still: escaping";
+    outcome = Outcome::kEscaping;
+  }
+  d.times.command_us = microsSince(t0);
+  return finish(outcome, cmd);
+}
+
+}  // namespace colav::core

@@ -1,0 +1,36 @@
+// colav-sim: the command-line runner. Each subcommand lives in apps/<name>_command.{hpp,cpp}
+// and provides add<Name>Command (registers its options) and run<Name>Command (returns the exit
+// code).
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "colav/core/version.hpp"
+#include "demo_command.hpp"
+#include "pathfind_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "colav-sim: runs the colav collision-avoidance planner on benchmarks and "
+      "simulated worlds"};
+  app.set_version_flag("--version", std::string("colav-sim ") + colav::kVersion);
+  app.require_subcommand(1);
+
+  // Subcommands: register each here...
+  colav::sim::PathfindOptions pathfind;
+  CLI::App* pathfind_cmd = colav::sim::addPathfindCommand(app, pathfind);
+  colav::sim::DemoOptions demo;
+  CLI::App* demo_cmd = colav::sim::addDemoCommand(app, demo);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, version or the error
+    return code == 0 ? 0 : 2;      // a usage error is bad input
+  }
+
+  // ...and dispatch to it here.
+  if (pathfind_cmd->parsed()) return colav::sim::runPathfindCommand(pathfind);
+  if (demo_cmd->parsed()) return colav::sim::runDemoCommand(demo);
+  return 2;
+}

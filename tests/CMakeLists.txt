@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the shared benchmark data lives; tests that need it fail when it is missing under CI=true.
+set(COLAV_TEST_DEFINITIONS COLAV_SHARED_DIR="${COLAV_SHARED_DIR}"
+    COLAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_library(colav_test_fixtures INTERFACE)
+target_include_directories(colav_test_fixtures INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(colav_test_fixtures INTERFACE ${COLAV_TEST_DEFINITIONS})
+
+add_subdirectory(core)
+add_subdirectory(io)
+if(COLAV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# colav-bench: see the benchmark commit

@@ -1,0 +1,17 @@
+# Tests of colav_core: they link the core and GoogleTest only.
+add_executable(colav_core_tests
+  params_test.cpp
+  geometry_test.cpp
+  grid_builder_test.cpp
+  hit_memory_test.cpp
+  grid_astar_test.cpp
+  path_tools_test.cpp
+  triangle_test.cpp
+  motion_search_test.cpp
+  footprint_check_test.cpp
+  planner_test.cpp
+  planner_drive_test.cpp
+)
+target_link_libraries(colav_core_tests PRIVATE colav_core colav_test_fixtures GTest::gtest_main
+                      colav_warnings)
+gtest_discover_tests(colav_core_tests DISCOVERY_TIMEOUT 60)

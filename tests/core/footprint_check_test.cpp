@@ -1,0 +1,64 @@
+#include "colav/core/footprint_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace colav::core {
+namespace {
+
+Footprint jackal() {
+  Footprint fp;
+  fp.half_length = 0.254;
+  fp.half_width = 0.215;
+  return fp;
+}
+
+TEST(FootprintCheck, StandingStillAlwaysPasses) {
+  FootprintChecker check;
+  const std::vector<Vec2> wall{{0.27, 0.0}, {0.27, 0.1}};  // 1.6 cm from the front
+  const SweepResult r = check.sweep(jackal(), {0, 0, 0}, {}, {}, {}, wall);
+  EXPECT_NEAR(r.clearance_now, 0.016, 1e-12);
+  EXPECT_TRUE(sweepPasses(r, 0.03));
+}
+
+TEST(FootprintCheck, DrivingIntoAWallFailsAndBrakingDistanceIsRight) {
+  FootprintChecker check;
+  SweepSettings s;  // hold 0.15 s, 2 m/s^2
+  // From 1 m/s holding 1 m/s: 0.15 m, then 0.25 m of braking.
+  const SweepResult free_run = check.sweep(jackal(), {0, 0, 0}, {1, 0, 0}, {1, 0, 0}, s, {});
+  EXPECT_NEAR(free_run.stop_pose.x, 0.4, 2e-3);
+  const std::vector<Vec2> wall{{0.254 + 0.35, -0.1}, {0.254 + 0.35, 0.1}};
+  EXPECT_FALSE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {1, 0, 0}, {1, 0, 0}, s, wall), 0.03));
+  // At 0.5 m/s: 0.075 + 0.0625 m: clear of a wall 0.35 m ahead with the 3 cm margin.
+  EXPECT_TRUE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {0.5, 0, 0}, {0.5, 0, 0}, s, wall), 0.03));
+}
+
+TEST(FootprintCheck, TurningSwingsTheCorners) {
+  FootprintChecker check;
+  SweepSettings s;
+  // A post 3 mm off the left side, just past the front-left corner (40.2 degrees, 0.333 m from
+  // the centre): turning left swings the corner into it, turning right swings it away.
+  const double a = 43.0 * M_PI / 180.0;
+  const std::vector<Vec2> post{{0.32 * std::cos(a), 0.32 * std::sin(a)}};
+  const SweepResult left = check.sweep(jackal(), {0, 0, 0}, {}, {0, 0, 1.0}, s, post);
+  EXPECT_LT(left.min_clearance, 0.0);
+  EXPECT_FALSE(sweepPasses(left, 0.03));
+  EXPECT_TRUE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {}, {0, 0, -1.0}, s, post), 0.03));
+  // A circle robot of the same reach may turn either way.
+  Footprint disk;
+  disk.radius = 0.3;
+  EXPECT_TRUE(sweepPasses(check.sweep(disk, {0, 0, 0}, {}, {0, 0, 1.0}, s, post), 0.03));
+}
+
+TEST(FootprintCheck, ACloseRobotMayMoveAwayButNotCloser) {
+  FootprintChecker check;
+  SweepSettings s;
+  const std::vector<Vec2> wall{{0.27, -0.2}, {0.27, 0.0}, {0.27, 0.2}};
+  EXPECT_TRUE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {}, {-0.2, 0, 0}, s, wall), 0.03));
+  EXPECT_FALSE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {}, {0.05, 0, 0}, s, wall), 0.03));
+}
+
+}  // namespace
+}  // namespace colav::core

@@ -1,0 +1,146 @@
+// Runs the built colav-sim binary (its path comes from CMake as COLAV_SIM_EXE).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "fixtures/shared_data.hpp"
+
+#ifdef COLAV_SIM_EXE
+#include <nlohmann/json.hpp>
+
+#include "colav/core/version.hpp"
+#endif
+
+namespace colav::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SimRun {
+  int exit_code = -1;
+  std::string out;
+};
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// Runs `colav-sim <args>`; `stderr_too` merges its stderr into the output.
+SimRun runSim(const std::string& args, bool stderr_too) {
+  SimRun run;
+#ifdef COLAV_SIM_EXE
+  const std::string cmd =
+      quoted(COLAV_SIM_EXE) + " " + args + (stderr_too ? " 2>&1" : " 2>/dev/null");
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) run.out.append(buf, n);
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+#else
+  (void)args;
+  (void)stderr_too;
+#endif
+  return run;
+}
+
+#ifdef COLAV_SIM_EXE
+#define COLAV_REQUIRE_SIM()
+#else
+#define COLAV_REQUIRE_SIM() GTEST_SKIP() << "colav-sim is not built (COLAV_BUILD_SIM=OFF)"
+#endif
+
+TEST(ColavSim, PrintsItsVersion) {
+  COLAV_REQUIRE_SIM();
+#ifdef COLAV_SIM_EXE
+  const SimRun run = runSim("--version", false);
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.out, std::string("colav-sim ") + colav::kVersion + "\n");
+  const SimRun help = runSim("--help", false);
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("pathfind"), std::string::npos) << help.out;
+#endif
+}
+
+TEST(ColavSim, PathfindOnArenaMatchesEveryOptimalLength) {
+  COLAV_REQUIRE_SIM();
+  COLAV_REQUIRE_SHARED_DATA(shared);
+#ifdef COLAV_SIM_EXE
+  const fs::path dir = shared / "movingai";
+  const SimRun run = runSim("pathfind --map " + quoted((dir / "arena.map").string()) + " --scen " +
+                                quoted((dir / "arena.map.scen").string()),
+                            false);
+  EXPECT_EQ(run.exit_code, 0) << run.out;
+  ASSERT_FALSE(run.out.empty());
+  EXPECT_EQ(run.out.find('\n'), run.out.size() - 1) << "exactly one line: " << run.out;
+  const auto json = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(json.is_discarded()) << run.out;
+  ASSERT_TRUE(json.is_object());
+  EXPECT_EQ(json.size(), 4u) << run.out;
+  EXPECT_EQ(json.at("problems").get<int>(), 160);
+  EXPECT_EQ(json.at("mismatches").get<int>(), 0);
+  EXPECT_LE(json.at("max_abs_error").get<double>(), 1e-4);
+  EXPECT_GT(json.at("median_us").get<double>(), 0.0);
+#endif
+}
+
+TEST(ColavSim, PathfindExitCodeFollowsMismatches) {
+  COLAV_REQUIRE_SIM();
+  COLAV_REQUIRE_SHARED_DATA(shared);
+#ifdef COLAV_SIM_EXE
+  const fs::path dir = shared / "movingai";
+  // Manhattan overestimates diagonal moves, so some paths come out longer than optimal.
+  const SimRun run =
+      runSim("pathfind --heuristic manhattan --map " + quoted((dir / "arena.map").string()) +
+                 " --scen " + quoted((dir / "arena.map.scen").string()),
+             false);
+  const auto json = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(json.is_discarded()) << run.out;
+  EXPECT_EQ(json.at("problems").get<int>(), 160);
+  EXPECT_EQ(run.exit_code, json.at("mismatches").get<int>() > 0 ? 1 : 0);
+#endif
+}
+
+TEST(ColavSim, PathfindBadInputExitsTwoNamingTheFile) {
+  COLAV_REQUIRE_SIM();
+#ifdef COLAV_SIM_EXE
+  const SimRun missing =
+      runSim("pathfind --map /nonexistent/colav/a.map --scen /nonexistent/colav/a.scen", true);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.out.find("/nonexistent/colav/a.map"), std::string::npos) << missing.out;
+
+  const fs::path map = fs::path(testing::TempDir()) / "colav_sim_bad.map";
+  const fs::path scen = fs::path(testing::TempDir()) / "colav_sim_bad.scen";
+  {
+    FILE* f = std::fopen(map.string().c_str(), "w");
+    std::fputs("type octile\nheight 2\nwidth 2\nmap\n..\n.@\n", f);
+    std::fclose(f);
+    f = std::fopen(scen.string().c_str(), "w");
+    std::fputs("version 1\n0\tm\t2\t2\t0\t0\t1\t0\t1\n0\tm\t2\t2\t0\t0\t1\t1\t1.41421356\n", f);
+    std::fclose(f);
+  }
+  const SimRun blocked =
+      runSim("pathfind --map " + quoted(map.string()) + " --scen " + quoted(scen.string()), true);
+  EXPECT_EQ(blocked.exit_code, 2);
+  EXPECT_NE(blocked.out.find(scen.string() + ":3:"), std::string::npos) << blocked.out;
+  EXPECT_NE(blocked.out.find("blocked"), std::string::npos) << blocked.out;
+
+  const SimRun usage = runSim("pathfind --map", true);
+  EXPECT_EQ(usage.exit_code, 2) << usage.out;
+  const SimRun heuristic = runSim("pathfind --map a --scen b --heuristic euclid", true);
+  EXPECT_EQ(heuristic.exit_code, 2) << heuristic.out;
+  const SimRun none = runSim("", true);
+  EXPECT_EQ(none.exit_code, 2) << none.out;
+  fs::remove(map);
+  fs::remove(scen);
+#endif
+}
+
+}  // namespace
+}  // namespace colav::io
