@@ -34,6 +34,7 @@ void GridAStar::prepare(const OccupancyGrid& grid) {
     seen_.assign(n, 0);
     closed_.assign(n, 0);
     generation_ = 0;
+    heap_.reserve(2 * n);  // lazy deletion pushes a cell more than once; rarely over twice
   }
   if (++generation_ == 0) {  // wrapped: the stamps are stale
     std::fill(seen_.begin(), seen_.end(), 0);

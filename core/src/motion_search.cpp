@@ -139,8 +139,9 @@ double brakingDistance(double v, double reaction_time, double acc) {
   return s * reaction_time + s * s / (2.0 * acc);
 }
 
-MotionPlan RotationSearch::search(double alpha, double omega0, const MotionLimits& lim) {
-  MotionPlan plan;
+const MotionPlan& RotationSearch::search(double alpha, double omega0, const MotionLimits& lim) {
+  MotionPlan& plan = plan_;
+  plan.expansions = 0;
   const double sign = alpha < 0 ? -1.0 : 1.0;  // mirror so that the turn is positive
   const double target = std::abs(alpha);
   const double dw = lim.acc_omega * lim.dt;          // rate lattice step
@@ -173,9 +174,11 @@ MotionPlan RotationSearch::search(double alpha, double omega0, const MotionLimit
   return plan;
 }
 
-MotionPlan TranslationSearch::search(const TranslationGoal& goal, double v0,
-                                     const std::vector<double>& omegas, const MotionLimits& lim) {
-  MotionPlan plan;
+const MotionPlan& TranslationSearch::search(const TranslationGoal& goal, double v0,
+                                            const std::vector<double>& omegas,
+                                            const MotionLimits& lim) {
+  MotionPlan& plan = plan_;
+  plan.expansions = 0;
   const double dv = lim.acc_v * lim.dt / 3.0;  // c in thirds
   const double unit = 0.5 * dv * lim.dt;       // distance per (j_k + j_{k+1})
   const std::int32_t jmax = static_cast<std::int32_t>(std::floor(lim.max_v / dv + 1e-9));

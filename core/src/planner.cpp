@@ -247,7 +247,7 @@ bool Planner::planPath(OccupancyGrid& grid, Cell robot_cell, const Vec2& robot, 
 Command Planner::alignCommand(const Pose2& pose, const Velocity& vel, double alpha) {
   Diagnostics& d = result_.diagnostics;
   const MotionLimits lim = limits(false);
-  const MotionPlan rot = rotation_.search(alpha, vel.omega, lim);
+  const MotionPlan& rot = rotation_.search(alpha, vel.omega, lim);
   d.rotation_sequence = rot.velocities;
   d.rotation_expansions = rot.expansions;
   Command cmd;
@@ -280,7 +280,7 @@ Command Planner::driveCommand(const OccupancyGrid& grid, const Pose2& pose, cons
 
   // Rotation: towards p_w (differential), or to face the direction of travel (omni).
   const double alpha = omni ? wrapAngle(heading - pose.theta) : tri.alpha;
-  const MotionPlan rot = rotation_.search(alpha, vel.omega, lim);
+  const MotionPlan& rot = rotation_.search(alpha, vel.omega, lim);
   d.rotation_sequence = rot.velocities;
   d.rotation_expansions = rot.expansions;
   cmd.omega = rot.velocities.empty()
@@ -307,7 +307,7 @@ Command Planner::driveCommand(const OccupancyGrid& grid, const Pose2& pose, cons
   goal.reaction_time = params_.reactionTime();
   goal.arrive_at_rest = ends_at_goal;
   goal.rest_tolerance = std::max(0.5 * params_.goal_tolerance_m, 0.02);
-  const MotionPlan tr = translation_.search(goal, std::max(v0, 0.0), rot.velocities, tl);
+  const MotionPlan& tr = translation_.search(goal, std::max(v0, 0.0), rot.velocities, tl);
   d.translation_sequence = tr.velocities;
   d.translation_expansions = tr.expansions;
   // No sequence (nothing to cover, or none that can still brake in time): a zero set-point,

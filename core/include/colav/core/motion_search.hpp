@@ -51,10 +51,12 @@ struct MotionPlan {
 /// lattice first. Bounded by a node count, so the same input gives the same plan.
 class RotationSearch {
  public:
-  MotionPlan search(double alpha, double omega0, const MotionLimits& limits);
+  /// The plan stays valid until the next search.
+  const MotionPlan& search(double alpha, double omega0, const MotionLimits& limits);
 
  private:
   detail::LatticeBuffers buffers_;
+  MotionPlan plan_;
 };
 
 /// The goal and the limits of the translational search.
@@ -74,11 +76,13 @@ struct TranslationGoal {
 /// step and can brake before the obstacle: v*T_react + v^2/(2*acc_v) <= hit - s - margin.
 class TranslationSearch {
  public:
-  MotionPlan search(const TranslationGoal& goal, double v0, const std::vector<double>& omegas,
-                    const MotionLimits& limits);
+  /// The plan stays valid until the next search.
+  const MotionPlan& search(const TranslationGoal& goal, double v0,
+                           const std::vector<double>& omegas, const MotionLimits& limits);
 
  private:
   detail::LatticeBuffers buffers_;
+  MotionPlan plan_;
 };
 
 /// Braking distance from speed v with reaction time t and deceleration a: v*t + v^2/(2a).
