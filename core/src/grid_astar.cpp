@@ -9,7 +9,7 @@ namespace {
 constexpr double kSqrt2 = 1.4142135623730951;
 
 // A node goes before another when its f is smaller; on equal f, when it is nearer the goal.
-inline bool before(double fa, double ha, double fb, double hb) {
+inline bool before(double fa, float ha, double fb, float hb) {
   return fa < fb || (fa == fb && ha < hb);
 }
 }  // namespace
@@ -31,14 +31,12 @@ void GridAStar::prepare(const OccupancyGrid& grid) {
     passable_.assign(n, 0);
     g_.assign(n, 0.0);
     parent_.assign(n, -1);
-    seen_.assign(n, 0);
-    closed_.assign(n, 0);
+    state_.assign(n, 0);
     generation_ = 0;
     heap_.reserve(2 * n);  // lazy deletion pushes a cell more than once; rarely over twice
   }
-  if (++generation_ == 0) {  // wrapped: the stamps are stale
-    std::fill(seen_.begin(), seen_.end(), 0);
-    std::fill(closed_.begin(), closed_.end(), 0);
+  if (++generation_ >= (1u << 31)) {  // the stamps 2g and 2g+1 would wrap: start over
+    std::fill(state_.begin(), state_.end(), 0);
     generation_ = 1;
   }
   const std::uint8_t* src = grid.data();
@@ -93,7 +91,8 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   const bool goal_inside = grid.contains(goal);
   const int t = goal_inside ? padded(goal) : -1;
   const int gx = goal.x + 1, gy = goal.y + 1;
-  auto h_of = [&](int idx) { return gridHeuristic(heuristic, idx % w - gx, idx / w - gy); };
+  auto h_at = [&](int x, int y) { return gridHeuristic(heuristic, x - gx, y - gy); };
+  const std::uint32_t open = 2 * generation_, closed = open + 1;
 
   // The start is a passable cell for this search wherever the robot stands.
   const std::uint8_t start_passable = passable_[s];
@@ -101,15 +100,24 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
 
   g_[s] = 0.0;
   parent_[s] = -1;
-  seen_[s] = generation_;
-  const double hs = h_of(s);
-  push({hs, hs, s});
+  state_[s] = open;
+  const double hs = h_at(start.x + 1, start.y + 1);
+  push({hs, static_cast<float>(hs), s});
+  // The reachable cell nearest the goal, for when the goal cannot be reached.
+  auto dist2 = [&](int x, int y) {
+    const std::int64_t dx = x - gx, dy = y - gy;
+    return dx * dx + dy * dy;
+  };
   int best = s;
-  double best_dist = std::hypot(start.x - goal.x, start.y - goal.y);
+  std::int64_t best_dist = dist2(start.x + 1, start.y + 1);
   double best_g = 0.0;
 
+  constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+  constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   const int off[8] = {1, -1, w, -w, w + 1, w - 1, -w + 1, -w - 1};
   const std::uint8_t* pass = passable_.data();
+  std::uint32_t* state = state_.data();
+  double* g = g_.data();
   const int hp = height_;
   bool exited = false;
   while (!heap_.empty()) {
@@ -121,27 +129,26 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
       break;
     }
     const int u = n.index;
-    if (closed_[u] == generation_) continue;
-    closed_[u] = generation_;
+    if (state[u] == closed) continue;
+    state[u] = closed;
     ++result.expansions;
     if (u == t) {
       best = u;
       result.reached_goal = true;
       break;
     }
-    const int ux = u % w, uy = u / w;
-    const double dist = std::hypot(ux - gx, uy - gy);
-    if (dist < best_dist || (dist == best_dist && g_[u] < best_g)) {
+    const int uy = u / w, ux = u - uy * w;
+    const double gu = g[u];
+    const std::int64_t dist = dist2(ux, uy);
+    if (dist < best_dist || (dist == best_dist && gu < best_g)) {
       best = u;
       best_dist = dist;
-      best_g = g_[u];
+      best_g = gu;
     }
-    const double gu = g_[u];
     if (!goal_inside && (ux == 1 || uy == 1 || ux == w - 2 || uy == hp - 2)) {
       // A border cell: leaving the grid here costs the rest of the way, measured with the
       // heuristic's own metric (so it stays admissible and consistent).
-      const double exit = gu + h_of(u);
-      push({exit, 0.0, -u - 2});
+      push({gu + h_at(ux, uy), 0.0f, -u - 2});
     }
     const bool e = pass[u + 1], west = pass[u - 1], north = pass[u + w], south = pass[u - w];
     const bool ok[8] = {e,
@@ -155,14 +162,15 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
     for (int k = 0; k < 8; ++k) {
       if (!ok[k]) continue;
       const int v = u + off[k];
-      if (closed_[v] == generation_) continue;
+      const std::uint32_t sv = state[v];
+      if (sv == closed) continue;
       const double gv = gu + (k < 4 ? 1.0 : kSqrt2);
-      if (seen_[v] == generation_ && g_[v] <= gv) continue;
-      seen_[v] = generation_;
-      g_[v] = gv;
+      if (sv == open && g[v] <= gv) continue;
+      state[v] = open;
+      g[v] = gv;
       parent_[v] = u;
-      const double hv = h_of(v);
-      push({gv + hv, hv, v});
+      const double hv = h_at(ux + kDx[k], uy + kDy[k]);
+      push({gv + hv, static_cast<float>(hv), v});
     }
   }
   passable_[s] = start_passable;
@@ -170,7 +178,7 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   result.found = true;
   result.cost = g_[best];
   result.left_grid = exited;
-  result.total = exited ? result.cost + h_of(best) : result.cost;
+  result.total = exited ? result.cost + h_at(best % w, best / w) : result.cost;
   for (int v = best; v != -1; v = parent_[v]) path.push_back({v % w - 1, v / w - 1});
   std::reverse(path.begin(), path.end());
   result.end = path.back();

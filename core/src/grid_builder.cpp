@@ -7,9 +7,14 @@
 namespace colav::core {
 
 EllipseAxes ellipseAxes(const Params& params, const Inflation& inf, double beam_angle) {
+  return ellipseAxes(params, inf, std::abs(std::sin(beam_angle)), std::abs(std::cos(beam_angle)));
+}
+
+EllipseAxes ellipseAxes(const Params& params, const Inflation& inf, double abs_sin,
+                        double abs_cos) {
   const double l1 = params.halfLength(), l2 = params.halfWidth();
-  return {l1 + inf.l_sec + inf.k_v * l1 * std::abs(std::sin(beam_angle)) * std::abs(inf.v),
-          l2 + inf.l_sec + inf.k_omega * l2 * std::abs(std::cos(beam_angle)) * std::abs(inf.omega)};
+  return {l1 + inf.l_sec + inf.k_v * l1 * abs_sin * std::abs(inf.v),
+          l2 + inf.l_sec + inf.k_omega * l2 * abs_cos * std::abs(inf.omega)};
 }
 
 GridPlacement placeGrid(const Params& params, const Pose2& pose, const Vec2& travel_dir,
@@ -32,12 +37,14 @@ GridPlacement placeGrid(const Params& params, const Pose2& pose, const Vec2& tra
   return out;
 }
 
-void drawEllipse(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& axes,
-                 double heading) {
+namespace {
+
+// drawEllipse with the heading's cosine and sine given: all ellipses of a cycle share them.
+void drawEllipseCS(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& axes, double c,
+                   double s) {
   const double cs = grid.cellSize();
   const double a = axes.along / cs, b = axes.across / cs;  // grid units
   if (!(a > 0.0) || !(b > 0.0)) return;
-  const double c = std::cos(heading), s = std::sin(heading);
   // Q(dx, dy) = A dx^2 + B dx dy + C dy^2 <= 1 around the centre, in grid units.
   const double ia = 1.0 / (a * a), ib = 1.0 / (b * b);
   const double A = c * c * ia + s * s * ib;
@@ -75,6 +82,13 @@ void drawEllipse(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& axe
   }
 }
 
+}  // namespace
+
+void drawEllipse(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& axes,
+                 double heading) {
+  drawEllipseCS(grid, center, axes, std::cos(heading), std::sin(heading));
+}
+
 void drawObstacles(const Params& params, const Inflation& inflation, const Pose2& robot,
                    std::span<const Hit> hits, double cutoff_m, OccupancyGrid& grid,
                    std::vector<EllipseInfo>* ellipses) {
@@ -89,14 +103,19 @@ void drawObstacles(const Params& params, const Inflation& inflation, const Pose2
   const Vec2 hi =
       grid.origin() + Vec2(grid.width() * cs, grid.height() * cs) + Vec2::Constant(reach_margin);
   const double cutoff2 = cutoff_m > 0 ? cutoff_m * cutoff_m : 1e300;
+  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
   for (const Hit& h : hits) {
     const Vec2& p = h.point;
     if (p.x() < lo.x() || p.y() < lo.y() || p.x() > hi.x() || p.y() > hi.y()) continue;
     const double dx = p.x() - robot.x, dy = p.y() - robot.y;
-    if (dx * dx + dy * dy > cutoff2) continue;
-    const double beam = std::atan2(dy, dx) - robot.theta;
-    const EllipseAxes axes = ellipseAxes(params, inflation, beam);
-    drawEllipse(grid, p, axes, robot.theta);
+    const double r2 = dx * dx + dy * dy;
+    if (r2 > cutoff2) continue;
+    // |sin| and |cos| of the beam angle in the robot frame, without trigonometry.
+    const double r = std::sqrt(r2);
+    const double sin_beam = r > 0 ? std::abs(c * dy - s * dx) / r : 0.0;
+    const double cos_beam = r > 0 ? std::abs(c * dx + s * dy) / r : 1.0;
+    const EllipseAxes axes = ellipseAxes(params, inflation, sin_beam, cos_beam);
+    drawEllipseCS(grid, p, axes, c, s);
     if (ellipses != nullptr) ellipses->push_back({p, axes, robot.theta});
     const Cell c = grid.cellAt(p);
     if (grid.contains(c)) grid.set(c, kHit);  // later ellipses keep it: they never lower a cell

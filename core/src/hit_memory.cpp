@@ -23,21 +23,30 @@ std::int64_t HitMemory::keyOf(const Vec2& p, int* slot) const {
 }
 
 bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
-                            bool sorted) const {
+                            const BeamIndex& beams) const {
   const size_t n = scan.angles.size();
-  if (!sorted || n < 2) return false;
+  if (!beams.sorted || n < 2) return false;
   const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
-  const double r = std::hypot(dx, dy);
+  const double r = std::sqrt(dx * dx + dy * dy);
   const double bearing = wrapAngle(std::atan2(dy, dx) - laser_pose.theta);
-  const auto it = std::lower_bound(scan.angles.begin(), scan.angles.end(), bearing);
-  size_t i = static_cast<size_t>(it - scan.angles.begin());
-  if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
-  const double spacing = (scan.angles.back() - scan.angles.front()) / static_cast<double>(n - 1);
-  if (std::abs(scan.angles[i] - bearing) > 0.5 * spacing + 1e-12) return false;  // no beam there
+  size_t i = 0;
+  if (beams.uniform) {
+    // Evenly spread beams: the index is arithmetic (a full circle wraps around).
+    long k = std::lround((bearing - scan.angles.front()) / beams.spacing);
+    const long count = static_cast<long>(n);
+    if (beams.full_circle) k = ((k % count) + count) % count;
+    if (k < 0 || k >= count) return false;
+    i = static_cast<size_t>(k);
+  } else {
+    const auto it = std::lower_bound(scan.angles.begin(), scan.angles.end(), bearing);
+    i = static_cast<size_t>(it - scan.angles.begin());
+    if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
+  }
+  if (std::abs(wrapAngle(scan.angles[i] - bearing)) > 0.5 * beams.spacing + 1e-9) return false;
   const double ri = scan.ranges[i];
   // Only a valid return farther away proves the space free; NaN, inf and blind beams do not.
   if (!std::isfinite(ri) || ri <= 0.0 || ri > scan.max_range_m) return false;
-  const double tolerance = 2.0 * cell_ + r * spacing;
+  const double tolerance = 2.0 * cell_ + r * beams.spacing;
   return ri > r + tolerance;
 }
 
@@ -45,7 +54,18 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
                        const LaserScan& scan, std::span<const Hit> fresh,
                        const Vec2& window_center) {
   if (slots_.empty()) reset(window_, cell_);
-  const bool sorted = std::is_sorted(scan.angles.begin(), scan.angles.end());
+  BeamIndex beams;
+  const size_t n = scan.angles.size();
+  beams.sorted = n >= 2 && std::is_sorted(scan.angles.begin(), scan.angles.end());
+  if (beams.sorted) {
+    beams.spacing = (scan.angles.back() - scan.angles.front()) / static_cast<double>(n - 1);
+    beams.uniform = beams.spacing > 0;
+    for (size_t i = 0; i < n && beams.uniform; ++i) {
+      beams.uniform = std::abs(scan.angles[i] - (scan.angles.front() + i * beams.spacing)) <
+                      1e-6 * beams.spacing;
+    }
+    beams.full_circle = beams.spacing * static_cast<double>(n) > 2.0 * M_PI - 1e-6;
+  }
   const double half = 0.5 * window_ * cell_ - cell_;
   auto in_window = [&](const Vec2& p) {
     return std::abs(p.x() - window_center.x()) < half && std::abs(p.y() - window_center.y()) < half;
@@ -56,7 +76,7 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
     (void)keyOf(h.point, &slot);
     slots_[slot] = Slot{};
     if (h.stamp < stamp - duration_s || h.stamp > stamp || !in_window(h.point)) continue;
-    if (seenThrough(h, laser_pose, scan, sorted)) continue;
+    if (seenThrough(h, laser_pose, scan, beams)) continue;
     scratch_.push_back(h);
   }
   list_.clear();

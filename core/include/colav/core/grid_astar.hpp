@@ -38,8 +38,8 @@ class GridAStar {
  private:
   struct Node {
     double f;
-    double h;
-    int index;
+    float h;    // only breaks ties
+    int index;  // a padded cell, or -(cell + 2) for leaving the grid from that cell
   };
   void prepare(const OccupancyGrid& grid);
   void push(Node n);
@@ -50,8 +50,7 @@ class GridAStar {
   std::vector<std::uint8_t> passable_;  // padded by a blocked border of one cell
   std::vector<double> g_;
   std::vector<int> parent_;
-  std::vector<std::uint32_t> seen_;    // == generation_: g_ and parent_ are set
-  std::vector<std::uint32_t> closed_;  // == generation_: expanded
+  std::vector<std::uint32_t> state_;  // 2*generation_: open (g_, parent_ set); +1: closed
   std::uint32_t generation_ = 0;
   std::vector<Node> heap_;
 };

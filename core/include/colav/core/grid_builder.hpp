@@ -35,6 +35,9 @@ struct Inflation {
 /// along = l1 + l_sec + k_v*l1*|sin(beam)|*|v|, across = l2 + l_sec + k_omega*l2*|cos(beam)|*|omega|.
 [[nodiscard]] EllipseAxes ellipseAxes(const Params& params, const Inflation& inflation,
                                       double beam_angle);
+/// The same from |sin| and |cos| of the beam angle.
+[[nodiscard]] EllipseAxes ellipseAxes(const Params& params, const Inflation& inflation,
+                                      double abs_sin, double abs_cos);
 
 /// Where the grid lies: its origin (snapped to a world-aligned lattice of cells) and the
 /// robot's cell, moved back against the direction of travel at speed (the grid shift).

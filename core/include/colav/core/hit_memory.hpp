@@ -38,9 +38,15 @@ class HitMemory {
     std::int64_t key = -1;  // global cell key, -1 when empty
     int list_index = -1;
   };
+  struct BeamIndex {  // how to find the beam that looks at a bearing
+    bool sorted = false;
+    bool uniform = false;
+    bool full_circle = false;
+    double spacing = 0.0;
+  };
   [[nodiscard]] std::int64_t keyOf(const Vec2& p, int* slot) const;
   [[nodiscard]] bool seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
-                                 bool sorted) const;
+                                 const BeamIndex& beams) const;
 
   int window_ = 0;
   double cell_ = 0.05;
