@@ -8,6 +8,7 @@ add_executable(colav-sim
   apps/colav_sim_main.cpp
   apps/pathfind_command.cpp
   apps/demo_command.cpp
+  apps/params_options.cpp
 )
 target_link_libraries(colav-sim PRIVATE colav_core colav_io CLI11::CLI11
                       nlohmann_json::nlohmann_json colav_warnings)

@@ -7,6 +7,7 @@
 
 #include "colav/core/version.hpp"
 #include "demo_command.hpp"
+#include "params_options.hpp"
 #include "pathfind_command.hpp"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   CLI::App* pathfind_cmd = colav::sim::addPathfindCommand(app, pathfind);
   colav::sim::DemoOptions demo;
   CLI::App* demo_cmd = colav::sim::addDemoCommand(app, demo);
+  colav::sim::ParamOptions params;
+  CLI::App* params_cmd = colav::sim::addParamsCommand(app, params);
 
   try {
     app.parse(argc, argv);
@@ -32,5 +35,6 @@ int main(int argc, char** argv) {
   // ...and dispatch to it here.
   if (pathfind_cmd->parsed()) return colav::sim::runPathfindCommand(pathfind);
   if (demo_cmd->parsed()) return colav::sim::runDemoCommand(demo);
+  if (params_cmd->parsed()) return colav::sim::runParamsCommand(params);
   return 2;
 }

@@ -9,7 +9,6 @@
 #include <limits>
 
 #include "colav/core/planner.hpp"
-#include "colav/io/params_file.hpp"
 
 namespace colav::sim {
 namespace {
@@ -70,9 +69,7 @@ double approach(double from, double to, double d) {
 CLI::App* addDemoCommand(CLI::App& app, DemoOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "demo", "Drive the planner through a built-in corridor with a door and print its decisions");
-  cmd->add_option("--params", o.params, "Parameter file (YAML) to start from")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--set", o.sets, "Override one parameter: name=value (repeatable)");
+  addParamOptions(*cmd, o.params);
   cmd->add_option("--duration", o.duration_s, "Simulated seconds before giving up")
       ->check(CLI::Range(1.0, 3600.0));
   cmd->add_flag("--quiet", o.quiet, "Print only the summary");
@@ -83,29 +80,12 @@ CLI::App* addDemoCommand(CLI::App& app, DemoOptions& o) {
 }
 
 int runDemoCommand(const DemoOptions& o) {
-  core::Params params;
-  if (!o.params.empty()) {
-    auto loaded = io::loadParams(o.params);
-    if (!loaded) {
-      std::fprintf(stderr, "colav-sim demo: %s\n", loaded.error().message.c_str());
-      return 2;
-    }
-    params = loaded.value();
-  }
-  for (const std::string& s : o.sets) {
-    const size_t eq = s.find('=');
-    const Status st = eq == std::string::npos
-                          ? Status(Error{"'" + s + "' is not name=value"})
-                          : core::setParamFromString(params, s.substr(0, eq), s.substr(eq + 1));
-    if (!st.ok()) {
-      std::fprintf(stderr, "colav-sim demo: --set %s\n", st.error().message.c_str());
-      return 2;
-    }
-  }
-  if (Status st = core::validate(params); !st.ok()) {
-    std::fprintf(stderr, "colav-sim demo: %s\n", st.error().message.c_str());
+  const auto resolved = resolveParams(o.params);
+  if (!resolved) {
+    std::fprintf(stderr, "colav-sim demo: %s\n", resolved.error().message.c_str());
     return 2;
   }
+  const core::Params params = resolved.value();
 
   const DemoWorld world = DemoWorld::office();
   core::Planner planner(params);

@@ -1,8 +1,6 @@
 #pragma once
 
-#include <filesystem>
-#include <string>
-#include <vector>
+#include "params_options.hpp"
 
 namespace CLI {
 class App;
@@ -12,8 +10,7 @@ namespace colav::sim {
 
 /// What `colav-sim demo` was asked to do.
 struct DemoOptions {
-  std::filesystem::path params;   ///< optional parameter file (YAML)
-  std::vector<std::string> sets;  ///< name=value overrides, applied after the file
+  ParamOptions params;
   double duration_s = 40.0;
   bool quiet = false;
 };

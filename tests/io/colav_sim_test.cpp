@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "colav/io/params_file.hpp"
 #include "fixtures/shared_data.hpp"
 
 #ifdef COLAV_SIM_EXE
@@ -140,6 +141,49 @@ TEST(ColavSim, PathfindBadInputExitsTwoNamingTheFile) {
   fs::remove(map);
   fs::remove(scen);
 #endif
+}
+
+}  // namespace
+}  // namespace colav::io
+
+namespace colav::io {
+namespace {
+
+TEST(ColavSim, DemoReachesTheGoalWithoutTouching) {
+  COLAV_REQUIRE_SIM();
+  const SimRun run = runSim("demo --quiet", false);
+  EXPECT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_NE(run.out.find("reached the goal"), std::string::npos) << run.out;
+}
+
+TEST(ColavSim, BadParameterIsExitTwoNamingIt) {
+  COLAV_REQUIRE_SIM();
+  const SimRun run = runSim("demo --set l_sec=0.9", true);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("'l_sec'"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("[0, 0.5]"), std::string::npos) << run.out;
+  EXPECT_EQ(runSim("demo --set nonsense", true).exit_code, 2);
+}
+
+TEST(ColavSim, ShippedDefaultParameterFileIsCurrent) {
+  COLAV_REQUIRE_SIM();
+  // resources/params/default.yaml is `colav-sim params`; regenerate it when the table changes.
+  const SimRun run = runSim("params", false);
+  ASSERT_EQ(run.exit_code, 0);
+  FILE* f = std::fopen(COLAV_SOURCE_DIR "/resources/params/default.yaml", "rb");
+  ASSERT_NE(f, nullptr);
+  std::string shipped;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) shipped.append(buf, n);
+  std::fclose(f);
+  EXPECT_EQ(shipped, run.out) << "stale: run `colav-sim params > resources/params/default.yaml`";
+  // And what it prints reads back.
+  const SimRun tuned = runSim("params --set k_v=1.25 --set heuristic=manhattan", false);
+  const auto parsed = parseParams(tuned.out, "colav-sim params");
+  ASSERT_TRUE(parsed.ok()) << parsed.error().message;
+  EXPECT_DOUBLE_EQ(parsed->k_v, 1.25);
+  EXPECT_EQ(parsed->heuristic, core::Heuristic::kManhattan);
 }
 
 }  // namespace
