@@ -75,6 +75,8 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
   }
   const std::span<const Vec2> near = near_;
   const double cap2 = std::numeric_limits<double>::infinity();
+  const double target = std::min(s.margin_m, out.clearance_now);
+  double last_clearance = out.clearance_now;
   Pose2 pose = start;
   Velocity vel = velocity;
   double t = 0.0;
@@ -90,7 +92,11 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     if (!holding && std::hypot(vel.v, vel.vy) < 1e-12 && std::abs(vel.omega) < 1e-12) break;
     const double t_stop = std::max({std::abs(vel.v) / s.acc_v, std::abs(vel.vy) / s.acc_v,
                                     std::abs(vel.omega) / s.acc_omega});
-    double dt = fastest > 1e-9 ? s.max_step_m / fastest : 1e9;
+    // Conservative advancement: with clearance c at the last sample, the footprint may move
+    // c - target before it could fall below the target, so far from obstacles the samples
+    // can be sparse; near them they are max_step_m apart.
+    const double step_m = std::clamp(last_clearance - target, s.max_step_m, s.max_leap_m);
+    double dt = fastest > 1e-9 ? step_m / fastest : 1e9;
     // Hold exactly until the hold ends, and end the last braking step exactly at rest.
     dt = std::min(dt, holding ? s.hold_s - t : t_stop);
     dt = std::max(dt, 1e-4);
@@ -108,7 +114,8 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     vel = next;
     t += dt;
     ++out.samples;
-    worst = std::min(worst, clearanceAt(fp, pose, near, cap2) - 0.5 * moved);
+    last_clearance = clearanceAt(fp, pose, near, cap2);
+    worst = std::min(worst, last_clearance - 0.5 * moved);
   }
   out.min_clearance = worst;
   out.stop_pose = pose;

@@ -29,30 +29,32 @@ void GridAStar::prepare(const OccupancyGrid& grid) {
     width_ = w;
     height_ = h;
     passable_.assign(n, 0);
-    g_.assign(n, 0.0);
-    parent_.assign(n, -1);
-    state_.assign(n, 0);
+    cells_.assign(n, CellData{});
     generation_ = 0;
     heap_.reserve(2 * n);  // lazy deletion pushes a cell more than once; rarely over twice
   }
   if (++generation_ >= (1u << 31)) {  // the stamps 2g and 2g+1 would wrap: start over
-    std::fill(state_.begin(), state_.end(), 0);
+    for (CellData& c : cells_) c.state = 0;
     generation_ = 1;
   }
+  // Locals, so that the compiler knows the stores cannot change them and vectorises the copy.
   const std::uint8_t* src = grid.data();
-  for (int y = 0; y < grid.height(); ++y) {
-    std::uint8_t* dst = &passable_[static_cast<size_t>(y + 1) * w + 1];
-    const std::uint8_t* row = src + static_cast<size_t>(y) * grid.width();
-    for (int x = 0; x < grid.width(); ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
+  const int gw = grid.width(), gh = grid.height();
+  std::uint8_t* pass = passable_.data();
+  for (int y = 0; y < gh; ++y) {
+    std::uint8_t* __restrict dst = pass + static_cast<size_t>(y + 1) * w + 1;
+    const std::uint8_t* __restrict row = src + static_cast<size_t>(y) * gw;
+    for (int x = 0; x < gw; ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
   }
   heap_.clear();
 }
 
+// A 4-ary heap: half the depth of a binary one, and the four children share a cache line.
 void GridAStar::push(Node n) {
   heap_.push_back(n);
   size_t i = heap_.size() - 1;
   while (i > 0) {
-    const size_t p = (i - 1) / 2;
+    const size_t p = (i - 1) / 4;
     if (!before(n.f, n.h, heap_[p].f, heap_[p].h)) break;
     heap_[i] = heap_[p];
     i = p;
@@ -68,9 +70,13 @@ GridAStar::Node GridAStar::pop() {
   if (n == 0) return top;
   size_t i = 0;
   while (true) {
-    size_t c = 2 * i + 1;
-    if (c >= n) break;
-    if (c + 1 < n && before(heap_[c + 1].f, heap_[c + 1].h, heap_[c].f, heap_[c].h)) ++c;
+    const size_t first = 4 * i + 1;
+    if (first >= n) break;
+    size_t c = first;
+    const size_t end = std::min(first + 4, n);
+    for (size_t k = first + 1; k < end; ++k) {
+      if (before(heap_[k].f, heap_[k].h, heap_[c].f, heap_[c].h)) c = k;
+    }
     if (!before(heap_[c].f, heap_[c].h, last.f, last.h)) break;
     heap_[i] = heap_[c];
     i = c;
@@ -98,9 +104,8 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   const std::uint8_t start_passable = passable_[s];
   passable_[s] = 1;
 
-  g_[s] = 0.0;
-  parent_[s] = -1;
-  state_[s] = open;
+  CellData* cell = cells_.data();
+  cell[s] = {0.0, -1, open};
   const double hs = h_at(start.x + 1, start.y + 1);
   push({hs, static_cast<float>(hs), s});
   // The reachable cell nearest the goal, for when the goal cannot be reached.
@@ -116,8 +121,6 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   const int off[8] = {1, -1, w, -w, w + 1, w - 1, -w + 1, -w - 1};
   const std::uint8_t* pass = passable_.data();
-  std::uint32_t* state = state_.data();
-  double* g = g_.data();
   const int hp = height_;
   bool exited = false;
   while (!heap_.empty()) {
@@ -129,8 +132,8 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
       break;
     }
     const int u = n.index;
-    if (state[u] == closed) continue;
-    state[u] = closed;
+    if (cell[u].state == closed) continue;
+    cell[u].state = closed;
     ++result.expansions;
     if (u == t) {
       best = u;
@@ -138,7 +141,7 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
       break;
     }
     const int uy = u / w, ux = u - uy * w;
-    const double gu = g[u];
+    const double gu = cell[u].g;
     const std::int64_t dist = dist2(ux, uy);
     if (dist < best_dist || (dist == best_dist && gu < best_g)) {
       best = u;
@@ -162,13 +165,11 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
     for (int k = 0; k < 8; ++k) {
       if (!ok[k]) continue;
       const int v = u + off[k];
-      const std::uint32_t sv = state[v];
-      if (sv == closed) continue;
+      CellData& cv = cell[v];
+      if (cv.state == closed) continue;
       const double gv = gu + (k < 4 ? 1.0 : kSqrt2);
-      if (sv == open && g[v] <= gv) continue;
-      state[v] = open;
-      g[v] = gv;
-      parent_[v] = u;
+      if (cv.state == open && cv.g <= gv) continue;
+      cv = {gv, u, open};
       const double hv = h_at(ux + kDx[k], uy + kDy[k]);
       push({gv + hv, static_cast<float>(hv), v});
     }
@@ -176,10 +177,10 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   passable_[s] = start_passable;
 
   result.found = true;
-  result.cost = g_[best];
+  result.cost = cells_[best].g;
   result.left_grid = exited;
   result.total = exited ? result.cost + h_at(best % w, best / w) : result.cost;
-  for (int v = best; v != -1; v = parent_[v]) path.push_back({v % w - 1, v / w - 1});
+  for (int v = best; v != -1; v = cells_[v].parent) path.push_back({v % w - 1, v / w - 1});
   std::reverse(path.begin(), path.end());
   result.end = path.back();
   return result;

@@ -64,17 +64,23 @@ void drawEllipseCS(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& a
   const int y1 = std::min(grid.height() - 1, static_cast<int>(std::floor(g.y() + ey)));
   std::uint8_t* cells = grid.data();
   const int w = grid.width();
+  // The ellipse's x-extent over a row's band [y, y + 1]: a convex shape's extremes lie on the
+  // band's edges, or at its leftmost / rightmost point when that falls in the band. A row's
+  // top edge is the next row's bottom edge: each edge's span is computed once.
+  double lo0 = 0, hi0 = 0;
+  double edge0 = std::max(y0 - g.y(), -ey);
+  span(edge0, &lo0, &hi0);
   for (int y = y0; y <= y1; ++y) {
-    // The ellipse's x-extent over the row's band [y, y + 1]: a convex shape's extremes lie on
-    // the band's edges, or at its leftmost / rightmost point when that falls in the band.
-    const double b0 = std::max(y - g.y(), -ey), b1 = std::min(y + 1.0 - g.y(), ey);
-    if (b0 > b1) continue;
-    double lo0, hi0, lo1, hi1;
-    span(b0, &lo0, &hi0);
+    const double b0 = edge0, b1 = std::min(y + 1.0 - g.y(), ey);
+    double lo1, hi1;
     span(b1, &lo1, &hi1);
     double lo = std::min(lo0, lo1), hi = std::max(hi0, hi1);
     if (y_at_left >= b0 && y_at_left <= b1) lo = -ex;
     if (-y_at_left >= b0 && -y_at_left <= b1) hi = ex;
+    edge0 = b1;
+    lo0 = lo1;
+    hi0 = hi1;
+    if (b0 > b1) continue;
     const int x0 = std::max(0, static_cast<int>(std::floor(g.x() + lo)));
     const int x1 = std::min(w - 1, static_cast<int>(std::floor(g.x() + hi)));
     std::uint8_t* row = cells + static_cast<size_t>(y) * w;

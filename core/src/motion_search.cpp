@@ -38,7 +38,12 @@ class StateSet {
  public:
   explicit StateSet(Buffers& b, int max_nodes) : b_(b) {
     size_t want = 64;
-    while (want < static_cast<size_t>(max_nodes) * 4) want <<= 1;
+    int bits = 6;
+    while (want < static_cast<size_t>(max_nodes) * 4) {
+      want <<= 1;
+      ++bits;
+    }
+    shift_ = 64 - bits;
     if (b_.keys.size() != want) {
       b_.keys.assign(want, 0);
       b_.stamps.assign(want, 0);
@@ -54,7 +59,8 @@ class StateSet {
   bool insert(std::int32_t m, std::int32_t j) {
     const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(m)) << 32) |
                               static_cast<std::uint32_t>(j);
-    size_t i = (key * 0x9E3779B97F4A7C15ull) >> 20 & mask_;
+    // Fibonacci hashing: the product's top bits mix every bit of the key.
+    size_t i = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
     while (b_.stamps[i] == b_.stamp) {
       if (b_.keys[i] == key) return false;
       i = (i + 1) & mask_;
@@ -67,6 +73,7 @@ class StateSet {
  private:
   Buffers& b_;
   size_t mask_ = 0;
+  int shift_ = 58;
 };
 
 // The heuristic's weight. Speeds a step apart cost nearly the same time, so plain A* (weight

@@ -328,6 +328,7 @@ Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& 
   s.hold_s = params_.reactionTime();
   s.acc_v = params_.max_acc_v_mps2;
   s.acc_omega = params_.max_acc_omega_radps2;
+  s.margin_m = params_.margin_m;
   const Command candidates[] = {wanted,
                                 {wanted.v * 2.0 / 3.0, wanted.vy * 2.0 / 3.0, wanted.omega},
                                 {wanted.v / 3.0, wanted.vy / 3.0, wanted.omega},

@@ -15,7 +15,9 @@ struct SweepSettings {
   double hold_s = 0.15;
   double acc_v = 2.0;
   double acc_omega = 4.0;
-  double max_step_m = 0.02;     ///< largest travel of the footprint's farthest point per sample
+  double max_step_m = 0.02;     ///< travel of the footprint's farthest point per sample near obstacles
+  double max_leap_m = 0.25;     ///< ...and at most this far from them
+  double margin_m = 0.03;       ///< the clearance to keep (as in sweepPasses)
 };
 
 /// Result of sweeping the footprint along a command's motion.

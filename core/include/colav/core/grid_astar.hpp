@@ -48,9 +48,12 @@ class GridAStar {
   int width_ = 0;   // padded
   int height_ = 0;  // padded
   std::vector<std::uint8_t> passable_;  // padded by a blocked border of one cell
-  std::vector<double> g_;
-  std::vector<int> parent_;
-  std::vector<std::uint32_t> state_;  // 2*generation_: open (g_, parent_ set); +1: closed
+  struct CellData {   // what A* knows of a cell, in one cache-friendly record
+    double g = 0.0;
+    int parent = -1;
+    std::uint32_t state = 0;  // 2*generation_: open (g, parent set); 2*generation_ + 1: closed
+  };
+  std::vector<CellData> cells_;
   std::uint32_t generation_ = 0;
   std::vector<Node> heap_;
 };
