@@ -1,1 +1,25 @@
-# colav-bench: see the benchmark commit
+# colav-bench: Google Benchmark timings of the planner (full cycle and stages in synthetic worlds,
+# the Intel CARMEN log) and of our A* against Boost.Graph's astar_search.
+find_package(benchmark REQUIRED)
+find_package(Boost REQUIRED)  # Boost.Graph's A* is header-only
+
+add_executable(colav-bench
+  bench_main.cpp
+  bench_worlds.cpp
+  bench_cycle.cpp
+  bench_stages.cpp
+  bench_carmen.cpp
+  bench_astar.cpp
+)
+target_link_libraries(colav-bench PRIVATE colav_core colav_io colav_test_fixtures Boost::boost
+                      benchmark::benchmark colav_warnings)
+
+# A smoke run in the test suite: the binary starts, answers --version, and one quick benchmark
+# of each kind runs to completion (timings are for colav-bench runs, not for tests).
+add_test(NAME colav_bench.version COMMAND colav-bench --version)
+set_tests_properties(colav_bench.version PROPERTIES PASS_REGULAR_EXPRESSION "colav-bench ${PROJECT_VERSION}")
+add_test(NAME colav_bench.smoke
+         COMMAND colav-bench "--benchmark_filter=BM_Stage/.*/hallway_door|BM_AStar/.*/hallway_door"
+                 --benchmark_min_time=0.01)
+# A benchmark that finds our A* and Boost's disagreeing, or a stage failing, reports an error.
+set_tests_properties(colav_bench.smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")

@@ -1,0 +1,11 @@
+// The benchmark families of colav-bench, one registration function per source file.
+#pragma once
+
+namespace colav::bench {
+
+void registerCycleBenchmarks();   ///< BM_Cycle/<world>: Planner::step in closed loop
+void registerStageBenchmarks();   ///< BM_Stage/<stage>/<world>: each stage alone
+void registerCarmenBenchmarks();  ///< BM_CarmenLog/intel: the planner over a real robot's log
+void registerAStarBenchmarks();   ///< BM_AStar/{colav,boost}/<grid>: our A* against Boost.Graph's
+
+}  // namespace colav::bench
