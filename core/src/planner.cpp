@@ -72,6 +72,7 @@ void Planner::reset() {
   last_command_ = {};
   held_cycles_ = 0;
   partial_active_ = false;
+  narrow_failed_ = {};
   // Cell offsets by distance, for moving a target out of an obstacle.
   relocation_offsets_.clear();
   const int r = static_cast<int>(std::ceil(params_.target_relocation_m / params_.cell_size_m));
@@ -527,13 +528,21 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
         gridHeuristic(params_.heuristic, d.grid.cellAt(aim).x - d.robot_cell.x,
                       d.grid.cellAt(aim).y - d.robot_cell.y) * params_.cell_size_m;
     const double detour_m = 1.0;
-    if (!reached || total > 1.25 * straight + detour_m) {
+    // A retry that failed a moment ago from about here, for about this aim, fails again: it is
+    // made again only after a second (or once the robot or the aim has moved on).
+    const bool retried_lately = narrow_failed_.valid && stamp - narrow_failed_.stamp < 1.0 &&
+                                (robot - narrow_failed_.robot).norm() < 0.25 &&
+                                (aim - narrow_failed_.aim).norm() < 0.25;
+    if ((!reached || total > 1.25 * straight + detour_m) && !retried_lately) {
       if (!narrow_built) buildGrid(narrow_grid_, bare, pose, travel, 0.0, nullptr, &narrow_cell);
       bool narrow_reached = false;
       double narrow_total = 0.0;
-      if (planPath(narrow_grid_, narrow_cell, robot, aim, in_grid, path_scratch_,
+      const bool better =
+          planPath(narrow_grid_, narrow_cell, robot, aim, in_grid, path_scratch_,
                    &narrow_reached, &d.astar_expansions, &narrow_total) &&
-          narrow_reached && (!reached || narrow_total < total - detour_m)) {
+          narrow_reached && (!reached || narrow_total < total - detour_m);
+      narrow_failed_ = {!better, stamp, robot, aim};
+      if (better) {
         std::swap(d.grid, narrow_grid_);
         d.robot_cell = narrow_cell;
         d.raw_path.swap(path_scratch_);

@@ -143,6 +143,14 @@ class Planner {
   std::vector<int> bfs_;
   std::vector<Cell> relocation_offsets_;
 
+  struct NarrowRetry {  // the last bare-ellipse retry that did not help
+    bool valid = false;
+    double stamp = 0.0;
+    Vec2 robot = Vec2::Zero();
+    Vec2 aim = Vec2::Zero();
+  };
+  NarrowRetry narrow_failed_;
+
   bool has_stamp_ = false;
   double last_stamp_ = 0.0;
   Command last_command_;
