@@ -400,7 +400,18 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
     return fail(format("time stamp went backwards, from %.6f s to %.6f s", last_stamp_, stamp));
   }
   if (!pose.finite()) return fail("odometry pose is not finite");
+  // Beyond these the grid's cell arithmetic would overflow; no real robot gets there.
+  constexpr double kMaxCoordinate = 1e7;  // m from the odometry origin
+  if (std::abs(pose.x) > kMaxCoordinate || std::abs(pose.y) > kMaxCoordinate) {
+    return fail(format("odometry pose (%.6g, %.6g) m is farther than 1e7 m from the origin", pose.x,
+                       pose.y));
+  }
   if (!vel.finite()) return fail("velocity is not finite");
+  if (std::hypot(vel.v, vel.vy) > 10.0 * params_.max_v_mps + 10.0 ||
+      std::abs(vel.omega) > 10.0 * params_.max_omega_radps + 10.0) {
+    return fail(format("velocity (%.6g m/s, %.6g rad/s) is beyond any the robot can reach",
+                       std::hypot(vel.v, vel.vy), vel.omega));
+  }
   if (!target.pose.position().allFinite() || (target.has_heading && !std::isfinite(target.pose.theta))) {
     return fail("target is not finite");
   }
@@ -408,8 +419,10 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
     return fail(format("scan has %.0f ranges but %.0f angles", static_cast<double>(scan.ranges.size()),
                        static_cast<double>(scan.angles.size())));
   }
-  if (!scan.mount.finite() || !std::isfinite(scan.max_range_m) || scan.max_range_m <= 0) {
-    return fail("scan's mounting pose or maximum range is not finite and positive");
+  if (!scan.mount.finite() || !std::isfinite(scan.max_range_m) || scan.max_range_m <= 0 ||
+      scan.max_range_m > 1e4 || std::hypot(scan.mount.x, scan.mount.y) > 100.0) {
+    return fail(format("scan's maximum range (%.6g m) or mounting pose is not usable",
+                       scan.max_range_m));
   }
   for (double a : scan.angles) {
     if (!std::isfinite(a)) return fail("scan has a beam angle that is not finite");

@@ -44,6 +44,9 @@ TEST(Planner, BadInputGivesAZeroCommandAndAReason) {
       {"target", 1.0, {}, {}, {{kInf, 0, 0}, false}},
       {"target", 1.0, {}, {}, {{0, 0, kNaN}, true}},
       {"time stamp", kNaN, {}, {}, goal},
+      {"odometry pose", 1.0, {1e300, 0, 0}, {}, goal},
+      {"velocity", 1.0, {}, {1e300, 0, 0}, goal},
+      {"velocity", 1.0, {}, {0, 0, -1e9}, goal},
   };
   for (const Case& c : cases) {
     const StepResult& r = planner.step(c.stamp, scan, c.pose, c.vel, c.target);
@@ -56,6 +59,13 @@ TEST(Planner, BadInputGivesAZeroCommandAndAReason) {
   const StepResult& mismatch = planner.step(1.0, short_scan, {}, {}, goal);
   EXPECT_EQ(mismatch.outcome, Outcome::kBadInput);
   EXPECT_NE(mismatch.message.find("360 ranges but 359 angles"), std::string::npos);
+
+  LaserScan far = scan;
+  far.max_range_m = 1e300;
+  far.ranges[0] = 1e299;
+  const StepResult& huge = planner.step(1.0, far, {}, {}, goal);
+  EXPECT_EQ(huge.outcome, Outcome::kBadInput);
+  EXPECT_NE(huge.message.find("maximum range"), std::string::npos) << huge.message;
 
   // Time going backwards after a good cycle.
   EXPECT_EQ(planner.step(2.0, scan, {}, {}, goal).outcome, Outcome::kDriving);
