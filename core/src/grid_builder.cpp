@@ -123,8 +123,8 @@ void drawObstacles(const Params& params, const Inflation& inflation, const Pose2
     const EllipseAxes axes = ellipseAxes(params, inflation, sin_beam, cos_beam);
     drawEllipseCS(grid, p, axes, c, s);
     if (ellipses != nullptr) ellipses->push_back({p, axes, robot.theta});
-    const Cell c = grid.cellAt(p);
-    if (grid.contains(c)) grid.set(c, kHit);  // later ellipses keep it: they never lower a cell
+    const Cell hit_cell = grid.cellAt(p);
+    if (grid.contains(hit_cell)) grid.set(hit_cell, kHit);  // later ellipses never lower it
   }
 }
 

@@ -16,3 +16,6 @@ add_executable(colav_core_tests
 target_link_libraries(colav_core_tests PRIVATE colav_core colav_test_fixtures GTest::gtest_main
                       colav_warnings)
 gtest_discover_tests(colav_core_tests DISCOVERY_TIMEOUT 60)
+# The counting operator new/delete pair is matched; GCC's inliner cannot see that.
+set_source_files_properties(alloc_test.cpp PROPERTIES
+                            COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>")
