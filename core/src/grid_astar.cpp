@@ -32,6 +32,7 @@ void GridAStar::prepare(const OccupancyGrid& grid) {
     cells_.assign(n, CellData{});
     generation_ = 0;
     heap_.reserve(2 * n);  // lazy deletion pushes a cell more than once; rarely over twice
+    fast_.reserve(n);
   }
   if (++generation_ >= (1u << 31)) {  // the stamps 2g and 2g+1 would wrap: start over
     for (CellData& c : cells_) c.state = 0;
@@ -123,8 +124,18 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   const std::uint8_t* pass = passable_.data();
   const int hp = height_;
   bool exited = false;
-  while (!heap_.empty()) {
-    const Node n = pop();
+  // Successors whose f equals that of the node just expanded (the usual case moving towards the
+  // goal) would come off the heap next anyway: they wait on a stack instead, sparing the heap.
+  // Among nodes of equal f the order does not change the optimal cost.
+  fast_.clear();
+  while (!fast_.empty() || !heap_.empty()) {
+    Node n;
+    if (!fast_.empty()) {
+      n = fast_.back();
+      fast_.pop_back();
+    } else {
+      n = pop();
+    }
     if (n.index < 0) {  // the way out of the grid towards a goal outside it: done
       best = -n.index - 2;
       exited = true;
@@ -171,7 +182,12 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
       if (cv.state == open && cv.g <= gv) continue;
       cv = {gv, u, open};
       const double hv = h_at(ux + kDx[k], uy + kDy[k]);
-      push({gv + hv, static_cast<float>(hv), v});
+      const double fv = gv + hv;
+      if (fv <= n.f) {
+        fast_.push_back({fv, static_cast<float>(hv), v});
+      } else {
+        push({fv, static_cast<float>(hv), v});
+      }
     }
   }
   passable_[s] = start_passable;

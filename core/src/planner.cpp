@@ -92,19 +92,19 @@ const StepResult& Planner::fail(std::string message) {
   return result_;
 }
 
-MotionLimits Planner::limits(bool narrow) const {
+MotionLimits motionLimits(const Params& params, bool narrow) {
   MotionLimits lim;
-  lim.max_v = narrow ? params_.escape_v_mps : params_.max_v_mps;
-  lim.acc_v = params_.max_acc_v_mps2;
-  lim.acc_omega = params_.max_acc_omega_radps2;
-  lim.max_omega = narrow ? params_.escape_omega_radps : params_.max_omega_radps;
-  if (params_.drive == DriveType::kDifferential && params_.track_width_m > 0) {
-    lim.wheel_half_track = 0.5 * params_.track_width_m;
-    lim.max_omega = std::min(lim.max_omega, params_.max_v_mps / lim.wheel_half_track);
+  lim.max_v = narrow ? params.escape_v_mps : params.max_v_mps;
+  lim.acc_v = params.max_acc_v_mps2;
+  lim.acc_omega = params.max_acc_omega_radps2;
+  lim.max_omega = narrow ? params.escape_omega_radps : params.max_omega_radps;
+  if (params.drive == DriveType::kDifferential && params.track_width_m > 0) {
+    lim.wheel_half_track = 0.5 * params.track_width_m;
+    lim.max_omega = std::min(lim.max_omega, params.max_v_mps / lim.wheel_half_track);
   }
-  lim.dt = params_.dt_s;
-  lim.horizon = params_.horizon_s;
-  lim.max_nodes = params_.search_max_nodes;
+  lim.dt = params.dt_s;
+  lim.horizon = params.horizon_s;
+  lim.max_nodes = params.search_max_nodes;
   return lim;
 }
 
@@ -247,7 +247,7 @@ bool Planner::planPath(OccupancyGrid& grid, Cell robot_cell, const Vec2& robot, 
 
 Command Planner::alignCommand(const Pose2& pose, const Velocity& vel, double alpha) {
   Diagnostics& d = result_.diagnostics;
-  const MotionLimits lim = limits(false);
+  const MotionLimits lim = motionLimits(params_, false);
   const MotionPlan& rot = rotation_.search(alpha, vel.omega, lim);
   d.rotation_sequence = rot.velocities;
   d.rotation_expansions = rot.expansions;
@@ -262,7 +262,7 @@ Command Planner::alignCommand(const Pose2& pose, const Velocity& vel, double alp
 Command Planner::driveCommand(const OccupancyGrid& grid, const Pose2& pose, const Velocity& vel,
                               bool final_goal, bool narrow) {
   Diagnostics& d = result_.diagnostics;
-  const MotionLimits lim = limits(narrow);
+  const MotionLimits lim = motionLimits(params_, narrow);
   const std::vector<Vec2>& path = d.smoothed_path;
   const Vec2 robot = pose.position();
   const bool omni = params_.drive == DriveType::kOmni;

@@ -170,23 +170,6 @@ void Drive::advance(const core::Command& command) {
   ++cycles_;
 }
 
-core::MotionLimits motionLimits(const core::Params& params) {
-  // As Planner::limits(false).
-  core::MotionLimits lim;
-  lim.max_v = params.max_v_mps;
-  lim.acc_v = params.max_acc_v_mps2;
-  lim.acc_omega = params.max_acc_omega_radps2;
-  lim.max_omega = params.max_omega_radps;
-  if (params.drive == core::DriveType::kDifferential && params.track_width_m > 0) {
-    lim.wheel_half_track = 0.5 * params.track_width_m;
-    lim.max_omega = std::min(lim.max_omega, params.max_v_mps / lim.wheel_half_track);
-  }
-  lim.dt = params.dt_s;
-  lim.horizon = params.horizon_s;
-  lim.max_nodes = params.search_max_nodes;
-  return lim;
-}
-
 Cell nearestReachable(const core::OccupancyGrid& grid, Cell start, const Vec2& toward) {
   const int w = grid.width();
   std::vector<std::uint8_t> seen(static_cast<size_t>(grid.size()), 0);
@@ -289,7 +272,7 @@ StageInputs prepareStages(const WorldCase& wc) {
   // The command, as Planner::driveCommand makes it for a differential robot.
   core::buildTriangle(in.grid, robot, pose.theta, in.smoothed_path, in.triangle);
   const core::CollisionTriangle& tri = in.triangle;
-  in.limits = motionLimits(p);
+  in.limits = core::motionLimits(p);
   core::RotationSearch rotation;
   in.rotation = rotation.search(tri.alpha, vel.omega, in.limits);
   core::TranslationGoal& goal = in.translation_goal;

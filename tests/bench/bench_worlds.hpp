@@ -102,9 +102,6 @@ inline constexpr int kSnapshotCycles = 12;
 /// its start, built once and cached.
 [[nodiscard]] const StageInputs& stageInputs(size_t world_index);
 
-/// The limits the planner gives its motion searches outside narrow passages.
-[[nodiscard]] core::MotionLimits motionLimits(const core::Params& params);
-
 /// The passable cell reachable from `start` (8-connected, no corner cutting) nearest `toward`.
 [[nodiscard]] core::Cell nearestReachable(const core::OccupancyGrid& grid, core::Cell start,
                                           const core::Vec2& toward);

@@ -56,6 +56,7 @@ class GridAStar {
   std::vector<CellData> cells_;
   std::uint32_t generation_ = 0;
   std::vector<Node> heap_;
+  std::vector<Node> fast_;  // successors of equal f, expanded before the heap is touched
 };
 
 }  // namespace colav::core

@@ -80,6 +80,10 @@ struct StepResult {
   Diagnostics diagnostics;
 };
 
+/// The limits of the acceleration searches for `params`: the robot's, or the escape speeds in a
+/// narrow passage; a differential drive's wheel limit also caps the turn rate.
+[[nodiscard]] MotionLimits motionLimits(const Params& params, bool narrow = false);
+
 /// The laser-based collision avoidance of ALGORITHM.md, one cycle per scan. Deterministic:
 /// the same inputs in the same order give the same commands (searches are bounded by node
 /// counts, never by the clock). Once warm, a cycle allocates nothing.
@@ -117,7 +121,6 @@ class Planner {
                   bool* replaced);
   Command escapeNow(const Pose2& pose, const Velocity& vel);
   [[nodiscard]] bool seen(double angle_robot) const;
-  [[nodiscard]] MotionLimits limits(bool narrow) const;
 
   Params params_;
   Params pending_;
