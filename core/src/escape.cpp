@@ -22,9 +22,12 @@ double roomAlong(const Params& params, std::span<const Vec2> points_robot, doubl
 Command escapeCommand(const Params& params, double direction, bool backward) {
   Command cmd;
   if (params.drive == DriveType::kOmni) {
-    cmd.v = params.escape_v_mps * std::cos(direction);
-    cmd.vy = std::clamp(params.escape_v_mps * std::sin(direction), -params.max_vy_mps,
-                        params.max_vy_mps);
+    // Scale both components, so that a sideways limit slows the escape but keeps its direction.
+    const double vx = params.escape_v_mps * std::cos(direction);
+    const double vy = params.escape_v_mps * std::sin(direction);
+    const double scale = std::abs(vy) > params.max_vy_mps ? params.max_vy_mps / std::abs(vy) : 1.0;
+    cmd.v = vx * scale;
+    cmd.vy = vy * scale;
     return cmd;
   }
   const double turn = backward ? wrapAngle(direction - M_PI) : direction;

@@ -81,24 +81,32 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
   Velocity vel = velocity;
   double t = 0.0;
   // Integrate until at rest after the hold, in steps short enough that no point of the
-  // footprint moves more than max_step_m.
+  // footprint moves more than max_step_m near obstacles. First the command in flight acts for
+  // the latency, then the new one for the hold, then the robot brakes.
+  const double hold_end = s.latency_s + s.hold_s;
+  bool finished = false;
   for (int guard = 0; guard < 100000; ++guard) {
-    const bool holding = t < s.hold_s;
-    const Velocity want = holding ? command : Velocity{};
+    const bool in_flight = t < s.latency_s;
+    const bool holding = t < hold_end;
+    const Velocity want = in_flight ? s.previous : (holding ? command : Velocity{});
     const double spin = fp.isCircle() ? 0.0 : circ;  // a turning disk sweeps nothing new
     const double speed = std::hypot(vel.v, vel.vy) + std::abs(vel.omega) * spin;
     const double speed_want = std::hypot(want.v, want.vy) + std::abs(want.omega) * spin;
     const double fastest = std::max(speed, speed_want);
-    if (!holding && std::hypot(vel.v, vel.vy) < 1e-12 && std::abs(vel.omega) < 1e-12) break;
+    if (!holding && std::hypot(vel.v, vel.vy) < 1e-12 && std::abs(vel.omega) < 1e-12) {
+      finished = true;
+      break;
+    }
     const double t_stop = std::max({std::abs(vel.v) / s.acc_v, std::abs(vel.vy) / s.acc_v,
                                     std::abs(vel.omega) / s.acc_omega});
     // Conservative advancement: with clearance c at the last sample, the footprint may move
     // c - target before it could fall below the target, so far from obstacles the samples
     // can be sparse; near them they are max_step_m apart.
-    const double step_m = std::clamp(last_clearance - target, s.max_step_m, s.max_leap_m);
+    const double room = last_clearance - target;
+    const double step_m = room < 0.02 ? s.fine_step_m : std::clamp(room, s.max_step_m, s.max_leap_m);
     double dt = fastest > 1e-9 ? step_m / fastest : 1e9;
-    // Hold exactly until the hold ends, and end the last braking step exactly at rest.
-    dt = std::min(dt, holding ? s.hold_s - t : t_stop);
+    // End each phase exactly, and the last braking step exactly at rest.
+    dt = std::min(dt, in_flight ? s.latency_s - t : (holding ? hold_end - t : t_stop));
     dt = std::max(dt, 1e-4);
     const double dvmax = s.acc_v * dt, dwmax = s.acc_omega * dt;
     Velocity next{approach(vel.v, want.v, dvmax), approach(vel.vy, want.vy, dvmax),
@@ -106,19 +114,22 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     const Velocity mean{0.5 * (vel.v + next.v), 0.5 * (vel.vy + next.vy),
                         0.5 * (vel.omega + next.omega)};
     const Pose2 next_pose = integrate(pose, mean, dt);
-    // Between two samples a point of the footprint moves at most `moved`; a point sampled at
-    // clearance c can have been at c - moved/2 in between.
+    // Clearance changes no faster than the footprint moves: between samples at c0 and c1, with
+    // no point moving more than `moved`, it stays at least (c0 + c1 - moved) / 2.
     const double moved = std::hypot(next_pose.x - pose.x, next_pose.y - pose.y) +
                          (fp.isCircle() ? 0.0 : std::abs(wrapAngle(next_pose.theta - pose.theta)) * circ);
     pose = next_pose;
     vel = next;
     t += dt;
     ++out.samples;
-    last_clearance = clearanceAt(fp, pose, near, cap2);
-    worst = std::min(worst, last_clearance - 0.5 * moved);
+    const double c1 = clearanceAt(fp, pose, near, cap2);
+    worst = std::min({worst, c1, 0.5 * (last_clearance + c1 - moved)});
+    last_clearance = c1;
   }
+  if (!finished) worst = -std::numeric_limits<double>::infinity();  // not swept to the end
   out.min_clearance = worst;
   out.stop_pose = pose;
+  out.final_clearance = last_clearance;
   return out;
 }
 

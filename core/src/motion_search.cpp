@@ -155,8 +155,8 @@ const MotionPlan& RotationSearch::search(double alpha, double omega0, const Moti
   const double unit = 0.5 * dw * lim.dt;             // angle per (j_k + j_{k+1})
   const double tol = unit * (1.0 + 1e-9);            // half of the stop lattice's 2*unit
   const std::int32_t jmax = static_cast<std::int32_t>(std::floor(lim.max_omega / dw + 1e-9));
-  const std::int32_t j0 = std::clamp(static_cast<std::int32_t>(std::lround(sign * omega0 / dw)),
-                                     -jmax - 1, jmax + 1);
+  // The measured rate, on the lattice; above the limit, the search may only slow it down.
+  const std::int32_t j0 = static_cast<std::int32_t>(std::lround(sign * omega0 / dw));
   const int max_depth = std::max(1, static_cast<int>(std::lround(lim.horizon / lim.dt)));
   auto heuristic = [&](std::int32_t m, std::int32_t j) {
     return bangBangTime(target - m * unit - tol, j * dw, lim.acc_omega, lim.max_omega, 0.0) /
@@ -215,9 +215,11 @@ const MotionPlan& TranslationSearch::search(const TranslationGoal& goal, double 
     const double omega = k < omegas.size() ? std::abs(omegas[k]) : 0.0;
     for (int c = 3; c >= -3; --c) {
       const std::int32_t j = n.j + c;
-      if (j > jmax || j < jmin) continue;
+      // Above the top speed (entering a passage fast, say) only slowing down is allowed; the
+      // wheels' physical limit holds always.
+      if ((j > jmax && j >= n.j) || j < jmin) continue;
       const double v = j * dv;
-      if (std::abs(v) + omega * lim.wheel_half_track > lim.max_v + 1e-9) continue;
+      if (std::abs(v) + omega * lim.wheel_half_track > lim.wheel_max_v + 1e-9) continue;
       const std::int32_t m = n.m + n.j + j;
       const double s = m * unit;
       if (goal.arrive_at_rest && s > goal.distance + goal.rest_tolerance) continue;

@@ -42,7 +42,8 @@ const std::array kTable{
     ParamSpec{"cell_size", "grid and ellipses", "m", "Edge length of one grid cell",
               ParamKind::kReal, 0.01, 0.5, &P::cell_size_m, {}},
     ParamSpec{"range_cutoff", "grid and ellipses", "m",
-              "Readings farther than this are ignored; 0 uses the grid's reach",
+              "Readings farther than this are left out of the grid (the footprint check still "
+              "sees them); 0 uses the grid's reach",
               ParamKind::kReal, 0.0, 100.0, &P::range_cutoff_m, {}},
     ParamSpec{"memory", "grid and ellipses", "s",
               "How long hits are remembered (dropped earlier when a newer beam passes through)",
@@ -135,10 +136,13 @@ std::string number(double v) {
   return buf;
 }
 
+// Messages are built by appending: GCC 12 warns falsely (-Wrestrict) on long chains of +.
 Error rangeError(const ParamSpec& spec, std::string_view got) {
-  return Error{"parameter '" + std::string(spec.name) + "': " + std::string(got) +
-               " is outside its range [" + number(spec.min) + ", " + number(spec.max) + "]" +
-               (spec.unit.empty() ? "" : " " + std::string(spec.unit))};
+  std::string m = "parameter '";
+  m.append(spec.name).append("': ").append(got).append(" is outside its range [");
+  m.append(number(spec.min)).append(", ").append(number(spec.max)).append("]");
+  if (!spec.unit.empty()) m.append(" ").append(spec.unit);
+  return Error{std::move(m)};
 }
 
 std::optional<double> parseNumber(std::string_view text) {
@@ -254,8 +258,8 @@ std::string formatParam(const Params& params, const ParamSpec& spec) {
   if (spec.kind == ParamKind::kSectors) {
     std::string out;
     for (const auto& s : params.blind_sectors) {
-      out += (out.empty() ? "" : ",") + number(s.from_rad / kRadPerDeg) + ":" +
-             number(s.to_rad / kRadPerDeg);
+      if (!out.empty()) out += ',';
+      out.append(number(s.from_rad / kRadPerDeg)).append(":").append(number(s.to_rad / kRadPerDeg));
     }
     return out;
   }

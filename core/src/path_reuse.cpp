@@ -100,8 +100,11 @@ ReuseVerdict reusePath(const OccupancyGrid& grid, const Vec2& robot, const Vec2&
       path.push_back(local_target);
     }
   } else {
-    // A far goal's projection moves with the robot: follow it if the way there is free.
-    if (!segmentFree(grid, path.back(), local_target)) return ReuseVerdict::kFarFromTarget;
+    // A far goal's projection moves with the robot: follow it if the way there is free. A
+    // target inside the grid that moved away is a new target: plan anew.
+    if (goal_in_grid || !segmentFree(grid, path.back(), local_target)) {
+      return ReuseVerdict::kFarFromTarget;
+    }
     path.push_back(local_target);
   }
   for (const Vec2& p : path) {

@@ -65,7 +65,13 @@ Status Planner::setParams(const Params& params) {
 
 void Planner::reset() {
   footprint_ = footprintOf(params_);
-  const int window = std::max(params_.grid_width_cells, params_.grid_height_cells) + 40;
+  // The memory's window, centred on the robot, must hold every hit the grid can show: the
+  // grid reaches (1 + shift_max) half-grids ahead at speed, plus an ellipse's reach.
+  const int reach_cells = static_cast<int>(std::ceil(1.5 / params_.cell_size_m));
+  const int window = static_cast<int>(std::ceil((1.0 + params_.shift_max) *
+                                                std::max(params_.grid_width_cells,
+                                                         params_.grid_height_cells))) +
+                     2 * reach_cells + 4;
   memory_.reset(window, params_.cell_size_m);
   previous_path_.clear();
   has_stamp_ = false;
@@ -98,6 +104,7 @@ MotionLimits motionLimits(const Params& params, bool narrow) {
   lim.acc_v = params.max_acc_v_mps2;
   lim.acc_omega = params.max_acc_omega_radps2;
   lim.max_omega = narrow ? params.escape_omega_radps : params.max_omega_radps;
+  lim.wheel_max_v = params.max_v_mps;  // the wheels' limit is physical, narrow or not
   if (params.drive == DriveType::kDifferential && params.track_width_m > 0) {
     lim.wheel_half_track = 0.5 * params.track_width_m;
     lim.max_omega = std::min(lim.max_omega, params.max_v_mps / lim.wheel_half_track);
@@ -131,7 +138,6 @@ void Planner::integrateScan(double stamp, const LaserScan& scan, const Pose2& po
   sanitized_.max_range_m = scan.max_range_m;
   sanitized_.mount = scan.mount;
   fresh_.clear();
-  const double cutoff = params_.range_cutoff_m;
   d.beams = static_cast<int>(scan.ranges.size());
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
@@ -146,7 +152,6 @@ void Planner::integrateScan(double stamp, const LaserScan& scan, const Pose2& po
       ++d.invalid_beams;
       continue;
     }
-    if (cutoff > 0 && r > cutoff) continue;
     const double a = laser.theta + scan.angles[i];
     fresh_.push_back({{laser.x + r * std::cos(a), laser.y + r * std::sin(a)}, stamp});
   }
@@ -235,6 +240,10 @@ bool Planner::planPath(OccupancyGrid& grid, Cell robot_cell, const Vec2& robot, 
   *expansions += r.expansions;
   *reached = r.reached_goal;
   *total_m = r.total * grid.cellSize();
+  if (r.found && r.reached_goal && aim_in_grid && cells_.size() == 1) {
+    path.assign({robot, aim});  // the aim shares the robot's cell
+    return true;
+  }
   if (!r.found || cells_.size() < 2) {
     path.clear();
     return false;
@@ -330,6 +339,10 @@ Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& 
   s.acc_v = params_.max_acc_v_mps2;
   s.acc_omega = params_.max_acc_omega_radps2;
   s.margin_m = params_.margin_m;
+  // reaction_time covers link latency and a remote robot's watchdog: the command in flight may
+  // act that long first, and the new one that long beyond its cycle (both, to be safe).
+  s.previous = last_command_;
+  s.latency_s = params_.reaction_time_s;
   const Command candidates[] = {wanted,
                                 {wanted.v * 2.0 / 3.0, wanted.vy * 2.0 / 3.0, wanted.omega},
                                 {wanted.v / 3.0, wanted.vy / 3.0, wanted.omega},
@@ -363,7 +376,8 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
     const bool geometry = pending_.cell_size_m != params_.cell_size_m ||
                           pending_.grid_width_cells != params_.grid_width_cells ||
                           pending_.grid_height_cells != params_.grid_height_cells ||
-                          pending_.target_relocation_m != params_.target_relocation_m;
+                          pending_.target_relocation_m != params_.target_relocation_m ||
+                          pending_.shift_max != params_.shift_max;
     params_ = pending_;
     params_dirty_ = false;
     footprint_ = footprintOf(params_);
@@ -426,6 +440,20 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
   }
   for (double a : scan.angles) {
     if (!std::isfinite(a)) return fail("scan has a beam angle that is not finite");
+  }
+  // A beam that returned nothing (inf, or beyond the maximum range) says the way is free; one
+  // that is NaN, zero or negative says nothing. A scan that is mostly silence is a sensor
+  // fault, not an empty world: driving on it would be driving blind.
+  if (scan.ranges.empty()) return fail("scan has no beams");
+  size_t unknown = 0;
+  for (double range : scan.ranges) unknown += std::isnan(range) || range <= 0.0;
+  if (2 * unknown > scan.ranges.size()) {
+    return fail(format("scan has %.0f of its %.0f beams without a reading (NaN, zero or negative)",
+                       static_cast<double>(unknown), static_cast<double>(scan.ranges.size())));
+  }
+  constexpr double kMaxTarget = 1e9;  // m: beyond, directions and distances lose their meaning
+  if (std::abs(target.pose.x) > kMaxTarget || std::abs(target.pose.y) > kMaxTarget) {
+    return fail(format("target (%.6g, %.6g) m is farther than 1e9 m", target.pose.x, target.pose.y));
   }
   has_stamp_ = true;
   last_stamp_ = stamp;

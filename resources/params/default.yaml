@@ -11,7 +11,7 @@ l_sec_min: 0.01                   # m, in [0, 0.2]. Security distance of the nar
 grid_width: 200                   # cells, whole number in [20, 1000]. Occupancy grid width
 grid_height: 200                  # cells, whole number in [20, 1000]. Occupancy grid height
 cell_size: 0.05                   # m, in [0.01, 0.5]. Edge length of one grid cell
-range_cutoff: 0                   # m, in [0, 100]. Readings farther than this are ignored; 0 uses the grid's reach
+range_cutoff: 0                   # m, in [0, 100]. Readings farther than this are left out of the grid (the footprint check still sees them); 0 uses the grid's reach
 memory: 3                         # s, in [0, 30]. How long hits are remembered (dropped earlier when a newer beam passes through)
 blind_sectors: []                 # deg, a list of [from, to] pairs. Sectors of the laser whose beams are skipped, as from:to pairs in degrees
 

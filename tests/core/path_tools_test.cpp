@@ -51,15 +51,20 @@ TEST(PathTools, ReuseTrimsPassedPointsAndChecksFreeness) {
   g.set(g.cellAt({2.5, 0.5}), kOccupied);
   reused = path;
   EXPECT_EQ(reusePath(g, {1.5, 0.0}, {3, 1}, true, p, reused), ReuseVerdict::kBlocked);
-  // A moved local target is re-attached when the way there is free...
+  // A target in the grid that moved away is a new target...
   OccupancyGrid open = centredGrid();
   reused = path;
-  ASSERT_EQ(reusePath(open, {1.5, 0.0}, {4, 1}, true, p, reused), ReuseVerdict::kReused);
-  EXPECT_EQ(reused.back(), Vec2(4, 1));
+  EXPECT_EQ(reusePath(open, {1.5, 0.0}, {4, 1}, true, p, reused), ReuseVerdict::kFarFromTarget);
+  // ...but a far goal's projection, which moves with the robot, is re-attached where the line
+  // from the path's end towards the goal crosses the border, when the way there is free...
+  reused = path;
+  ASSERT_EQ(reusePath(open, {1.5, 0.0}, {100, 1}, false, p, reused), ReuseVerdict::kReused);
+  EXPECT_NEAR(reused.back().x(), 4.975, 1e-9);
+  EXPECT_NEAR(reused.back().y(), 1.0, 0.01);
   // ...and not when it is blocked.
   for (int y = 0; y < 200; ++y) open.set(open.cellAt({3.5, 0.0}).x, y, kOccupied);
   reused = path;
-  EXPECT_EQ(reusePath(open, {1.5, 0.0}, {4, 1}, true, p, reused), ReuseVerdict::kFarFromTarget);
+  EXPECT_EQ(reusePath(open, {1.5, 0.0}, {100, 1}, false, p, reused), ReuseVerdict::kFarFromTarget);
 }
 
 TEST(PathTools, SmoothingCentresAWayPointInADoorway) {

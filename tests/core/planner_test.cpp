@@ -264,3 +264,69 @@ TEST(Planner, EveryCommandPassesTheBrakingAndFootprintChecks) {
 
 }  // namespace
 }  // namespace colav::core
+
+namespace colav::core {
+namespace {
+
+TEST(Planner, HitsAtTheFarEdgeOfAShiftedGridAreDrawn) {
+  // At speed the grid reaches 1.5 half-grids (7.5 m) ahead; a wall 7 m ahead must be in it.
+  SyntheticWorld w;
+  w.addWall({7.0, -3}, {7.0, 3});
+  LaserScan scan = LaserScan::uniform(360, 2 * M_PI, 10.0);
+  w.scan({0, 0, 0}, scan);
+  Planner planner;
+  const Velocity fast{2.0, 0, 0};
+  planner.step(0.0, scan, {}, fast, {{20, 0, 0}, false});
+  const StepResult& r = planner.step(0.1, scan, {}, fast, {{20, 0, 0}, false});
+  EXPECT_DOUBLE_EQ(r.diagnostics.shift_fraction, 0.5);
+  const Cell wall = r.diagnostics.grid.cellAt({7.0, 0.0});
+  ASSERT_TRUE(r.diagnostics.grid.contains(wall));
+  EXPECT_GE(r.diagnostics.grid.at(wall), kOccupied);
+  EXPECT_LT(r.diagnostics.triangle.hit_distance, 7.0);
+}
+
+TEST(Planner, AScanMostlyWithoutReadingsIsBadInput) {
+  Planner planner;
+  LaserScan scan = roomScan({0, 0, 0});
+  for (size_t i = 0; i < 200; ++i) scan.ranges[i] = kNaN;
+  const StepResult& r = planner.step(0.0, scan, {}, {}, {{3, 0, 0}, false});
+  EXPECT_EQ(r.outcome, Outcome::kBadInput);
+  EXPECT_NE(r.message.find("200 of its 360 beams"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.command.isZero());
+  LaserScan empty;
+  EXPECT_EQ(planner.step(0.1, empty, {}, {}, {{3, 0, 0}, false}).outcome, Outcome::kBadInput);
+  // Nothing returned at all (an open field: inf everywhere) is information, not a fault.
+  LaserScan open = LaserScan::uniform(360, 2 * M_PI, 10.0);
+  for (auto& range : open.ranges) range = kInf;
+  EXPECT_EQ(planner.step(0.2, open, {}, {}, {{3, 0, 0}, false}).outcome, Outcome::kDriving);
+  EXPECT_EQ(planner.step(0.3, open, {}, {}, {{1e12, 0, 0}, false}).outcome, Outcome::kBadInput);
+}
+
+TEST(Planner, TheRangeCutOffHidesNothingFromTheFootprintCheck) {
+  // Cut-off 0.5 m: a wall 0.9 m ahead of the robot's front is not in the grid, but the
+  // footprint check measures its clearance to it all the same.
+  SyntheticWorld w;
+  w.addWall({0.9 + 0.254 + 0.01, -2}, {0.9 + 0.254 + 0.01, 2}, 0.02);
+  LaserScan scan = LaserScan::uniform(360, 2 * M_PI, 10.0);
+  w.scan({0, 0, 0}, scan);
+  Params p;
+  p.range_cutoff_m = 0.5;
+  Planner planner(p);
+  const StepResult& r = planner.step(0.0, scan, {}, {1.0, 0, 0}, {{5, 0, 0}, false});
+  EXPECT_EQ(r.diagnostics.grid.at(r.diagnostics.grid.cellAt({1.164, 0.0})), kFree);
+  EXPECT_NEAR(r.diagnostics.sweep.clearance_now, 0.9, 0.01);
+  EXPECT_TRUE(sweepPasses(r.diagnostics.sweep, p.margin_m));
+  EXPECT_LT(r.diagnostics.sweep.stop_pose.x + 0.254, 1.164);
+}
+
+TEST(Escape, OmniKeepsItsDirectionUnderTheSidewaysLimit) {
+  Params p;
+  p.drive = DriveType::kOmni;
+  p.max_vy_mps = 0.05;
+  const Command c = escapeCommand(p, 2.0 * M_PI / 3.0, false);  // 120 degrees
+  EXPECT_NEAR(std::atan2(c.vy, c.v), 2.0 * M_PI / 3.0, 1e-9);
+  EXPECT_LE(std::abs(c.vy), 0.05 + 1e-12);
+}
+
+}  // namespace
+}  // namespace colav::core

@@ -11,7 +11,8 @@ struct MotionLimits {
   double max_omega = 3.0;       ///< rad/s
   double acc_v = 2.0;           ///< m/s^2
   double acc_omega = 4.0;       ///< rad/s^2
-  double wheel_half_track = 0;  ///< b/2 of a differential drive: |v| + |omega|*b/2 <= max_v
+  double wheel_half_track = 0;  ///< b/2 of a differential drive: |v| + |omega|*b/2 <= wheel_max_v
+  double wheel_max_v = 2.0;     ///< a wheel's top speed (max_v even when a passage caps v lower)
   double dt = 0.1;              ///< s, one step
   double horizon = 3.0;         ///< s
   int max_nodes = 4000;         ///< expansions per search
