@@ -25,7 +25,9 @@ struct AStarResult {
 /// A* over the 8-connected grid: cost 1 to an orthogonal neighbour, sqrt(2) to a diagonal one,
 /// a diagonal step only where both orthogonal cells beside it are passable. The start may lie
 /// on any cell. When the goal cannot be reached, the path leads to the reachable cell nearest
-/// to it. Ties in f go to the node nearer the goal. Buffers are kept between searches: once
+/// to it. Among nodes of equal f, a successor of the node just expanded goes first (it waits on
+/// a stack instead of the heap), then the node nearer the goal; either order keeps the cost
+/// optimal with a consistent heuristic. Buffers are kept between searches: once
 /// warm on a grid of a given size, a search allocates nothing. A goal outside the grid is
 /// reached through the border cell that minimises the path to it plus the heuristic's distance
 /// from there to the goal: the best way out towards it, not a fixed projection.
