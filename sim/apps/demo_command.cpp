@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "colav/core/planner.hpp"
@@ -73,6 +72,7 @@ CLI::App* addDemoCommand(CLI::App& app, DemoOptions& o) {
   cmd->add_option("--duration", o.duration_s, "Simulated seconds before giving up")
       ->check(CLI::Range(1.0, 3600.0));
   cmd->add_flag("--quiet", o.quiet, "Print only the summary");
+  cmd->add_flag("--verbose", o.verbose, "Also print how much each search did");
   cmd->footer(
       "Exit status: 0 goal reached without a collision, 1 not reached or collided, 2 bad input.\n"
       "Example: colav-sim demo --set l_sec=0.1 --set k_v=1.0");
@@ -123,7 +123,14 @@ int runDemoCommand(const DemoOptions& o) {
                   core::pathLength(r.diagnostics.smoothed_path),
                   r.diagnostics.path_reused ? "yes" : "no", st.total_us, st.grid_us, st.search_us,
                   st.smooth_us, st.command_us);
-      if (std::getenv("COLAV_DEMO_DEBUG")) std::printf("      expansions astar %d rot %d trans %d (seq %zu/%zu) d=%.2f hit=%.2f\n", r.diagnostics.astar_expansions, r.diagnostics.rotation_expansions, r.diagnostics.translation_expansions, r.diagnostics.rotation_sequence.size(), r.diagnostics.translation_sequence.size(), std::min(r.diagnostics.triangle.d_p, r.diagnostics.triangle.d_c - params.margin_m), r.diagnostics.triangle.hit_distance);
+      if (o.verbose) {
+        const core::Diagnostics& d = r.diagnostics;
+        std::printf("       searched: A* %d cells, rotation %d and translation %d nodes; "
+                    "d = %.2f m, obstacle ahead %.2f m\n",
+                    d.astar_expansions, d.rotation_expansions, d.translation_expansions,
+                    std::min(d.triangle.d_p, d.triangle.d_c - params.margin_m),
+                    d.triangle.hit_distance);
+      }
     }
     if (r.outcome == core::Outcome::kReached) {
       reached = true;

@@ -13,6 +13,7 @@ struct DemoOptions {
   ParamOptions params;
   double duration_s = 40.0;
   bool quiet = false;
+  bool verbose = false;
 };
 
 /// Adds the `demo` subcommand: the planner drives a robot through a built-in office corridor
