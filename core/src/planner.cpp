@@ -89,6 +89,12 @@ void Planner::reset() {
   }
   std::stable_sort(relocation_offsets_.begin(), relocation_offsets_.end(),
                    [](Cell a, Cell b) { return a.x * a.x + a.y * a.y < b.x * b.x + b.y * b.y; });
+  // Size the grids and the search's buffers now, so that the first cycle is not the slowest.
+  const int w = params_.grid_width_cells, h = params_.grid_height_cells;
+  result_.diagnostics.grid.reset(w, h, params_.cell_size_m, Vec2::Zero());
+  narrow_grid_.reset(w, h, params_.cell_size_m, Vec2::Zero());
+  (void)astar_.search(narrow_grid_, {0, 0}, {w - 1, h - 1}, params_.heuristic, cells_);
+  cells_.clear();
 }
 
 const StepResult& Planner::fail(std::string message) {
