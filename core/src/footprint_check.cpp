@@ -64,10 +64,13 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
   out.clearance_now = clearanceAt(fp, start, points, std::numeric_limits<double>::infinity());
   double worst = out.clearance_now;
   // A point farther from the start than clearance_now + travel + circ cannot lower the minimum:
-  // keep only the others. Travel is bounded by the fastest speed held, then braked from.
-  const double v_peak =
-      std::max(std::hypot(velocity.v, velocity.vy), std::hypot(command.v, command.vy));
-  const double travel = v_peak * s.hold_s + v_peak * v_peak / (2 * s.acc_v) + s.max_step_m;
+  // keep only the others. Travel is bounded by the fastest speed held (now, in flight or
+  // commanded) over the latency and the hold, then braked from.
+  const double v_peak = std::max({std::hypot(velocity.v, velocity.vy),
+                                  std::hypot(command.v, command.vy),
+                                  std::hypot(s.previous.v, s.previous.vy)});
+  const double travel = v_peak * (s.latency_s + s.hold_s) + v_peak * v_peak / (2 * s.acc_v) +
+                        s.max_leap_m;
   const double keep = std::max(out.clearance_now, 0.0) + travel + circ;
   near_.clear();
   for (const Vec2& p : points) {

@@ -52,6 +52,21 @@ TEST(FootprintCheck, TurningSwingsTheCorners) {
   EXPECT_TRUE(sweepPasses(check.sweep(disk, {0, 0, 0}, {}, {0, 0, 1.0}, s, post), 0.03));
 }
 
+TEST(FootprintCheck, TheCommandInFlightCounts) {
+  // At rest, but 2 m/s is in flight for 0.5 s: the robot rolls 0.5 m before the zero command
+  // acts. A wall 0.4 m ahead must count, though the nearest hit is a post just behind.
+  FootprintChecker check;
+  SweepSettings s;
+  s.previous = {2.0, 0, 0};
+  s.latency_s = 0.5;
+  const std::vector<Vec2> points{{-0.254 - 0.05, 0.0},
+                                 {0.254 + 0.4, -0.1}, {0.254 + 0.4, 0.0}, {0.254 + 0.4, 0.1}};
+  const SweepResult r = check.sweep(jackal(), {0, 0, 0}, {}, {}, s, points);
+  EXPECT_NEAR(r.clearance_now, 0.05, 1e-12);
+  EXPECT_LT(r.min_clearance, 0.0);
+  EXPECT_FALSE(sweepPasses(r, 0.03));
+}
+
 TEST(FootprintCheck, ACloseRobotMayMoveAwayButNotCloser) {
   FootprintChecker check;
   SweepSettings s;
