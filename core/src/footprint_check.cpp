@@ -14,8 +14,7 @@ double approach(double from, double to, double max_delta) {
 // Smallest signed distance from the footprint at `pose` to the points. The hot loop of the
 // check: trigonometry once per pose, and points that cannot beat the best so far are skipped on
 // their squared centre distance.
-double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2> points,
-                   double /*unused*/) {
+double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2> points) {
   double best = std::numeric_limits<double>::infinity();
   const double circ = fp.circumradius();
   if (fp.isCircle()) {
@@ -61,7 +60,7 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
                                    const SweepSettings& s, std::span<const Vec2> points) {
   SweepResult out;
   const double circ = fp.circumradius();
-  out.clearance_now = clearanceAt(fp, start, points, std::numeric_limits<double>::infinity());
+  out.clearance_now = clearanceAt(fp, start, points);
   double worst = out.clearance_now;
   // A point farther from the start than clearance_now + travel + circ cannot lower the minimum:
   // keep only the others. Travel is bounded by the fastest speed held (now, in flight or
@@ -77,7 +76,6 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     if ((p - start.position()).squaredNorm() <= keep * keep) near_.push_back(p);
   }
   const std::span<const Vec2> near = near_;
-  const double cap2 = std::numeric_limits<double>::infinity();
   const double target = std::min(s.margin_m, out.clearance_now);
   double last_clearance = out.clearance_now;
   Pose2 pose = start;
@@ -125,7 +123,7 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     vel = next;
     t += dt;
     ++out.samples;
-    const double c1 = clearanceAt(fp, pose, near, cap2);
+    const double c1 = clearanceAt(fp, pose, near);
     worst = std::min({worst, c1, 0.5 * (last_clearance + c1 - moved)});
     last_clearance = c1;
   }

@@ -17,16 +17,27 @@ double segmentDistance(const Vec2& p, const Vec2& a, const Vec2& b, double* t_ou
   return (a + t * ab - p).norm();
 }
 
+// The grid less half a cell all round: where a local target or a path may lie.
+struct InsetBox {
+  Vec2 lo, hi;
+  explicit InsetBox(const OccupancyGrid& grid) {
+    const double cs = grid.cellSize();
+    lo = grid.origin() + Vec2::Constant(0.5 * cs);
+    hi = grid.origin() + Vec2(grid.width() * cs, grid.height() * cs) - Vec2::Constant(0.5 * cs);
+  }
+  [[nodiscard]] bool contains(const Vec2& p) const {
+    return p.x() >= lo.x() && p.y() >= lo.y() && p.x() <= hi.x() && p.y() <= hi.y();
+  }
+};
+
 }  // namespace
 
 Vec2 projectTarget(const OccupancyGrid& grid, const Vec2& robot, const Vec2& target,
                    bool* inside) {
-  const double cs = grid.cellSize();
-  const Vec2 lo = grid.origin() + Vec2::Constant(0.5 * cs);
-  const Vec2 hi =
-      grid.origin() + Vec2(grid.width() * cs, grid.height() * cs) - Vec2::Constant(0.5 * cs);
-  *inside = target.x() >= lo.x() && target.y() >= lo.y() && target.x() <= hi.x() &&
-            target.y() <= hi.y();
+  const InsetBox box(grid);
+  const Vec2& lo = box.lo;
+  const Vec2& hi = box.hi;
+  *inside = box.contains(target);
   if (*inside) return target;
   // Clip the segment robot -> target to the inset box. Work with the direction, not the
   // difference, so that a target a light-year away still projects exactly.
@@ -73,15 +84,10 @@ ReuseVerdict reusePath(const OccupancyGrid& grid, const Vec2& robot, const Vec2&
 
   // Where the grid moved on (its shift follows the speed), cut the path at the border: the
   // part beyond it is out of sight, not wrong.
-  const double cs = grid.cellSize();
-  const Vec2 lo = grid.origin() + Vec2::Constant(0.5 * cs);
-  const Vec2 hi = grid.origin() + Vec2(grid.width() * cs, grid.height() * cs) - Vec2::Constant(0.5 * cs);
-  auto in_box = [&](const Vec2& p) {
-    return p.x() >= lo.x() && p.y() >= lo.y() && p.x() <= hi.x() && p.y() <= hi.y();
-  };
-  if (!in_box(robot)) return ReuseVerdict::kLeftGrid;
+  const InsetBox box(grid);
+  if (!box.contains(robot)) return ReuseVerdict::kLeftGrid;
   for (size_t i = 1; i < path.size(); ++i) {
-    if (in_box(path[i])) continue;
+    if (box.contains(path[i])) continue;
     bool ignored = false;
     path[i] = projectTarget(grid, path[i - 1], path[i], &ignored);
     path.resize(i + 1);

@@ -375,6 +375,57 @@ Command Planner::escapeNow(const Pose2& pose, const Velocity& vel) {
   return checked(pose, vel, d.escape.command, &replaced);
 }
 
+std::string Planner::inputProblem(double stamp, const LaserScan& scan, const Pose2& pose,
+                                  const Velocity& vel, const Target& target) const {
+  if (!std::isfinite(stamp)) return "time stamp is not finite";
+  if (has_stamp_ && stamp < last_stamp_) {
+    return format("time stamp went backwards, from %.6f s to %.6f s", last_stamp_, stamp);
+  }
+  if (!pose.finite()) return "odometry pose is not finite";
+  // Beyond these the grid's cell arithmetic would overflow; no real robot gets there.
+  constexpr double kMaxCoordinate = 1e7;  // m from the odometry origin
+  if (std::abs(pose.x) > kMaxCoordinate || std::abs(pose.y) > kMaxCoordinate) {
+    return format("odometry pose (%.6g, %.6g) m is farther than 1e7 m from the origin", pose.x,
+                  pose.y);
+  }
+  if (!vel.finite()) return "velocity is not finite";
+  if (std::hypot(vel.v, vel.vy) > 10.0 * params_.max_v_mps + 10.0 ||
+      std::abs(vel.omega) > 10.0 * params_.max_omega_radps + 10.0) {
+    return format("velocity (%.6g m/s, %.6g rad/s) is beyond any the robot can reach",
+                  std::hypot(vel.v, vel.vy), vel.omega);
+  }
+  if (!target.pose.position().allFinite() ||
+      (target.has_heading && !std::isfinite(target.pose.theta))) {
+    return "target is not finite";
+  }
+  if (scan.ranges.size() != scan.angles.size()) {
+    return format("scan has %.0f ranges but %.0f angles", static_cast<double>(scan.ranges.size()),
+                  static_cast<double>(scan.angles.size()));
+  }
+  if (!scan.mount.finite() || !std::isfinite(scan.max_range_m) || scan.max_range_m <= 0 ||
+      scan.max_range_m > 1e4 || std::hypot(scan.mount.x, scan.mount.y) > 100.0) {
+    return format("scan's maximum range (%.6g m) or mounting pose is not usable", scan.max_range_m);
+  }
+  for (double a : scan.angles) {
+    if (!std::isfinite(a)) return "scan has a beam angle that is not finite";
+  }
+  // A beam that returned nothing (inf, or beyond the maximum range) says the way is free; one
+  // that is NaN, zero or negative says nothing. A scan that is mostly silence is a sensor
+  // fault, not an empty world: driving on it would be driving blind.
+  if (scan.ranges.empty()) return "scan has no beams";
+  size_t unknown = 0;
+  for (double range : scan.ranges) unknown += std::isnan(range) || range <= 0.0;
+  if (2 * unknown > scan.ranges.size()) {
+    return format("scan has %.0f of its %.0f beams without a reading (NaN, zero or negative)",
+                  static_cast<double>(unknown), static_cast<double>(scan.ranges.size()));
+  }
+  constexpr double kMaxTarget = 1e9;  // m: beyond, directions and distances lose their meaning
+  if (std::abs(target.pose.x) > kMaxTarget || std::abs(target.pose.y) > kMaxTarget) {
+    return format("target (%.6g, %.6g) m is farther than 1e9 m", target.pose.x, target.pose.y);
+  }
+  return {};
+}
+
 const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2& pose,
                                 const Velocity& vel, const Target& target) {
   const auto t_start = Clock::now();
@@ -415,51 +466,8 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
   r.message.clear();
 
   // Bad input: a zero command and a reason, never a guess.
-  if (!std::isfinite(stamp)) return fail("time stamp is not finite");
-  if (has_stamp_ && stamp < last_stamp_) {
-    return fail(format("time stamp went backwards, from %.6f s to %.6f s", last_stamp_, stamp));
-  }
-  if (!pose.finite()) return fail("odometry pose is not finite");
-  // Beyond these the grid's cell arithmetic would overflow; no real robot gets there.
-  constexpr double kMaxCoordinate = 1e7;  // m from the odometry origin
-  if (std::abs(pose.x) > kMaxCoordinate || std::abs(pose.y) > kMaxCoordinate) {
-    return fail(format("odometry pose (%.6g, %.6g) m is farther than 1e7 m from the origin", pose.x,
-                       pose.y));
-  }
-  if (!vel.finite()) return fail("velocity is not finite");
-  if (std::hypot(vel.v, vel.vy) > 10.0 * params_.max_v_mps + 10.0 ||
-      std::abs(vel.omega) > 10.0 * params_.max_omega_radps + 10.0) {
-    return fail(format("velocity (%.6g m/s, %.6g rad/s) is beyond any the robot can reach",
-                       std::hypot(vel.v, vel.vy), vel.omega));
-  }
-  if (!target.pose.position().allFinite() || (target.has_heading && !std::isfinite(target.pose.theta))) {
-    return fail("target is not finite");
-  }
-  if (scan.ranges.size() != scan.angles.size()) {
-    return fail(format("scan has %.0f ranges but %.0f angles", static_cast<double>(scan.ranges.size()),
-                       static_cast<double>(scan.angles.size())));
-  }
-  if (!scan.mount.finite() || !std::isfinite(scan.max_range_m) || scan.max_range_m <= 0 ||
-      scan.max_range_m > 1e4 || std::hypot(scan.mount.x, scan.mount.y) > 100.0) {
-    return fail(format("scan's maximum range (%.6g m) or mounting pose is not usable",
-                       scan.max_range_m));
-  }
-  for (double a : scan.angles) {
-    if (!std::isfinite(a)) return fail("scan has a beam angle that is not finite");
-  }
-  // A beam that returned nothing (inf, or beyond the maximum range) says the way is free; one
-  // that is NaN, zero or negative says nothing. A scan that is mostly silence is a sensor
-  // fault, not an empty world: driving on it would be driving blind.
-  if (scan.ranges.empty()) return fail("scan has no beams");
-  size_t unknown = 0;
-  for (double range : scan.ranges) unknown += std::isnan(range) || range <= 0.0;
-  if (2 * unknown > scan.ranges.size()) {
-    return fail(format("scan has %.0f of its %.0f beams without a reading (NaN, zero or negative)",
-                       static_cast<double>(unknown), static_cast<double>(scan.ranges.size())));
-  }
-  constexpr double kMaxTarget = 1e9;  // m: beyond, directions and distances lose their meaning
-  if (std::abs(target.pose.x) > kMaxTarget || std::abs(target.pose.y) > kMaxTarget) {
-    return fail(format("target (%.6g, %.6g) m is farther than 1e9 m", target.pose.x, target.pose.y));
+  if (std::string problem = inputProblem(stamp, scan, pose, vel, target); !problem.empty()) {
+    return fail(std::move(problem));
   }
   has_stamp_ = true;
   last_stamp_ = stamp;
@@ -542,6 +550,13 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
   Cell narrow_cell;
   const Inflation bare{0.0, 0.0, params_.l_sec_min_m, 0.0, 0.0};
   bool narrow_built = false;
+  // Plan on the bare-ellipse grid from here on: it and its path become the cycle's.
+  auto adopt_narrow = [&] {
+    std::swap(d.grid, narrow_grid_);
+    d.robot_cell = narrow_cell;
+    d.raw_path.swap(path_scratch_);
+    narrow = true;
+  };
   const bool free_again = d.grid.at(d.robot_cell) == kFree;
   if ((d.reuse != ReuseVerdict::kReused || !free_again) && previous_narrow_ &&
       !previous_path_.empty()) {
@@ -552,11 +567,8 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
     path_scratch_ = previous_path_;
     if (reusePath(narrow_grid_, robot, aim, in_grid, params_, path_scratch_) ==
         ReuseVerdict::kReused) {
-      std::swap(d.grid, narrow_grid_);
-      d.robot_cell = narrow_cell;
-      d.raw_path.swap(path_scratch_);
+      adopt_narrow();
       d.reuse = ReuseVerdict::kReused;
-      narrow = true;
     }
   }
   if (d.reuse == ReuseVerdict::kReused) {
@@ -590,12 +602,9 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
           narrow_reached && (!reached || narrow_total < total - detour_m);
       narrow_failed_ = {!better, stamp, robot, aim};
       if (better) {
-        std::swap(d.grid, narrow_grid_);
-        d.robot_cell = narrow_cell;
-        d.raw_path.swap(path_scratch_);
+        adopt_narrow();
         d.target_reachable = true;
         have_path = true;
-        narrow = true;
       }
     }
   }

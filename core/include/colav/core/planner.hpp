@@ -105,6 +105,9 @@ class Planner {
 
  private:
   const StepResult& fail(std::string message);
+  /// What makes the input unusable, or empty when it is fine.
+  [[nodiscard]] std::string inputProblem(double stamp, const LaserScan& scan, const Pose2& pose,
+                                         const Velocity& vel, const Target& target) const;
   void integrateScan(double stamp, const LaserScan& scan, const Pose2& pose);
   void buildGrid(OccupancyGrid& grid, const Inflation& inflation, const Pose2& pose,
                  const Vec2& travel_dir, double speed, std::vector<EllipseInfo>* ellipses,
