@@ -1,7 +1,29 @@
-# The simulator and its runner. For now only the runner, colav-sim, with its subcommands;
-# the simulator library (worlds, robot, laser model) will join here as colav_sim.
+# colav_sim: the simulated world (Bullet's broadphase, exact 2D geometry), the laser, the robot's
+# kinematics, scenario files, the robot-backend interface and the closed-loop runner. Bullet
+# types stay in src/ (pimpl); the public headers need only colav_core.
+find_package(Bullet REQUIRED)
+find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(colav_sim
+  src/scenario.cpp
+  src/map_image.cpp
+  src/world.cpp
+  src/laser.cpp
+  src/robot_model.cpp
+  src/simulated_robot.cpp
+  src/runner.cpp
+  src/report.cpp
+)
+target_include_directories(colav_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(colav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+target_link_libraries(colav_sim
+  PUBLIC colav_core
+  PRIVATE colav_io yaml-cpp nlohmann_json::nlohmann_json PNG::PNG
+          ${BULLET_COLLISION_LIBRARY} ${BULLET_MATH_LIBRARY} colav_warnings)
 
 # colav-sim: one program, one source file per subcommand (apps/<name>_command.{hpp,cpp}).
 add_executable(colav-sim
@@ -9,6 +31,9 @@ add_executable(colav-sim
   apps/pathfind_command.cpp
   apps/demo_command.cpp
   apps/params_options.cpp
+  apps/run_command.cpp
+  apps/scenario_setup.cpp
+  apps/batch_command.cpp
 )
-target_link_libraries(colav-sim PRIVATE colav_core colav_io CLI11::CLI11
-                      nlohmann_json::nlohmann_json colav_warnings)
+target_link_libraries(colav-sim PRIVATE colav_sim colav_core colav_io CLI11::CLI11
+                      nlohmann_json::nlohmann_json Threads::Threads colav_warnings)

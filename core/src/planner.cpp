@@ -78,6 +78,7 @@ void Planner::reset() {
   last_command_ = {};
   held_cycles_ = 0;
   partial_active_ = false;
+  dead_end_ = false;
   narrow_failed_ = {};
   // Cell offsets by distance, for moving a target out of an obstacle.
   relocation_offsets_.clear();
@@ -119,6 +120,30 @@ MotionLimits motionLimits(const Params& params, bool narrow) {
   lim.horizon = params.horizon_s;
   lim.max_nodes = params.search_max_nodes;
   return lim;
+}
+
+bool Planner::targetVisible(const Pose2& pose, const Vec2& target) const {
+  // The beam nearest the bearing to the target reached at least as far as the target.
+  const auto& a = sanitized_.angles;
+  if (a.size() < 2) return false;
+  const Vec2 to = target - pose.position();
+  const double dist = to.norm();
+  if (dist > sanitized_.max_range_m) return false;
+  const double bearing = wrapAngle(std::atan2(to.y(), to.x()) - pose.theta - sanitized_.mount.theta);
+  const double spacing = std::abs(a.back() - a.front()) / static_cast<double>(a.size() - 1);
+  size_t best = 0;
+  double best_off = 1e9;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const double off = std::abs(wrapAngle(a[i] - bearing));
+    if (off < best_off) {
+      best_off = off;
+      best = i;
+    }
+  }
+  if (best_off > spacing) return false;
+  const double r = sanitized_.ranges[best];
+  if (std::isnan(r) || r <= 0.0) return false;  // blind or invalid: says nothing
+  return !std::isfinite(r) || r > sanitized_.max_range_m || r >= dist - params_.cell_size_m;
 }
 
 bool Planner::seen(double angle) const {
@@ -349,14 +374,26 @@ Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& 
   // act that long first, and the new one that long beyond its cycle (both, to be safe).
   s.previous = last_command_;
   s.latency_s = params_.reaction_time_s;
+  // Wedged beside an obstacle, a turn on the spot can swing a corner into it while the same
+  // turn on a slow arc clears it: creep forwards, or backwards where the laser sees, while
+  // turning, before giving up and standing still.
+  const double ev = params_.escape_v_mps;
+  const bool back_seen = seen(M_PI);
+  const double w = wanted.omega;
   const Command candidates[] = {wanted,
-                                {wanted.v * 2.0 / 3.0, wanted.vy * 2.0 / 3.0, wanted.omega},
-                                {wanted.v / 3.0, wanted.vy / 3.0, wanted.omega},
-                                {0.0, 0.0, wanted.omega},
+                                {wanted.v * 2.0 / 3.0, wanted.vy * 2.0 / 3.0, w},
+                                {wanted.v / 3.0, wanted.vy / 3.0, w},
+                                {0.0, 0.0, w},
                                 {wanted.v, wanted.vy, 0.0},
+                                {ev, 0.0, w},
+                                {ev, 0.0, 0.5 * w},
+                                {-ev, 0.0, w},
+                                {-ev, 0.0, 0.5 * w},
                                 {}};
   *replaced = false;
   for (const Command& c : candidates) {
+    const bool creep = c.v == ev || c.v == -ev;
+    if (creep && (w == 0.0 || wanted.v != 0.0 || (c.v < 0.0 && !back_seen))) continue;
     const SweepResult r = footprint_check_.sweep(footprint_, pose, vel, c, s, points_);
     if (sweepPasses(r, params_.margin_m) || c.isZero()) {
       result_.diagnostics.sweep = r;
@@ -620,6 +657,21 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
 
   // Dead ends: heading for the reachable cell nearest an unreachable target, or escaping,
   // without getting nearer for a while, is a dead end, not a reason to drive in circles.
+  // A declared dead end holds (standing still) until the target moves or shows itself: a
+  // target the laser sees no wall in front of, with a way to it. A target inside an obstacle
+  // looks reachable again whenever the obstacle's far side drops out of the memory; driving
+  // round it each time would be the circling the dead end is there to stop.
+  if (dead_end_) {
+    const bool moved = (dead_end_target_ - target.pose.position()).norm() > 0.5;
+    if (moved || (d.target_reachable && targetVisible(pose, target.pose.position()))) {
+      dead_end_ = false;
+    } else {
+      previous_path_.clear();
+      r.message = "dead end: no progress towards an unreachable target";
+      bool replaced = false;
+      return finish(Outcome::kNoPath, checked(pose, vel, {}, &replaced));
+    }
+  }
   if (!d.target_reachable) {
     const double dist = (target.pose.position() - robot).norm();
     if (!partial_active_ || (partial_target_ - target.pose.position()).norm() > 0.5) {
@@ -631,6 +683,9 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
       partial_best_dist_ = dist;
       partial_since_ = stamp;
     } else if (stamp - partial_since_ > params_.dead_end_s) {
+      dead_end_ = true;
+      dead_end_target_ = target.pose.position();
+      partial_active_ = false;
       previous_path_.clear();
       r.message = "dead end: no progress towards an unreachable target";
       bool replaced = false;

@@ -6,9 +6,11 @@
 #include <string>
 
 #include "colav/core/version.hpp"
+#include "batch_command.hpp"
 #include "demo_command.hpp"
 #include "params_options.hpp"
 #include "pathfind_command.hpp"
+#include "run_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -22,6 +24,10 @@ int main(int argc, char** argv) {
   CLI::App* pathfind_cmd = colav::sim::addPathfindCommand(app, pathfind);
   colav::sim::DemoOptions demo;
   CLI::App* demo_cmd = colav::sim::addDemoCommand(app, demo);
+  colav::sim::RunOptions run;
+  CLI::App* run_cmd = colav::sim::addRunCommand(app, run);
+  colav::sim::BatchOptions batch;
+  CLI::App* batch_cmd = colav::sim::addBatchCommand(app, batch);
   colav::sim::ParamOptions params;
   CLI::App* params_cmd = colav::sim::addParamsCommand(app, params);
 
@@ -35,6 +41,8 @@ int main(int argc, char** argv) {
   // ...and dispatch to it here.
   if (pathfind_cmd->parsed()) return colav::sim::runPathfindCommand(pathfind);
   if (demo_cmd->parsed()) return colav::sim::runDemoCommand(demo);
+  if (run_cmd->parsed()) return colav::sim::runRunCommand(run);
+  if (batch_cmd->parsed()) return colav::sim::runBatchCommand(batch);
   if (params_cmd->parsed()) return colav::sim::runParamsCommand(params);
   return 2;
 }

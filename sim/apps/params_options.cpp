@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <utility>
 
 #include "colav/io/params_file.hpp"
 
@@ -14,10 +15,10 @@ void addParamOptions(CLI::App& cmd, ParamOptions& o) {
   cmd.add_option("--set", o.sets, "Override one parameter, name=value (repeatable)");
 }
 
-Result<core::Params> resolveParams(const ParamOptions& o) {
-  core::Params params;
+Result<core::Params> resolveParams(const ParamOptions& o, core::Params base) {
+  core::Params params = std::move(base);
   if (!o.file.empty()) {
-    auto loaded = io::loadParams(o.file);
+    auto loaded = io::loadParams(o.file, params);
     if (!loaded) return loaded.error();
     params = loaded.value();
   }

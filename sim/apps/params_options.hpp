@@ -22,8 +22,10 @@ struct ParamOptions {
 /// Adds --params FILE and --set name=value to `cmd`.
 void addParamOptions(CLI::App& cmd, ParamOptions& options);
 
-/// The defaults, then the file, then each --set in order; the first problem is the error.
-[[nodiscard]] Result<core::Params> resolveParams(const ParamOptions& options);
+/// `base` (the defaults, or a scenario's parameters), then the file, then each --set in order;
+/// the first problem is the error.
+[[nodiscard]] Result<core::Params> resolveParams(const ParamOptions& options,
+                                                 core::Params base = {});
 
 /// Adds the `params` subcommand: prints the full parameter file that the options give.
 CLI::App* addParamsCommand(CLI::App& app, ParamOptions& options);

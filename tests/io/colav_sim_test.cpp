@@ -7,6 +7,7 @@
 #include <string>
 
 #include "colav/io/params_file.hpp"
+#include "fixtures/run_program.hpp"
 #include "fixtures/shared_data.hpp"
 
 #ifdef COLAV_SIM_EXE
@@ -20,35 +21,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct SimRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using SimRun = test::ProgramRun;
 
 /// Runs `colav-sim <args>`; `stderr_too` merges its stderr into the output.
 SimRun runSim(const std::string& args, bool stderr_too) {
-  SimRun run;
 #ifdef COLAV_SIM_EXE
-  const std::string cmd =
-      quoted(COLAV_SIM_EXE) + " " + args + (stderr_too ? " 2>&1" : " 2>/dev/null");
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) run.out.append(buf, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return test::runProgram(COLAV_SIM_EXE, args, stderr_too);
 #else
   (void)args;
   (void)stderr_too;
+  return {};
 #endif
-  return run;
 }
 
 #ifdef COLAV_SIM_EXE
@@ -74,8 +57,8 @@ TEST(ColavSim, PathfindOnArenaMatchesEveryOptimalLength) {
   COLAV_REQUIRE_SHARED_DATA(shared);
 #ifdef COLAV_SIM_EXE
   const fs::path dir = shared / "movingai";
-  const SimRun run = runSim("pathfind --map " + quoted((dir / "arena.map").string()) + " --scen " +
-                                quoted((dir / "arena.map.scen").string()),
+  const SimRun run = runSim("pathfind --map " + test::shellQuoted((dir / "arena.map").string()) + " --scen " +
+                                test::shellQuoted((dir / "arena.map.scen").string()),
                             false);
   EXPECT_EQ(run.exit_code, 0) << run.out;
   ASSERT_FALSE(run.out.empty());
@@ -98,8 +81,8 @@ TEST(ColavSim, PathfindExitCodeFollowsMismatches) {
   const fs::path dir = shared / "movingai";
   // Manhattan overestimates diagonal moves, so some paths come out longer than optimal.
   const SimRun run =
-      runSim("pathfind --heuristic manhattan --map " + quoted((dir / "arena.map").string()) +
-                 " --scen " + quoted((dir / "arena.map.scen").string()),
+      runSim("pathfind --heuristic manhattan --map " + test::shellQuoted((dir / "arena.map").string()) +
+                 " --scen " + test::shellQuoted((dir / "arena.map.scen").string()),
              false);
   const auto json = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(json.is_discarded()) << run.out;
@@ -127,7 +110,7 @@ TEST(ColavSim, PathfindBadInputExitsTwoNamingTheFile) {
     std::fclose(f);
   }
   const SimRun blocked =
-      runSim("pathfind --map " + quoted(map.string()) + " --scen " + quoted(scen.string()), true);
+      runSim("pathfind --map " + test::shellQuoted(map.string()) + " --scen " + test::shellQuoted(scen.string()), true);
   EXPECT_EQ(blocked.exit_code, 2);
   EXPECT_NE(blocked.out.find(scen.string() + ":3:"), std::string::npos) << blocked.out;
   EXPECT_NE(blocked.out.find("blocked"), std::string::npos) << blocked.out;

@@ -1,5 +1,7 @@
 #include "colav/io/params_file.hpp"
 
+#include "colav/io/params_yaml.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -45,17 +47,6 @@ double degreesFor(double rad) {
   return deg;
 }
 
-std::optional<double> parseDouble(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  double v = 0.0;
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (*first == '+') ++first;
-  const auto [ptr, ec] = std::from_chars(first, last, v);
-  if (ec != std::errc{} || ptr != last) return std::nullopt;
-  return v;
-}
-
 /// Levenshtein distance, for "did you mean" on unknown keys.
 size_t editDistance(std::string_view a, std::string_view b) {
   std::vector<size_t> row(b.size() + 1);
@@ -93,11 +84,17 @@ std::string unknownKeyMessage(const std::string& name) {
 
 class Parser {
  public:
-  explicit Parser(std::string_view source) : source_(source) {}
+  Parser(std::string_view source, std::string_view key_path)
+      : source_(source), key_path_(key_path) {}
 
-  [[nodiscard]] Error at(const YAML::Mark& mark, const std::string& what) const {
-    if (mark.is_null()) return Error{source_ + ": " + what};
-    return Error{source_ + ":" + std::to_string(mark.line + 1) + ": " + what};
+  /// "file:line: what", with the key path ("params.max_v: ") after the line when one is set.
+  [[nodiscard]] Error at(const YAML::Mark& mark, const std::string& what,
+                         const std::string& name = {}) const {
+    std::string msg = source_;
+    if (!mark.is_null()) msg += ":" + std::to_string(mark.line + 1);
+    msg += ": ";
+    if (!key_path_.empty()) msg += key_path_ + (name.empty() ? "" : "." + name) + ": ";
+    return Error{msg + what};
   }
 
   static std::string kindOf(const YAML::Node& node) {
@@ -122,21 +119,24 @@ class Parser {
     std::string text;  // the "a:b,c:d" form setParamFromString reads
     if (!value.IsNull()) {
       if (!value.IsSequence()) {
-        return at(where, "parameter '" + name + "': " + expected + ", got " + kindOf(value));
+        return at(where, "parameter '" + name + "': " + expected + ", got " + kindOf(value),
+                  name);
       }
       for (const auto& item : value) {
         if (!item.IsSequence() || item.size() != 2) {
           return at(item.Mark(),
                     "parameter '" + name + "': " + expected + ", got " + kindOf(item) +
-                        (item.IsSequence() ? " of " + std::to_string(item.size()) + " items" : ""));
+                        (item.IsSequence() ? " of " + std::to_string(item.size()) + " items" : ""),
+                    name);
         }
         std::string pair;
         for (const auto& bound : item) {
-          const auto v = bound.IsScalar() ? parseDouble(bound.Scalar()) : std::nullopt;
+          const auto v = bound.IsScalar() ? parseNumber(bound.Scalar()) : std::nullopt;
           if (!v || !std::isfinite(*v)) {
             return at(bound.Mark(), "parameter '" + name +
                                         "': expected a finite number of degrees, got " +
-                                        kindOf(bound));
+                                        kindOf(bound),
+                      name);
           }
           pair += (pair.empty() ? "" : ":") + shortest(*v);
         }
@@ -144,7 +144,7 @@ class Parser {
       }
     }
     const Status st = core::setParamFromString(params, name, text);
-    if (!st) return at(where, st.error().message);
+    if (!st) return at(where, st.error().message, name);
     return {};
   }
 
@@ -161,10 +161,11 @@ class Parser {
           expected += (i == 0 ? " " : ", ") + std::string(spec.choices[i]);
         }
       }
-      return at(where, "parameter '" + name + "': expected " + expected + ", got " + kindOf(value));
+      return at(where, "parameter '" + name + "': expected " + expected + ", got " + kindOf(value),
+                name);
     }
     const Status st = core::setParamFromString(params, name, value.Scalar());
-    if (!st) return at(where, st.error().message);
+    if (!st) return at(where, st.error().message, name);
     return {};
   }
 
@@ -177,14 +178,24 @@ class Parser {
     } catch (const YAML::Exception& e) {
       return at(e.mark, "malformed YAML: " + e.msg);
     }
-    if (root.IsNull()) return finish(params);  // an empty file changes nothing
-    if (!root.IsMap()) {
+    if (root.IsDefined() && !root.IsNull() && !root.IsMap()) {
       return at(root.Mark(),
                 "expected a map of 'name: value' lines at the top level, got " + kindOf(root));
     }
+    Result<Params> applied = apply(root, std::move(params));
+    if (!applied) return applied.error();
+    return finish(applied.value());
+  }
+
+  /// Applies the map `node` (null: nothing) over `params`, without validating.
+  Result<Params> apply(const YAML::Node& node, Params params) const {
+    if (!node.IsDefined() || node.IsNull()) return params;  // an empty map changes nothing
+    if (!node.IsMap()) {
+      return at(node.Mark(), "expected a map of 'name: value' lines, got " + kindOf(node));
+    }
     std::map<std::string, int> seen;  // name -> line of its first occurrence
     try {
-      for (const auto& kv : root) {
+      for (const auto& kv : node) {
         const YAML::Node& key = kv.first;
         const YAML::Node& value = kv.second;
         if (!key.IsScalar()) {
@@ -193,19 +204,21 @@ class Parser {
         const std::string name = key.Scalar();
         const int line = key.Mark().line + 1;
         if (const auto it = seen.find(name); it != seen.end()) {
-          return at(key.Mark(), "parameter '" + name + "' is given twice (first on line " +
-                                    std::to_string(it->second) + ")");
+          return at(key.Mark(),
+                    "parameter '" + name + "' is given twice (first on line " +
+                        std::to_string(it->second) + ")",
+                    name);
         }
         seen.emplace(name, line);
         const ParamSpec* spec = core::findParam(name);
-        if (spec == nullptr) return at(key.Mark(), unknownKeyMessage(name));
+        if (spec == nullptr) return at(key.Mark(), unknownKeyMessage(name), name);
         const YAML::Mark where = value.IsNull() ? key.Mark() : value.Mark();
         if (Status st = setOne(params, *spec, name, value, where); !st) return st.error();
       }
     } catch (const YAML::Exception& e) {  // not expected: the accessors above do not throw
       return at(e.mark, std::string("YAML error: ") + e.what());
     }
-    return finish(params);
+    return params;
   }
 
  private:
@@ -217,13 +230,30 @@ class Parser {
   }
 
   std::string source_;
+  std::string key_path_;
 };
 
 }  // namespace
 
+std::optional<double> parseNumber(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  double v = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (*first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc{} || ptr != last) return std::nullopt;
+  return v;
+}
+
+Result<core::Params> parseParamsNode(const YAML::Node& map, std::string_view source_name,
+                                     core::Params base, std::string_view key_path) {
+  return Parser(source_name, key_path).apply(map, std::move(base));
+}
+
 Result<core::Params> parseParams(std::string_view yaml_text, std::string_view source_name,
                                  core::Params base) {
-  return Parser(source_name).parse(yaml_text, std::move(base));
+  return Parser(source_name, {}).parse(yaml_text, std::move(base));
 }
 
 Result<core::Params> loadParams(const std::filesystem::path& path, core::Params base) {

@@ -124,6 +124,8 @@ class Planner {
                   bool* replaced);
   Command escapeNow(const Pose2& pose, const Velocity& vel);
   [[nodiscard]] bool seen(double angle_robot) const;
+  /// Whether this scan's beam towards `target` reached it (no obstacle in front of it).
+  [[nodiscard]] bool targetVisible(const Pose2& pose, const Vec2& target) const;
 
   Params params_;
   Params pending_;
@@ -166,6 +168,8 @@ class Planner {
   double partial_best_dist_ = 0.0;
   double partial_since_ = 0.0;
   Vec2 partial_target_ = Vec2::Zero();
+  bool dead_end_ = false;  // declared for dead_end_target_: stand still until it shows itself
+  Vec2 dead_end_target_ = Vec2::Zero();
 };
 
 }  // namespace colav::core

@@ -1,0 +1,267 @@
+#include "batch_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "colav/core/params.hpp"
+#include "colav/sim/report.hpp"
+#include "colav/sim/runner.hpp"
+#include "scenario_setup.hpp"
+
+namespace colav::sim {
+namespace {
+
+/// One combination of the swept values: the --set texts it adds.
+using ParamSet = std::vector<std::string>;
+
+/// Splits "name=v1,v2" into one "name=v" per value (sectors keep their commas: one value).
+Result<std::vector<std::string>> sweepValues(const std::string& set) {
+  const size_t eq = set.find('=');
+  if (eq == std::string::npos) return Error{"--set '" + set + "' is not name=value[,value...]"};
+  const std::string name = set.substr(0, eq);
+  const core::ParamSpec* spec = core::findParam(name);
+  if (spec == nullptr) return Error{"--set: unknown parameter '" + name + "'"};
+  std::vector<std::string> out;
+  const std::string values = set.substr(eq + 1);
+  if (spec->kind == core::ParamKind::kSectors) return std::vector<std::string>{set};
+  size_t from = 0;
+  while (true) {
+    const size_t comma = values.find(',', from);
+    const std::string v = values.substr(from, comma == std::string::npos ? comma : comma - from);
+    if (v.empty()) return Error{"--set '" + set + "': an empty value"};
+    out.push_back(name + "=" + v);
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  return out;
+}
+
+/// All combinations of the swept values, the first --set varying slowest.
+std::vector<ParamSet> combinations(const std::vector<std::vector<std::string>>& axes) {
+  std::vector<ParamSet> out{{}};
+  for (const auto& axis : axes) {
+    std::vector<ParamSet> next;
+    for (const auto& partial : out) {
+      for (const auto& v : axis) {
+        ParamSet s = partial;
+        s.push_back(v);
+        next.push_back(std::move(s));
+      }
+    }
+    out = std::move(next);
+  }
+  return out;
+}
+
+Result<std::pair<int, int>> parseShard(const std::string& text) {
+  int i = -1, n = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 0 || i >= n) {
+    return Error{"--shard '" + text + "': expected I/N with 0 <= I < N (e.g. 0/4 ... 3/4)"};
+  }
+  return std::pair{i, n};
+}
+
+struct Tally {
+  int runs = 0, met = 0, reached = 0, collisions = 0, timeouts = 0, stuck = 0;
+  double time_sum = 0.0;  // over reached runs
+  int scored = 0;
+  double score_sum = 0.0, score22_sum = 0.0;
+  double sim_s = 0.0, wall_s = 0.0;
+
+  void add(const RunReport& r) {
+    ++runs;
+    met += r.metExpectation() ? 1 : 0;
+    collisions += r.collided ? 1 : 0;
+    timeouts += r.outcome == RunOutcome::kTimeout ? 1 : 0;
+    stuck += r.outcome == RunOutcome::kStuck ? 1 : 0;
+    if (r.outcome == RunOutcome::kReached) {
+      ++reached;
+      time_sum += r.time_s;
+    }
+    if (r.reference_path_length_m) {
+      ++scored;
+      score_sum += *r.barnScore(2.0);
+      score22_sum += *r.barnScore(4.0);
+    }
+    sim_s += r.time_s;
+    wall_s += r.wall_time_s;
+  }
+};
+
+std::string label(const ParamSet& set) {
+  if (set.empty()) return "(as given)";
+  std::string s;
+  for (const auto& v : set) s += (s.empty() ? "" : " ") + v;
+  return s;
+}
+
+void progressBar(int done, int total, int failed, double elapsed_s) {
+  constexpr int kWidth = 30;
+  const int filled = total > 0 ? done * kWidth / total : kWidth;
+  std::string bar(static_cast<size_t>(filled), '#');
+  bar.resize(kWidth, '.');
+  const double eta = done > 0 ? elapsed_s * (total - done) / done : 0.0;
+  std::fprintf(stderr, "\r[%s] %d/%d  not as expected: %d  elapsed %.0f s  left ~%.0f s ",
+               bar.c_str(), done, total, failed, elapsed_s, eta);
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+CLI::App* addBatchCommand(CLI::App& app, BatchOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Drive many scenarios in parallel (and sweep parameters) and summarise");
+  cmd->add_option("scenarios", o.scenarios, "Scenario files (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-j,--jobs", o.jobs, "Runs at once (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--shard", o.shard,
+                  "Run only share I of N (0 <= I < N), for splitting a batch across machines: "
+                  "run i goes to shard i mod N");
+  addParamOptions(*cmd, o.params);
+  cmd->add_option("--report", o.report, "Write one JSON report line per run as it finishes");
+  cmd->add_option("--path-lengths", o.path_lengths,
+                  "Reference path lengths for the BARN score (default: path_lengths.txt beside "
+                  "each barn_NNN scenario)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-progress", o.no_progress, "No progress bar, even on a terminal");
+  cmd->add_flag("-q,--quiet", o.quiet, "Print only the summary table");
+  cmd->footer(
+      "A --set with several values (--set l_sec=0.03,0.05,0.08) sweeps them; several such "
+      "--set sweep all combinations, with one summary row per parameter set.\n"
+      "Exit status: 0 when every run met its scenario's expectation, 1 when one did not, 2 for "
+      "bad input (nothing is run then).\n"
+      "Examples:\n"
+      "  colav-sim batch resources/scenarios/*.yaml --report runs.jsonl\n"
+      "  colav-sim batch ../shared/benchmarks/barn/*.yaml --set l_sec=0.03,0.05 --jobs 2\n"
+      "  colav-sim batch barn/*.yaml --shard $SLURM_ARRAY_TASK_ID/8 --report part.jsonl");
+  return cmd;
+}
+
+int runBatchCommand(const BatchOptions& o) {
+  const auto fail = [](const std::string& msg) {
+    std::fprintf(stderr, "colav-sim batch: %s\n", msg.c_str());
+    return 2;
+  };
+  // The parameter sets: fixed --set values apply to all, lists sweep.
+  std::vector<std::vector<std::string>> axes;
+  for (const auto& s : o.params.sets) {
+    auto values = sweepValues(s);
+    if (!values) return fail(values.error().message);
+    axes.push_back(std::move(values.value()));
+  }
+  const std::vector<ParamSet> sets = combinations(axes);
+  std::pair<int, int> shard{0, 1};
+  if (!o.shard.empty()) {
+    auto parsed = parseShard(o.shard);
+    if (!parsed) return fail(parsed.error().message);
+    shard = parsed.value();
+  }
+
+  // Read and check everything before running anything: a bad file stops the batch at once.
+  struct Job {
+    size_t set = 0;
+    RunSetup setup;
+  };
+  std::vector<Job> jobs;
+  std::vector<std::string> problems;
+  int index = 0;
+  for (size_t s = 0; s < sets.size(); ++s) {
+    ParamOptions po{o.params.file, sets[s]};
+    for (const auto& file : o.scenarios) {
+      const int i = index++;
+      if (i % shard.second != shard.first) continue;
+      auto setup = loadRunSetup(file, po, o.path_lengths);
+      if (!setup) {
+        problems.push_back(setup.error().message);
+        continue;
+      }
+      jobs.push_back({s, std::move(setup.value())});
+    }
+  }
+  if (!problems.empty()) {
+    for (const auto& p : problems) std::fprintf(stderr, "colav-sim batch: %s\n", p.c_str());
+    return fail(std::to_string(problems.size()) + " bad input(s); nothing was run");
+  }
+  std::ofstream report;
+  if (!o.report.empty()) {
+    report.open(o.report);
+    if (!report) return fail("cannot write the report " + o.report.string());
+  }
+
+  const int threads =
+      std::max(1, std::min<int>(static_cast<int>(jobs.size()),
+                                o.jobs > 0 ? o.jobs
+                                           : static_cast<int>(std::thread::hardware_concurrency())));
+  const bool progress = !o.no_progress && !o.quiet && isatty(fileno(stderr)) != 0;
+  std::vector<RunReport> reports(jobs.size());
+  std::atomic<size_t> next{0};
+  std::mutex out_mutex;
+  int done = 0, failed = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const auto worker = [&] {
+    for (size_t j = next++; j < jobs.size(); j = next++) {
+      RunReport r = runScenario(jobs[j].setup.scenario, jobs[j].setup.params);
+      r.swept = sets[jobs[j].set];
+      const std::string json = toJson(r);
+      std::lock_guard lock(out_mutex);
+      ++done;
+      failed += r.metExpectation() ? 0 : 1;
+      if (report.is_open()) report << json << std::endl;  // each line lands as it finishes
+      if (progress) {
+        std::fputs("\r\033[K", stderr);
+      }
+      if (!o.quiet && (!progress || !r.metExpectation())) {
+        std::fprintf(progress ? stderr : stdout, "%s%s\n", summaryLine(r).c_str(),
+                     r.swept.empty() ? "" : ("  [" + label(r.swept) + "]").c_str());
+      }
+      if (progress) {
+        progressBar(done, static_cast<int>(jobs.size()), failed,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
+      reports[j] = std::move(r);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (progress) std::fputs("\r\033[K", stderr);
+
+  // The summary: one row per parameter set.
+  std::vector<Tally> tallies(sets.size());
+  for (size_t j = 0; j < jobs.size(); ++j) tallies[jobs[j].set].add(reports[j]);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("\n%-28s %5s %8s %6s %6s %6s %6s %8s %7s %7s %8s\n", "parameters", "runs", "success",
+              "met", "coll.", "t/out", "stuck", "mean t", "BARN", "BARN22", "x real");
+  for (size_t s = 0; s < sets.size(); ++s) {
+    const Tally& t = tallies[s];
+    if (t.runs == 0) continue;
+    char barn[16] = "-", barn22[16] = "-";
+    if (t.scored > 0) {
+      std::snprintf(barn, sizeof barn, "%.4f", t.score_sum / t.scored);
+      std::snprintf(barn22, sizeof barn22, "%.4f", t.score22_sum / t.scored);
+    }
+    std::printf("%-28s %5d %7.1f%% %6d %6d %6d %6d %7.2fs %7s %7s %7.0fx\n", label(sets[s]).c_str(),
+                t.runs, 100.0 * t.reached / t.runs, t.met, t.collisions, t.timeouts, t.stuck,
+                t.reached > 0 ? t.time_sum / t.reached : 0.0, barn, barn22,
+                t.wall_s > 0 ? t.sim_s / t.wall_s : 0.0);
+  }
+  std::printf("%d runs in %.1f s on %d thread(s)%s\n", done, wall, threads,
+              shard.second > 1 ? (", shard " + o.shard).c_str() : "");
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace colav::sim

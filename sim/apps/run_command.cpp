@@ -1,0 +1,88 @@
+#include "run_command.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "colav/sim/report.hpp"
+#include "colav/sim/runner.hpp"
+#include "colav/sim/scenario.hpp"
+#include "scenario_setup.hpp"
+
+namespace colav::sim {
+
+CLI::App* addRunCommand(CLI::App& app, RunOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Drive one scenario in the simulator, as fast as the machine allows, and report");
+  cmd->add_option("scenario", o.scenario, "Scenario file (YAML, see SCENARIO.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  addParamOptions(*cmd, o.params);
+  cmd->add_option("--report", o.report, "Write the run report (JSON) here; - for stdout");
+  cmd->add_option("--trace", o.trace,
+                  "Write the true pose and velocity at every simulation step (CSV: "
+                  "t,x,y,yaw,v,omega)");
+  cmd->add_option("--path-lengths", o.path_lengths,
+                  "Reference path lengths for the BARN score (default: path_lengths.txt beside "
+                  "a barn_NNN scenario)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("-q,--quiet", o.quiet, "Print nothing but errors");
+  cmd->add_flag("-v,--verbose", o.verbose,
+                "Print every cycle: pose, command, outcome, path and what the searches did");
+  cmd->footer(
+      "Parameters: the defaults, then the scenario's robot and params:, then --params, then each "
+      "--set.\n"
+      "Exit status: 0 when the drive met the scenario's expectation (reached without a "
+      "collision, or the expected stuck), 1 when not, 2 for bad input.\n"
+      "Example: colav-sim run resources/scenarios/doorway.yaml --set l_sec=0.08 --report r.json "
+      "--trace t.csv");
+  return cmd;
+}
+
+int runRunCommand(const RunOptions& o) {
+  auto setup = loadRunSetup(o.scenario, o.params, o.path_lengths);
+  if (!setup) {
+    std::fprintf(stderr, "colav-sim run: %s\n", setup.error().message.c_str());
+    return 2;
+  }
+  std::ofstream trace;
+  RunHooks hooks;
+  if (!o.trace.empty()) {
+    trace.open(o.trace);
+    if (!trace) {
+      std::fprintf(stderr, "colav-sim run: cannot write the trace %s\n", o.trace.c_str());
+      return 2;
+    }
+    trace << traceHeader() << '\n';
+    hooks.on_step = [&trace](const SimState& s) { trace << traceRow(s) << '\n'; };
+  }
+  if (o.verbose) {
+    printCycleHeader();
+    hooks.on_cycle = [](const SensorFrame& f, const core::StepResult& r) { printCycle(f, r, true); };
+  }
+  std::ofstream report_file;
+  if (!o.report.empty() && o.report != "-") {
+    report_file.open(o.report);
+    if (!report_file) {
+      std::fprintf(stderr, "colav-sim run: cannot write the report %s\n", o.report.c_str());
+      return 2;
+    }
+  }
+
+  const RunReport report = runScenario(setup->scenario, setup->params, hooks);
+  if (report.outcome == RunOutcome::kError) {
+    std::fprintf(stderr, "colav-sim run: %s: %s\n", o.scenario.c_str(), report.message.c_str());
+    return 2;
+  }
+  const std::string json = toJson(report);
+  if (report_file.is_open()) report_file << json << '\n';
+  if (o.report == "-") std::cout << json << '\n';
+  if (trace.is_open()) trace.flush();
+  if (!o.quiet && o.report != "-") std::cout << summaryLine(report) << '\n';
+  return report.metExpectation() ? 0 : 1;
+}
+
+}  // namespace colav::sim

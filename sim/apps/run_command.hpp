@@ -1,0 +1,30 @@
+#pragma once
+
+#include <filesystem>
+
+#include "params_options.hpp"
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace colav::sim {
+
+/// What `colav-sim run` was asked to do.
+struct RunOptions {
+  std::filesystem::path scenario;
+  ParamOptions params;
+  std::filesystem::path report;  ///< JSON report; "-" for standard output
+  std::filesystem::path trace;   ///< CSV, one row per simulation step
+  std::filesystem::path path_lengths;  ///< reference path lengths (BARN's path_lengths.txt)
+  bool quiet = false;
+  bool verbose = false;
+};
+
+/// Adds the `run` subcommand: drives one scenario in the simulator and reports.
+CLI::App* addRunCommand(CLI::App& app, RunOptions& options);
+
+/// 0 when the drive met the scenario's expectation, 1 when not, 2 for bad input.
+int runRunCommand(const RunOptions& options);
+
+}  // namespace colav::sim

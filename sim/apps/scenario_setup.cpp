@@ -1,0 +1,87 @@
+#include "scenario_setup.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <regex>
+
+#include "colav/sim/report.hpp"
+
+namespace colav::sim {
+
+Result<RunSetup> loadRunSetup(const std::filesystem::path& scenario_file,
+                              const ParamOptions& param_options,
+                              const std::filesystem::path& path_lengths) {
+  auto scenario = loadScenario(scenario_file);
+  if (!scenario) return scenario.error();
+  RunSetup setup{std::move(scenario.value()), {}};
+  auto params = resolveParams(param_options, setup.scenario.params);
+  if (!params) return params.error();
+  if (Status st = checkParamsAgainstRobot(params.value(), setup.scenario.robot); !st) {
+    return Error{scenario_file.string() + ": " + st.error().message};
+  }
+  setup.params = std::move(params.value());
+  if (!setup.scenario.reference_path_length_m) {
+    if (!path_lengths.empty()) {
+      auto lengths = readPathLengths(path_lengths);
+      if (!lengths) return lengths.error();
+      static const std::regex kIndex(R"(\D*0*(\d+))");
+      std::smatch m;
+      const std::string stem = scenario_file.stem().string();
+      if (std::regex_match(stem, m, kIndex)) {
+        const auto it = lengths.value().find(std::stoi(m[1].str()));
+        if (it != lengths.value().end()) setup.scenario.reference_path_length_m = it->second;
+      }
+    } else {
+      setup.scenario.reference_path_length_m = referenceBesideFile(scenario_file);
+    }
+  }
+  return setup;
+}
+
+void printCycleHeader() {
+  std::printf("%6s %22s %6s %6s %15s %6s %5s %8s  %s\n", "t [s]", "pose x y theta", "v", "omega",
+              "outcome", "path", "reuse", "cycle us", "grid/search/smooth/command us");
+}
+
+void printCycle(const SensorFrame& frame, const core::StepResult& r, bool verbose) {
+  const core::Diagnostics& d = r.diagnostics;
+  const core::StageTimes& st = d.times;
+  std::printf("%6.1f %7.2f %6.2f %7.2f %6.2f %6.2f %15s %5.1fm %5s %8.0f  %.0f/%.0f/%.0f/%.0f\n",
+              frame.stamp_s, frame.pose.x, frame.pose.y, frame.pose.theta, r.command.v,
+              r.command.omega, std::string(core::toString(r.outcome)).c_str(),
+              core::pathLength(d.smoothed_path), d.path_reused ? "yes" : "no", st.total_us,
+              st.grid_us, st.search_us, st.smooth_us, st.command_us);
+  if (!verbose) return;
+  std::printf("       A* %d cells, rotation %d and translation %d nodes; target (%.2f, %.2f)%s%s, "
+              "planned (%.2f, %.2f)%s, obstacle ahead %.2f m%s%s\n",
+              d.astar_expansions, d.rotation_expansions, d.translation_expansions,
+              d.local_target.x(), d.local_target.y(), d.target_in_grid ? " in grid" : "",
+              d.target_relocated ? " relocated" : "", d.planned.v, d.planned.omega,
+              d.command_replaced ? " replaced" : "", d.triangle.hit_distance,
+              r.message.empty() ? "" : ": ", r.message.c_str());
+}
+
+std::string summaryLine(const RunReport& r) {
+  char buf[512];
+  const double rtf = r.wall_time_s > 0 ? r.time_s / r.wall_time_s : 0.0;
+  std::string clearance = std::isfinite(r.min_clearance_m)
+                              ? std::to_string(r.min_clearance_m).substr(0, 5) + " m"
+                              : "none near";
+  std::snprintf(buf, sizeof buf,
+                "%s: %s at %.2f s (%s), %.2f m driven, min clearance %s, %d cycles "
+                "(p50 %.0f us, max %.0f us), %d replans, %d escapes, %.0fx real time",
+                r.scenario.c_str(), std::string(toString(r.outcome)).c_str(), r.time_s,
+                r.metExpectation() ? "as expected" : "NOT as expected", r.path_length_m,
+                clearance.c_str(), r.cycles, r.cycle_us.p50, r.cycle_us.max, r.replans, r.escapes,
+                rtf);
+  std::string line = buf;
+  if (r.reference_path_length_m) {
+    std::snprintf(buf, sizeof buf, ", BARN score %.3f (2022 scale %.3f)", *r.barnScore(2.0),
+                  *r.barnScore(4.0));
+    line += buf;
+  }
+  if (!r.message.empty() && r.outcome != RunOutcome::kReached) line += " — " + r.message;
+  return line;
+}
+
+}  // namespace colav::sim

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "colav/core/params.hpp"
+#include "colav/core/planner.hpp"
+#include "colav/sim/robot_backend.hpp"
+#include "colav/sim/scenario.hpp"
+#include "colav/sim/simulated_robot.hpp"
+
+namespace colav::sim {
+
+/// How a drive ended (the `outcome` of SCENARIO.md's report).
+enum class RunOutcome { kReached, kCollision, kTimeout, kStuck, kError };
+[[nodiscard]] std::string_view toString(RunOutcome outcome);
+
+/// Percentiles of the planner's wall-clock time per cycle, in microseconds.
+struct CycleTimes {
+  double p50 = 0, p95 = 0, p99 = 0, max = 0;
+};
+
+/// The report of one drive: the fields of SCENARIO.md's run report, and a few more.
+struct RunReport {
+  std::string scenario;
+  std::string file;
+  RunOutcome outcome = RunOutcome::kError;
+  Expectation expected = Expectation::kReached;
+  bool reached_goal = false;
+  bool collided = false;
+  double time_s = 0.0;
+  double path_length_m = 0.0;
+  double min_clearance_m = 0.0;  ///< +inf when no obstacle was ever near
+  int cycles = 0;
+  CycleTimes cycle_us;
+  int replans = 0;  ///< cycles with a fresh A* search (the previous path not reused)
+  int escapes = 0;  ///< times the planner started escaping
+  std::string message;  ///< what ended the drive, or what was wrong
+  std::uint64_t seed = 0;
+  double wall_time_s = 0.0;
+  std::optional<double> reference_path_length_m;
+  /// The parameters a batch sweep set for this run, as name=value texts.
+  std::vector<std::string> swept;
+
+  /// Whether the drive met the scenario's expectation: reached without a collision, or the
+  /// expected stuck without one.
+  [[nodiscard]] bool metExpectation() const;
+  /// The BARN score `success * t_opt / clip(t, k t_opt, 8 t_opt)`, t_opt = reference / 2 m/s
+  /// (k = 2 since 2024, k = 4 in 2022); empty without a reference length.
+  [[nodiscard]] std::optional<double> barnScore(double k) const;
+};
+
+/// Callbacks into a drive, for traces, views and recordings.
+struct RunHooks {
+  std::function<void(const SimState&)> on_step;  ///< after every simulation step (and t = 0)
+  std::function<void(const SensorFrame&, const core::StepResult&)> on_cycle;
+};
+
+/// Drives `scenario` in the simulator with `params` (usually scenario.params plus overrides),
+/// as fast as the machine allows, and reports how it went. Never throws.
+[[nodiscard]] RunReport runScenario(const Scenario& scenario, const core::Params& params,
+                                    const RunHooks& hooks = {});
+
+}  // namespace colav::sim

@@ -1,0 +1,66 @@
+#include "colav/sim/simulated_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace colav::sim {
+namespace {
+
+// Obstacles nearer than this are measured at every step; beyond it only the smallest
+// clearance so far is kept exact.
+constexpr double kClearanceReachM = 2.0;
+
+}  // namespace
+
+SimulatedRobot::SimulatedRobot(const Scenario& scenario, double step_s)
+    : world_(scenario.obstacles),
+      model_(scenario.robot),
+      laser_(scenario.laser, scenario.seed),
+      footprint_{0.5 * scenario.robot.length_m, 0.5 * scenario.robot.width_m, 0.0},
+      step_s_(step_s),
+      scan_period_s_(1.0 / scenario.laser.rate_hz),
+      min_clearance_(std::numeric_limits<double>::infinity()) {
+  state_.pose = model_.pose();
+  measure();
+}
+
+void SimulatedRobot::measure() {
+  // Exact up to the larger of the reach and the smallest clearance so far, so the minimum over
+  // the drive is exact while each step's query stays small.
+  const double within = std::isfinite(min_clearance_) ? std::max(kClearanceReachM, min_clearance_)
+                                                      : 1e6;
+  const double d = world_.clearance(footprint_, state_.pose, within);
+  state_.clearance_m = d;
+  state_.collided = d <= 0.0;
+  min_clearance_ = std::min(min_clearance_, d);
+  collided_ = collided_ || state_.collided;
+}
+
+bool SimulatedRobot::nextFrame(SensorFrame& frame) {
+  if (ended_) return false;
+  // Step (on integer counts, so no time drifts) until the clock reaches the next scan.
+  const double scan_t = static_cast<double>(scans_) * scan_period_s_;
+  while (static_cast<double>(step_) * step_s_ < scan_t - 1e-9) {
+    model_.step(step_s_);
+    ++step_;
+    world_.setTime(static_cast<double>(step_) * step_s_);
+    state_.t_s = static_cast<double>(step_) * step_s_;
+    state_.pose = model_.pose();
+    state_.velocity = model_.velocity();
+    state_.command = model_.command();
+    measure();
+    if (observer_ && !observer_(state_)) {
+      ended_ = true;
+      return false;
+    }
+  }
+  ++scans_;
+  frame.stamp_s = state_.t_s;
+  frame.pose = state_.pose;
+  frame.velocity = state_.velocity;
+  laser_.scan(world_, state_.pose, frame.scan);
+  return true;
+}
+
+}  // namespace colav::sim

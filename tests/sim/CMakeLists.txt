@@ -1,0 +1,15 @@
+# colav_sim_tests: the world, the robot, scenario files, the runner, and colav-sim end to end.
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(colav_sim_tests
+  world_test.cpp
+  robot_test.cpp
+  runner_test.cpp
+  scenario_test.cpp
+  cli_test.cpp
+)
+target_link_libraries(colav_sim_tests PRIVATE colav_sim colav_io colav_test_fixtures
+                      nlohmann_json::nlohmann_json GTest::gtest_main colav_warnings)
+target_compile_definitions(colav_sim_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>")
+add_dependencies(colav_sim_tests colav-sim)
+gtest_discover_tests(colav_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 600)

@@ -1,0 +1,238 @@
+// colav-sim run and batch, end to end: exit codes, reports, traces, sweeps, shards, the
+// scenario suite and the BARN fields.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fixtures/run_program.hpp"
+#include "fixtures/shared_data.hpp"
+
+namespace colav::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using test::shellQuoted;
+
+test::ProgramRun sim(const std::string& args, bool stderr_too = true) {
+  return test::runProgram(COLAV_SIM_EXE, args, stderr_too);
+}
+
+fs::path tempDir() {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("colav_cli_" + std::string(::testing::UnitTest::GetInstance()
+                                                       ->current_test_info()
+                                                       ->name()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<nlohmann::json> readLines(const fs::path& file) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  }
+  return out;
+}
+
+std::string files(const std::vector<fs::path>& paths) {
+  std::string s;
+  for (const auto& p : paths) s += shellQuoted(p.string()) + " ";
+  return s;
+}
+
+std::vector<fs::path> yamlIn(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".yaml") out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const fs::path kSuite = fs::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
+
+fs::path writeFile(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+constexpr const char* kShortDrive = R"(version: 1
+name: short
+duration_s: 10
+robot: {start: {x: 0, y: 0, yaw: 0}}
+goal: {x: 2.0, y: 0.5, tolerance: 0.2}
+)";
+
+TEST(ColavSimRun, WritesTheReportAndATraceOfEveryStep) {
+  const fs::path dir = tempDir();
+  const fs::path scen = writeFile(dir / "short.yaml", kShortDrive);
+  const auto run = sim("run " + shellQuoted(scen.string()) + " --report " +
+                       shellQuoted((dir / "r.json").string()) + " --trace " +
+                       shellQuoted((dir / "t.csv").string()));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const auto lines = readLines(dir / "r.json");
+  ASSERT_EQ(lines.size(), 1u);
+  const auto& r = lines[0];
+  for (const char* key : {"scenario", "outcome", "reached_goal", "collided", "time_s",
+                          "path_length_m", "min_clearance_m", "cycles", "cycle_us", "replans",
+                          "escapes"}) {
+    EXPECT_TRUE(r.contains(key)) << key;
+  }
+  EXPECT_EQ(r["scenario"], "short");
+  EXPECT_EQ(r["outcome"], "reached");
+  for (const char* key : {"p50", "p95", "p99", "max"}) EXPECT_TRUE(r["cycle_us"].contains(key));
+
+  // The trace: a header, then t,x,y,yaw,v,omega every 10 ms from 0 to the end of the drive.
+  std::ifstream trace(dir / "t.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(trace, line));
+  EXPECT_EQ(line, "t,x,y,yaw,v,omega");
+  int rows = 0;
+  double t = -1, x = 0, y = 0;
+  while (std::getline(trace, line)) {
+    std::istringstream ls(line);
+    std::vector<double> v;
+    std::string cell;
+    while (std::getline(ls, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 6u) << line;
+    EXPECT_NEAR(v[0], rows * 0.01, 1e-9);
+    t = v[0];
+    x = v[1];
+    y = v[2];
+    ++rows;
+  }
+  EXPECT_NEAR(t, r["time_s"].get<double>(), 1e-9);
+  EXPECT_LE(std::hypot(x - 2.0, y - 0.5), 0.2);  // it ended inside the goal's tolerance
+}
+
+TEST(ColavSimRun, ExitCodesSayMetNotMetAndBadInput) {
+  const fs::path dir = tempDir();
+  std::string text = kShortDrive;
+  text.replace(text.find("duration_s: 10"), 14, "duration_s: 0.5");
+  const fs::path too_short = writeFile(dir / "too_short.yaml", text);
+  const auto timeout = sim("run " + shellQuoted(too_short.string()));
+  EXPECT_EQ(timeout.exit_code, 1) << timeout.out;
+  EXPECT_NE(timeout.out.find("timeout"), std::string::npos) << timeout.out;
+
+  const fs::path bad = writeFile(dir / "bad.yaml", "version: 1\nrobot: {start: {x: 0, y: 0}}\n"
+                                                   "goal: {x: 1, y: 0}\nlaser: {beams: many}\n");
+  const auto malformed = sim("run " + shellQuoted(bad.string()));
+  EXPECT_EQ(malformed.exit_code, 2);
+  EXPECT_NE(malformed.out.find("bad.yaml:4"), std::string::npos) << malformed.out;
+  EXPECT_NE(malformed.out.find("laser.beams"), std::string::npos) << malformed.out;
+
+  const fs::path good = writeFile(dir / "short.yaml", kShortDrive);
+  const auto unknown = sim("run " + shellQuoted(good.string()) + " --set l_secc=0.1");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.out.find("l_secc"), std::string::npos) << unknown.out;
+  const auto faster = sim("run " + shellQuoted(good.string()) + " --set max_v=3");
+  EXPECT_EQ(faster.exit_code, 2);
+  EXPECT_NE(faster.out.find("max_v"), std::string::npos) << faster.out;
+}
+
+TEST(ColavSimBatch, EveryScenarioOfTheSuiteMeetsItsExpectationWithoutACollision) {
+  const fs::path dir = tempDir();
+  const auto scenarios = yamlIn(kSuite);
+  ASSERT_GE(scenarios.size(), 15u);
+  const auto run = sim("batch " + files(scenarios) + " --jobs 2 --report " +
+                       shellQuoted((dir / "suite.jsonl").string()));
+  EXPECT_EQ(run.exit_code, 0) << run.out;
+  const auto lines = readLines(dir / "suite.jsonl");
+  ASSERT_EQ(lines.size(), scenarios.size());
+  std::set<std::string> names;
+  for (const auto& r : lines) {
+    names.insert(r["scenario"].get<std::string>());
+    EXPECT_TRUE(r["met_expectation"].get<bool>()) << r.dump();
+    EXPECT_FALSE(r["collided"].get<bool>()) << r.dump();
+  }
+  EXPECT_EQ(names.size(), scenarios.size());  // every file names a scenario of its own
+}
+
+TEST(ColavSimBatch, SweepsGiveOneRowPerParameterSetAndShardsSplitTheRuns) {
+  const fs::path dir = tempDir();
+  const std::vector<fs::path> two = {kSuite / "empty_room.yaml", kSuite / "doorway.yaml"};
+  const auto swept = sim("batch " + files(two) + " --set l_sec=0.04,0.06 --set k_v=0.5 --report " +
+                         shellQuoted((dir / "sweep.jsonl").string()));
+  EXPECT_EQ(swept.exit_code, 0) << swept.out;
+  EXPECT_NE(swept.out.find("l_sec=0.04 k_v=0.5"), std::string::npos) << swept.out;
+  EXPECT_NE(swept.out.find("l_sec=0.06 k_v=0.5"), std::string::npos) << swept.out;
+  const auto lines = readLines(dir / "sweep.jsonl");
+  ASSERT_EQ(lines.size(), 4u);
+  std::multiset<std::string> sets;
+  for (const auto& r : lines) sets.insert(r["params"][0].get<std::string>());
+  EXPECT_EQ(sets.count("l_sec=0.04"), 2u);
+  EXPECT_EQ(sets.count("l_sec=0.06"), 2u);
+
+  // Two shards together run each of the four runs once; results do not depend on --jobs.
+  std::multiset<std::string> runs;
+  for (const char* shard : {"0/2", "1/2"}) {
+    const fs::path out = dir / ("shard" + std::string(1, shard[0]) + ".jsonl");
+    const auto r = sim("batch " + files(two) + " --set l_sec=0.04,0.06 --jobs 1 --shard " +
+                       shard + " --report " + shellQuoted(out.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    for (const auto& l : readLines(out)) {
+      runs.insert(l["scenario"].get<std::string>() + " " + l["params"][0].get<std::string>() +
+                  " " + std::to_string(l["time_s"].get<double>()));
+    }
+  }
+  std::multiset<std::string> all;
+  for (const auto& l : lines) {
+    all.insert(l["scenario"].get<std::string>() + " " + l["params"][0].get<std::string>() + " " +
+               std::to_string(l["time_s"].get<double>()));
+  }
+  EXPECT_EQ(runs, all);
+  EXPECT_EQ(sim("batch " + files(two) + " --shard 2/2").exit_code, 2);
+}
+
+TEST(ColavSimBatch, ABadFileStopsTheBatchBeforeAnythingRuns) {
+  const fs::path dir = tempDir();
+  const fs::path bad = writeFile(dir / "broken.yaml", "version: 1\ngoal: {x: 1, y: 0}\n");
+  const auto run = sim("batch " + shellQuoted((kSuite / "empty_room.yaml").string()) + " " +
+                       shellQuoted(bad.string()) + " --report " +
+                       shellQuoted((dir / "r.jsonl").string()));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("broken.yaml"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("robot"), std::string::npos) << run.out;  // what is missing
+  EXPECT_TRUE(readLines(dir / "r.jsonl").empty());
+}
+
+TEST(ColavSimBarn, FiftyFieldsAtLeastNinetyPercentAndNoCollision) {
+  COLAV_REQUIRE_SHARED_DATA(bench);
+  const fs::path dir = tempDir();
+  const auto fields = yamlIn(bench / "barn");
+  ASSERT_EQ(fields.size(), 50u);
+  const fs::path params = fs::path(COLAV_SOURCE_DIR) / "resources" / "params" / "barn.yaml";
+  const auto run = sim("batch " + files(fields) + " --jobs 2 --params " +
+                       shellQuoted(params.string()) + " --report " +
+                       shellQuoted((dir / "barn.jsonl").string()));
+  const auto lines = readLines(dir / "barn.jsonl");
+  ASSERT_EQ(lines.size(), 50u) << run.out;
+  int reached = 0, collisions = 0;
+  double score = 0, score22 = 0;
+  for (const auto& r : lines) {
+    reached += r["outcome"] == "reached" ? 1 : 0;
+    collisions += r["collided"].get<bool>() ? 1 : 0;
+    ASSERT_TRUE(r.contains("barn_score")) << r.dump();  // path_lengths.txt was found
+    score += r["barn_score"].get<double>();
+    score22 += r["barn_score_2022"].get<double>();
+  }
+  RecordProperty("success", reached);
+  RecordProperty("barn_score", std::to_string(score / 50));
+  RecordProperty("barn_score_2022", std::to_string(score22 / 50));
+  std::printf("BARN: %d/50 reached, %d collisions, score %.4f (2022 scale %.4f)\n", reached,
+              collisions, score / 50, score22 / 50);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_GE(reached, 45) << run.out;
+}
+
+}  // namespace
+}  // namespace colav::sim

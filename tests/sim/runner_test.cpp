@@ -1,0 +1,126 @@
+// Closed-loop drives in the simulator: outcomes, expectations, reports and determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "colav/sim/report.hpp"
+#include "colav/sim/runner.hpp"
+
+namespace colav::sim {
+namespace {
+
+Shape box(double x, double y, double hx, double hy) {
+  Shape s;
+  s.kind = Shape::Kind::kBox;
+  s.center = {x, y};
+  s.half = {hx, hy};
+  return s;
+}
+
+Obstacle obstacle(const Shape& s) {
+  Obstacle o;
+  o.shapes = {s};
+  o.anchor = s.center;
+  return o;
+}
+
+Scenario open(double goal_x, double goal_y) {
+  Scenario s;
+  s.name = "open";
+  s.duration_s = 30;
+  s.robot.start = {0, 0, 0};
+  s.goal.position = {goal_x, goal_y};
+  s.goal.tolerance_m = 0.2;
+  s.params.goal_tolerance_m = 0.2;
+  return s;
+}
+
+TEST(Runner, ReachesAGoalInTheOpenAndReportsTheDrive) {
+  const Scenario s = open(4.0, 0.0);
+  const RunReport r = runScenario(s, s.params);
+  EXPECT_EQ(r.outcome, RunOutcome::kReached) << r.message;
+  EXPECT_TRUE(r.reached_goal);
+  EXPECT_FALSE(r.collided);
+  EXPECT_TRUE(r.metExpectation());
+  EXPECT_GT(r.time_s, 3.8 / s.robot.max_v_mps);
+  EXPECT_LT(r.time_s, 8.0);
+  EXPECT_NEAR(r.path_length_m, 3.8, 0.3);
+  EXPECT_EQ(r.cycles, static_cast<int>(std::ceil(r.time_s * 10.0 - 1e-9)));
+  EXPECT_FALSE(std::isfinite(r.min_clearance_m));  // nothing anywhere
+}
+
+TEST(Runner, DrivesAroundAWallWithoutTouchingIt) {
+  Scenario s = open(6.0, 0.0);
+  s.obstacles = {obstacle(box(3.0, 0.3, 0.1, 1.5))};
+  const RunReport r = runScenario(s, s.params);
+  EXPECT_EQ(r.outcome, RunOutcome::kReached) << r.message;
+  EXPECT_FALSE(r.collided);
+  EXPECT_GT(r.min_clearance_m, 0.0);
+  EXPECT_LT(r.min_clearance_m, 1.0);
+  EXPECT_GT(r.path_length_m, 6.0);
+}
+
+TEST(Runner, AGoalInsideAnObstacleEndsStuckAsExpected) {
+  Scenario s = open(4.0, 0.0);
+  s.obstacles = {obstacle(box(4.0, 0.0, 0.5, 0.5))};
+  s.goal.tolerance_m = 1.0;  // within reach of the box's side: still not "reached"
+  s.params.goal_tolerance_m = 1.0;
+  s.stuck_after_s = 4.0;
+  s.expect = Expectation::kStuck;
+  const RunReport r = runScenario(s, s.params);
+  EXPECT_EQ(r.outcome, RunOutcome::kStuck) << r.message;
+  EXPECT_FALSE(r.reached_goal);
+  EXPECT_FALSE(r.collided);
+  EXPECT_TRUE(r.metExpectation());
+}
+
+TEST(Runner, TimesOutAndRejectsParametersAboveTheRobot) {
+  Scenario s = open(40.0, 0.0);
+  s.duration_s = 2.0;
+  const RunReport t = runScenario(s, s.params);
+  EXPECT_EQ(t.outcome, RunOutcome::kTimeout);
+  EXPECT_NEAR(t.time_s, 2.0, 1e-9);
+  EXPECT_FALSE(t.metExpectation());
+
+  core::Params fast = s.params;
+  fast.max_v_mps = 3.0;  // the robot can do 2
+  const RunReport e = runScenario(s, fast);
+  EXPECT_EQ(e.outcome, RunOutcome::kError);
+  EXPECT_NE(e.message.find("max_v"), std::string::npos) << e.message;
+}
+
+TEST(Runner, SameScenarioSameDriveAndTheTraceHasEveryStep) {
+  Scenario s = open(6.0, 1.0);
+  s.obstacles = {obstacle(box(3.0, 0.5, 0.2, 0.8))};
+  s.laser.noise_std_m = 0.02;
+  std::vector<std::string> trace_a, trace_b;
+  const RunReport a = runScenario(s, s.params, {[&](const SimState& st) { trace_a.push_back(traceRow(st)); }, {}});
+  const RunReport b = runScenario(s, s.params, {[&](const SimState& st) { trace_b.push_back(traceRow(st)); }, {}});
+  EXPECT_EQ(a.outcome, RunOutcome::kReached);
+  EXPECT_EQ(trace_a, trace_b);
+  EXPECT_EQ(a.time_s, b.time_s);
+  EXPECT_EQ(a.path_length_m, b.path_length_m);
+  EXPECT_EQ(a.min_clearance_m, b.min_clearance_m);
+  // One row at t = 0 and one per 10 ms step to the end.
+  EXPECT_EQ(trace_a.size(), static_cast<size_t>(std::lround(a.time_s / 0.01)) + 1);
+  EXPECT_EQ(trace_a.front().substr(0, 2), "0,");
+  EXPECT_EQ(traceHeader(), "t,x,y,yaw,v,omega");
+}
+
+TEST(Runner, BarnScoresFollowTheBenchmarksFormula) {
+  RunReport r;
+  r.outcome = RunOutcome::kReached;
+  r.reference_path_length_m = 10.0;  // t_opt = 5 s
+  r.time_s = 12.0;
+  EXPECT_NEAR(*r.barnScore(2.0), 5.0 / 12.0, 1e-12);
+  EXPECT_NEAR(*r.barnScore(4.0), 5.0 / 20.0, 1e-12);  // clipped at 4 t_opt
+  r.time_s = 60.0;
+  EXPECT_NEAR(*r.barnScore(2.0), 5.0 / 40.0, 1e-12);  // clipped at 8 t_opt
+  r.collided = true;
+  EXPECT_EQ(*r.barnScore(2.0), 0.0);
+  r.reference_path_length_m.reset();
+  EXPECT_FALSE(r.barnScore(2.0).has_value());
+}
+
+}  // namespace
+}  // namespace colav::sim

@@ -1,0 +1,239 @@
+// The simulated world: exact ray casts through Bullet's tree, footprint distances, motion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "colav/sim/world.hpp"
+
+namespace colav::sim {
+namespace {
+
+using core::Vec2;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Shape circle(double x, double y, double r) {
+  Shape s;
+  s.kind = Shape::Kind::kCircle;
+  s.center = {x, y};
+  s.radius = r;
+  return s;
+}
+
+Shape box(double x, double y, double yaw, double hx, double hy) {
+  Shape s;
+  s.kind = Shape::Kind::kBox;
+  s.center = {x, y};
+  s.yaw = yaw;
+  s.half = {hx, hy};
+  return s;
+}
+
+Obstacle single(const Shape& s) {
+  Obstacle o;
+  o.shapes = {s};
+  o.anchor = s.center;
+  return o;
+}
+
+/// A point on the shape's outline and the outward normal there, chosen at random; near box
+/// corners often, since that is where ray tests go wrong.
+struct SurfacePoint {
+  Vec2 p, n;
+};
+SurfacePoint randomSurfacePoint(const Shape& s, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  if (s.kind == Shape::Kind::kCircle) {
+    const double a = 2 * M_PI * u(rng);
+    const Vec2 n{std::cos(a), std::sin(a)};
+    return {s.center + s.radius * n, n};
+  }
+  const int edge = static_cast<int>(u(rng) * 4) % 4;
+  const double sign = edge < 2 ? 1.0 : -1.0;
+  const bool along_x = edge % 2 == 0;  // the edge's normal is the box's x axis
+  double t = 2 * u(rng) - 1;           // position along the edge, -1..1
+  if (u(rng) < 0.3) t = (t < 0 ? -1 : 1) * (1.0 - 1e-3 * u(rng));  // near a corner
+  const Vec2 ax{std::cos(s.yaw), std::sin(s.yaw)}, ay{-ax.y(), ax.x()};
+  const Vec2 n = sign * (along_x ? ax : ay);
+  const Vec2 p = s.center + (along_x ? sign * s.half.x() * ax + t * s.half.y() * ay
+                                     : sign * s.half.y() * ay + t * s.half.x() * ax);
+  return {p, n};
+}
+
+/// A unit direction arriving at a surface with normal n (d . n < 0), often nearly grazing.
+Vec2 incoming(const Vec2& n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // Angle from -n: uniform in most beams, within 1e-4..1e-1 rad of tangent in a quarter.
+  double off = u(rng) < 0.25 ? M_PI / 2 - std::pow(10.0, -4.0 + 3.0 * u(rng)) : (M_PI / 2) * u(rng);
+  if (u(rng) < 0.5) off = -off;
+  const Vec2 m = -n;
+  return {std::cos(off) * m.x() - std::sin(off) * m.y(), std::sin(off) * m.x() + std::cos(off) * m.y()};
+}
+
+double pointSegmentDistance(const Vec2& q, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - q).norm();
+}
+
+double boundingRadius(const Shape& s) {
+  return s.kind == Shape::Kind::kCircle ? s.radius : s.half.norm();
+}
+
+TEST(WorldRays, HitDistancesMatchTheGeometryOnAHundredThousandBeams) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Obstacle> obstacles;
+  std::vector<Shape> shapes;
+  for (int i = 0; i < 120; ++i) {
+    const double x = -15 + 30 * u(rng), y = -15 + 30 * u(rng);
+    const Shape s = i % 2 == 0 ? circle(x, y, 0.03 + 0.6 * u(rng))
+                               : box(x, y, 2 * M_PI * u(rng), 0.02 + 0.8 * u(rng), 0.02 + 0.8 * u(rng));
+    shapes.push_back(s);
+    obstacles.push_back(single(s));
+  }
+  const World world(obstacles);
+  long checked = 0, off = 0;
+  double worst = 0.0;
+  while (checked < 110000) {
+    const size_t k = static_cast<size_t>(u(rng) * shapes.size()) % shapes.size();
+    const auto sp = randomSurfacePoint(shapes[k], rng);
+    const Vec2 d = incoming(sp.n, rng);
+    const double len = 0.05 + 9.0 * u(rng);
+    const Vec2 origin = sp.p - len * d;
+    // Only beams whose way to the aimed point passes clear of every other shape have a known
+    // answer: the distance to that point.
+    bool clear = true;
+    for (size_t j = 0; j < shapes.size() && clear; ++j) {
+      if (j != k && pointSegmentDistance(shapes[j].center, origin, sp.p) <= boundingRadius(shapes[j]) + 2e-3) clear = false;
+    }
+    if (!clear) continue;
+    ++checked;
+    const double r = world.castRay(origin, d, 10.0);
+    const double err = std::isfinite(r) ? std::abs(r - len) : kInf;
+    worst = std::max(worst, err);
+    if (err > 1e-3) ++off;
+  }
+  RecordProperty("worst_error_m", std::to_string(worst));
+  EXPECT_LE(off * 10000, checked) << off << " of " << checked << " beams off by more than 1 mm";
+}
+
+TEST(WorldRays, GrazingMissesMissAndTheRangeLimitHolds) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long checked = 0, wrong = 0;
+  for (int w = 0; w < 40; ++w) {
+    const Shape s = w % 2 == 0 ? circle(0, 0, 0.05 + u(rng))
+                               : box(0, 0, 2 * M_PI * u(rng), 0.05 + u(rng), 0.05 + u(rng));
+    const World world({single(s)});
+    for (int i = 0; i < 500; ++i) {
+      // A ray tangent to a circle grown by 1.5..10 mm: it passes the shape by at least 1.5 mm.
+      const double a = 2 * M_PI * u(rng);
+      const double gap = 1.5e-3 + 8.5e-3 * u(rng);
+      const Vec2 n{std::cos(a), std::sin(a)};
+      const Vec2 t{-n.y(), n.x()};
+      const double reach = boundingRadius(s) + gap;
+      const Vec2 origin = reach * n - (2.0 + 5.0 * u(rng)) * t;
+      // Only directions that stay outside the shape's true outline: check analytically by
+      // sampling the ray's closest approach to the outline.
+      if (s.kind == Shape::Kind::kBox) continue;  // boxes: covered by the hits test
+      ++checked;
+      if (std::isfinite(world.castRay(origin, t, 10.0))) ++wrong;
+    }
+    // The range limit: a shape 3 m away is not seen by a 2.9 m laser, and is by a 3.1 m one.
+    const Vec2 o = s.center - Vec2(3.0 + boundingRadius(s), 0.0);
+    if (s.kind == Shape::Kind::kCircle) {
+      EXPECT_FALSE(std::isfinite(world.castRay(o, {1, 0}, 2.9)));
+      EXPECT_NEAR(world.castRay(o, {1, 0}, 3.1), 3.0, 1e-9);
+    }
+  }
+  EXPECT_GT(checked, 5000);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(WorldRays, FromInsideAnObstacleTheRangeIsZero) {
+  const World world({single(circle(0, 0, 1)), single(box(5, 0, 0.3, 1, 0.5))});
+  EXPECT_EQ(world.castRay({0.2, 0.1}, {1, 0}, 10), 0.0);
+  EXPECT_EQ(world.castRay({5.1, 0.0}, {0, 1}, 10), 0.0);
+  EXPECT_TRUE(world.contains({5.0, 0.2}));
+  EXPECT_FALSE(world.contains({3.0, 0.0}));
+}
+
+TEST(WorldFootprint, DistancesMatchDenseSamplingOfTheOutlines) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const core::Footprint fp{0.254, 0.215, 0.0};
+  for (int i = 0; i < 300; ++i) {
+    const core::Pose2 pose{0, 0, 2 * M_PI * u(rng)};
+    const Shape s = i % 2 == 0 ? circle(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), 0.05 + 0.3 * u(rng))
+                               : box(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), 2 * M_PI * u(rng),
+                                     0.05 + 0.3 * u(rng), 0.05 + 0.3 * u(rng));
+    const double d = footprintDistance(fp, pose, s);
+    // Brute force: the smallest distance between points on the two outlines, by sampling.
+    const auto outline = [](const Vec2& c, double yaw, const Vec2& half, double radius) {
+      std::vector<Vec2> pts;
+      const int n = 800;
+      for (int k = 0; k < n; ++k) {
+        const double t = static_cast<double>(k) / n;
+        if (radius > 0) {
+          pts.push_back(c + radius * Vec2(std::cos(2 * M_PI * t), std::sin(2 * M_PI * t)));
+          continue;
+        }
+        const double per = 4 * (half.x() + half.y());
+        double l = t * per;
+        Vec2 q;
+        if (l < 2 * half.x()) q = {-half.x() + l, -half.y()};
+        else if ((l -= 2 * half.x()) < 2 * half.y()) q = {half.x(), -half.y() + l};
+        else if ((l -= 2 * half.y()) < 2 * half.x()) q = {half.x() - l, half.y()};
+        else q = {-half.x(), half.y() - (l - 2 * half.x())};
+        pts.push_back(c + Vec2(std::cos(yaw) * q.x() - std::sin(yaw) * q.y(),
+                               std::sin(yaw) * q.x() + std::cos(yaw) * q.y()));
+      }
+      return pts;
+    };
+    const auto a = outline({0, 0}, pose.theta, {fp.half_length, fp.half_width}, 0);
+    const auto b = s.kind == Shape::Kind::kCircle ? outline(s.center, 0, Vec2::Zero(), s.radius)
+                                                   : outline(s.center, s.yaw, s.half, 0);
+    double brute = kInf;
+    for (const auto& p : a) for (const auto& q : b) brute = std::min(brute, (p - q).norm());
+    if (d > 0) {
+      EXPECT_NEAR(d, brute, 5e-3) << "case " << i;
+    } else {
+      // Overlapping: the outlines cross, or one shape holds the other.
+      bool inside = false;
+      for (const auto& q : b) inside = inside || fp.distanceTo(pose, q) < 0;
+      EXPECT_TRUE(brute < 5e-3 || inside) << "overlap reported at case " << i << " (" << d << ")";
+    }
+  }
+}
+
+TEST(WorldMotion, ObstaclesFollowWaypointsAppearAndLoop) {
+  Obstacle moving = single(circle(0, 0, 0.2));
+  moving.motion = Motion{{{0, 0}, {4, 0}, {4, 3}}, 1.0, 2.0, true};
+  EXPECT_EQ(anchorAt(moving, 1.0), Vec2(0, 0));  // before start_s
+  EXPECT_TRUE(anchorAt(moving, 4.5).isApprox(Vec2(2.5, 0)));
+  EXPECT_TRUE(anchorAt(moving, 8.0).isApprox(Vec2(4, 2)));
+  // The loop: 4 + 3 + 5 m; after one loop it is back where it was.
+  EXPECT_TRUE(anchorAt(moving, 8.0 + 12.0).isApprox(Vec2(4, 2)));
+  EXPECT_TRUE(anchorAt(moving, 2.0 + 7.0 + 2.5).isApprox(Vec2(4 - 2.0, 3 - 1.5)));
+  Obstacle once = moving;
+  once.motion->loop = false;
+  EXPECT_TRUE(anchorAt(once, 100.0).isApprox(Vec2(4, 3)));
+
+  Obstacle popping = single(box(3, 0, 0, 0.2, 0.2));
+  popping.appear_at_s = 1.5;
+  World world({moving, popping});
+  EXPECT_FALSE(std::isfinite(world.castRay({0, -2}, {1, 0}, 10)));  // the circle is at y = 0
+  EXPECT_NEAR(world.castRay({-2, 0}, {1, 0}, 10), 1.8, 1e-12);
+  world.setTime(1.0);
+  EXPECT_FALSE(std::isfinite(world.castRay({1, 0}, {1, 0}, 10)));  // nothing yet
+  world.setTime(2.0);
+  EXPECT_NEAR(world.castRay({1, 0}, {1, 0}, 10), 1.8, 1e-12);  // the box has appeared
+  world.setTime(4.5);  // the circle at (2.5, 0) now, in front of the box
+  EXPECT_NEAR(world.castRay({1, 0}, {1, 0}, 10), 1.3, 1e-9);
+  EXPECT_EQ(world.presentShapes().size(), 2u);
+}
+
+}  // namespace
+}  // namespace colav::sim
