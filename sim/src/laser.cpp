@@ -33,6 +33,7 @@ void Laser::scan(const World& world, const core::Pose2& robot_pose, core::LaserS
   const double heading = robot_pose.theta + spec_.offset.theta;
   const double max_range = spec_.max_range_m;
   constexpr double kNoReturn = std::numeric_limits<double>::infinity();
+  int hint = -1;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     // Noise is drawn for every beam, blind or not, so that a blind sector does not shift the
     // noise of the others: the same seed gives the same noise on the same beam.
@@ -42,7 +43,7 @@ void Laser::scan(const World& world, const core::Pose2& robot_pose, core::LaserS
       continue;
     }
     const double a = heading + pattern_.angles[i];
-    const double r = world.castRay(origin, {std::cos(a), std::sin(a)}, max_range);
+    const double r = world.castRay(origin, {std::cos(a), std::sin(a)}, max_range, &hint);
     scan.ranges[i] = std::isfinite(r) ? std::clamp(r + n, 1e-3, max_range) : kNoReturn;
   }
 }

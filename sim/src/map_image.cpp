@@ -62,7 +62,10 @@ class PgmReader {
            std::isspace(static_cast<unsigned char>(data_[end])) == 0) {
       ++end;
     }
-    return "'" + data_.substr(pos_, end - pos_) + "'";
+    std::string quoted(1, '\'');  // built by append: GCC 12 warns wrongly on "'" + s + "'"
+    quoted.append(data_, pos_, end - pos_);
+    quoted += '\'';
+    return quoted;
   }
 
   size_t& pos() { return pos_; }

@@ -198,6 +198,9 @@ World::World(std::vector<Obstacle> obstacles) : impl_(std::make_unique<Impl>()) 
   }
   impl_->stack.resize(128);
   impl_->place(0.0);
+  // Built one insertion at a time the tree is lopsided; rebuilt top-down it is balanced, which
+  // halves the boxes a ray opens. Obstacles that move or appear later join it incrementally.
+  impl_->tree.optimizeTopDown();
 }
 
 World::~World() = default;
@@ -208,11 +211,24 @@ void World::setTime(double t_s) { impl_->place(t_s); }
 double World::time() const { return impl_->time; }
 const std::vector<Obstacle>& World::obstacles() const { return impl_->obstacles; }
 
-double World::castRay(const Vec2& origin, const Vec2& dir, double max_range) const {
+double World::castRay(const Vec2& origin, const Vec2& dir, double max_range, int* hint) const {
   const Impl& w = *impl_;
   if (w.tree.m_root == nullptr) return kInf;
-  // Bullet's tree traversal with a ray that shortens at every exact hit, so that boxes beyond
-  // the nearest hit are never opened (btDbvt::rayTest keeps the full length).
+  double best = max_range;
+  bool hit = false;
+  int best_item = -1;
+  // Neighbouring beams mostly hit the same shape: trying it first shortens the ray at once,
+  // and the traversal then opens only the boxes in front of that hit.
+  if (hint != nullptr && *hint >= 0 && static_cast<size_t>(*hint) < w.items.size() &&
+      w.items[static_cast<size_t>(*hint)].leaf != nullptr) {
+    const double t = rayShape(origin, dir, w.items[static_cast<size_t>(*hint)].placed);
+    if (t <= best) {
+      best = t;
+      hit = true;
+      best_item = *hint;
+    }
+  }
+  // Bullet's tree traversal with a ray that shortens at every exact hit, so that boxes beyond the nearest hit are never opened (btDbvt::rayTest keeps the full length).
   const btVector3 from(static_cast<btScalar>(origin.x()), static_cast<btScalar>(origin.y()), 0);
   btVector3 inv;
   for (int i = 0; i < 2; ++i) {
@@ -221,8 +237,6 @@ double World::castRay(const Vec2& origin, const Vec2& dir, double max_range) con
   }
   inv[2] = btScalar(BT_LARGE_FLOAT);
   unsigned int signs[3] = {inv[0] < 0, inv[1] < 0, 0};
-  double best = max_range;
-  bool hit = false;
   auto& stack = w.stack;
   int depth = 1;
   stack[0] = w.tree.m_root;
@@ -237,16 +251,20 @@ double World::castRay(const Vec2& origin, const Vec2& dir, double max_range) con
     if (!btRayAabb2(from, inv, signs, bounds, tmin, 0, lambda_max)) continue;
     if (node->isinternal()) {
       if (depth + 2 > stack.size()) stack.resize(stack.size() * 2);
+      // (Opening the nearer child first was measured slower: the hint already gives a short ray.)
       stack[depth++] = node->childs[0];
       stack[depth++] = node->childs[1];
     } else {
-      const double t = rayShape(origin, dir, w.items[reinterpret_cast<size_t>(node->data)].placed);
+      const auto item = reinterpret_cast<size_t>(node->data);
+      const double t = rayShape(origin, dir, w.items[item].placed);
       if (t <= best) {
         best = t;
         hit = true;
+        best_item = static_cast<int>(item);
       }
     }
   }
+  if (hint != nullptr) *hint = best_item;
   return hit ? best : kInf;
 }
 

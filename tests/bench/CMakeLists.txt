@@ -1,5 +1,6 @@
 # colav-bench: Google Benchmark timings of the planner (full cycle and stages in synthetic worlds,
-# the Intel CARMEN log) and of our A* against Boost.Graph's astar_search.
+# the Intel CARMEN log), of our A* against Boost.Graph's astar_search, and of the simulator (a
+# BARN scan, whole BARN drives).
 find_package(benchmark REQUIRED)
 find_package(Boost REQUIRED)  # Boost.Graph's A* is header-only
 
@@ -13,13 +14,18 @@ add_executable(colav-bench
 )
 target_link_libraries(colav-bench PRIVATE colav_core colav_io colav_test_fixtures Boost::boost
                       benchmark::benchmark colav_warnings)
+if(TARGET colav_sim)
+  target_sources(colav-bench PRIVATE bench_sim.cpp)
+  target_link_libraries(colav-bench PRIVATE colav_sim)
+  target_compile_definitions(colav-bench PRIVATE COLAV_BENCH_SIM)
+endif()
 
 # A smoke run in the test suite: the binary starts, answers --version, and one quick benchmark
 # of each kind runs to completion (timings are for colav-bench runs, not for tests).
 add_test(NAME colav_bench.version COMMAND colav-bench --version)
 set_tests_properties(colav_bench.version PROPERTIES PASS_REGULAR_EXPRESSION "colav-bench ${PROJECT_VERSION}")
 add_test(NAME colav_bench.smoke
-         COMMAND colav-bench "--benchmark_filter=BM_Stage/.*/hallway_door|BM_AStar/.*/hallway_door"
+         COMMAND colav-bench "--benchmark_filter=BM_Stage/.*/hallway_door|BM_AStar/.*/hallway_door|BM_Sim/scan/barn_000"
                  --benchmark_min_time=0.01)
 # A benchmark that finds our A* and Boost's disagreeing, or a stage failing, reports an error.
 set_tests_properties(colav_bench.smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")

@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
   colav::bench::registerStageBenchmarks();
   colav::bench::registerCarmenBenchmarks();
   colav::bench::registerAStarBenchmarks();
+#ifdef COLAV_BENCH_SIM
+  colav::bench::registerSimBenchmarks();
+#endif
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -7,5 +7,6 @@ void registerCycleBenchmarks();   ///< BM_Cycle/<world>: Planner::step in closed
 void registerStageBenchmarks();   ///< BM_Stage/<stage>/<world>: each stage alone
 void registerCarmenBenchmarks();  ///< BM_CarmenLog/intel: the planner over a real robot's log
 void registerAStarBenchmarks();   ///< BM_AStar/{colav,boost}/<grid>: our A* against Boost.Graph's
+void registerSimBenchmarks();     ///< BM_Sim/{scan,drive}/<field>: the simulator on BARN fields
 
 }  // namespace colav::bench

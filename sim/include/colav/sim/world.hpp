@@ -34,9 +34,11 @@ class World {
   [[nodiscard]] double time() const;
 
   /// Distance along the unit vector `dir` from `origin` to the first obstacle surface, or +inf
-  /// when there is none within `max_range` (0 when `origin` is inside an obstacle).
-  [[nodiscard]] double castRay(const core::Vec2& origin, const core::Vec2& dir,
-                               double max_range) const;
+  /// when there is none within `max_range` (0 when `origin` is inside an obstacle). `hint`, if
+  /// given, names the shape a neighbouring ray hit (tried first: faster, same result) and
+  /// receives the one this ray hit (-1 for none).
+  [[nodiscard]] double castRay(const core::Vec2& origin, const core::Vec2& dir, double max_range,
+                               int* hint = nullptr) const;
 
   /// Smallest distance between the footprint placed at `pose` and a present obstacle, negative
   /// by the depth of the deepest overlap; +inf when no obstacle is within `within` metres.

@@ -1,0 +1,113 @@
+// BM_Sim/scan/<field>: one 720-beam, 270-degree scan of a BARN field through colav_sim's World
+// (Bullet's AABB tree, exact circles and boxes), from poses along the field's centre line.
+// BM_Sim/drive/<field>: one whole closed-loop drive of the field (simulator and planner, with
+// resources/params/barn.yaml) on one thread; the counter x_real_time is simulated seconds per
+// wall-clock second.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bench_registry.hpp"
+#include "colav/io/params_file.hpp"
+#include "colav/sim/laser.hpp"
+#include "colav/sim/runner.hpp"
+#include "colav/sim/scenario.hpp"
+#include "colav/sim/world.hpp"
+
+namespace colav::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kBarn = fs::path(COLAV_SHARED_DIR) / "benchmarks" / "barn";
+const fs::path kBarnParams = fs::path(COLAV_SOURCE_DIR) / "resources" / "params" / "barn.yaml";
+
+/// The field and its tuned parameters, or an error message.
+struct Field {
+  std::string error;
+  sim::Scenario scenario;
+  core::Params params;
+};
+
+Field loadField(const std::string& name) {
+  Field f;
+  auto s = sim::loadScenario(kBarn / (name + ".yaml"));
+  if (!s) {
+    f.error = s.error().message + " (the shared benchmark data; configure with -DCOLAV_SHARED_DIR)";
+    return f;
+  }
+  f.scenario = std::move(s.value());
+  auto p = io::loadParams(kBarnParams, f.scenario.params);
+  if (!p) {
+    f.error = p.error().message;
+    return f;
+  }
+  f.params = p.value();
+  return f;
+}
+
+void scanField(benchmark::State& state, const std::string& name) {
+  const Field f = loadField(name);
+  if (!f.error.empty()) {
+    state.SkipWithError(f.error.c_str());
+    return;
+  }
+  const sim::World world(f.scenario.obstacles);
+  sim::Laser laser(f.scenario.laser, 1);
+  core::LaserScan scan;
+  // Poses from the start to the goal, every 0.25 m, each turned a little.
+  std::vector<core::Pose2> poses;
+  const core::Vec2 a = f.scenario.robot.start.position(), b = f.scenario.goal.position;
+  for (double t = 0; t <= 1.0; t += 0.025) {
+    const core::Vec2 p = a + t * (b - a);
+    poses.push_back({p.x(), p.y(), f.scenario.robot.start.theta + 0.3 * std::sin(40 * t)});
+  }
+  size_t i = 0;
+  long beams = 0;
+  for (auto _ : state) {
+    laser.scan(world, poses[i], scan);
+    benchmark::DoNotOptimize(scan.ranges.data());
+    beams += static_cast<long>(scan.ranges.size());
+    i = (i + 1) % poses.size();
+  }
+  state.counters["beams_per_s"] = benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsRate);
+}
+
+void driveField(benchmark::State& state, const std::string& name) {
+  const Field f = loadField(name);
+  if (!f.error.empty()) {
+    state.SkipWithError(f.error.c_str());
+    return;
+  }
+  double simulated = 0.0;
+  sim::RunReport last;
+  for (auto _ : state) {
+    last = sim::runScenario(f.scenario, f.params);
+    simulated += last.time_s;
+  }
+  state.counters["x_real_time"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["sim_s"] = last.time_s;
+  state.counters["reached"] = last.outcome == sim::RunOutcome::kReached ? 1 : 0;
+  state.counters["cycle_p50_us"] = last.cycle_us.p50;
+}
+
+}  // namespace
+
+void registerSimBenchmarks() {
+  for (const char* field : {"barn_000", "barn_150", "barn_294"}) {
+    benchmark::RegisterBenchmark((std::string("BM_Sim/scan/") + field).c_str(),
+                                 [f = std::string(field)](benchmark::State& s) { scanField(s, f); })
+        ->Unit(benchmark::kMicrosecond);
+  }
+  for (const char* field : {"barn_000", "barn_150", "barn_294"}) {
+    benchmark::RegisterBenchmark((std::string("BM_Sim/drive/") + field).c_str(),
+                                 [f = std::string(field)](benchmark::State& s) { driveField(s, f); })
+        ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
+        ->UseRealTime();
+  }
+}
+
+}  // namespace colav::bench
