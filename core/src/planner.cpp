@@ -347,7 +347,9 @@ Command Planner::driveCommand(const OccupancyGrid& grid, const Pose2& pose, cons
   goal.margin = params_.margin_m;
   goal.reaction_time = params_.reactionTime();
   goal.arrive_at_rest = ends_at_goal;
-  goal.rest_tolerance = std::max(0.5 * params_.goal_tolerance_m, 0.02);
+  // Only the final goal may count as covered from afar: with a wide goal tolerance (BARN's is
+  // 1 m) every nearer way-point would otherwise count as reached and stop the robot short of it.
+  goal.rest_tolerance = ends_at_goal ? std::max(0.5 * params_.goal_tolerance_m, 0.02) : 0.02;
   const MotionPlan& tr = translation_.search(goal, std::max(v0, 0.0), rot.velocities, tl);
   d.translation_sequence = tr.velocities;
   d.translation_expansions = tr.expansions;
@@ -363,8 +365,20 @@ Command Planner::driveCommand(const OccupancyGrid& grid, const Pose2& pose, cons
   return cmd;
 }
 
-Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& wanted,
-                         bool* replaced) {
+bool Planner::creepFits(double v) const {
+  // The creep keeps the rule of every forward command: it can brake before the first hit in
+  // the band the footprint and l_sec sweep straight ahead (behind, for a backward creep).
+  const double band = params_.halfWidth() + params_.l_sec_m;
+  double free = 1e9;
+  for (const Vec2& p : points_robot_) {
+    const double along = v > 0 ? p.x() : -p.x();
+    if (along > 0.0 && std::abs(p.y()) <= band) free = std::min(free, along - params_.halfLength());
+  }
+  return brakingDistance(std::abs(v), params_.reactionTime(), params_.max_acc_v_mps2) <=
+         free - params_.margin_m;
+}
+
+bool Planner::passes(const Pose2& pose, const Velocity& vel, const Command& c) {
   SweepSettings s;
   s.hold_s = params_.reactionTime();
   s.acc_v = params_.max_acc_v_mps2;
@@ -374,6 +388,14 @@ Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& 
   // act that long first, and the new one that long beyond its cycle (both, to be safe).
   s.previous = last_command_;
   s.latency_s = params_.reaction_time_s;
+  const SweepResult r = footprint_check_.sweep(footprint_, pose, vel, c, s, points_);
+  if (!sweepPasses(r, params_.margin_m) && !c.isZero()) return false;
+  result_.diagnostics.sweep = r;
+  return true;
+}
+
+Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& wanted,
+                         bool* replaced) {
   // Wedged beside an obstacle, a turn on the spot can swing a corner into it while the same
   // turn on a slow arc clears it: creep forwards, or backwards where the laser sees, while
   // turning, before giving up and standing still.
@@ -391,16 +413,33 @@ Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& 
                                 {-ev, 0.0, 0.5 * w},
                                 {}};
   *replaced = false;
+  const bool turn_only = w != 0.0 && wanted.v == 0.0 && wanted.vy == 0.0;
   for (const Command& c : candidates) {
     const bool creep = c.v == ev || c.v == -ev;
-    if (creep && (w == 0.0 || wanted.v != 0.0 || (c.v < 0.0 && !back_seen))) continue;
-    const SweepResult r = footprint_check_.sweep(footprint_, pose, vel, c, s, points_);
-    if (sweepPasses(r, params_.margin_m) || c.isZero()) {
-      result_.diagnostics.sweep = r;
-      return c;
-    }
+    if (creep && (!turn_only || (c.v < 0.0 && !back_seen) || !creepFits(c.v))) continue;
+    if (c.isZero() && turn_only && params_.drive != DriveType::kOmni) break;
+    if (passes(pose, vel, c)) return c;
     *replaced = true;
   }
+  if (turn_only && params_.drive != DriveType::kOmni) {
+    // No turn passes at all: creep straight, the way that opens the most room, so that the
+    // turn fits next cycle.
+    Command away;
+    double best = -1.0;
+    for (const double way : {1.0, -1.0}) {
+      if (way < 0.0 && !back_seen) continue;
+      const Command c{way * ev, 0.0, 0.0};
+      if (!creepFits(c.v) || !passes(pose, vel, c)) continue;
+      const SweepResult& r = result_.diagnostics.sweep;
+      if (r.final_clearance > r.clearance_now + 1e-3 && r.final_clearance > best) {
+        best = r.final_clearance;
+        away = c;
+      }
+    }
+    if (best > 0.0 && passes(pose, vel, away)) return away;
+  }
+  const bool ok = passes(pose, vel, {});  // standing still always passes: its sweep is kept
+  (void)ok;
   return {};
 }
 
@@ -408,8 +447,42 @@ Command Planner::escapeNow(const Pose2& pose, const Velocity& vel) {
   Diagnostics& d = result_.diagnostics;
   d.escape = chooseEscape(params_, points_robot_, sanitized_.max_range_m,
                           [this](double a) { return seen(a); });
+  const double ev = params_.escape_v_mps, we = params_.escape_omega_radps;
+  if (params_.drive != DriveType::kOmni) {
+    // Closer than the margin to something, every turn swings a corner nearer to it: first
+    // creep straight away from it (forwards, or backwards where the laser sees), the way that
+    // leaves more room.
+    Command away;
+    double best = -1.0;
+    for (const double way : {1.0, -1.0}) {
+      if (way < 0.0 && !seen(M_PI)) continue;
+      const Command c{way * ev, 0.0, 0.0};
+      if (!creepFits(c.v) || !passes(pose, vel, c)) continue;
+      const SweepResult& r = d.sweep;
+      if (r.clearance_now >= params_.margin_m) break;  // not wedged: escape as chosen
+      if (r.final_clearance > r.clearance_now + 1e-3 && r.final_clearance > best) {
+        best = r.final_clearance;
+        away = c;
+      }
+    }
+    if (best > 0.0 && passes(pose, vel, away)) return away;
+  }
   bool replaced = false;
-  return checked(pose, vel, d.escape.command, &replaced);
+  const Command cmd = checked(pose, vel, d.escape.command, &replaced);
+  if (!cmd.isZero() || params_.drive == DriveType::kOmni) return cmd;
+  // Wedged: every turn towards the escape swings a corner into something. Creep on arcs that
+  // bend that way, and straight, the escape's way (forwards or backwards) first; backwards only
+  // where the laser sees.
+  const double bend = d.escape.command.omega >= 0.0 ? 1.0 : -1.0;
+  const double ways[2] = {d.escape.backward ? -1.0 : 1.0, d.escape.backward ? 1.0 : -1.0};
+  for (const double way : ways) {
+    if (way < 0.0 && !seen(M_PI)) continue;
+    for (const double frac : {0.5, 0.25, 0.0}) {
+      const Command c{way * ev, 0.0, bend * frac * we};
+      if (creepFits(c.v) && passes(pose, vel, c)) return c;
+    }
+  }
+  return {};
 }
 
 std::string Planner::inputProblem(double stamp, const LaserScan& scan, const Pose2& pose,

@@ -52,13 +52,21 @@ void printCycle(const SensorFrame& frame, const core::StepResult& r, bool verbos
               core::pathLength(d.smoothed_path), d.path_reused ? "yes" : "no", st.total_us,
               st.grid_us, st.search_us, st.smooth_us, st.command_us);
   if (!verbose) return;
+  const core::CollisionTriangle& tri = d.triangle;
   std::printf("       A* %d cells, rotation %d and translation %d nodes; target (%.2f, %.2f)%s%s, "
-              "planned (%.2f, %.2f)%s, obstacle ahead %.2f m%s%s\n",
+              "planned (%.2f, %.2f)%s; obstacle ahead %.2f m, triangle d_c %.2f d_p %.2f "
+              "alpha %.2f to way-point %d of %zu%s%s\n",
               d.astar_expansions, d.rotation_expansions, d.translation_expansions,
               d.local_target.x(), d.local_target.y(), d.target_in_grid ? " in grid" : "",
               d.target_relocated ? " relocated" : "", d.planned.v, d.planned.omega,
-              d.command_replaced ? " replaced" : "", d.triangle.hit_distance,
-              r.message.empty() ? "" : ": ", r.message.c_str());
+              d.command_replaced ? " replaced" : "", tri.hit_distance, tri.d_c, tri.d_p,
+              tri.alpha, tri.visible_index, d.smoothed_path.size(), r.message.empty() ? "" : ": ",
+              r.message.c_str());
+  if (r.outcome == core::Outcome::kEscaping) {
+    std::printf("       escape towards %.2f rad (%s), %.2f m of room, clearance now %.3f m\n",
+                d.escape.direction, d.escape.backward ? "backwards" : "forwards", d.escape.room,
+                d.sweep.clearance_now);
+  }
 }
 
 std::string summaryLine(const RunReport& r) {

@@ -6,9 +6,12 @@
 #include <random>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "colav/core/planner.hpp"
+#include "fixtures/shared_data.hpp"
 #include "fixtures/synthetic_world.hpp"
 
 namespace colav::core {
@@ -221,6 +224,64 @@ TEST(PlannerDrive, ThroughADoorBarelyWiderThanTheRobot) {
   w.addWall({5, -2}, {5, -0.5 * door}, 0.1);
   w.addWall({5, 0.5 * door}, {5, 2}, 0.1);
   const DriveLog log = drive(w, p, {0, 0.7, 0}, {{10, 0, 0}, false}, 60.0);
+  EXPECT_TRUE(log.reached);
+  EXPECT_GT(log.min_clearance, 0.0);
+}
+
+}  // namespace
+}  // namespace colav::core
+
+namespace colav::core {
+namespace {
+
+/// The cylinders of a BARN field, read from its scenario file's flow-style lines.
+SyntheticWorld barnField(const std::filesystem::path& file) {
+  SyntheticWorld w;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    double x = 0, y = 0, r = 0;
+    if (std::sscanf(line.c_str(), " - {type: cylinder, x: %lf, y: %lf, radius: %lf}", &x, &y, &r) == 3) {
+      w.circles.push_back({{x, y}, r});
+    }
+  }
+  return w;
+}
+
+// A goal tolerance as wide as BARN's (1 m) counts only for the final goal: a way-point of the
+// path nearer than that is driven to, not taken as reached (which stopped the robot short of
+// the bends of a BARN field and wedged it against the cylinders there).
+TEST(PlannerDrive, AWideGoalToleranceDoesNotStopTheRobotShortOfItsWayPoints) {
+  COLAV_REQUIRE_SHARED_DATA(bench);
+  const SyntheticWorld w = barnField(bench / "barn" / "barn_138.yaml");
+  ASSERT_GT(w.circles.size(), 100u);
+  Params p;
+  p.goal_tolerance_m = 1.0;
+  p.k_v = 0.25;
+  p.l_sec_m = 0.03;
+  p.max_acc_omega_radps2 = 6.0;
+  const DriveLog log = drive(w, p, {-2.25, 3.0, 1.57}, {{-2.25, 13.0, 0}, false}, 40.0, 720,
+                             270.0 * M_PI / 180.0);
+  EXPECT_TRUE(log.reached);
+  EXPECT_LT(log.time, 15.0);
+  EXPECT_GT(log.min_clearance, 0.0);
+}
+
+// Wedged with a corner a few centimetres from a wall, every turn on the spot swings a corner
+// into it: the robot creeps out first, instead of trading turns with the escape for ever. The
+// place is where a drive of the office scenario ended: just past a door it must turn back to.
+TEST(PlannerDrive, WedgedBesideAWallItCreepsOutAndTurns) {
+  Params p;
+  SyntheticWorld w;
+  w.addWall({9.45, 2.0}, {12.55, 2.0});  // the corridor's upper wall, a 0.9 m door at x = 13
+  w.addWall({13.45, 2.0}, {16.05, 2.0});
+  w.addWall({9.5, 0.0}, {16.0, 0.0});    // its lower wall
+  w.addWall({16.0, 0.0}, {16.0, 6.0});
+  w.addWall({12.0, 2.0}, {12.0, 6.0});   // the room behind the door
+  w.addWall({12.0, 6.0}, {16.0, 6.0});
+  const Pose2 start{13.84, 1.63, -0.25};
+  ASSERT_LT(w.clearance(footprintOf(p), start), 0.1);
+  const DriveLog log = drive(w, p, start, {{14.0, 4.2, 0}, false}, 30.0);
   EXPECT_TRUE(log.reached);
   EXPECT_GT(log.min_clearance, 0.0);
 }

@@ -120,6 +120,11 @@ class Planner {
   Command driveCommand(const OccupancyGrid& grid, const Pose2& pose, const Velocity& vel,
                        bool final_goal, bool narrow);
   Command alignCommand(const Pose2& pose, const Velocity& vel, double alpha);
+  /// Whether a straight creep at `v` (sign: forwards or backwards) can brake in the free band
+  /// ahead of it (behind it), as every forward command must.
+  [[nodiscard]] bool creepFits(double v) const;
+  /// Whether `command` passes the exact footprint check (its sweep becomes the diagnostics').
+  bool passes(const Pose2& pose, const Velocity& vel, const Command& command);
   Command checked(const Pose2& pose, const Velocity& vel, const Command& wanted,
                   bool* replaced);
   Command escapeNow(const Pose2& pose, const Velocity& vel);
