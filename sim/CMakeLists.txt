@@ -35,5 +35,7 @@ add_executable(colav-sim
   apps/scenario_setup.cpp
   apps/batch_command.cpp
 )
+# The source tree's resources (the default scenario); an installed colav-sim finds its own.
+target_compile_definitions(colav-sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_link_libraries(colav-sim PRIVATE colav_sim colav_core colav_io CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads colav_warnings)

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <filesystem>
+
 #include "params_options.hpp"
 
 namespace CLI {
@@ -11,17 +13,21 @@ namespace colav::sim {
 /// What `colav-sim demo` was asked to do.
 struct DemoOptions {
   ParamOptions params;
-  double duration_s = 40.0;
+  std::filesystem::path scenario;  ///< empty: the default scenario (office.yaml)
   bool quiet = false;
   bool verbose = false;
 };
 
-/// Adds the `demo` subcommand: the planner drives a robot through a built-in office corridor
-/// (a hallway, a door, a few obstacles) in closed loop and says what it decided.
+/// Adds the `demo` subcommand: the planner drives the default scenario (an office floor, room
+/// to room through doors) in the simulator and prints what it decides as it goes.
 CLI::App* addDemoCommand(CLI::App& app, DemoOptions& options);
 
 /// Runs the demo; returns 0 when the goal was reached without touching anything, 1 when not,
 /// 2 for bad input.
 int runDemoCommand(const DemoOptions& options);
+
+/// The default scenario: resources/scenarios/office.yaml of the source tree, or of the
+/// installed share/colav/ beside the program.
+[[nodiscard]] std::filesystem::path defaultScenario();
 
 }  // namespace colav::sim
