@@ -136,17 +136,20 @@ RunReport runScenario(const Scenario& scenario, const core::Params& params, cons
   std::vector<double> cycle_us;
   cycle_us.reserve(static_cast<size_t>(scenario.duration_s * scenario.laser.rate_hz) + 2);
   if (judge(robot.state())) {
+    // The ground truth comes from the simulator; the drive itself goes through the interface
+    // every robot backend has.
     robot.setStepObserver(judge);
+    RobotBackend& backend = robot;
     SensorFrame frame;
     core::Outcome last = core::Outcome::kDriving;
     double no_path_since = -1.0;
-    while (!ended && robot.nextFrame(frame)) {
+    while (!ended && backend.nextFrame(frame)) {
       const auto t0 = std::chrono::steady_clock::now();
       const core::StepResult& res =
           planner.step(frame.stamp_s, frame.scan, frame.pose, frame.velocity, target);
       cycle_us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-      robot.sendCommand(res.command);
+      backend.sendCommand(res.command);
       ++r.cycles;
       const auto& d = res.diagnostics;
       if (!d.path_reused && !d.raw_path.empty()) ++r.replans;
@@ -165,7 +168,7 @@ RunReport runScenario(const Scenario& scenario, const core::Params& params, cons
       last = res.outcome;
       if (hooks.on_cycle) hooks.on_cycle(frame, res);
     }
-    robot.stop();
+    backend.stop();
   }
   if (!ended) end(RunOutcome::kTimeout, robot.state().t_s, "the simulation ended");
   r.min_clearance_m = robot.minClearance();
