@@ -7,6 +7,7 @@
 #include "colav/sim/laser.hpp"
 #include "colav/sim/robot_model.hpp"
 #include "colav/sim/simulated_robot.hpp"
+#include "shapes.hpp"
 
 namespace colav::sim {
 namespace {
@@ -71,14 +72,7 @@ TEST(RobotModel, TurnsOnTheExactArc) {
 Scenario wallScenario() {
   Scenario s;
   s.name = "wall";
-  Obstacle wall;
-  Shape b;
-  b.kind = Shape::Kind::kBox;
-  b.center = {3.0, 0.0};
-  b.half = {0.1, 2.0};
-  wall.shapes = {b};
-  wall.anchor = b.center;
-  s.obstacles = {wall};
+  s.obstacles = {test::single(test::box(3.0, 0.0, 0.0, 0.1, 2.0))};
   s.laser.beams = 360;
   s.laser.noise_std_m = 0.02;
   s.laser.blind_sectors = {{M_PI * 170 / 180, M_PI * 190 / 180}};

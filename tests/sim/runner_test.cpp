@@ -5,24 +5,13 @@
 
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
+#include "shapes.hpp"
 
 namespace colav::sim {
 namespace {
 
-Shape box(double x, double y, double hx, double hy) {
-  Shape s;
-  s.kind = Shape::Kind::kBox;
-  s.center = {x, y};
-  s.half = {hx, hy};
-  return s;
-}
-
-Obstacle obstacle(const Shape& s) {
-  Obstacle o;
-  o.shapes = {s};
-  o.anchor = s.center;
-  return o;
-}
+Shape box(double x, double y, double hx, double hy) { return test::box(x, y, 0.0, hx, hy); }
+Obstacle obstacle(const Shape& s) { return test::single(s); }
 
 Scenario open(double goal_x, double goal_y) {
   Scenario s;

@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
 #include "colav/sim/world.hpp"
+#include "shapes.hpp"
 
 namespace colav::sim {
 namespace {
@@ -13,29 +15,9 @@ namespace {
 using core::Vec2;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Shape circle(double x, double y, double r) {
-  Shape s;
-  s.kind = Shape::Kind::kCircle;
-  s.center = {x, y};
-  s.radius = r;
-  return s;
-}
-
-Shape box(double x, double y, double yaw, double hx, double hy) {
-  Shape s;
-  s.kind = Shape::Kind::kBox;
-  s.center = {x, y};
-  s.yaw = yaw;
-  s.half = {hx, hy};
-  return s;
-}
-
-Obstacle single(const Shape& s) {
-  Obstacle o;
-  o.shapes = {s};
-  o.anchor = s.center;
-  return o;
-}
+using test::box;
+using test::circle;
+using test::single;
 
 /// A point on the shape's outline and the outward normal there, chosen at random; near box
 /// corners often, since that is where ray tests go wrong.
@@ -115,7 +97,11 @@ TEST(WorldRays, HitDistancesMatchTheGeometryOnAHundredThousandBeams) {
     worst = std::max(worst, err);
     if (err > 1e-3) ++off;
   }
-  RecordProperty("worst_error_m", std::to_string(worst));
+  char worst_text[32];
+  std::snprintf(worst_text, sizeof worst_text, "%.3g", worst);
+  RecordProperty("worst_error_m", worst_text);
+  RecordProperty("beams", static_cast<int>(checked));
+  RecordProperty("off_by_more_than_1mm", static_cast<int>(off));
   EXPECT_LE(off * 10000, checked) << off << " of " << checked << " beams off by more than 1 mm";
 }
 
