@@ -745,9 +745,16 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
       return finish(Outcome::kNoPath, checked(pose, vel, {}, &replaced));
     }
   }
-  if (!d.target_reachable) {
+  // A target in the grid behind something (the beam towards it stops short) may only look
+  // reachable: inside an obstacle whose far side is unseen or forgotten, A* finds a way in
+  // round the back, and the robot would circle it for ever. It is watched as an unreachable one
+  // is: only progress towards it resets the watch.
+  const bool same_target = (partial_target_ - target.pose.position()).norm() <= 0.5;
+  const bool watch = !d.target_reachable ||
+                     (d.target_in_grid && !targetVisible(pose, target.pose.position()));
+  if (watch) {
     const double dist = (target.pose.position() - robot).norm();
-    if (!partial_active_ || (partial_target_ - target.pose.position()).norm() > 0.5) {
+    if (!partial_active_ || !same_target) {
       partial_active_ = true;
       partial_best_dist_ = dist;
       partial_since_ = stamp;

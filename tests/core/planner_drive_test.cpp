@@ -27,6 +27,9 @@ struct DriveLog {
   int cycles = 0;
   Pose2 final_pose;
   int escapes = 0;
+  double driven = 0.0;       ///< path length, m
+  Outcome last = Outcome::kDriving;
+  double still_since = -1.0; ///< since when the robot has stood still (-1: moving at the end)
 };
 
 DriveLog drive(const SyntheticWorld& world, const Params& params, Pose2 pose, const Target& target,
@@ -55,6 +58,10 @@ DriveLog drive(const SyntheticWorld& world, const Params& params, Pose2 pose, co
       }
     }
     if (r.outcome == Outcome::kEscaping) ++log.escapes;
+    log.last = r.outcome;
+    const bool still = std::hypot(vel.v, vel.vy) < 0.01 && std::abs(vel.omega) < 0.01;
+    if (!still) log.still_since = -1.0;
+    else if (log.still_since < 0) log.still_since = t;
     if (r.outcome == Outcome::kReached) {
       log.reached = true;
       log.time = t;
@@ -63,7 +70,9 @@ DriveLog drive(const SyntheticWorld& world, const Params& params, Pose2 pose, co
     for (int k = 0; k < substeps; ++k) {
       vel = test::applyCommand(vel, r.command, params.max_acc_v_mps2, params.max_acc_omega_radps2,
                                dt / substeps);
-      pose = integrate(pose, vel, dt / substeps);
+      const Pose2 next = integrate(pose, vel, dt / substeps);
+      log.driven += std::hypot(next.x - pose.x, next.y - pose.y);
+      pose = next;
       log.min_clearance = std::min(log.min_clearance, world.clearance(fp, pose));
     }
     log.max_speed = std::max(log.max_speed, std::hypot(vel.v, vel.vy));
@@ -283,6 +292,26 @@ TEST(PlannerDrive, WedgedBesideAWallItCreepsOutAndTurns) {
   ASSERT_LT(w.clearance(footprintOf(p), start), 0.1);
   const DriveLog log = drive(w, p, start, {{14.0, 4.2, 0}, false}, 30.0);
   EXPECT_TRUE(log.reached);
+  EXPECT_GT(log.min_clearance, 0.0);
+}
+
+// A goal deep inside a box looks reachable whenever the box's far side is unseen or forgotten:
+// A* finds a way in round the back. The robot must not circle the box: with the goal behind
+// the box's face and no progress, it declares a dead end and stands still.
+TEST(PlannerDrive, AGoalInsideABoxIsNotCircledForEver) {
+  Params p;
+  SyntheticWorld w;
+  w.boxes.push_back({{5.0, 0.0}, {1.0, 1.0}, 0.0});
+  w.addWall({-2, -4}, {12, -4});
+  w.addWall({-2, 4}, {12, 4});
+  w.addWall({-2, -4}, {-2, 4});
+  w.addWall({12, -4}, {12, 4});
+  const DriveLog log = drive(w, p, {0, 0, 0}, {{5.0, 0.0, 0}, false}, 40.0);
+  EXPECT_FALSE(log.reached);
+  EXPECT_EQ(log.last, Outcome::kNoPath);
+  EXPECT_GE(log.still_since, 0.0);
+  EXPECT_LT(log.still_since, 30.0);
+  EXPECT_LT(log.driven, 20.0) << "circled the box";
   EXPECT_GT(log.min_clearance, 0.0);
 }
 

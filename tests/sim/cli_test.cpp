@@ -1,6 +1,7 @@
 // colav-sim run and batch, end to end: exit codes, reports, traces, sweeps, shards, the
 // scenario suite and the BARN fields.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -23,11 +24,11 @@ test::ProgramRun sim(const std::string& args, bool stderr_too = true) {
   return test::runProgram(COLAV_SIM_EXE, args, stderr_too);
 }
 
+/// A fresh folder for this test in this process (two test runs at once must not share one).
 fs::path tempDir() {
   const fs::path dir = fs::temp_directory_path() /
-                       ("colav_cli_" + std::string(::testing::UnitTest::GetInstance()
-                                                       ->current_test_info()
-                                                       ->name()));
+                       ("colav_cli_" + std::to_string(getpid()) + "_" +
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -1,6 +1,7 @@
 #include "colav/sim/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -313,7 +314,8 @@ TEST(Scenario, MapImageAbsolutePath) {
 }
 
 TEST(Scenario, MapThresholdAndSixteenBitPgm) {
-  const fs::path dir = fs::temp_directory_path() / "colav_scenario_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("colav_scenario_test_" + std::to_string(getpid()));
   fs::create_directories(dir);
   {
     // 16-bit binary PGM, 3 x 1: occupancies 0.7, 0.6 and 1.0.
