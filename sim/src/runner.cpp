@@ -52,131 +52,162 @@ std::optional<double> RunReport::barnScore(double k) const {
   return t_opt / std::clamp(time_s, k * t_opt, 8.0 * t_opt);
 }
 
+DriveSession::DriveSession(const Scenario& scenario, const core::Params& params, RunHooks hooks)
+    : scenario_(scenario),
+      params_(params),
+      hooks_(std::move(hooks)),
+      robot_(scenario_),
+      planner_(core::validate(params) ? params : core::Params{}),
+      best_distance_(std::numeric_limits<double>::infinity()) {
+  report_.scenario = scenario_.name;
+  report_.file = scenario_.file.string();
+  report_.expected = scenario_.expect;
+  report_.seed = scenario_.seed;
+  report_.reference_path_length_m = scenario_.reference_path_length_m;
+  setGoal(scenario_.goal);
+  previous_ = robot_.state().pose;
+  cycle_us_.reserve(static_cast<size_t>(scenario_.duration_s * scenario_.laser.rate_hz) + 2);
+  Status ok = checkParamsAgainstRobot(params, scenario_.robot);
+  if (ok) ok = core::validate(params);
+  if (!ok) {
+    report_.message = ok.error().message;
+    ended_ = true;  // outcome stays error
+    return;
+  }
+  if (judge(robot_.state())) {
+    // The ground truth comes from the simulator's steps; the drive itself goes through the
+    // interface every robot backend has (see cycle()).
+    robot_.setStepObserver([this](const SimState& st) { return judge(st); });
+  }
+}
+
+void DriveSession::setGoal(const GoalSpec& goal) {
+  scenario_.goal = goal;
+  target_.pose = {goal.position.x(), goal.position.y(), goal.yaw.value_or(0.0)};
+  target_.has_heading = goal.yaw.has_value();
+  // A goal inside an obstacle can only be approached, never reached (SCENARIO.md).
+  goal_blocked_ = robot_.world().contains(goal.position);
+  best_distance_ = std::numeric_limits<double>::infinity();
+  last_progress_s_ = robot_.state().t_s;
+}
+
+Status DriveSession::setParams(const core::Params& params) {
+  if (Status st = checkParamsAgainstRobot(params, scenario_.robot); !st) return st;
+  if (Status st = planner_.setParams(params); !st) return st;
+  params_ = params;
+  return {};
+}
+
+bool DriveSession::atGoal(const core::Pose2& p) const {
+  const GoalSpec& goal = scenario_.goal;
+  if ((p.position() - goal.position).norm() > goal.tolerance_m) return false;
+  if (goal.yaw &&
+      std::abs(core::wrapAngle(p.theta - *goal.yaw)) > params_.goal_angle_tolerance_rad) {
+    return false;
+  }
+  return !goal_blocked_ && !planner_relocated_;
+}
+
+void DriveSession::end(RunOutcome outcome, double t, std::string why) {
+  report_.outcome = outcome;
+  report_.time_s = t;
+  report_.message = std::move(why);
+  ended_ = true;
+}
+
+bool DriveSession::judge(const SimState& s) {
+  if (hooks_.on_step) hooks_.on_step(s);
+  report_.path_length_m += (s.pose.position() - previous_.position()).norm();
+  previous_ = s.pose;
+  if (s.collided) {
+    report_.collided = true;
+    end(RunOutcome::kCollision, s.t_s, "the footprint touched an obstacle");
+    return false;
+  }
+  if (atGoal(s.pose)) {
+    report_.reached_goal = true;
+    end(RunOutcome::kReached, s.t_s, "");
+    return false;
+  }
+  const double d = (s.pose.position() - scenario_.goal.position).norm();
+  if (d < best_distance_ - kProgressM || !std::isfinite(best_distance_)) {
+    best_distance_ = d;
+    last_progress_s_ = s.t_s;
+  }
+  if (s.t_s - last_progress_s_ >= scenario_.stuck_after_s) {
+    end(RunOutcome::kStuck, s.t_s,
+        "no progress towards the goal for " + std::to_string(scenario_.stuck_after_s) + " s");
+    return false;
+  }
+  if (s.t_s >= scenario_.duration_s - 1e-9) {
+    end(RunOutcome::kTimeout, s.t_s, "time limit reached");
+    return false;
+  }
+  return true;
+}
+
+bool DriveSession::cycle() {
+  if (ended_) return false;
+  const auto wall_start = std::chrono::steady_clock::now();
+  RobotBackend& backend = robot_;
+  if (!backend.nextFrame(frame_)) {
+    if (!ended_) end(RunOutcome::kTimeout, robot_.state().t_s, "the simulation ended");
+    backend.stop();
+    return false;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const core::StepResult& res =
+      planner_.step(frame_.stamp_s, frame_.scan, frame_.pose, frame_.velocity, target_);
+  cycle_us_.push_back(
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  last_ = &res;
+  backend.sendCommand(res.command);
+  ++report_.cycles;
+  const auto& d = res.diagnostics;
+  if (!d.path_reused && !d.raw_path.empty()) ++report_.replans;
+  if (res.outcome == core::Outcome::kEscaping && last_outcome_ != core::Outcome::kEscaping) {
+    ++report_.escapes;
+  }
+  planner_relocated_ = d.target_in_grid && d.target_relocated;
+  // No path for as long as no progress would take is stuck too.
+  if (res.outcome == core::Outcome::kNoPath) {
+    if (no_path_since_ < 0) no_path_since_ = frame_.stamp_s;
+    if (frame_.stamp_s - no_path_since_ >= scenario_.stuck_after_s) {
+      end(RunOutcome::kStuck, frame_.stamp_s,
+          "no path for " + std::to_string(scenario_.stuck_after_s) + " s: " + res.message);
+    }
+  } else {
+    no_path_since_ = -1.0;
+  }
+  last_outcome_ = res.outcome;
+  if (hooks_.on_cycle) hooks_.on_cycle(frame_, res);
+  if (ended_) backend.stop();
+  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return true;
+}
+
+RunReport DriveSession::report() const {
+  RunReport r = report_;
+  r.min_clearance_m = robot_.minClearance();
+  std::vector<double> us = cycle_us_;
+  r.cycle_us.max = us.empty() ? 0.0 : *std::max_element(us.begin(), us.end());
+  r.cycle_us.p50 = percentile(us, 0.50);
+  r.cycle_us.p95 = percentile(us, 0.95);
+  r.cycle_us.p99 = percentile(us, 0.99);
+  r.wall_time_s = wall_s_;
+  if (!ended_) r.time_s = robot_.state().t_s;
+  return r;
+}
+
 RunReport runScenario(const Scenario& scenario, const core::Params& params, const RunHooks& hooks) {
   const auto wall_start = std::chrono::steady_clock::now();
-  RunReport r;
-  r.scenario = scenario.name;
-  r.file = scenario.file.string();
-  r.expected = scenario.expect;
-  r.seed = scenario.seed;
-  r.reference_path_length_m = scenario.reference_path_length_m;
-  const auto finish = [&](RunReport& rep) -> RunReport& {
-    rep.wall_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    return rep;
-  };
-  if (Status st = checkParamsAgainstRobot(params, scenario.robot); !st) {
-    r.message = st.error().message;
-    return finish(r);
+  DriveSession drive(scenario, params, hooks);
+  while (drive.cycle()) {
   }
-  if (Status st = core::validate(params); !st) {
-    r.message = st.error().message;
-    return finish(r);
-  }
-
-  SimulatedRobot robot(scenario);
-  core::Planner planner(params);
-  const GoalSpec& goal = scenario.goal;
-  core::Target target;
-  target.pose = {goal.position.x(), goal.position.y(), goal.yaw.value_or(0.0)};
-  target.has_heading = goal.yaw.has_value();
-  // A goal inside an obstacle can only be approached, never reached (SCENARIO.md).
-  const bool goal_blocked = robot.world().contains(goal.position);
-
-  double best_distance = std::numeric_limits<double>::infinity();
-  double last_progress_s = 0.0;
-  bool planner_relocated = false;
-  bool ended = false;
-  core::Pose2 previous = robot.state().pose;
-
-  const auto atGoal = [&](const core::Pose2& p) {
-    if ((p.position() - goal.position).norm() > goal.tolerance_m) return false;
-    if (goal.yaw && std::abs(core::wrapAngle(p.theta - *goal.yaw)) > params.goal_angle_tolerance_rad)
-      return false;
-    return !goal_blocked && !planner_relocated;
-  };
-  const auto end = [&](RunOutcome outcome, double t, std::string why) {
-    r.outcome = outcome;
-    r.time_s = t;
-    r.message = std::move(why);
-    ended = true;
-  };
-  // Judges the state after a step (and at the start): false ends the drive.
-  const auto judge = [&](const SimState& s) {
-    if (hooks.on_step) hooks.on_step(s);
-    r.path_length_m += (s.pose.position() - previous.position()).norm();
-    previous = s.pose;
-    if (s.collided) {
-      r.collided = true;
-      end(RunOutcome::kCollision, s.t_s, "the footprint touched an obstacle");
-      return false;
-    }
-    if (atGoal(s.pose)) {
-      r.reached_goal = true;
-      end(RunOutcome::kReached, s.t_s, "");
-      return false;
-    }
-    const double d = (s.pose.position() - goal.position).norm();
-    if (d < best_distance - kProgressM || !std::isfinite(best_distance)) {
-      best_distance = d;
-      last_progress_s = s.t_s;
-    }
-    if (s.t_s - last_progress_s >= scenario.stuck_after_s) {
-      end(RunOutcome::kStuck, s.t_s, "no progress towards the goal for " +
-                                         std::to_string(scenario.stuck_after_s) + " s");
-      return false;
-    }
-    if (s.t_s >= scenario.duration_s - 1e-9) {
-      end(RunOutcome::kTimeout, s.t_s, "time limit reached");
-      return false;
-    }
-    return true;
-  };
-
-  std::vector<double> cycle_us;
-  cycle_us.reserve(static_cast<size_t>(scenario.duration_s * scenario.laser.rate_hz) + 2);
-  if (judge(robot.state())) {
-    // The ground truth comes from the simulator; the drive itself goes through the interface
-    // every robot backend has.
-    robot.setStepObserver(judge);
-    RobotBackend& backend = robot;
-    SensorFrame frame;
-    core::Outcome last = core::Outcome::kDriving;
-    double no_path_since = -1.0;
-    while (!ended && backend.nextFrame(frame)) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const core::StepResult& res =
-          planner.step(frame.stamp_s, frame.scan, frame.pose, frame.velocity, target);
-      cycle_us.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-      backend.sendCommand(res.command);
-      ++r.cycles;
-      const auto& d = res.diagnostics;
-      if (!d.path_reused && !d.raw_path.empty()) ++r.replans;
-      if (res.outcome == core::Outcome::kEscaping && last != core::Outcome::kEscaping) ++r.escapes;
-      planner_relocated = d.target_in_grid && d.target_relocated;
-      // No path for as long as no progress would take is stuck too.
-      if (res.outcome == core::Outcome::kNoPath) {
-        if (no_path_since < 0) no_path_since = frame.stamp_s;
-        if (frame.stamp_s - no_path_since >= scenario.stuck_after_s) {
-          end(RunOutcome::kStuck, frame.stamp_s,
-              "no path for " + std::to_string(scenario.stuck_after_s) + " s: " + res.message);
-        }
-      } else {
-        no_path_since = -1.0;
-      }
-      last = res.outcome;
-      if (hooks.on_cycle) hooks.on_cycle(frame, res);
-    }
-    backend.stop();
-  }
-  if (!ended) end(RunOutcome::kTimeout, robot.state().t_s, "the simulation ended");
-  r.min_clearance_m = robot.minClearance();
-  r.cycle_us.max = cycle_us.empty() ? 0.0 : *std::max_element(cycle_us.begin(), cycle_us.end());
-  r.cycle_us.p50 = percentile(cycle_us, 0.50);
-  r.cycle_us.p95 = percentile(cycle_us, 0.95);
-  r.cycle_us.p99 = percentile(cycle_us, 0.99);
-  return finish(r);
+  RunReport r = drive.report();
+  r.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return r;
 }
 
 }  // namespace colav::sim

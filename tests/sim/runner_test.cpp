@@ -111,5 +111,40 @@ TEST(Runner, BarnScoresFollowTheBenchmarksFormula) {
   EXPECT_FALSE(r.barnScore(2.0).has_value());
 }
 
+TEST(DriveSession, SteppedCycleByCycleItDrivesAsTheRunnerAndTakesNewGoalsAndParameters) {
+  Scenario s = open(6.0, 1.0);
+  s.obstacles = {obstacle(box(3.0, 0.5, 0.2, 0.8))};
+  const RunReport whole = runScenario(s, s.params);
+  DriveSession stepped(s, s.params);
+  int cycles = 0;
+  while (stepped.cycle()) ++cycles;
+  EXPECT_TRUE(stepped.ended());
+  const RunReport r = stepped.report();
+  EXPECT_EQ(r.cycles, cycles);
+  EXPECT_EQ(r.outcome, whole.outcome);
+  EXPECT_EQ(r.time_s, whole.time_s);
+  EXPECT_EQ(r.path_length_m, whole.path_length_m);
+  EXPECT_FALSE(stepped.cycle());  // nothing after the end
+
+  DriveSession moved(s, s.params);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(moved.cycle());
+  ASSERT_NE(moved.lastResult(), nullptr);
+  GoalSpec behind = s.goal;
+  behind.position = {-3.0, 0.0};
+  moved.setGoal(behind);
+  core::Params faster = s.params;
+  faster.max_v_mps = 2.5;  // above the robot's 2 m/s
+  EXPECT_FALSE(moved.setParams(faster));
+  core::Params slower = s.params;
+  slower.max_v_mps = 1.0;
+  slower.escape_v_mps = 0.2;
+  EXPECT_TRUE(moved.setParams(slower));
+  while (moved.cycle()) {
+  }
+  const RunReport m = moved.report();
+  EXPECT_EQ(m.outcome, RunOutcome::kReached) << m.message;
+  EXPECT_LT((moved.robot().state().pose.position() - behind.position).norm(), s.goal.tolerance_m);
+}
+
 }  // namespace
 }  // namespace colav::sim

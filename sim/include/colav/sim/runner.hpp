@@ -58,6 +58,62 @@ struct RunHooks {
   std::function<void(const SensorFrame&, const core::StepResult&)> on_cycle;
 };
 
+/// One drive of a scenario in the simulator, a planner cycle at a time (the studio steps it; the
+/// runner loops it). The simulator judges the drive after every step: a collision, the goal
+/// reached, no progress for stuck_after_s, or the time limit ends it.
+class DriveSession {
+ public:
+  /// Checks `params` against the robot; a problem ends the drive at once with outcome error.
+  DriveSession(const Scenario& scenario, const core::Params& params, RunHooks hooks = {});
+  DriveSession(const DriveSession&) = delete;
+  DriveSession& operator=(const DriveSession&) = delete;
+
+  /// Advances the simulator to the next scan and runs one planner cycle on it; false (and
+  /// nothing done) once the drive has ended.
+  bool cycle();
+  [[nodiscard]] bool ended() const { return ended_; }
+  /// The report so far (final once ended()).
+  [[nodiscard]] RunReport report() const;
+
+  /// New parameters from the next cycle on (checked against the robot; the error names the
+  /// parameter and nothing changes).
+  Status setParams(const core::Params& params);
+  /// A new goal (the drive's judgement follows it).
+  void setGoal(const GoalSpec& goal);
+
+  [[nodiscard]] const Scenario& scenario() const { return scenario_; }
+  [[nodiscard]] const SimulatedRobot& robot() const { return robot_; }
+  [[nodiscard]] const core::Planner& planner() const { return planner_; }
+  /// The last cycle's frame and result (valid once a cycle ran).
+  [[nodiscard]] const SensorFrame& lastFrame() const { return frame_; }
+  [[nodiscard]] const core::StepResult* lastResult() const { return last_; }
+
+ private:
+  bool judge(const SimState& s);
+  [[nodiscard]] bool atGoal(const core::Pose2& p) const;
+  void end(RunOutcome outcome, double t, std::string why);
+
+  Scenario scenario_;
+  core::Params params_;
+  RunHooks hooks_;
+  SimulatedRobot robot_;
+  core::Planner planner_;
+  core::Target target_;
+  bool goal_blocked_ = false;
+  RunReport report_;
+  bool ended_ = false;
+  double best_distance_;
+  double last_progress_s_ = 0.0;
+  bool planner_relocated_ = false;
+  core::Pose2 previous_;
+  core::Outcome last_outcome_ = core::Outcome::kDriving;
+  double no_path_since_ = -1.0;
+  std::vector<double> cycle_us_;
+  double wall_s_ = 0.0;
+  SensorFrame frame_;
+  const core::StepResult* last_ = nullptr;
+};
+
 /// Drives `scenario` in the simulator with `params` (usually scenario.params plus overrides),
 /// as fast as the machine allows, and reports how it went. Never throws.
 [[nodiscard]] RunReport runScenario(const Scenario& scenario, const core::Params& params,
