@@ -32,6 +32,8 @@ std::string_view toString(RunOutcome outcome) {
       return "timeout";
     case RunOutcome::kStuck:
       return "stuck";
+    case RunOutcome::kRunning:
+      return "running";
     case RunOutcome::kError:
       break;
   }
@@ -195,7 +197,10 @@ RunReport DriveSession::report() const {
   r.cycle_us.p95 = percentile(us, 0.95);
   r.cycle_us.p99 = percentile(us, 0.99);
   r.wall_time_s = wall_s_;
-  if (!ended_) r.time_s = robot_.state().t_s;
+  if (!ended_) {
+    r.outcome = RunOutcome::kRunning;
+    r.time_s = robot_.state().t_s;
+  }
   return r;
 }
 

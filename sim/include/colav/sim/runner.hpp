@@ -13,8 +13,9 @@
 
 namespace colav::sim {
 
-/// How a drive ended (the `outcome` of SCENARIO.md's report).
-enum class RunOutcome { kReached, kCollision, kTimeout, kStuck, kError };
+/// How a drive ended (the `outcome` of SCENARIO.md's report); kRunning only in the report of a
+/// drive that has not ended yet (the studio's report mid-drive).
+enum class RunOutcome { kReached, kCollision, kTimeout, kStuck, kError, kRunning };
 [[nodiscard]] std::string_view toString(RunOutcome outcome);
 
 /// Percentiles of the planner's wall-clock time per cycle, in microseconds.

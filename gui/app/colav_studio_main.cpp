@@ -1,0 +1,97 @@
+// colav-studio: the desktop tool to tune the planner and drive a robot; with
+// QT_QPA_PLATFORM=offscreen and --quit it runs scripted, without a display.
+#include <CLI/CLI.hpp>
+#include <QApplication>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "colav/core/version.hpp"
+#include "main_window.hpp"
+#include "script.hpp"
+
+namespace {
+
+std::filesystem::path defaultScenario() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path name = fs::path("scenarios") / "office.yaml";
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "colav" / name;
+    if (fs::is_regular_file(installed, ec)) return installed;
+  }
+  return fs::path(COLAV_RESOURCE_DIR) / name;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);  // takes Qt's own options (-platform, ...) out of argv
+  QApplication::setApplicationName("colav-studio");
+  QApplication::setOrganizationName("colav");
+  QApplication::setApplicationVersion(colav::kVersion);
+
+  CLI::App cli{"colav-studio: tune the colav planner on simulated scenarios and drive robots"};
+  cli.set_version_flag("--version", std::string("colav-studio ") + colav::kVersion);
+  colav::gui::OpenRequest request;
+  std::filesystem::path script, screenshot, report;
+  double run_for = 0.0;
+  bool quit = false;
+  cli.add_option("--scenario", request.scenario, "Scenario file (default: office.yaml)")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--params", request.params_file, "Parameter file (YAML) over the scenario's")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--set", request.sets, "Override one parameter, name=value (repeatable)");
+  cli.add_option("--script", script, "Run a script of studio commands (see --help-script)")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--run-for", run_for, "Simulated seconds to run after the script")
+      ->check(CLI::Range(0.0, 3600.0));
+  cli.add_option("--screenshot", screenshot, "Save the window as PNG at the end");
+  cli.add_option("--report", report, "Write the run report (JSON) at the end");
+  cli.add_flag("--quit", quit, "Quit when done instead of staying open");
+  cli.footer(
+      "Without a display: QT_QPA_PLATFORM=offscreen colav-studio --scenario F.yaml --run-for 10 "
+      "--screenshot out.png --report r.json --quit\n"
+      "Script commands, one a line: set NAME VALUE | goal X Y [YAW] | run SECONDS | "
+      "screenshot FILE.png | report FILE.json\n"
+      "Exit status: 0 done, 2 bad input (scenario, parameters, script line).");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (request.scenario.empty()) request.scenario = defaultScenario();
+
+  colav::gui::MainWindow window;
+  if (colav::Status st = window.open(request); !st) {
+    std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+    return 2;
+  }
+  window.show();
+  window.sync();
+  if (!script.empty()) {
+    if (colav::Status st = colav::gui::runScript(window, script); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+      return 2;
+    }
+  }
+  if (run_for > 0.0) window.runFor(run_for);
+  if (!screenshot.empty()) {
+    if (colav::Status st = window.screenshot(screenshot); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+      return 2;
+    }
+  }
+  if (!report.empty()) {
+    if (colav::Status st = window.writeReport(report); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+      return 2;
+    }
+  }
+  if (quit) return 0;
+  return QApplication::exec();
+}

@@ -1,0 +1,219 @@
+#include "main_window.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
+#include <QStatusBar>
+#include <QToolBar>
+
+#include <fstream>
+
+#include "colav/io/params_file.hpp"
+#include "colav/sim/report.hpp"
+#include "param_panel.hpp"
+#include "sim_controller.hpp"
+
+namespace colav::gui {
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setWindowTitle(tr("colav studio"));
+  map_ = new MapView(this);
+  setCentralWidget(map_);
+
+  params_ = new ParamPanel;
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(params_);
+  scroll->setWidgetResizable(true);
+  auto* dock = new QDockWidget(tr("Parameters"), this);
+  dock->setObjectName("parameters");
+  dock->setWidget(scroll);
+  dock->setMinimumWidth(380);
+  addDockWidget(Qt::LeftDockWidgetArea, dock);
+
+  status_ = new QLabel(this);
+  hover_ = new QLabel(this);
+  statusBar()->addWidget(status_, 1);
+  statusBar()->addPermanentWidget(hover_);
+
+  controller_ = new SimController;
+  controller_->moveToThread(&sim_thread_);
+  connect(&sim_thread_, &QThread::finished, controller_, &QObject::deleteLater);
+  sim_thread_.start();
+  connect(controller_, &SimController::snapshotReady, this, &MainWindow::showSnapshot);
+  connect(controller_, &SimController::problem, this,
+          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(params_, &ParamPanel::paramsChanged, this, [this](const core::Params& p) {
+    onController([c = controller_, p] { c->setParams(p); });
+  });
+  connect(params_, &ParamPanel::problem, this,
+          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(map_, &MapView::goalChosen, this,
+          [this](QPointF w, std::optional<double> yaw) { setGoal(w.x(), w.y(), yaw); });
+  connect(map_, &MapView::hovered, hover_, &QLabel::setText);
+  buildActions();
+  resize(1400, 900);
+}
+
+MainWindow::~MainWindow() {
+  sim_thread_.quit();
+  sim_thread_.wait();
+}
+
+template <class F>
+void MainWindow::onController(F&& f) {
+  QMetaObject::invokeMethod(controller_, std::forward<F>(f), Qt::QueuedConnection);
+}
+
+template <class F>
+void MainWindow::onControllerAndWait(F&& f) {
+  QMetaObject::invokeMethod(controller_, std::forward<F>(f), Qt::BlockingQueuedConnection);
+}
+
+void MainWindow::buildActions() {
+  QToolBar* bar = addToolBar(tr("Run"));
+  bar->setObjectName("run");
+  QAction* open = bar->addAction(tr("Open…"), this, &MainWindow::openDialog);
+  open->setShortcut(QKeySequence::Open);
+  play_ = bar->addAction(tr("Play"));
+  play_->setCheckable(true);
+  play_->setShortcut(Qt::Key_P);
+  connect(play_, &QAction::toggled, this, [this](bool on) {
+    if (on) onController([c = controller_] { c->play(); });
+    else onController([c = controller_] { c->pause(); });
+  });
+  connect(controller_, &SimController::playingChanged, play_, [this](bool playing) {
+    const QSignalBlocker block(play_);
+    play_->setChecked(playing);
+    play_->setText(playing ? tr("Pause") : tr("Play"));
+  });
+  bar->addAction(tr("Step"), this, [this] { onController([c = controller_] { c->step(); }); })
+      ->setShortcut(Qt::Key_N);
+  bar->addAction(tr("Reset"), this, [this] { onController([c = controller_] { c->reset(); }); })
+      ->setShortcut(Qt::Key_R);
+  speed_ = new QComboBox(this);
+  speed_->addItem("1x", 1.0);
+  speed_->addItem("2x", 2.0);
+  speed_->addItem("5x", 5.0);
+  speed_->addItem(tr("as fast as possible"), SimController::kAsFastAsPossible);
+  speed_->setToolTip(tr("Simulated time per real time"));
+  connect(speed_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    const double f = speed_->itemData(i).toDouble();
+    onController([c = controller_, f] { c->setSpeed(f); });
+  });
+  bar->addWidget(speed_);
+  bar->addAction(tr("Fit"), map_, &MapView::fitToWorld)->setShortcut(Qt::Key_F);
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (const LayerInfo& info : layerInfos()) {
+    QAction* a = view->addAction(QString::fromUtf8(info.name));
+    a->setCheckable(true);
+    a->setChecked(map_->layerVisible(info.layer));
+    connect(a, &QAction::toggled, map_, [this, l = info.layer](bool on) { map_->setLayerVisible(l, on); });
+  }
+}
+
+void MainWindow::openDialog() {
+  const QString file = QFileDialog::getOpenFileName(this, tr("Open a scenario"), QString(),
+                                                    tr("Scenarios (*.yaml *.yml)"));
+  if (file.isEmpty()) return;
+  if (Status st = open({file.toStdString(), {}, {}}); !st) {
+    QMessageBox::warning(this, tr("Cannot open the scenario"),
+                         QString::fromStdString(st.error().message));
+  }
+}
+
+Status MainWindow::open(const OpenRequest& request) {
+  auto loaded = sim::loadScenario(request.scenario);
+  if (!loaded) return loaded.error();
+  sim::Scenario scenario = std::move(loaded.value());
+  core::Params params = scenario.params;
+  if (!request.params_file.empty()) {
+    auto p = io::loadParams(request.params_file, params);
+    if (!p) return p.error();
+    params = p.value();
+  }
+  for (const std::string& s : request.sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos) return Error{"--set '" + s + "' is not name=value"};
+    if (Status st = core::setParamFromString(params, s.substr(0, eq), s.substr(eq + 1)); !st) {
+      return Error{"--set " + st.error().message};
+    }
+  }
+  if (Status st = sim::checkParamsAgainstRobot(params, scenario.robot); !st) return st;
+  if (Status st = core::validate(params); !st) return st;
+  scenario_ = scenario;
+  params_->setParams(params, scenario.params);
+  setWindowTitle(tr("colav studio — %1").arg(QString::fromStdString(scenario.name)));
+  onControllerAndWait([c = controller_, scenario, params] { c->load(scenario, params); });
+  sync();
+  map_->fitToWorld();
+  return {};
+}
+
+void MainWindow::runFor(double seconds) {
+  onControllerAndWait([c = controller_, seconds] { c->runFor(seconds); });
+  sync();
+}
+
+void MainWindow::setGoal(double x, double y, std::optional<double> yaw) {
+  sim::GoalSpec goal = scenario_.goal;
+  goal.position = {x, y};
+  goal.yaw = yaw;
+  onController([c = controller_, goal] { c->setGoal(goal); });
+}
+
+Status MainWindow::setParam(const std::string& name, const std::string& value) {
+  core::Params p = params_->params();
+  if (Status st = core::setParamFromString(p, name, value); !st) return st;
+  if (Status st = core::validate(p); !st) return st;
+  if (Status st = sim::checkParamsAgainstRobot(p, scenario_.robot); !st) return st;
+  params_->setParams(p, params_->baseline());
+  onControllerAndWait([c = controller_, p] { c->setParams(p); });
+  return {};
+}
+
+const core::Params& MainWindow::currentParams() const { return params_->params(); }
+
+void MainWindow::sync() {
+  // The controller's queued snapshots arrive through this thread's event loop.
+  onControllerAndWait([] {});
+  QApplication::processEvents();
+}
+
+void MainWindow::showSnapshot(SnapshotPtr snapshot) {
+  latest_ = snapshot;
+  map_->setSnapshot(snapshot);
+  const Snapshot& s = *snapshot;
+  status_->setText(QString("%1   t = %2 s   %3   %4")
+                       .arg(QString::fromStdString(s.scenario_name))
+                       .arg(s.t_s, 0, 'f', 1)
+                       .arg(s.ended ? tr("ended: %1").arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
+                                    : QString::fromUtf8(core::toString(s.outcome).data()))
+                       .arg(QString::fromStdString(s.message)));
+  emit snapshotShown(snapshot);
+}
+
+Status MainWindow::screenshot(const std::filesystem::path& png) {
+  sync();
+  const QPixmap shot = grab();
+  if (!shot.save(QString::fromStdString(png.string()), "PNG")) {
+    return Error{png.string() + ": cannot write the screenshot"};
+  }
+  return {};
+}
+
+Status MainWindow::writeReport(const std::filesystem::path& json) const {
+  if (!latest_) return Error{"no drive to report: open a scenario first"};
+  std::ofstream out(json);
+  if (!out) return Error{json.string() + ": cannot write the report"};
+  out << sim::toJson(latest_->report) << '\n';
+  return {};
+}
+
+}  // namespace colav::gui

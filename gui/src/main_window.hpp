@@ -1,0 +1,85 @@
+#pragma once
+
+#include <QMainWindow>
+#include <QThread>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "colav/core/result.hpp"
+#include "colav/sim/scenario.hpp"
+#include "map_view.hpp"
+#include "snapshot.hpp"
+
+class QComboBox;
+class QLabel;
+
+namespace colav::gui {
+
+class ParamPanel;
+class SimController;
+
+/// A scenario to open, with the parameter file and overrides of the command line.
+struct OpenRequest {
+  std::filesystem::path scenario;
+  std::filesystem::path params_file;
+  std::vector<std::string> sets;  ///< name=value, applied in order
+};
+
+/// The studio's window: the map view in the middle, the parameter panel at the side, run
+/// controls on the tool bar. The drive runs on a thread of its own; the window only shows the
+/// snapshots it sends.
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Opens a scenario (paused at t = 0); the error names the file, line and key.
+  Status open(const OpenRequest& request);
+  /// Runs `seconds` of simulated time now and shows the result (scripts, tests).
+  void runFor(double seconds);
+  /// Sets the goal as a click would.
+  void setGoal(double x, double y, std::optional<double> yaw);
+  /// Sets a parameter as the panel would.
+  Status setParam(const std::string& name, const std::string& value);
+  /// Saves the window as PNG.
+  Status screenshot(const std::filesystem::path& png);
+  /// Writes the run report (SCENARIO.md's JSON) of the drive so far.
+  Status writeReport(const std::filesystem::path& json) const;
+  /// Waits until the view shows the newest snapshot.
+  void sync();
+
+  [[nodiscard]] MapView* mapView() const { return map_; }
+  [[nodiscard]] ParamPanel* paramPanel() const { return params_; }
+  [[nodiscard]] const SnapshotPtr& latest() const { return latest_; }
+  /// The parameters the drive runs with now.
+  [[nodiscard]] const core::Params& currentParams() const;
+
+ signals:
+  void snapshotShown(colav::gui::SnapshotPtr snapshot);
+
+ private:
+  void buildActions();
+  void showSnapshot(SnapshotPtr snapshot);
+  void openDialog();
+  template <class F>
+  void onController(F&& f);
+  template <class F>
+  void onControllerAndWait(F&& f);
+
+  MapView* map_ = nullptr;
+  ParamPanel* params_ = nullptr;
+  QLabel* status_ = nullptr;
+  QLabel* hover_ = nullptr;
+  QComboBox* speed_ = nullptr;
+  QAction* play_ = nullptr;
+  QThread sim_thread_;
+  SimController* controller_ = nullptr;
+  sim::Scenario scenario_;
+  SnapshotPtr latest_;
+};
+
+}  // namespace colav::gui

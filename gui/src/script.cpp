@@ -1,0 +1,74 @@
+#include "script.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "main_window.hpp"
+
+namespace colav::gui {
+namespace {
+
+bool number(const std::string& text, double& out) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, out);
+  return ec == std::errc{} && ptr == end && std::isfinite(out);
+}
+
+}  // namespace
+
+Status runScript(MainWindow& window, const std::filesystem::path& script) {
+  std::ifstream in(script);
+  if (!in) return Error{script.string() + ": cannot open the script"};
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const std::string where = script.string() + ":" + std::to_string(n) + ": ";
+    if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string word; words >> word;) w.push_back(word);
+    if (w.empty()) continue;
+    const std::string& cmd = w[0];
+    const auto wrong = [&](const std::string& usage) {
+      return Error{where + "expected '" + usage + "', got '" + line + "'"};
+    };
+    if (cmd == "set") {
+      if (w.size() != 3) return wrong("set NAME VALUE");
+      if (Status st = window.setParam(w[1], w[2]); !st) return Error{where + st.error().message};
+    } else if (cmd == "goal") {
+      double x = 0, y = 0, yaw = 0;
+      if ((w.size() != 3 && w.size() != 4) || !number(w[1], x) || !number(w[2], y) ||
+          (w.size() == 4 && !number(w[3], yaw))) {
+        return wrong("goal X Y [YAW]");
+      }
+      window.setGoal(x, y, w.size() == 4 ? std::optional<double>(yaw) : std::nullopt);
+      window.sync();
+    } else if (cmd == "run") {
+      double s = 0;
+      if (w.size() != 2 || !number(w[1], s) || s < 0 || s > 3600) return wrong("run SECONDS (0 to 3600)");
+      window.runFor(s);
+    } else if (cmd == "view") {
+      double x = 0, y = 0, scale = 0;
+      if (w.size() != 4 || !number(w[1], x) || !number(w[2], y) || !number(w[3], scale) ||
+          scale <= 0) {
+        return wrong("view X Y PIXELS_PER_METRE");
+      }
+      window.mapView()->setView({x, y}, scale);
+    } else if (cmd == "screenshot") {
+      if (w.size() != 2) return wrong("screenshot FILE.png");
+      if (Status st = window.screenshot(w[1]); !st) return Error{where + st.error().message};
+    } else if (cmd == "report") {
+      if (w.size() != 2) return wrong("report FILE.json");
+      if (Status st = window.writeReport(w[1]); !st) return Error{where + st.error().message};
+    } else {
+      return Error{where + "unknown command '" + cmd +
+                   "' (expected set, goal, run, view, screenshot or report)"};
+    }
+  }
+  return {};
+}
+
+}  // namespace colav::gui

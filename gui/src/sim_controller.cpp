@@ -1,0 +1,145 @@
+#include "sim_controller.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace colav::gui {
+namespace {
+
+// Keep a trail point every this many metres.
+constexpr double kTrailStepM = 0.05;
+// As fast as possible still shows the drive: a snapshot at most this often.
+constexpr auto kFastFrame = std::chrono::milliseconds(16);
+
+}  // namespace
+
+SimController::SimController(QObject* parent) : QObject(parent), timer_(this) {
+  qRegisterMetaType<SnapshotPtr>();
+  qRegisterMetaType<sim::Scenario>();
+  qRegisterMetaType<core::Params>();
+  qRegisterMetaType<sim::GoalSpec>();
+  connect(&timer_, &QTimer::timeout, this, &SimController::tick);
+}
+
+SimController::~SimController() = default;
+
+void SimController::load(const sim::Scenario& scenario, const core::Params& params) {
+  scenario_ = scenario;
+  params_ = params;
+  goal_override_.reset();
+  reset();
+}
+
+void SimController::reset() {
+  pause();
+  session_ = std::make_unique<sim::DriveSession>(scenario_, params_);
+  if (goal_override_) session_->setGoal(*goal_override_);
+  trail_.assign(1, session_->robot().state().pose.position());
+  publish();
+}
+
+void SimController::play() {
+  if (!session_ || session_->ended()) return;
+  playing_ = true;
+  const double period_s = 1.0 / scenario_.laser.rate_hz;
+  timer_.start(speed_ > 0 ? static_cast<int>(std::lround(1000.0 * period_s / speed_)) : 0);
+  emit playingChanged(true);
+}
+
+void SimController::pause() {
+  timer_.stop();
+  if (playing_) {
+    playing_ = false;
+    emit playingChanged(false);
+  }
+}
+
+void SimController::step() {
+  pause();
+  cycleOnce();
+  publish();
+}
+
+void SimController::setSpeed(double factor) {
+  speed_ = factor;
+  if (playing_) play();  // restart the timer at the new period
+}
+
+void SimController::setParams(const core::Params& params) {
+  if (!session_) return;
+  if (Status st = session_->setParams(params); !st) {
+    emit problem(QString::fromStdString(st.error().message));
+    return;
+  }
+  params_ = params;
+}
+
+void SimController::setGoal(const sim::GoalSpec& goal) {
+  goal_override_ = goal;
+  if (session_ && !session_->ended()) session_->setGoal(goal);
+  publish();
+}
+
+void SimController::runFor(double seconds) {
+  pause();
+  if (!session_) return;
+  const double until = session_->robot().state().t_s + seconds - 1e-9;
+  while (!session_->ended() && session_->robot().state().t_s < until) cycleOnce();
+  publish();
+}
+
+void SimController::tick() {
+  if (!session_) return;
+  if (speed_ > 0) {
+    cycleOnce();
+  } else {
+    const auto start = std::chrono::steady_clock::now();
+    while (!session_->ended() && std::chrono::steady_clock::now() - start < kFastFrame) cycleOnce();
+  }
+  publish();
+  if (session_->ended()) pause();
+}
+
+void SimController::cycleOnce() {
+  if (!session_ || !session_->cycle()) return;
+  const core::Vec2 p = session_->robot().state().pose.position();
+  if ((p - trail_.back()).norm() >= kTrailStepM) trail_.push_back(p);
+}
+
+void SimController::publish() {
+  if (!session_) return;
+  auto s = std::make_shared<Snapshot>();
+  const sim::SimulatedRobot& robot = session_->robot();
+  const sim::SimState& st = robot.state();
+  s->t_s = st.t_s;
+  s->pose = st.pose;
+  s->velocity = st.velocity;
+  s->command = st.command;
+  s->footprint = {0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
+  s->shapes = robot.world().presentShapes();
+  s->trail = trail_;
+  s->goal = session_->scenario().goal;
+  s->report = session_->report();
+  s->ended = session_->ended();
+  s->scenario_name = scenario_.name;
+  if (const core::StepResult* r = session_->lastResult()) {
+    s->has_cycle = true;
+    s->outcome = r->outcome;
+    s->message = r->message;
+    s->diagnostics = r->diagnostics;
+    const sim::SensorFrame& f = session_->lastFrame();
+    const double c = std::cos(f.pose.theta), sn = std::sin(f.pose.theta);
+    const core::Vec2 origin{f.pose.x + c * f.scan.mount.x - sn * f.scan.mount.y,
+                            f.pose.y + sn * f.scan.mount.x + c * f.scan.mount.y};
+    s->hits.reserve(f.scan.ranges.size());
+    for (size_t i = 0; i < f.scan.ranges.size(); ++i) {
+      const double r_m = f.scan.ranges[i];
+      if (!std::isfinite(r_m)) continue;
+      const double a = f.pose.theta + f.scan.mount.theta + f.scan.angles[i];
+      s->hits.push_back(origin + r_m * core::Vec2(std::cos(a), std::sin(a)));
+    }
+  }
+  emit snapshotReady(std::move(s));
+}
+
+}  // namespace colav::gui

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <QObject>
+#include <QTimer>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "colav/sim/runner.hpp"
+#include "colav/sim/scenario.hpp"
+#include "meta_types.hpp"
+#include "snapshot.hpp"
+
+namespace colav::gui {
+
+/// Runs a scenario's drive in the simulator, cycle by cycle, on the thread it lives on, and
+/// hands a Snapshot to the views after every cycle. Talk to it only through its slots (queued
+/// from other threads).
+class SimController : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit SimController(QObject* parent = nullptr);
+  ~SimController() override;
+
+  /// Simulated seconds per wall-clock second; 0 runs as fast as the machine allows.
+  static constexpr double kAsFastAsPossible = 0.0;
+
+ public slots:
+  /// A new drive of `scenario` with `params` (paused at t = 0).
+  void load(const colav::sim::Scenario& scenario, const colav::core::Params& params);
+  void play();
+  void pause();
+  /// One cycle, then paused.
+  void step();
+  /// The drive from the start again, keeping the current parameters and goal.
+  void reset();
+  void setSpeed(double factor);
+  void setParams(const colav::core::Params& params);
+  void setGoal(const colav::sim::GoalSpec& goal);
+  /// Runs `seconds` of simulated time at once (for scripts and tests), then pauses.
+  void runFor(double seconds);
+
+ signals:
+  void snapshotReady(colav::gui::SnapshotPtr snapshot);
+  void playingChanged(bool playing);
+  /// A parameter change or goal the drive refused, with why.
+  void problem(QString message);
+
+ private:
+  void tick();
+  void cycleOnce();
+  void publish();
+
+  sim::Scenario scenario_;
+  core::Params params_;
+  std::optional<sim::GoalSpec> goal_override_;
+  std::unique_ptr<sim::DriveSession> session_;
+  std::vector<core::Vec2> trail_;
+  QTimer timer_;
+  double speed_ = 1.0;
+  bool playing_ = false;
+};
+
+}  // namespace colav::gui

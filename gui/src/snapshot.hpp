@@ -1,0 +1,36 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "colav/core/planner.hpp"
+#include "colav/sim/runner.hpp"
+#include "colav/sim/world.hpp"
+
+namespace colav::gui {
+
+/// Everything the views show of one cycle, copied out of the drive: immutable once made, so the
+/// simulation thread hands it to the GUI thread without locks.
+struct Snapshot {
+  double t_s = 0.0;
+  core::Pose2 pose;
+  core::Velocity velocity;
+  core::Command command;
+  core::Footprint footprint;
+  std::vector<sim::PlacedShape> shapes;
+  std::vector<core::Vec2> hits;   ///< this scan's hits, world frame
+  std::vector<core::Vec2> trail;  ///< where the robot has been
+  sim::GoalSpec goal;
+  bool has_cycle = false;         ///< false before the first cycle: no diagnostics yet
+  core::Outcome outcome = core::Outcome::kDriving;
+  std::string message;
+  core::Diagnostics diagnostics;
+  sim::RunReport report;
+  bool ended = false;
+  std::string scenario_name;
+};
+
+using SnapshotPtr = std::shared_ptr<const Snapshot>;
+
+}  // namespace colav::gui
