@@ -13,7 +13,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(COLAV_BUILD_SIM "Build the simulator and the colav-sim runner" ON)
-option(COLAV_BUILD_GUI "Build the Qt studio, colav-studio (needs COLAV_BUILD_SIM)" OFF)
+option(COLAV_BUILD_GUI "Build the Qt studio, colav-studio (needs COLAV_BUILD_SIM)" ON)
 option(COLAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COLAV_BUILD_BENCHMARKS "Build colav-bench (Google Benchmark)" ON)
 option(COLAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

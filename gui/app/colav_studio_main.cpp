@@ -28,7 +28,16 @@ std::filesystem::path defaultScenario() {
 
 }  // namespace
 
+/// Qt's offscreen platform says on every window that it cannot propagate size hints: noise in
+/// a scripted run. Everything else goes through as Qt would print it.
+void quietOffscreen(QtMsgType type, const QMessageLogContext& context, const QString& message) {
+  if (message.contains(QLatin1String("propagateSizeHints"))) return;
+  const QByteArray text = qFormatLogMessage(type, context, message).toLocal8Bit();
+  std::fprintf(stderr, "%s\n", text.constData());
+}
+
 int main(int argc, char** argv) {
+  qInstallMessageHandler(quietOffscreen);
   QApplication app(argc, argv);  // takes Qt's own options (-platform, ...) out of argv
   QApplication::setApplicationName("colav-studio");
   QApplication::setOrganizationName("colav");

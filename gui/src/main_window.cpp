@@ -12,6 +12,9 @@
 #include <QStatusBar>
 #include <QToolBar>
 
+#include <QPainter>
+#include <QSvgGenerator>
+
 #include <fstream>
 
 #include "colav/io/params_file.hpp"
@@ -109,6 +112,17 @@ void MainWindow::buildActions() {
   bar->addWidget(speed_);
   bar->addAction(tr("Fit"), map_, &MapView::fitToWorld)->setShortcut(Qt::Key_F);
 
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(open);
+  file->addAction(tr("Export the map…"), this, [this] {
+    const QString name = QFileDialog::getSaveFileName(this, tr("Export the map view"), "map.svg",
+                                                      tr("SVG (*.svg);;PNG (*.png)"));
+    if (name.isEmpty()) return;
+    if (Status st = exportMap(name.toStdString()); !st) {
+      QMessageBox::warning(this, tr("Export"), QString::fromStdString(st.error().message));
+    }
+  });
+  file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   for (const LayerInfo& info : layerInfos()) {
     QAction* a = view->addAction(QString::fromUtf8(info.name));
@@ -204,6 +218,33 @@ Status MainWindow::screenshot(const std::filesystem::path& png) {
   const QPixmap shot = grab();
   if (!shot.save(QString::fromStdString(png.string()), "PNG")) {
     return Error{png.string() + ": cannot write the screenshot"};
+  }
+  return {};
+}
+
+Status MainWindow::exportMap(const std::filesystem::path& file) {
+  sync();
+  const QString name = QString::fromStdString(file.string());
+  const QSize size = map_->size();
+  const std::string ext = file.extension().string();
+  if (ext == ".svg") {
+    QSvgGenerator svg;
+    svg.setFileName(name);
+    svg.setSize(size);
+    svg.setViewBox(QRect(QPoint(0, 0), size));
+    svg.setTitle(tr("colav map view"));
+    QPainter painter;
+    if (!painter.begin(&svg)) return Error{file.string() + ": cannot write the SVG"};
+    map_->render(painter, size);
+    painter.end();
+  } else if (ext == ".png") {
+    QImage image(size, QImage::Format_ARGB32_Premultiplied);
+    QPainter painter(&image);
+    map_->render(painter, size);
+    painter.end();
+    if (!image.save(name, "PNG")) return Error{file.string() + ": cannot write the PNG"};
+  } else {
+    return Error{file.string() + ": export as .png or .svg"};
   }
   return {};
 }

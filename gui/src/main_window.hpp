@@ -47,6 +47,8 @@ class MainWindow : public QMainWindow {
   Status setParam(const std::string& name, const std::string& value);
   /// Saves the window as PNG.
   Status screenshot(const std::filesystem::path& png);
+  /// Exports the map view alone, as PNG or SVG by the file's extension.
+  Status exportMap(const std::filesystem::path& file);
   /// Writes the run report (SCENARIO.md's JSON) of the drive so far.
   Status writeReport(const std::filesystem::path& json) const;
   /// Waits until the view shows the newest snapshot.

@@ -60,12 +60,15 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
     } else if (cmd == "screenshot") {
       if (w.size() != 2) return wrong("screenshot FILE.png");
       if (Status st = window.screenshot(w[1]); !st) return Error{where + st.error().message};
+    } else if (cmd == "export") {
+      if (w.size() != 2) return wrong("export FILE.png|FILE.svg");
+      if (Status st = window.exportMap(w[1]); !st) return Error{where + st.error().message};
     } else if (cmd == "report") {
       if (w.size() != 2) return wrong("report FILE.json");
       if (Status st = window.writeReport(w[1]); !st) return Error{where + st.error().message};
     } else {
       return Error{where + "unknown command '" + cmd +
-                   "' (expected set, goal, run, view, screenshot or report)"};
+                   "' (expected set, goal, run, view, screenshot, export or report)"};
     }
   }
   return {};

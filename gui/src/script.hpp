@@ -15,6 +15,7 @@ class MainWindow;
 ///   run SECONDS           simulated time, as fast as possible
 ///   view X Y SCALE        centre the map on (X, Y) at SCALE pixels a metre
 ///   screenshot FILE.png   the window
+///   export FILE.svg|.png  the map view alone
 ///   report FILE.json      the run report so far
 /// The first bad line stops the script; the error names the file and the line.
 Status runScript(MainWindow& window, const std::filesystem::path& script);

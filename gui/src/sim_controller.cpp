@@ -122,6 +122,7 @@ void SimController::publish() {
   s->report = session_->report();
   s->ended = session_->ended();
   s->scenario_name = scenario_.name;
+  s->params = session_->planner().params();
   if (const core::StepResult* r = session_->lastResult()) {
     s->has_cycle = true;
     s->outcome = r->outcome;

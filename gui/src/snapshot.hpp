@@ -29,6 +29,7 @@ struct Snapshot {
   sim::RunReport report;
   bool ended = false;
   std::string scenario_name;
+  core::Params params;  ///< what the planner ran this cycle with
 };
 
 using SnapshotPtr = std::shared_ptr<const Snapshot>;

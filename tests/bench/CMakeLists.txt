@@ -1,6 +1,6 @@
 # colav-bench: Google Benchmark timings of the planner (full cycle and stages in synthetic worlds,
 # the Intel CARMEN log), of our A* against Boost.Graph's astar_search, and of the simulator (a
-# BARN scan, whole BARN drives).
+# BARN scan, whole BARN drives) and of the studio's map view (one frame).
 find_package(benchmark REQUIRED)
 find_package(Boost REQUIRED)  # Boost.Graph's A* is header-only
 
@@ -18,6 +18,11 @@ if(TARGET colav_sim)
   target_sources(colav-bench PRIVATE bench_sim.cpp)
   target_link_libraries(colav-bench PRIVATE colav_sim)
   target_compile_definitions(colav-bench PRIVATE COLAV_BENCH_SIM)
+endif()
+if(TARGET colav_gui)
+  target_sources(colav-bench PRIVATE bench_gui.cpp)
+  target_link_libraries(colav-bench PRIVATE colav_gui)
+  target_compile_definitions(colav-bench PRIVATE COLAV_BENCH_GUI)
 endif()
 
 # A smoke run in the test suite: the binary starts, answers --version, and one quick benchmark

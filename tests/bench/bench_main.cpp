@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
 #ifdef COLAV_BENCH_SIM
   colav::bench::registerSimBenchmarks();
 #endif
+#ifdef COLAV_BENCH_GUI
+  colav::bench::registerGuiBenchmarks();
+#endif
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

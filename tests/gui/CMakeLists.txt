@@ -1,0 +1,15 @@
+# colav_gui_tests: the studio with QTest, offscreen.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+
+add_executable(colav_gui_tests studio_test.cpp)
+set_target_properties(colav_gui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(colav_gui_tests PRIVATE colav_gui colav_test_fixtures Qt6::Test colav_warnings)
+target_compile_definitions(colav_gui_tests PRIVATE COLAV_STUDIO_EXE="$<TARGET_FILE:colav-studio>")
+add_dependencies(colav_gui_tests colav-studio)
+add_test(NAME colav_gui_tests COMMAND colav_gui_tests)
+set_tests_properties(colav_gui_tests PROPERTIES
+  LABELS gui TIMEOUT 600
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime")
+# Offscreen Qt wants a private runtime folder.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg-runtime)
+file(CHMOD ${CMAKE_BINARY_DIR}/xdg-runtime DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)

@@ -1,0 +1,143 @@
+// The studio, offscreen: parameters, goals by mouse, scripts, exports, the program itself.
+#include <QApplication>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSlider>
+#include <QTest>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "colav/core/params.hpp"
+#include "fixtures/run_program.hpp"
+#include "main_window.hpp"
+#include "param_panel.hpp"
+#include "script.hpp"
+
+namespace fs = std::filesystem;
+using colav::gui::MainWindow;
+
+namespace {
+
+const fs::path kScenarios = fs::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
+
+fs::path scratch(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / ("colav_gui_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+}  // namespace
+
+class StudioTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void aSliderChangesThePlannersParameter() {
+    MainWindow w;
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    auto* slider = qobject_cast<QSlider*>(w.paramPanel()->sliderFor("l_sec"));
+    QVERIFY(slider != nullptr);
+    const double before = w.latest()->params.l_sec_m;
+    slider->setFocus();
+    for (int i = 0; i < 40; ++i) QTest::keyClick(slider, Qt::Key_Right);  // 40 steps of 1/1000
+    const double expected = w.paramPanel()->params().l_sec_m;
+    QVERIFY(expected > before + 0.01);
+    w.runFor(0.2);
+    QCOMPARE(w.latest()->params.l_sec_m, expected);
+  }
+
+  void aClickSetsTheGoalAtThatWorldPointAndADragGivesItAHeading() {
+    MainWindow w;
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    colav::gui::MapView* map = w.mapView();
+    map->setView({0.0, 0.0}, 50.0);
+    const QPoint at = map->toWidget({2.0, 1.0}).toPoint();
+    QTest::mouseClick(map, Qt::LeftButton, {}, at);
+    w.sync();
+    const auto& goal = w.latest()->goal;
+    QVERIFY(std::abs(goal.position.x() - 2.0) < 1.0 / 50.0);
+    QVERIFY(std::abs(goal.position.y() - 1.0) < 1.0 / 50.0);
+    QVERIFY(!goal.yaw.has_value());
+
+    // Press at (-1, -1), drag up (north on the map) and release: heading +pi/2.
+    const QPoint press = map->toWidget({-1.0, -1.0}).toPoint();
+    QTest::mousePress(map, Qt::LeftButton, {}, press);
+    QTest::mouseMove(map, press + QPoint(0, -30));
+    QTest::mouseRelease(map, Qt::LeftButton, {}, press + QPoint(0, -60));
+    w.sync();
+    const auto& headed = w.latest()->goal;
+    QVERIFY(std::abs(headed.position.x() + 1.0) < 1.0 / 50.0);
+    QVERIFY(headed.yaw.has_value());
+    QVERIFY(std::abs(*headed.yaw - M_PI / 2) < 0.05);
+  }
+
+  void aScriptWritesItsReportScreenshotAndExports() {
+    MainWindow w;
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    const fs::path png = scratch("shot.png"), svg = scratch("map.svg"), map_png = scratch("map.png"),
+                   json = scratch("report.json"), script = scratch("script.txt");
+    for (const auto& f : {png, svg, map_png, json}) fs::remove(f);
+    std::ofstream(script) << "# a comment\nset l_sec 0.06\nrun 2.5\nview 4.5 0.8 100\n"
+                          << "screenshot " << png.string() << "\nexport " << svg.string()
+                          << "\nexport " << map_png.string() << "\nreport " << json.string()
+                          << "\n";
+    const colav::Status st = colav::gui::runScript(w, script);
+    QVERIFY2(st.ok(), st.ok() ? "" : st.error().message.c_str());
+    for (const auto& f : {png, svg, map_png, json}) {
+      QVERIFY2(fs::exists(f) && fs::file_size(f) > 200, f.c_str());
+    }
+    QFile report(QString::fromStdString(json.string()));
+    QVERIFY(report.open(QIODevice::ReadOnly));
+    const QJsonObject r = QJsonDocument::fromJson(report.readAll()).object();
+    QCOMPARE(r["scenario"].toString(), QString("doorway"));
+    QVERIFY(std::abs(r["time_s"].toDouble() - 2.5) < 1e-6);
+    QCOMPARE(w.latest()->params.l_sec_m, 0.06);
+    std::string head(400, '\0');
+    std::ifstream(svg).read(head.data(), static_cast<std::streamsize>(head.size()));
+    QVERIFY(head.find("<svg") != std::string::npos);
+  }
+
+  void aBadScriptLineStopsTheScriptWithItsNumber() {
+    MainWindow w;
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    const fs::path script = scratch("bad.txt");
+    std::ofstream(script) << "run 0.5\nfrobnicate 3\nrun 100\n";
+    const colav::Status st = colav::gui::runScript(w, script);
+    QVERIFY(!st.ok());
+    QVERIFY2(st.error().message.find("bad.txt:2:") != std::string::npos, st.error().message.c_str());
+    QVERIFY(st.error().message.find("frobnicate") != std::string::npos);
+    QVERIFY(w.latest()->t_s < 1.0);  // line 3 never ran
+    std::ofstream(script) << "set l_sec 0.9\n";
+    const colav::Status range = colav::gui::runScript(w, script);
+    QVERIFY(!range.ok());
+    QVERIFY(range.error().message.find("[0, 0.5]") != std::string::npos);
+  }
+
+  void theProgramRunsOffscreenAndRejectsBadInput() {
+    const fs::path png = scratch("cli.png"), json = scratch("cli.json");
+    const auto run = colav::test::runProgram(
+        COLAV_STUDIO_EXE,
+        "--scenario " + colav::test::shellQuoted((kScenarios / "empty_room.yaml").string()) +
+            " --run-for 3 --screenshot " + colav::test::shellQuoted(png.string()) + " --report " +
+            colav::test::shellQuoted(json.string()) + " --quit",
+        true);
+    QCOMPARE(run.exit_code, 0);
+    QVERIFY(fs::file_size(png) > 1000);
+    QVERIFY(fs::file_size(json) > 50);
+    const auto bad = colav::test::runProgram(COLAV_STUDIO_EXE, "--set l_sec=9 --quit", true);
+    QCOMPARE(bad.exit_code, 2);
+    QVERIFY2(bad.out.find("l_sec") != std::string::npos, bad.out.c_str());
+  }
+};
+
+QTEST_MAIN(StudioTest)
+#include "studio_test.moc"
