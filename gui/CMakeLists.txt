@@ -9,6 +9,7 @@ add_library(colav_gui STATIC
   src/param_panel.cpp
   src/main_window.cpp
   src/script.cpp
+  src/joystick_pad.cpp
 )
 set_target_properties(colav_gui PROPERTIES AUTOMOC ON)
 target_include_directories(colav_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -443,6 +443,37 @@ Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& 
   return {};
 }
 
+Command Planner::limit(const Pose2& pose, const Velocity& vel, const Command& wanted) {
+  Command cmd;
+  if (has_stamp_ && wanted.finite()) {
+    Command w = wanted;
+    w.v = std::clamp(w.v, -params_.max_v_mps, params_.max_v_mps);
+    w.vy = params_.drive == DriveType::kOmni ? std::clamp(w.vy, -params_.max_vy_mps, params_.max_vy_mps)
+                                              : 0.0;
+    w.omega = std::clamp(w.omega, -params_.max_omega_radps, params_.max_omega_radps);
+    // Backwards only where the laser sees: the checks know nothing of an unseen sector.
+    if (w.v < 0.0 && !seen(M_PI)) w.v = 0.0;
+    const Command& wanted_capped = w;
+    const double f = 1.0 / 3.0;
+    const Command& c0 = wanted_capped;
+    const Command candidates[] = {c0,
+                                  {c0.v * 2 * f, c0.vy * 2 * f, c0.omega},
+                                  {c0.v * f, c0.vy * f, c0.omega},
+                                  {0.0, 0.0, c0.omega},
+                                  {c0.v, c0.vy, 0.0},
+                                  {c0.v * f, c0.vy * f, 0.0}};
+    for (const Command& c : candidates) {
+      if (passes(pose, vel, c)) {
+        cmd = c;
+        break;
+      }
+    }
+  }
+  last_command_ = cmd;
+  result_.command = cmd;
+  return cmd;
+}
+
 Command Planner::escapeNow(const Pose2& pose, const Velocity& vel) {
   Diagnostics& d = result_.diagnostics;
   d.escape = chooseEscape(params_, points_robot_, sanitized_.max_range_m,

@@ -10,6 +10,7 @@
 #include <QMessageBox>
 #include <QScrollArea>
 #include <QStatusBar>
+#include <QKeyEvent>
 #include <QToolBar>
 
 #include <QPainter>
@@ -19,6 +20,7 @@
 
 #include "colav/io/params_file.hpp"
 #include "colav/sim/report.hpp"
+#include "joystick_pad.hpp"
 #include "param_panel.hpp"
 #include "sim_controller.hpp"
 
@@ -59,11 +61,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(map_, &MapView::goalChosen, this,
           [this](QPointF w, std::optional<double> yaw) { setGoal(w.x(), w.y(), yaw); });
   connect(map_, &MapView::hovered, hover_, &QLabel::setText);
+  auto* pad = new JoystickPad;
+  auto* pad_dock = new QDockWidget(tr("Drive"), this);
+  pad_dock->setObjectName("drive");
+  pad_dock->setWidget(pad);
+  addDockWidget(Qt::RightDockWidgetArea, pad_dock);
+  connect(pad, &JoystickPad::inputChanged, this, &MainWindow::sendTeleop);
   buildActions();
+  // Drive keys anywhere in the window; losing focus stops the robot.
+  qApp->installEventFilter(this);
   resize(1400, 900);
 }
 
 MainWindow::~MainWindow() {
+  qApp->removeEventFilter(this);
   sim_thread_.quit();
   sim_thread_.wait();
 }
@@ -111,6 +122,17 @@ void MainWindow::buildActions() {
   });
   bar->addWidget(speed_);
   bar->addAction(tr("Fit"), map_, &MapView::fitToWorld)->setShortcut(Qt::Key_F);
+  mode_ = new QComboBox(this);
+  mode_->addItem(tr("autonomous"), static_cast<int>(sim::DriveMode::kAutonomous));
+  mode_->addItem(tr("assisted"), static_cast<int>(sim::DriveMode::kAssisted));
+  mode_->addItem(tr("direct"), static_cast<int>(sim::DriveMode::kDirect));
+  mode_->setToolTip(tr("Who drives: the planner to the goal; you give the direction and the "
+                       "planner the way; or you drive. The planner's checks cap every mode. Drive "
+                       "with the arrow keys or WASD (held keys are the deadman) or the stick."));
+  connect(mode_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    setMode(static_cast<sim::DriveMode>(mode_->itemData(i).toInt()));
+  });
+  bar->addWidget(mode_);
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(open);
@@ -190,6 +212,71 @@ Status MainWindow::setParam(const std::string& name, const std::string& value) {
   params_->setParams(p, params_->baseline());
   onControllerAndWait([c = controller_, p] { c->setParams(p); });
   return {};
+}
+
+void MainWindow::setMode(sim::DriveMode mode) {
+  if (mode_ != nullptr) {
+    const QSignalBlocker block(mode_);
+    mode_->setCurrentIndex(mode_->findData(static_cast<int>(mode)));
+  }
+  held_keys_.clear();
+  teleop_ = {};
+  onController([c = controller_, mode] { c->setMode(mode); });
+}
+
+void MainWindow::sendTeleop(const sim::TeleopInput& input) {
+  teleop_ = input;
+  onController([c = controller_, input] { c->setTeleop(input); });
+}
+
+void MainWindow::driveKey(int key, bool held) {
+  if (held) held_keys_.insert(key);
+  else held_keys_.erase(key);
+  keysChanged();
+}
+
+void MainWindow::keysChanged() {
+  const auto held = [this](std::initializer_list<int> keys) {
+    for (int k : keys) {
+      if (held_keys_.count(k) != 0) return 1.0;
+    }
+    return 0.0;
+  };
+  // Keys drive at half the stick's reach: a tap is a nudge, not a dash.
+  constexpr double kKeyForward = 0.5, kKeyTurn = 0.6;
+  sim::TeleopInput in;
+  in.forward = kKeyForward * (held({Qt::Key_Up, Qt::Key_W}) - held({Qt::Key_Down, Qt::Key_S}));
+  in.left = kKeyTurn * (held({Qt::Key_Left, Qt::Key_A}) - held({Qt::Key_Right, Qt::Key_D}));
+  in.deadman = !held_keys_.empty();
+  sendTeleop(in);
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  static const std::set<int> kDriveKeys = {Qt::Key_Up,   Qt::Key_Down, Qt::Key_Left,
+                                           Qt::Key_Right, Qt::Key_W,    Qt::Key_A,
+                                           Qt::Key_S,     Qt::Key_D};
+  const QEvent::Type type = event->type();
+  if ((type == QEvent::KeyPress || type == QEvent::KeyRelease) && isActiveWindow() &&
+      latest_ && latest_->mode != sim::DriveMode::kAutonomous) {
+    auto* key = static_cast<QKeyEvent*>(event);
+    if (kDriveKeys.count(key->key()) != 0) {
+      if (!key->isAutoRepeat()) {
+        if (type == QEvent::KeyPress) held_keys_.insert(key->key());
+        else held_keys_.erase(key->key());
+        keysChanged();
+      }
+      return true;  // the map's and the panel's own arrow-key uses give way while driving
+    }
+  }
+  if ((type == QEvent::WindowDeactivate && watched == this) ||
+      type == QEvent::ApplicationDeactivate) {
+    // Losing focus lets go of everything at once.
+    if (!held_keys_.empty() || teleop_.deadman) {
+      held_keys_.clear();
+      sendTeleop({});
+    }
+  }
+  return QMainWindow::eventFilter(watched, event);
 }
 
 const core::Params& MainWindow::currentParams() const { return params_->params(); }

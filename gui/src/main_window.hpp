@@ -4,6 +4,7 @@
 #include <QThread>
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,12 @@ class MainWindow : public QMainWindow {
   Status writeReport(const std::filesystem::path& json) const;
   /// Waits until the view shows the newest snapshot.
   void sync();
+  /// Who drives: autonomous, assisted or direct.
+  void setMode(sim::DriveMode mode);
+  /// Holds or lets go of a drive key (Qt::Key_Up, ..., Qt::Key_W, ...), as the keyboard would.
+  void driveKey(int key, bool held);
+  /// The keyboard's and the on-screen stick's input now (the deadman is any drive key held).
+  [[nodiscard]] const sim::TeleopInput& teleop() const { return teleop_; }
 
   [[nodiscard]] MapView* mapView() const { return map_; }
   [[nodiscard]] ParamPanel* paramPanel() const { return params_; }
@@ -64,7 +71,10 @@ class MainWindow : public QMainWindow {
   void snapshotShown(colav::gui::SnapshotPtr snapshot);
 
  private:
+  bool eventFilter(QObject* watched, QEvent* event) override;
   void buildActions();
+  void sendTeleop(const sim::TeleopInput& input);
+  void keysChanged();
   void showSnapshot(SnapshotPtr snapshot);
   void openDialog();
   template <class F>
@@ -82,6 +92,9 @@ class MainWindow : public QMainWindow {
   SimController* controller_ = nullptr;
   sim::Scenario scenario_;
   SnapshotPtr latest_;
+  QComboBox* mode_ = nullptr;
+  std::set<int> held_keys_;
+  sim::TeleopInput teleop_;
 };
 
 }  // namespace colav::gui

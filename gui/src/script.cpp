@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <vector>
 
@@ -50,6 +51,24 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
       double s = 0;
       if (w.size() != 2 || !number(w[1], s) || s < 0 || s > 3600) return wrong("run SECONDS (0 to 3600)");
       window.runFor(s);
+    } else if (cmd == "mode") {
+      static const std::map<std::string, sim::DriveMode> kModes = {
+          {"autonomous", sim::DriveMode::kAutonomous},
+          {"assisted", sim::DriveMode::kAssisted},
+          {"direct", sim::DriveMode::kDirect}};
+      if (w.size() != 2 || kModes.count(w[1]) == 0) return wrong("mode autonomous|assisted|direct");
+      window.setMode(kModes.at(w[1]));
+      window.sync();
+    } else if (cmd == "press" || cmd == "release") {
+      static const std::map<std::string, int> kKeys = {
+          {"up", Qt::Key_Up},   {"down", Qt::Key_Down}, {"left", Qt::Key_Left},
+          {"right", Qt::Key_Right}, {"w", Qt::Key_W}, {"a", Qt::Key_A},
+          {"s", Qt::Key_S},     {"d", Qt::Key_D}};
+      if (w.size() != 2 || kKeys.count(w[1]) == 0) {
+        return wrong(cmd + " up|down|left|right|w|a|s|d");
+      }
+      window.driveKey(kKeys.at(w[1]), cmd == "press");
+      window.sync();
     } else if (cmd == "view") {
       double x = 0, y = 0, scale = 0;
       if (w.size() != 4 || !number(w[1], x) || !number(w[2], y) || !number(w[3], scale) ||
@@ -68,7 +87,7 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
       if (Status st = window.writeReport(w[1]); !st) return Error{where + st.error().message};
     } else {
       return Error{where + "unknown command '" + cmd +
-                   "' (expected set, goal, run, view, screenshot, export or report)"};
+                   "' (expected set, goal, mode, press, release, run, view, screenshot, export or report)"};
     }
   }
   return {};

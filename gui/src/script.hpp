@@ -12,6 +12,8 @@ class MainWindow;
 /// Runs a studio script: one command a line, `#` starts a comment.
 ///   set NAME VALUE        a planner parameter
 ///   goal X Y [YAW]        a new goal (metres, radians)
+///   mode MODE             autonomous, assisted or direct
+///   press KEY / release KEY   a drive key: up, down, left, right, w, a, s, d
 ///   run SECONDS           simulated time, as fast as possible
 ///   view X Y SCALE        centre the map on (X, Y) at SCALE pixels a metre
 ///   screenshot FILE.png   the window

@@ -34,6 +34,7 @@ void SimController::reset() {
   pause();
   session_ = std::make_unique<sim::DriveSession>(scenario_, params_);
   if (goal_override_) session_->setGoal(*goal_override_);
+  session_->setMode(mode_);
   trail_.assign(1, session_->robot().state().pose.position());
   publish();
 }
@@ -80,6 +81,18 @@ void SimController::setGoal(const sim::GoalSpec& goal) {
   publish();
 }
 
+void SimController::setMode(sim::DriveMode mode) {
+  mode_ = mode;
+  if (session_) session_->setMode(mode);
+  publish();
+}
+
+void SimController::setTeleop(const sim::TeleopInput& input) {
+  if (!session_) return;
+  session_->setTeleop(input);
+  if (!input.deadman) publish();  // show the stop at once
+}
+
 void SimController::runFor(double seconds) {
   pause();
   if (!session_) return;
@@ -114,7 +127,7 @@ void SimController::publish() {
   s->t_s = st.t_s;
   s->pose = st.pose;
   s->velocity = st.velocity;
-  s->command = st.command;
+  s->command = robot.model().command();  // the set-point in force now (a stop shows at once)
   s->footprint = {0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
   s->shapes = robot.world().presentShapes();
   s->trail = trail_;
@@ -123,6 +136,7 @@ void SimController::publish() {
   s->ended = session_->ended();
   s->scenario_name = scenario_.name;
   s->params = session_->planner().params();
+  s->mode = session_->mode();
   if (const core::StepResult* r = session_->lastResult()) {
     s->has_cycle = true;
     s->outcome = r->outcome;

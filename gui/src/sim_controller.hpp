@@ -41,6 +41,10 @@ class SimController : public QObject {
   void setGoal(const colav::sim::GoalSpec& goal);
   /// Runs `seconds` of simulated time at once (for scripts and tests), then pauses.
   void runFor(double seconds);
+  /// Who drives; the planner's checks cap every mode's command.
+  void setMode(colav::sim::DriveMode mode);
+  /// The person's stick and deadman; a released deadman stops the robot at once.
+  void setTeleop(const colav::sim::TeleopInput& input);
 
  signals:
   void snapshotReady(colav::gui::SnapshotPtr snapshot);
@@ -60,6 +64,7 @@ class SimController : public QObject {
   std::vector<core::Vec2> trail_;
   QTimer timer_;
   double speed_ = 1.0;
+  sim::DriveMode mode_ = sim::DriveMode::kAutonomous;
   bool playing_ = false;
 };
 

@@ -30,6 +30,7 @@ struct Snapshot {
   bool ended = false;
   std::string scenario_name;
   core::Params params;  ///< what the planner ran this cycle with
+  sim::DriveMode mode = sim::DriveMode::kAutonomous;
 };
 
 using SnapshotPtr = std::shared_ptr<const Snapshot>;

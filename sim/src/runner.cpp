@@ -40,6 +40,18 @@ std::string_view toString(RunOutcome outcome) {
   return "error";
 }
 
+std::string_view toString(DriveMode mode) {
+  switch (mode) {
+    case DriveMode::kAssisted:
+      return "assisted";
+    case DriveMode::kDirect:
+      return "direct";
+    case DriveMode::kAutonomous:
+      break;
+  }
+  return "autonomous";
+}
+
 bool RunReport::metExpectation() const {
   if (collided || outcome == RunOutcome::kError) return false;
   return expected == Expectation::kReached ? outcome == RunOutcome::kReached
@@ -100,6 +112,21 @@ Status DriveSession::setParams(const core::Params& params) {
   return {};
 }
 
+void DriveSession::setMode(DriveMode mode) {
+  mode_ = mode;
+  if (mode_ != DriveMode::kAutonomous) setTeleop({});  // nobody at the stick yet: stand
+}
+
+void DriveSession::setTeleop(const TeleopInput& input) {
+  teleop_ = input;
+  teleop_.forward = std::isfinite(input.forward) ? std::clamp(input.forward, -1.0, 1.0) : 0.0;
+  teleop_.left = std::isfinite(input.left) ? std::clamp(input.left, -1.0, 1.0) : 0.0;
+  if (mode_ != DriveMode::kAutonomous && !teleop_.deadman && !ended_) {
+    RobotBackend& backend = robot_;
+    backend.stop();  // at once: the next cycle is up to a laser period away
+  }
+}
+
 bool DriveSession::atGoal(const core::Pose2& p) const {
   const GoalSpec& goal = scenario_.goal;
   if ((p.position() - goal.position).norm() > goal.tolerance_m) return false;
@@ -126,7 +153,7 @@ bool DriveSession::judge(const SimState& s) {
     end(RunOutcome::kCollision, s.t_s, "the footprint touched an obstacle");
     return false;
   }
-  if (atGoal(s.pose)) {
+  if (mode_ == DriveMode::kAutonomous && atGoal(s.pose)) {
     report_.reached_goal = true;
     end(RunOutcome::kReached, s.t_s, "");
     return false;
@@ -136,6 +163,7 @@ bool DriveSession::judge(const SimState& s) {
     best_distance_ = d;
     last_progress_s_ = s.t_s;
   }
+  if (mode_ != DriveMode::kAutonomous) last_progress_s_ = s.t_s;  // a person drives: never stuck
   if (s.t_s - last_progress_s_ >= scenario_.stuck_after_s) {
     end(RunOutcome::kStuck, s.t_s,
         "no progress towards the goal for " + std::to_string(scenario_.stuck_after_s) + " s");
@@ -158,12 +186,33 @@ bool DriveSession::cycle() {
     return false;
   }
   const auto t0 = std::chrono::steady_clock::now();
+  core::Target aim = target_;
+  const core::Params& p = planner_.params();
+  const double stick = std::min(1.0, std::hypot(teleop_.forward, teleop_.left));
+  if (mode_ == DriveMode::kAssisted && teleop_.deadman && stick > 0.05) {
+    // The planner plans to a point a few metres out in the person's direction.
+    constexpr double kAheadM = 3.0;
+    const double dir = frame_.pose.theta + std::atan2(teleop_.left, teleop_.forward);
+    aim.pose = {frame_.pose.x + kAheadM * std::cos(dir), frame_.pose.y + kAheadM * std::sin(dir),
+                0.0};
+    aim.has_heading = false;
+  }
   const core::StepResult& res =
-      planner_.step(frame_.stamp_s, frame_.scan, frame_.pose, frame_.velocity, target_);
+      planner_.step(frame_.stamp_s, frame_.scan, frame_.pose, frame_.velocity, aim);
+  core::Command command = res.command;
+  if (mode_ != DriveMode::kAutonomous) {
+    core::Command wanted;  // no deadman, no motion
+    if (teleop_.deadman && mode_ == DriveMode::kDirect) {
+      wanted = {teleop_.forward * p.max_v_mps, 0.0, teleop_.left * p.max_omega_radps};
+    } else if (teleop_.deadman && stick > 0.05) {
+      wanted = {std::min(res.command.v, stick * p.max_v_mps), 0.0, res.command.omega};
+    }
+    command = planner_.limit(frame_.pose, frame_.velocity, wanted);
+  }
   cycle_us_.push_back(
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   last_ = &res;
-  backend.sendCommand(res.command);
+  backend.sendCommand(command);
   ++report_.cycles;
   const auto& d = res.diagnostics;
   if (!d.path_reused && !d.raw_path.empty()) ++report_.replans;
@@ -172,7 +221,7 @@ bool DriveSession::cycle() {
   }
   planner_relocated_ = d.target_in_grid && d.target_relocated;
   // No path for as long as no progress would take is stuck too.
-  if (res.outcome == core::Outcome::kNoPath) {
+  if (res.outcome == core::Outcome::kNoPath && mode_ == DriveMode::kAutonomous) {
     if (no_path_since_ < 0) no_path_since_ = frame_.stamp_s;
     if (frame_.stamp_s - no_path_since_ >= scenario_.stuck_after_s) {
       end(RunOutcome::kStuck, frame_.stamp_s,

@@ -328,5 +328,36 @@ TEST(Escape, OmniKeepsItsDirectionUnderTheSidewaysLimit) {
   EXPECT_LE(std::abs(c.vy), 0.05 + 1e-12);
 }
 
+// A person's command goes through the planner's own checks: driving at a wall it is slowed to
+// what can still stop before it; backwards into the unseen rear it is refused; garbage is zero.
+TEST(Planner, LimitCapsAPersonsCommandByTheSameChecks) {
+  Params p;
+  SyntheticWorld w;
+  w.addWall({1.5, -2.0}, {1.5, 2.0});  // face at x = 1.45: 1.196 m from the robot's front
+  const Pose2 pose{0, 0, 0};
+  const Velocity moving{1.8, 0.0, 0.0};
+  LaserScan scan = LaserScan::uniform(720, 1.5 * M_PI, 10.0);  // 270 degrees: the rear unseen
+  w.scan(pose, scan);
+  Planner planner(p);
+  planner.step(0.0, scan, pose, moving, {{-3.0, 0.0, 0}, false});
+  const Command fast = planner.limit(pose, moving, {2.0, 0.0, 0.0});
+  EXPECT_LT(fast.v, 2.0);
+  // Worked out here: the set-point held for a cycle and the reaction time, then full braking.
+  const double hold = p.reactionTime() + p.reaction_time_s, acc = p.max_acc_v_mps2;
+  double v = moving.v, x = 0.0;
+  for (double t = 0.0; t < hold; t += 1e-4) {
+    v += std::clamp(fast.v - v, -acc * 1e-4, acc * 1e-4);
+    x += v * 1e-4;
+  }
+  x += v * v / (2.0 * acc);
+  EXPECT_LE(x, 1.45 - p.halfLength() - p.margin_m + 0.01) << "commanded " << fast.v;
+
+  const Command back = planner.limit(pose, {}, {-1.0, 0.0, 0.5});
+  EXPECT_EQ(back.v, 0.0);
+  EXPECT_EQ(back.omega, 0.5);
+  EXPECT_TRUE(planner.limit(pose, {}, {kNaN, 0.0, 1.0}).isZero());
+  EXPECT_EQ(planner.limit(pose, {}, {0.0, 0.0, 99.0}).omega, p.max_omega_radps);
+}
+
 }  // namespace
 }  // namespace colav::core

@@ -122,6 +122,35 @@ class StudioTest : public QObject {
     QVERIFY(range.error().message.find("[0, 0.5]") != std::string::npos);
   }
 
+  void releasingTheDeadmanOrLosingFocusStopsTheRobotAtOnce() {
+    MainWindow w;
+    w.resize(1200, 800);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    w.setMode(colav::sim::DriveMode::kDirect);
+    w.sync();
+    QTest::keyPress(w.mapView(), Qt::Key_Up);
+    QVERIFY(w.teleop().deadman);
+    w.runFor(1.0);
+    QVERIFY2(w.latest()->velocity.v > 0.5, "the key drives");
+    QVERIFY(w.latest()->command.v > 0.5);
+    QTest::keyRelease(w.mapView(), Qt::Key_Up);
+    w.sync();
+    QVERIFY(w.latest()->command.isZero());  // before the next cycle, not after it
+    w.runFor(0.1);
+    QVERIFY(w.latest()->command.isZero());
+
+    QTest::keyPress(w.mapView(), Qt::Key_Up);
+    w.runFor(0.5);
+    QVERIFY(w.latest()->command.v > 0.5);
+    QEvent deactivate(QEvent::WindowDeactivate);
+    QApplication::sendEvent(&w, &deactivate);
+    w.sync();
+    QVERIFY(!w.teleop().deadman);
+    QVERIFY(w.latest()->command.isZero());
+  }
+
   void theProgramRunsOffscreenAndRejectsBadInput() {
     const fs::path png = scratch("cli.png"), json = scratch("cli.json");
     const auto run = colav::test::runProgram(

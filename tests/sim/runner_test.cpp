@@ -146,5 +146,51 @@ TEST(DriveSession, SteppedCycleByCycleItDrivesAsTheRunnerAndTakesNewGoalsAndPara
   EXPECT_LT((moved.robot().state().pose.position() - behind.position).norm(), s.goal.tolerance_m);
 }
 
+// Steered straight at a wall, full stick, in every mode: the checks stop the robot short of it.
+TEST(DriveSession, NoModeLetsARobotSteeredAtAWallHitIt) {
+  for (const DriveMode mode : {DriveMode::kDirect, DriveMode::kAssisted, DriveMode::kAutonomous}) {
+    Scenario s = open(12.0, 0.0);
+    s.obstacles = {obstacle(box(4.0, 0.0, 0.1, 3.0))};  // a wall across the way, face at x = 3.9
+    s.duration_s = 12.0;
+    s.stuck_after_s = 100.0;
+    DriveSession drive(s, s.params);
+    drive.setMode(mode);
+    drive.setTeleop({1.0, 0.0, true});
+    double max_x = 0.0, top_speed = 0.0;
+    while (drive.cycle()) {
+      max_x = std::max(max_x, drive.robot().state().pose.x);
+      top_speed = std::max(top_speed, drive.robot().state().velocity.v);
+    }
+    const RunReport r = drive.report();
+    EXPECT_FALSE(r.collided) << toString(mode);
+    EXPECT_GT(r.min_clearance_m, 0.0) << toString(mode);
+    if (mode != DriveMode::kAutonomous) {
+      EXPECT_EQ(r.outcome, RunOutcome::kTimeout) << toString(mode);  // a person drives: not stuck
+      EXPECT_GT(top_speed, 1.0) << toString(mode);                   // it did go for the wall
+      EXPECT_GT(max_x, 3.9 - 0.254 - 0.4) << toString(mode);         // and stopped near it
+    }
+  }
+}
+
+TEST(DriveSession, ReleasingTheDeadmanStopsTheRobotAtOnce) {
+  Scenario s = open(12.0, 0.0);
+  DriveSession drive(s, s.params);
+  drive.setMode(DriveMode::kDirect);
+  drive.setTeleop({0.8, 0.2, true});
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(drive.cycle());
+  EXPECT_GT(drive.robot().model().command().v, 1.0);
+  const double before = drive.robot().state().velocity.v;
+  EXPECT_GT(before, 1.0);
+  drive.setTeleop({0.8, 0.2, false});  // stick still pushed, deadman let go
+  EXPECT_TRUE(drive.robot().model().command().isZero());  // before any further cycle
+  ASSERT_TRUE(drive.cycle());
+  EXPECT_TRUE(drive.robot().model().command().isZero());
+  // Braking at full deceleration (2 m/s^2) through the whole cycle (0.1 s).
+  EXPECT_NEAR(drive.robot().state().velocity.v, before - 0.2, 1e-9);
+  // Switching modes hands nobody the stick: the robot stands.
+  drive.setMode(DriveMode::kAssisted);
+  EXPECT_TRUE(drive.robot().model().command().isZero());
+}
+
 }  // namespace
 }  // namespace colav::sim

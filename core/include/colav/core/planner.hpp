@@ -103,6 +103,13 @@ class Planner {
   const StepResult& step(double stamp, const LaserScan& scan, const Pose2& pose,
                          const Velocity& velocity, const Target& target);
 
+  /// Caps a command from elsewhere (a person's, when teleoperating) by the same braking and
+  /// exact footprint checks as the planner's own, against the hits of the last cycle: the first
+  /// of the command and slower versions of it (then the turn alone, then the speed alone) that
+  /// passes, else zero. Call it after step(), with that cycle's pose and velocity; the result
+  /// becomes the command in flight for the next cycle's checks.
+  [[nodiscard]] Command limit(const Pose2& pose, const Velocity& velocity, const Command& wanted);
+
  private:
   const StepResult& fail(std::string message);
   /// What makes the input unusable, or empty when it is fine.

@@ -59,6 +59,21 @@ struct RunHooks {
   std::function<void(const SensorFrame&, const core::StepResult&)> on_cycle;
 };
 
+/// Who drives. In every mode the planner's braking and footprint checks cap the command.
+enum class DriveMode {
+  kAutonomous,  ///< the planner drives to the goal
+  kAssisted,    ///< the person gives a direction and speed; the planner finds the way that way
+  kDirect,      ///< the person's command as given (capped by the checks)
+};
+[[nodiscard]] std::string_view toString(DriveMode mode);
+
+/// A person's input: stick axes in [-1, 1] (forward, left), and the deadman (held or not).
+struct TeleopInput {
+  double forward = 0.0;  ///< +1: full speed ahead; direct: v = forward * max_v
+  double left = 0.0;     ///< direct: turn rate = left * max_omega; assisted: steers the direction
+  bool deadman = false;  ///< the robot moves only while it is held
+};
+
 /// One drive of a scenario in the simulator, a planner cycle at a time (the studio steps it; the
 /// runner loops it). The simulator judges the drive after every step: a collision, the goal
 /// reached, no progress for stuck_after_s, or the time limit ends it.
@@ -81,6 +96,13 @@ class DriveSession {
   Status setParams(const core::Params& params);
   /// A new goal (the drive's judgement follows it).
   void setGoal(const GoalSpec& goal);
+  /// Who drives from the next cycle on. Out of autonomous mode the drive never ends as reached
+  /// or stuck: a person is driving.
+  void setMode(DriveMode mode);
+  [[nodiscard]] DriveMode mode() const { return mode_; }
+  /// The person's input. A released deadman (or no input) stops the robot at once, not at the
+  /// next cycle.
+  void setTeleop(const TeleopInput& input);
 
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const SimulatedRobot& robot() const { return robot_; }
@@ -108,6 +130,8 @@ class DriveSession {
   bool planner_relocated_ = false;
   core::Pose2 previous_;
   core::Outcome last_outcome_ = core::Outcome::kDriving;
+  DriveMode mode_ = DriveMode::kAutonomous;
+  TeleopInput teleop_;
   double no_path_since_ = -1.0;
   std::vector<double> cycle_us_;
   double wall_s_ = 0.0;
