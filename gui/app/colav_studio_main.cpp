@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
   }
   if (request.scenario.empty()) request.scenario = defaultScenario();
 
-  colav::gui::MainWindow window;
+  // A scripted run (--quit) starts from the scenario and the command line alone.
+  colav::gui::MainWindow window(nullptr, !quit);
   if (colav::Status st = window.open(request); !st) {
     std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
     return 2;

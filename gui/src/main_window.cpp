@@ -10,7 +10,12 @@
 #include <QMessageBox>
 #include <QScrollArea>
 #include <QStatusBar>
+#include <QCloseEvent>
+#include <QDragEnterEvent>
+#include <QDropEvent>
 #include <QKeyEvent>
+#include <QMimeData>
+#include <QSettings>
 #include <QToolBar>
 
 #include <QPainter>
@@ -26,7 +31,7 @@
 
 namespace colav::gui {
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), remember_(remember) {
   setWindowTitle(tr("colav studio"));
   map_ = new MapView(this);
   setCentralWidget(map_);
@@ -70,7 +75,82 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildActions();
   // Drive keys anywhere in the window; losing focus stops the robot.
   qApp->installEventFilter(this);
+  setAcceptDrops(true);
   resize(1400, 900);
+  if (remember_) restoreSettings();
+}
+
+void MainWindow::restoreSettings() {
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+  rebuildRecentMenu();
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!remember_) {
+    QMainWindow::closeEvent(event);
+    return;
+  }
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  // The parameters the person tuned come back next time, over the scenario's.
+  settings.setValue("params/last", QString::fromStdString(io::dumpParams(params_->params())));
+  settings.setValue("params/changed", [this] {
+    QStringList names;
+    for (const auto& n : params_->changedNames()) names << QString::fromStdString(n);
+    return names;
+  }());
+  QMainWindow::closeEvent(event);
+}
+
+void MainWindow::rememberRecent(const std::filesystem::path& scenario) {
+  QSettings settings;
+  QStringList files = settings.value("recent/scenarios").toStringList();
+  const QString f = QString::fromStdString(std::filesystem::absolute(scenario).string());
+  files.removeAll(f);
+  files.prepend(f);
+  while (files.size() > 8) files.removeLast();
+  settings.setValue("recent/scenarios", files);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  if (recent_ == nullptr) return;
+  recent_->clear();
+  const QStringList files = QSettings().value("recent/scenarios").toStringList();
+  for (const QString& f : files) {
+    recent_->addAction(f, this, [this, f] {
+      if (Status st = open({f.toStdString(), {}, {}}); !st) {
+        QMessageBox::warning(this, tr("Cannot open the scenario"),
+                             QString::fromStdString(st.error().message));
+      }
+    });
+  }
+  recent_->setEnabled(!files.isEmpty());
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls()) {
+    const std::string file = url.toLocalFile().toStdString();
+    if (file.empty()) continue;
+    // A scenario opens; a parameter file (no 'version:' key) loads over the parameters.
+    Status st = open({file, {}, {}});
+    if (!st) {
+      Status as_params = loadParamsFile(file);
+      if (!as_params) {
+        QMessageBox::warning(this, tr("Cannot open the file"),
+                             QString::fromStdString(st.error().message + "\n" +
+                                                    as_params.error().message));
+      }
+    }
+    break;
+  }
 }
 
 MainWindow::~MainWindow() {
@@ -136,6 +216,25 @@ void MainWindow::buildActions() {
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(open);
+  recent_ = file->addMenu(tr("Open recent"));
+  file->addSeparator();
+  file->addAction(tr("Load parameters…"), this, [this] {
+    const QString name = QFileDialog::getOpenFileName(this, tr("Load a parameter file"), QString(),
+                                                      tr("Parameter files (*.yaml *.yml)"));
+    if (name.isEmpty()) return;
+    if (Status st = loadParamsFile(name.toStdString()); !st) {
+      QMessageBox::warning(this, tr("Load parameters"), QString::fromStdString(st.error().message));
+    }
+  });
+  file->addAction(tr("Save parameters…"), this, [this] {
+    const QString name = QFileDialog::getSaveFileName(this, tr("Save the parameters"),
+                                                      "params.yaml", tr("YAML (*.yaml)"));
+    if (name.isEmpty()) return;
+    if (Status st = saveParamsFile(name.toStdString()); !st) {
+      QMessageBox::warning(this, tr("Save parameters"), QString::fromStdString(st.error().message));
+    }
+  });
+  file->addSeparator();
   file->addAction(tr("Export the map…"), this, [this] {
     const QString name = QFileDialog::getSaveFileName(this, tr("Export the map view"), "map.svg",
                                                       tr("SVG (*.svg);;PNG (*.png)"));
@@ -183,8 +282,30 @@ Status MainWindow::open(const OpenRequest& request) {
   }
   if (Status st = sim::checkParamsAgainstRobot(params, scenario.robot); !st) return st;
   if (Status st = core::validate(params); !st) return st;
+  // Parameters tuned in an earlier session come back (those the person changed), unless this
+  // opening names its own.
+  if (remember_ && request.params_file.empty() && request.sets.empty()) {
+    QSettings settings;
+    const QStringList changed = settings.value("params/changed").toStringList();
+    auto last = io::parseParams(settings.value("params/last").toString().toStdString(),
+                                "the last session's parameters");
+    if (last && !changed.isEmpty()) {
+      core::Params merged = params;
+      for (const QString& name : changed) {
+        const core::ParamSpec* spec = core::findParam(name.toStdString());
+        if (spec == nullptr) continue;
+        core::Params trial = merged;
+        if (core::setParamFromString(trial, spec->name, core::formatParam(last.value(), *spec)) &&
+            sim::checkParamsAgainstRobot(trial, scenario.robot) && core::validate(trial)) {
+          merged = trial;
+        }
+      }
+      params = merged;
+    }
+  }
   scenario_ = scenario;
   params_->setParams(params, scenario.params);
+  if (remember_) rememberRecent(request.scenario);
   setWindowTitle(tr("colav studio — %1").arg(QString::fromStdString(scenario.name)));
   onControllerAndWait([c = controller_, scenario, params] { c->load(scenario, params); });
   sync();
@@ -306,6 +427,23 @@ Status MainWindow::screenshot(const std::filesystem::path& png) {
   if (!shot.save(QString::fromStdString(png.string()), "PNG")) {
     return Error{png.string() + ": cannot write the screenshot"};
   }
+  return {};
+}
+
+Status MainWindow::loadParamsFile(const std::filesystem::path& yaml) {
+  auto loaded = io::loadParams(yaml, params_->params());
+  if (!loaded) return loaded.error();
+  if (Status st = sim::checkParamsAgainstRobot(loaded.value(), scenario_.robot); !st) return st;
+  params_->setParams(loaded.value(), params_->baseline());
+  onControllerAndWait([c = controller_, p = loaded.value()] { c->setParams(p); });
+  return {};
+}
+
+Status MainWindow::saveParamsFile(const std::filesystem::path& yaml) const {
+  std::ofstream out(yaml);
+  if (!out) return Error{yaml.string() + ": cannot write the parameter file"};
+  out << io::dumpParams(params_->params());
+  if (!out) return Error{yaml.string() + ": cannot write the parameter file"};
   return {};
 }
 

@@ -35,7 +35,9 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  explicit MainWindow(QWidget* parent = nullptr);
+  /// `remember`: restore the last session's layout and tuned parameters and save them on
+  /// close (off for scripted runs, which must not depend on a person's last session).
+  explicit MainWindow(QWidget* parent = nullptr, bool remember = true);
   ~MainWindow() override;
 
   /// Opens a scenario (paused at t = 0); the error names the file, line and key.
@@ -48,6 +50,10 @@ class MainWindow : public QMainWindow {
   Status setParam(const std::string& name, const std::string& value);
   /// Saves the window as PNG.
   Status screenshot(const std::filesystem::path& png);
+  /// Loads a parameter file over the scenario's parameters (as the panel's Load does).
+  Status loadParamsFile(const std::filesystem::path& yaml);
+  /// Saves the parameters in force as a full parameter file.
+  Status saveParamsFile(const std::filesystem::path& yaml) const;
   /// Exports the map view alone, as PNG or SVG by the file's extension.
   Status exportMap(const std::filesystem::path& file);
   /// Writes the run report (SCENARIO.md's JSON) of the drive so far.
@@ -72,6 +78,12 @@ class MainWindow : public QMainWindow {
 
  private:
   bool eventFilter(QObject* watched, QEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+  void restoreSettings();
+  void rememberRecent(const std::filesystem::path& scenario);
+  void rebuildRecentMenu();
   void buildActions();
   void sendTeleop(const sim::TeleopInput& input);
   void keysChanged();
@@ -93,6 +105,8 @@ class MainWindow : public QMainWindow {
   sim::Scenario scenario_;
   SnapshotPtr latest_;
   QComboBox* mode_ = nullptr;
+  QMenu* recent_ = nullptr;
+  bool remember_ = true;
   std::set<int> held_keys_;
   sim::TeleopInput teleop_;
 };

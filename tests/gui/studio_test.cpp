@@ -3,7 +3,9 @@
 #include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QSettings>
 #include <QSlider>
+#include <QStandardPaths>
 #include <QTest>
 
 #include <cmath>
@@ -35,8 +37,45 @@ class StudioTest : public QObject {
   Q_OBJECT
 
  private slots:
+  void initTestCase() {
+    // Settings go to a test location, never the user's.
+    QStandardPaths::setTestModeEnabled(true);
+    QSettings().clear();
+  }
+
+  void savedSettingsComeBackAfterARestart() {
+    {
+      MainWindow w;
+      w.show();
+      QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+      QVERIFY(w.paramPanel()->setValue("k_v", 0.3));
+      QVERIFY(w.close());
+    }
+    MainWindow again;
+    again.show();
+    QVERIFY(again.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    QCOMPARE(again.paramPanel()->params().k_v, 0.3);
+    again.runFor(0.1);
+    QCOMPARE(again.latest()->params.k_v, 0.3);
+    QCOMPARE(again.paramPanel()->changedNames(), std::vector<std::string>{"k_v"});
+    // The panel's reset brings back the scenario's value, and that is remembered too.
+    again.paramPanel()->resetAll();
+    QVERIFY(again.close());
+    MainWindow third;
+    QVERIFY(third.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    QCOMPARE(third.paramPanel()->params().k_v, 0.5);
+    // Parameter files: save and load back.
+    const fs::path yaml = scratch("params.yaml");
+    QVERIFY(third.setParam("l_sec", "0.07").ok());
+    QVERIFY(third.saveParamsFile(yaml).ok());
+    QVERIFY(third.setParam("l_sec", "0.05").ok());
+    QVERIFY(third.loadParamsFile(yaml).ok());
+    QCOMPARE(third.paramPanel()->params().l_sec_m, 0.07);
+    QSettings().clear();
+  }
+
   void aSliderChangesThePlannersParameter() {
-    MainWindow w;
+    MainWindow w(nullptr, false);  // independent of other tests' sessions
     w.resize(1200, 800);
     w.show();
     QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
@@ -52,7 +91,7 @@ class StudioTest : public QObject {
   }
 
   void aClickSetsTheGoalAtThatWorldPointAndADragGivesItAHeading() {
-    MainWindow w;
+    MainWindow w(nullptr, false);  // independent of other tests' sessions
     w.resize(1200, 800);
     w.show();
     QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
@@ -79,7 +118,7 @@ class StudioTest : public QObject {
   }
 
   void aScriptWritesItsReportScreenshotAndExports() {
-    MainWindow w;
+    MainWindow w(nullptr, false);  // independent of other tests' sessions
     w.resize(1200, 800);
     w.show();
     QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
@@ -107,7 +146,7 @@ class StudioTest : public QObject {
   }
 
   void aBadScriptLineStopsTheScriptWithItsNumber() {
-    MainWindow w;
+    MainWindow w(nullptr, false);  // independent of other tests' sessions
     QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
     const fs::path script = scratch("bad.txt");
     std::ofstream(script) << "run 0.5\nfrobnicate 3\nrun 100\n";
@@ -123,7 +162,7 @@ class StudioTest : public QObject {
   }
 
   void releasingTheDeadmanOrLosingFocusStopsTheRobotAtOnce() {
-    MainWindow w;
+    MainWindow w(nullptr, false);  // independent of other tests' sessions
     w.resize(1200, 800);
     w.show();
     QApplication::setActiveWindow(&w);
