@@ -10,6 +10,7 @@ add_library(colav_gui STATIC
   src/main_window.cpp
   src/script.cpp
   src/joystick_pad.cpp
+  src/plots_panel.cpp
 )
 set_target_properties(colav_gui PROPERTIES AUTOMOC ON)
 target_include_directories(colav_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -27,6 +27,7 @@
 #include "colav/sim/report.hpp"
 #include "joystick_pad.hpp"
 #include "param_panel.hpp"
+#include "plots_panel.hpp"
 #include "sim_controller.hpp"
 
 namespace colav::gui {
@@ -66,6 +67,12 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   connect(map_, &MapView::goalChosen, this,
           [this](QPointF w, std::optional<double> yaw) { setGoal(w.x(), w.y(), yaw); });
   connect(map_, &MapView::hovered, hover_, &QLabel::setText);
+  plots_ = new PlotsPanel;
+  auto* plots_dock = new QDockWidget(tr("Plots"), this);
+  plots_dock->setObjectName("plots");
+  plots_dock->setWidget(plots_);
+  addDockWidget(Qt::BottomDockWidgetArea, plots_dock);
+  resizeDocks({plots_dock}, {260}, Qt::Vertical);
   auto* pad = new JoystickPad;
   auto* pad_dock = new QDockWidget(tr("Drive"), this);
   pad_dock->setObjectName("drive");
@@ -411,6 +418,7 @@ void MainWindow::sync() {
 void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   latest_ = snapshot;
   map_->setSnapshot(snapshot);
+  plots_->addSnapshot(snapshot);
   const Snapshot& s = *snapshot;
   status_->setText(QString("%1   t = %2 s   %3   %4")
                        .arg(QString::fromStdString(s.scenario_name))

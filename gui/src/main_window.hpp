@@ -19,6 +19,7 @@ class QLabel;
 namespace colav::gui {
 
 class ParamPanel;
+class PlotsPanel;
 class SimController;
 
 /// A scenario to open, with the parameter file and overrides of the command line.
@@ -69,6 +70,7 @@ class MainWindow : public QMainWindow {
 
   [[nodiscard]] MapView* mapView() const { return map_; }
   [[nodiscard]] ParamPanel* paramPanel() const { return params_; }
+  [[nodiscard]] PlotsPanel* plotsPanel() const { return plots_; }
   [[nodiscard]] const SnapshotPtr& latest() const { return latest_; }
   /// The parameters the drive runs with now.
   [[nodiscard]] const core::Params& currentParams() const;
@@ -96,6 +98,7 @@ class MainWindow : public QMainWindow {
 
   MapView* map_ = nullptr;
   ParamPanel* params_ = nullptr;
+  PlotsPanel* plots_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* hover_ = nullptr;
   QComboBox* speed_ = nullptr;

@@ -36,6 +36,7 @@ void SimController::reset() {
   if (goal_override_) session_->setGoal(*goal_override_);
   session_->setMode(mode_);
   trail_.assign(1, session_->robot().state().pose.position());
+  history_.clear();
   publish();
 }
 
@@ -115,7 +116,16 @@ void SimController::tick() {
 
 void SimController::cycleOnce() {
   if (!session_ || !session_->cycle()) return;
-  const core::Vec2 p = session_->robot().state().pose.position();
+  const sim::SimState& st = session_->robot().state();
+  Sample sample;
+  sample.t_s = st.t_s;
+  sample.command = session_->robot().model().command();
+  sample.velocity = st.velocity;
+  sample.clearance_m = st.clearance_m;
+  if (const core::StepResult* r = session_->lastResult()) sample.times = r->diagnostics.times;
+  history_.push_back(sample);
+  while (!history_.empty() && history_.front().t_s < st.t_s - kHistoryS) history_.pop_front();
+  const core::Vec2 p = st.pose.position();
   if ((p - trail_.back()).norm() >= kTrailStepM) trail_.push_back(p);
 }
 
@@ -127,10 +137,12 @@ void SimController::publish() {
   s->t_s = st.t_s;
   s->pose = st.pose;
   s->velocity = st.velocity;
+  s->clearance_m = st.clearance_m;
   s->command = robot.model().command();  // the set-point in force now (a stop shows at once)
   s->footprint = {0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
   s->shapes = robot.world().presentShapes();
   s->trail = trail_;
+  s->history.assign(history_.begin(), history_.end());
   s->goal = session_->scenario().goal;
   s->report = session_->report();
   s->ended = session_->ended();

@@ -3,6 +3,7 @@
 #include <QObject>
 #include <QTimer>
 
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -24,6 +25,8 @@ class SimController : public QObject {
   explicit SimController(QObject* parent = nullptr);
   ~SimController() override;
 
+  /// How far back the snapshot's history reaches.
+  static constexpr double kHistoryS = 20.0;
   /// Simulated seconds per wall-clock second; 0 runs as fast as the machine allows.
   static constexpr double kAsFastAsPossible = 0.0;
 
@@ -62,6 +65,7 @@ class SimController : public QObject {
   std::optional<sim::GoalSpec> goal_override_;
   std::unique_ptr<sim::DriveSession> session_;
   std::vector<core::Vec2> trail_;
+  std::deque<Sample> history_;
   QTimer timer_;
   double speed_ = 1.0;
   sim::DriveMode mode_ = sim::DriveMode::kAutonomous;

@@ -10,6 +10,15 @@
 
 namespace colav::gui {
 
+/// One cycle's numbers, for the plots.
+struct Sample {
+  double t_s = 0.0;
+  core::Command command;
+  core::Velocity velocity;
+  double clearance_m = 0.0;
+  core::StageTimes times;
+};
+
 /// Everything the views show of one cycle, copied out of the drive: immutable once made, so the
 /// simulation thread hands it to the GUI thread without locks.
 struct Snapshot {
@@ -18,9 +27,11 @@ struct Snapshot {
   core::Velocity velocity;
   core::Command command;
   core::Footprint footprint;
+  double clearance_m = 0.0;  ///< the simulator's, footprint to the nearest obstacle (+inf: none near)
   std::vector<sim::PlacedShape> shapes;
   std::vector<core::Vec2> hits;   ///< this scan's hits, world frame
   std::vector<core::Vec2> trail;  ///< where the robot has been
+  std::vector<Sample> history;    ///< the last seconds, a sample a cycle, oldest first
   sim::GoalSpec goal;
   bool has_cycle = false;         ///< false before the first cycle: no diagnostics yet
   core::Outcome outcome = core::Outcome::kDriving;

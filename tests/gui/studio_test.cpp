@@ -16,6 +16,7 @@
 #include "fixtures/run_program.hpp"
 #include "main_window.hpp"
 #include "param_panel.hpp"
+#include "plots_panel.hpp"
 #include "script.hpp"
 
 namespace fs = std::filesystem;
@@ -188,6 +189,17 @@ class StudioTest : public QObject {
     w.sync();
     QVERIFY(!w.teleop().deadman);
     QVERIFY(w.latest()->command.isZero());
+  }
+
+  void thePlotsShowTheLastSecondsOfTheDrive() {
+    MainWindow w(nullptr, false);
+    QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+    w.runFor(5.0);
+    // A sample a cycle (10 Hz) of the last 5 s, the first cycle's included.
+    QVERIFY2(std::abs(w.plotsPanel()->samples() - 50) <= 1,
+             std::to_string(w.plotsPanel()->samples()).c_str());
+    w.runFor(25.0);
+    QVERIFY(w.plotsPanel()->samples() <= 201);  // a 20 s window
   }
 
   void theProgramRunsOffscreenAndRejectsBadInput() {
