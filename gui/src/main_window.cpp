@@ -25,6 +25,7 @@
 
 #include "colav/io/params_file.hpp"
 #include "colav/sim/report.hpp"
+#include "gamepad.hpp"
 #include "joystick_pad.hpp"
 #include "param_panel.hpp"
 #include "plots_panel.hpp"
@@ -79,6 +80,19 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   pad_dock->setWidget(pad);
   addDockWidget(Qt::RightDockWidgetArea, pad_dock);
   connect(pad, &JoystickPad::inputChanged, this, &MainWindow::sendTeleop);
+  gamepad_ = new Gamepad(this);
+  connect(gamepad_, &Gamepad::inputChanged, this, [this](const sim::TeleopInput& in) {
+    // Only the window in focus drives: a pad in the hand of someone looking elsewhere does not.
+    if (latest_ && latest_->mode != sim::DriveMode::kAutonomous && isActiveWindow()) sendTeleop(in);
+  });
+  connect(gamepad_, &Gamepad::connectedChanged, this, [this](bool on, const QString& name) {
+    statusBar()->showMessage(on ? tr("gamepad: %1 (hold the left shoulder button to drive)").arg(name)
+                                : tr("gamepad disconnected"),
+                             8000);
+  });
+  if (QString why; !gamepad_->start(&why)) {
+    statusBar()->showMessage(tr("no gamepad support: %1").arg(why), 8000);
+  }
   buildActions();
   // Drive keys anywhere in the window; losing focus stops the robot.
   qApp->installEventFilter(this);

@@ -18,6 +18,7 @@ class QLabel;
 
 namespace colav::gui {
 
+class Gamepad;
 class ParamPanel;
 class PlotsPanel;
 class SimController;
@@ -71,6 +72,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] MapView* mapView() const { return map_; }
   [[nodiscard]] ParamPanel* paramPanel() const { return params_; }
   [[nodiscard]] PlotsPanel* plotsPanel() const { return plots_; }
+  [[nodiscard]] Gamepad* gamepad() const { return gamepad_; }
   [[nodiscard]] const SnapshotPtr& latest() const { return latest_; }
   /// The parameters the drive runs with now.
   [[nodiscard]] const core::Params& currentParams() const;
@@ -99,6 +101,7 @@ class MainWindow : public QMainWindow {
   MapView* map_ = nullptr;
   ParamPanel* params_ = nullptr;
   PlotsPanel* plots_ = nullptr;
+  Gamepad* gamepad_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* hover_ = nullptr;
   QComboBox* speed_ = nullptr;

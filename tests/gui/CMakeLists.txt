@@ -1,9 +1,11 @@
 # colav_gui_tests: the studio with QTest, offscreen.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+find_package(SDL2 CONFIG REQUIRED)
 
 add_executable(colav_gui_tests studio_test.cpp)
 set_target_properties(colav_gui_tests PROPERTIES AUTOMOC ON)
-target_link_libraries(colav_gui_tests PRIVATE colav_gui colav_test_fixtures Qt6::Test colav_warnings)
+target_link_libraries(colav_gui_tests PRIVATE colav_gui colav_test_fixtures Qt6::Test SDL2::SDL2
+                      colav_warnings)
 target_compile_definitions(colav_gui_tests PRIVATE COLAV_STUDIO_EXE="$<TARGET_FILE:colav-studio>")
 add_dependencies(colav_gui_tests colav-studio)
 add_test(NAME colav_gui_tests COMMAND colav_gui_tests)

@@ -1,4 +1,6 @@
 // The studio, offscreen: parameters, goals by mouse, scripts, exports, the program itself.
+#include <SDL.h>
+
 #include <QApplication>
 #include <QFile>
 #include <QJsonDocument>
@@ -14,6 +16,7 @@
 
 #include "colav/core/params.hpp"
 #include "fixtures/run_program.hpp"
+#include "gamepad.hpp"
 #include "main_window.hpp"
 #include "param_panel.hpp"
 #include "plots_panel.hpp"
@@ -200,6 +203,47 @@ class StudioTest : public QObject {
              std::to_string(w.plotsPanel()->samples()).c_str());
     w.runFor(25.0);
     QVERIFY(w.plotsPanel()->samples() <= 201);  // a 20 s window
+  }
+
+  void aGamepadDrivesOnlyWhileItsDeadmanIsHeld() {
+    MainWindow w(nullptr, false);
+    w.resize(1200, 800);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    w.setMode(colav::sim::DriveMode::kDirect);
+    w.sync();
+    // A virtual game controller, as SDL2 offers for tests.
+    SDL_VirtualJoystickDesc desc;
+    SDL_zero(desc);
+    desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+    desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+    desc.naxes = SDL_CONTROLLER_AXIS_MAX;
+    desc.nbuttons = SDL_CONTROLLER_BUTTON_MAX;
+    desc.name = "colav test pad";
+    const int index = SDL_JoystickAttachVirtualEx(&desc);
+    QVERIFY2(index >= 0, SDL_GetError());
+    SDL_Joystick* joy = SDL_JoystickOpen(index);
+    QVERIFY(joy != nullptr);
+    w.gamepad()->poll();
+    QVERIFY(w.gamepad()->connected());
+    SDL_JoystickSetVirtualAxis(joy, SDL_CONTROLLER_AXIS_LEFTY, -32767);  // stick fully ahead
+    w.gamepad()->poll();
+    w.runFor(0.5);
+    QVERIFY2(w.latest()->velocity.v == 0.0, "no deadman, no motion");
+    SDL_JoystickSetVirtualButton(joy, SDL_CONTROLLER_BUTTON_LEFTSHOULDER, 1);
+    w.gamepad()->poll();
+    QVERIFY(w.teleop().deadman);
+    w.runFor(1.0);
+    QVERIFY(w.latest()->velocity.v > 0.5);
+    SDL_JoystickSetVirtualButton(joy, SDL_CONTROLLER_BUTTON_LEFTSHOULDER, 0);
+    w.gamepad()->poll();
+    w.sync();
+    QVERIFY(w.latest()->command.isZero());
+    SDL_JoystickClose(joy);
+    SDL_JoystickDetachVirtual(index);
+    w.gamepad()->poll();
+    QVERIFY(!w.gamepad()->connected());
   }
 
   void theProgramRunsOffscreenAndRejectsBadInput() {
