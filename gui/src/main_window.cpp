@@ -288,19 +288,9 @@ Status MainWindow::open(const OpenRequest& request) {
   auto loaded = sim::loadScenario(request.scenario);
   if (!loaded) return loaded.error();
   sim::Scenario scenario = std::move(loaded.value());
-  core::Params params = scenario.params;
-  if (!request.params_file.empty()) {
-    auto p = io::loadParams(request.params_file, params);
-    if (!p) return p.error();
-    params = p.value();
-  }
-  for (const std::string& s : request.sets) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos) return Error{"--set '" + s + "' is not name=value"};
-    if (Status st = core::setParamFromString(params, s.substr(0, eq), s.substr(eq + 1)); !st) {
-      return Error{"--set " + st.error().message};
-    }
-  }
+  auto resolved = io::applyParamOverrides(scenario.params, request.params_file, request.sets);
+  if (!resolved) return resolved.error();
+  core::Params params = resolved.value();
   if (Status st = sim::checkParamsAgainstRobot(params, scenario.robot); !st) return st;
   if (Status st = core::validate(params); !st) return st;
   // Parameters tuned in an earlier session come back (those the person changed), unless this

@@ -16,21 +16,7 @@ void addParamOptions(CLI::App& cmd, ParamOptions& o) {
 }
 
 Result<core::Params> resolveParams(const ParamOptions& o, core::Params base) {
-  core::Params params = std::move(base);
-  if (!o.file.empty()) {
-    auto loaded = io::loadParams(o.file, params);
-    if (!loaded) return loaded.error();
-    params = loaded.value();
-  }
-  for (const std::string& s : o.sets) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos) return Error{"--set '" + s + "' is not name=value"};
-    if (Status st = core::setParamFromString(params, s.substr(0, eq), s.substr(eq + 1)); !st) {
-      return Error{"--set " + st.error().message};
-    }
-  }
-  if (Status st = core::validate(params); !st) return st.error();
-  return params;
+  return io::applyParamOverrides(std::move(base), o.file, o.sets);
 }
 
 CLI::App* addParamsCommand(CLI::App& app, ParamOptions& o) {

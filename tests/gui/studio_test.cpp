@@ -205,6 +205,31 @@ class StudioTest : public QObject {
     QVERIFY(w.plotsPanel()->samples() <= 201);  // a 20 s window
   }
 
+  void noModeLetsTheRobotHitAWallItIsSteeredAt() {
+    // Held "up" (and "left" into the side wall) for long enough to reach the wall many times
+    // over; the scenario's goal is beyond the hallway's end wall, so autonomy aims at it too.
+    for (const char* mode : {"direct", "assisted", "autonomous"}) {
+      MainWindow w(nullptr, false);
+      w.show();
+      QApplication::setActiveWindow(&w);
+      QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+      QVERIFY(w.setParam("goal_tolerance", "0.3").ok());
+      w.setGoal(35.0, 0.0, std::nullopt);  // behind the end wall at x = 31
+      const fs::path script = scratch("wall.txt"), json = scratch("wall.json");
+      std::ofstream(script) << "mode " << mode << "\npress up\nrun 40\npress left\nrun 5\n"
+                            << "report " << json.string() << "\n";
+      const colav::Status st = colav::gui::runScript(w, script);
+      QVERIFY2(st.ok(), st.ok() ? "" : st.error().message.c_str());
+      QVERIFY2(!w.latest()->report.collided, mode);
+      QVERIFY2(w.latest()->report.min_clearance_m > 0.0, mode);
+      double farthest = 0.0;
+      for (const auto& p : w.latest()->trail) farthest = std::max(farthest, p.x());
+      // A person's stick did drive it up to the end wall (autonomy may give up earlier: its goal
+      // lies behind the wall, a dead end).
+      if (std::string(mode) != "autonomous") QVERIFY2(farthest > 28.0, mode);
+    }
+  }
+
   void aGamepadDrivesOnlyWhileItsDeadmanIsHeld() {
     MainWindow w(nullptr, false);
     w.resize(1200, 800);

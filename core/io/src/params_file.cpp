@@ -313,4 +313,23 @@ std::string dumpParams(const core::Params& params) {
   return out;
 }
 
+Result<core::Params> applyParamOverrides(core::Params base, const std::filesystem::path& file,
+                                         const std::vector<std::string>& sets) {
+  core::Params params = std::move(base);
+  if (!file.empty()) {
+    auto loaded = loadParams(file, params);
+    if (!loaded) return loaded.error();
+    params = loaded.value();
+  }
+  for (const std::string& s : sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos) return Error{"--set '" + s + "' is not name=value"};
+    if (Status st = core::setParamFromString(params, s.substr(0, eq), s.substr(eq + 1)); !st) {
+      return Error{"--set " + st.error().message};
+    }
+  }
+  if (Status st = core::validate(params); !st) return st.error();
+  return params;
+}
+
 }  // namespace colav::io

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "colav/core/params.hpp"
 #include "colav/core/result.hpp"
@@ -21,6 +22,13 @@ namespace colav::io {
 [[nodiscard]] Result<core::Params> parseParams(std::string_view yaml_text,
                                                std::string_view source_name,
                                                core::Params base = {});
+
+/// `base`, then the parameter file (when given), then each `name=value` override in order, then
+/// the rules that tie parameters together; the first problem is the error (the command line's
+/// --params and --set, in every program).
+[[nodiscard]] Result<core::Params> applyParamOverrides(core::Params base,
+                                                       const std::filesystem::path& file,
+                                                       const std::vector<std::string>& sets);
 
 /// Writes every parameter, grouped as in the table, each with its unit and description as a
 /// comment; loadParams/parseParams read the text back to exactly the same Params.
