@@ -1,5 +1,6 @@
 #include "scenario_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <regex>
@@ -62,6 +63,14 @@ void printCycle(const SensorFrame& frame, const core::StepResult& r, bool verbos
               d.command_replaced ? " replaced" : "", tri.hit_distance, tri.d_c, tri.d_p,
               tri.alpha, tri.visible_index, d.smoothed_path.size(), r.message.empty() ? "" : ": ",
               r.message.c_str());
+  if (!d.smoothed_path.empty()) {
+    std::printf("       smoothed path:");
+    const size_t n = std::min<size_t>(d.smoothed_path.size(), 4);
+    for (size_t i = 0; i < n; ++i) {
+      std::printf(" (%.2f, %.2f)", d.smoothed_path[i].x(), d.smoothed_path[i].y());
+    }
+    std::printf("%s\n", d.smoothed_path.size() > n ? " ..." : "");
+  }
   if (r.outcome == core::Outcome::kEscaping) {
     std::printf("       escape towards %.2f rad (%s), %.2f m of room, clearance now %.3f m\n",
                 d.escape.direction, d.escape.backward ? "backwards" : "forwards", d.escape.room,
