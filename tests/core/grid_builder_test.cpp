@@ -67,7 +67,9 @@ TEST(GridBuilder, EllipseCellsAreExactlyThoseItTouches) {
             touched = q(g.origin() + Vec2(x + i / 10.0, y + j / 10.0) * 0.05, 0.0) <= 1.0;
           }
         }
-        if (touched) EXPECT_EQ(g.at(x, y), kOccupied) << "cell " << x << "," << y << " missed";
+        if (touched) {
+          EXPECT_EQ(g.at(x, y), kOccupied) << "cell " << x << "," << y << " missed";
+        }
         if (g.at(x, y) == kOccupied && !touched) {
           // Only a sliver may have escaped the samples: a slightly larger ellipse touches it.
           bool near = false;

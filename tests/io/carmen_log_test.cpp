@@ -103,7 +103,10 @@ TEST(CarmenLog, ParsesTheSameLogGzipped) {
 TEST(CarmenLog, ReadsLinesLongerThanTheBuffer) {
   const int n = 5000;  // about 30 000 characters
   std::string line = "FLASER " + std::to_string(n);
-  for (int i = 0; i < n; ++i) line += " " + std::to_string(1.0 + i * 1e-3);
+  for (int i = 0; i < n; ++i) {
+    line += ' ';  // appended, not "" + s: GCC 12 warns wrongly (-Wrestrict) on that at -O2
+    line += std::to_string(1.0 + i * 1e-3);
+  }
   line += " 1 2 3 4 5 6 7.5 host 7.6\nODOM 0 0 0 0 0 0 8 host 8\n";
   const fs::path path = writeGzip("colav_long.log.gz", line);
   const auto log = readCarmenLog(path);
