@@ -21,5 +21,4 @@ target_link_libraries(colav_gui
   PRIVATE colav_io SDL2::SDL2 colav_warnings)
 
 add_executable(colav-studio app/colav_studio_main.cpp)
-target_compile_definitions(colav-studio PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_link_libraries(colav-studio PRIVATE colav_gui colav_core CLI11::CLI11 colav_warnings)

@@ -17,8 +17,11 @@ add_library(colav_sim
   src/simulated_robot.cpp
   src/runner.cpp
   src/report.cpp
+  src/resources.cpp
 )
 target_include_directories(colav_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The source tree's resources (the default scenario), for programs run from the build tree.
+target_compile_definitions(colav_sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_include_directories(colav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(colav_sim
   PUBLIC colav_core
@@ -35,7 +38,5 @@ add_executable(colav-sim
   apps/scenario_setup.cpp
   apps/batch_command.cpp
 )
-# The source tree's resources (the default scenario); an installed colav-sim finds its own.
-target_compile_definitions(colav-sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_link_libraries(colav-sim PRIVATE colav_sim colav_core colav_io CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads colav_warnings)

@@ -378,6 +378,25 @@ bool Planner::creepFits(double v) const {
          free - params_.margin_m;
 }
 
+bool Planner::creepAway(const Pose2& pose, const Velocity& vel, bool only_when_wedged,
+                        Command* out) {
+  const double ev = params_.escape_v_mps;
+  double best = -1.0;
+  for (const double way : {1.0, -1.0}) {  // forwards, or backwards where the laser sees
+    if (way < 0.0 && !seen(M_PI)) continue;
+    const Command c{way * ev, 0.0, 0.0};
+    if (!creepFits(c.v) || !passes(pose, vel, c)) continue;
+    const SweepResult& r = result_.diagnostics.sweep;
+    if (only_when_wedged && r.clearance_now >= params_.margin_m) return false;
+    if (r.final_clearance > r.clearance_now + 1e-3 && r.final_clearance > best) {
+      best = r.final_clearance;
+      *out = c;
+    }
+  }
+  // The sweep kept in the diagnostics is that of the creep chosen.
+  return best > 0.0 && passes(pose, vel, *out);
+}
+
 bool Planner::passes(const Pose2& pose, const Velocity& vel, const Command& c) {
   SweepSettings s;
   s.hold_s = params_.reactionTime();
@@ -421,25 +440,13 @@ Command Planner::checked(const Pose2& pose, const Velocity& vel, const Command& 
     if (passes(pose, vel, c)) return c;
     *replaced = true;
   }
-  if (turn_only && params_.drive != DriveType::kOmni) {
-    // No turn passes at all: creep straight, the way that opens the most room, so that the
-    // turn fits next cycle.
-    Command away;
-    double best = -1.0;
-    for (const double way : {1.0, -1.0}) {
-      if (way < 0.0 && !back_seen) continue;
-      const Command c{way * ev, 0.0, 0.0};
-      if (!creepFits(c.v) || !passes(pose, vel, c)) continue;
-      const SweepResult& r = result_.diagnostics.sweep;
-      if (r.final_clearance > r.clearance_now + 1e-3 && r.final_clearance > best) {
-        best = r.final_clearance;
-        away = c;
-      }
-    }
-    if (best > 0.0 && passes(pose, vel, away)) return away;
+  // No turn passes at all: creep straight the way that opens the most room, so that the turn
+  // fits next cycle.
+  Command away;
+  if (turn_only && params_.drive != DriveType::kOmni && creepAway(pose, vel, false, &away)) {
+    return away;
   }
-  const bool ok = passes(pose, vel, {});  // standing still always passes: its sweep is kept
-  (void)ok;
+  passes(pose, vel, {});  // standing still always passes: its sweep is the one kept
   return {};
 }
 
@@ -479,25 +486,10 @@ Command Planner::escapeNow(const Pose2& pose, const Velocity& vel) {
   d.escape = chooseEscape(params_, points_robot_, sanitized_.max_range_m,
                           [this](double a) { return seen(a); });
   const double ev = params_.escape_v_mps, we = params_.escape_omega_radps;
-  if (params_.drive != DriveType::kOmni) {
-    // Closer than the margin to something, every turn swings a corner nearer to it: first
-    // creep straight away from it (forwards, or backwards where the laser sees), the way that
-    // leaves more room.
-    Command away;
-    double best = -1.0;
-    for (const double way : {1.0, -1.0}) {
-      if (way < 0.0 && !seen(M_PI)) continue;
-      const Command c{way * ev, 0.0, 0.0};
-      if (!creepFits(c.v) || !passes(pose, vel, c)) continue;
-      const SweepResult& r = d.sweep;
-      if (r.clearance_now >= params_.margin_m) break;  // not wedged: escape as chosen
-      if (r.final_clearance > r.clearance_now + 1e-3 && r.final_clearance > best) {
-        best = r.final_clearance;
-        away = c;
-      }
-    }
-    if (best > 0.0 && passes(pose, vel, away)) return away;
-  }
+  // Closer than the margin to something, every turn swings a corner nearer to it: first creep
+  // straight away from it, the way that leaves more room.
+  Command away;
+  if (params_.drive != DriveType::kOmni && creepAway(pose, vel, true, &away)) return away;
   bool replaced = false;
   const Command cmd = checked(pose, vel, d.escape.command, &replaced);
   if (!cmd.isZero() || params_.drive == DriveType::kOmni) return cmd;

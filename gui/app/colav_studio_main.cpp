@@ -9,24 +9,11 @@
 #include <vector>
 
 #include "colav/core/version.hpp"
+#include "colav/sim/resources.hpp"
 #include "main_window.hpp"
 #include "script.hpp"
 
 namespace {
-
-std::filesystem::path defaultScenario() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path name = fs::path("scenarios") / "office.yaml";
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "colav" / name;
-    if (fs::is_regular_file(installed, ec)) return installed;
-  }
-  return fs::path(COLAV_RESOURCE_DIR) / name;
-}
-
-}  // namespace
 
 /// Qt's offscreen platform says on every window that it cannot propagate size hints: noise in
 /// a scripted run. Everything else goes through as Qt would print it.
@@ -35,6 +22,8 @@ void quietOffscreen(QtMsgType type, const QMessageLogContext& context, const QSt
   const QByteArray text = qFormatLogMessage(type, context, message).toLocal8Bit();
   std::fprintf(stderr, "%s\n", text.constData());
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   qInstallMessageHandler(quietOffscreen);
@@ -73,7 +62,7 @@ int main(int argc, char** argv) {
     const int code = cli.exit(e);
     return code == 0 ? 0 : 2;
   }
-  if (request.scenario.empty()) request.scenario = defaultScenario();
+  if (request.scenario.empty()) request.scenario = colav::sim::defaultScenario();
 
   // A scripted run (--quit) starts from the scenario and the command line alone.
   colav::gui::MainWindow window(nullptr, !quit);

@@ -3,25 +3,12 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <system_error>
 
+#include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
 #include "scenario_setup.hpp"
 
 namespace colav::sim {
-
-std::filesystem::path defaultScenario() {
-  namespace fs = std::filesystem;
-  const fs::path name = fs::path("scenarios") / "office.yaml";
-  std::error_code ec;
-  // Installed: <prefix>/bin/colav-sim and <prefix>/share/colav/scenarios/.
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "colav" / name;
-    if (fs::is_regular_file(installed, ec)) return installed;
-  }
-  return fs::path(COLAV_RESOURCE_DIR) / name;
-}
 
 CLI::App* addDemoCommand(CLI::App& app, DemoOptions& o) {
   CLI::App* cmd = app.add_subcommand(

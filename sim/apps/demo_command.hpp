@@ -26,8 +26,4 @@ CLI::App* addDemoCommand(CLI::App& app, DemoOptions& options);
 /// 2 for bad input.
 int runDemoCommand(const DemoOptions& options);
 
-/// The default scenario: resources/scenarios/office.yaml of the source tree, or of the
-/// installed share/colav/ beside the program.
-[[nodiscard]] std::filesystem::path defaultScenario();
-
 }  // namespace colav::sim

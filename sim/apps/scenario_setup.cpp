@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <regex>
 
 #include "colav/sim/report.hpp"
 
@@ -22,19 +21,9 @@ Result<RunSetup> loadRunSetup(const std::filesystem::path& scenario_file,
   }
   setup.params = std::move(params.value());
   if (!setup.scenario.reference_path_length_m) {
-    if (!path_lengths.empty()) {
-      auto lengths = readPathLengths(path_lengths);
-      if (!lengths) return lengths.error();
-      static const std::regex kIndex(R"(\D*0*(\d+))");
-      std::smatch m;
-      const std::string stem = scenario_file.stem().string();
-      if (std::regex_match(stem, m, kIndex)) {
-        const auto it = lengths.value().find(std::stoi(m[1].str()));
-        if (it != lengths.value().end()) setup.scenario.reference_path_length_m = it->second;
-      }
-    } else {
-      setup.scenario.reference_path_length_m = referenceBesideFile(scenario_file);
-    }
+    auto reference = referencePathLength(scenario_file, path_lengths);
+    if (!reference) return reference.error();
+    setup.scenario.reference_path_length_m = reference.value();
   }
   return setup;
 }

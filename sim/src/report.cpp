@@ -90,16 +90,23 @@ Result<std::map<int, double>> readPathLengths(const std::filesystem::path& path)
   return out;
 }
 
-std::optional<double> referenceBesideFile(const std::filesystem::path& scenario_file) {
-  static const std::regex kBarnName(R"(barn_0*(\d+))");
+Result<std::optional<double>> referencePathLength(const std::filesystem::path& scenario_file,
+                                                  const std::filesystem::path& lengths_file) {
+  // The world's number is the one in the file's name; beside the file only BARN's names count.
+  static const std::regex kAnyName(R"(\D*0*(\d+))"), kBarnName(R"(barn_0*(\d+))");
   std::smatch m;
   const std::string stem = scenario_file.stem().string();
-  if (!std::regex_match(stem, m, kBarnName)) return std::nullopt;
-  const auto lengths = readPathLengths(scenario_file.parent_path() / "path_lengths.txt");
-  if (!lengths) return std::nullopt;
+  const bool beside = lengths_file.empty();
+  if (!std::regex_match(stem, m, beside ? kBarnName : kAnyName)) return std::optional<double>{};
+  auto lengths = readPathLengths(beside ? scenario_file.parent_path() / "path_lengths.txt"
+                                        : lengths_file);
+  if (!lengths) {
+    if (beside) return std::optional<double>{};  // no benchmark data beside it: no score
+    return lengths.error();
+  }
   const auto it = lengths.value().find(std::stoi(m[1].str()));
-  if (it == lengths.value().end()) return std::nullopt;
-  return it->second;
+  if (it == lengths.value().end()) return std::optional<double>{};
+  return std::optional<double>{it->second};
 }
 
 }  // namespace colav::sim

@@ -35,6 +35,17 @@ fs::path scratch(const char* name) {
   return dir / name;
 }
 
+/// Shows `w` as the active window on the empty room, driven by a person (direct mode).
+bool showDrivingDirect(MainWindow& w) {
+  w.resize(1200, 800);
+  w.show();
+  QApplication::setActiveWindow(&w);
+  if (!w.open({kScenarios / "empty_room.yaml", {}, {}}).ok()) return false;
+  w.setMode(colav::sim::DriveMode::kDirect);
+  w.sync();
+  return true;
+}
+
 }  // namespace
 
 class StudioTest : public QObject {
@@ -167,12 +178,7 @@ class StudioTest : public QObject {
 
   void releasingTheDeadmanOrLosingFocusStopsTheRobotAtOnce() {
     MainWindow w(nullptr, false);  // independent of other tests' sessions
-    w.resize(1200, 800);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
-    w.setMode(colav::sim::DriveMode::kDirect);
-    w.sync();
+    QVERIFY(showDrivingDirect(w));
     QTest::keyPress(w.mapView(), Qt::Key_Up);
     QVERIFY(w.teleop().deadman);
     w.runFor(1.0);
@@ -231,13 +237,8 @@ class StudioTest : public QObject {
   }
 
   void aGamepadDrivesOnlyWhileItsDeadmanIsHeld() {
-    MainWindow w(nullptr, false);
-    w.resize(1200, 800);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
-    w.setMode(colav::sim::DriveMode::kDirect);
-    w.sync();
+    MainWindow w(nullptr, false);  // independent of other tests' sessions
+    QVERIFY(showDrivingDirect(w));
     // A virtual game controller, as SDL2 offers for tests.
     SDL_VirtualJoystickDesc desc;
     SDL_zero(desc);

@@ -130,6 +130,10 @@ class Planner {
   /// Whether a straight creep at `v` (sign: forwards or backwards) can brake in the free band
   /// ahead of it (behind it), as every forward command must.
   [[nodiscard]] bool creepFits(double v) const;
+  /// A straight creep (forwards, or backwards where the laser sees) that leaves more room than
+  /// the robot has now and passes the checks, into `out`; with `only_when_wedged`, only when the
+  /// robot is closer than the margin to something.
+  bool creepAway(const Pose2& pose, const Velocity& vel, bool only_when_wedged, Command* out);
   /// Whether `command` passes the exact footprint check (its sweep becomes the diagnostics').
   bool passes(const Pose2& pose, const Velocity& vel, const Command& command);
   Command checked(const Pose2& pose, const Velocity& vel, const Command& wanted,

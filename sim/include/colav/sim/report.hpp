@@ -21,8 +21,10 @@ namespace colav::sim {
 /// (BARN's path_lengths.txt).
 [[nodiscard]] Result<std::map<int, double>> readPathLengths(const std::filesystem::path& path);
 
-/// The reference length for a scenario file named like "barn_042.yaml" from a path_lengths.txt
-/// beside it, when there is one.
-[[nodiscard]] std::optional<double> referenceBesideFile(const std::filesystem::path& scenario_file);
+/// The reference path length of a scenario file, by the number in its name ("barn_042.yaml":
+/// world 42): from `lengths_file`, or without one from a path_lengths.txt beside a barn_NNN
+/// file. Empty when there is none; an error when `lengths_file` cannot be read.
+[[nodiscard]] Result<std::optional<double>> referencePathLength(
+    const std::filesystem::path& scenario_file, const std::filesystem::path& lengths_file = {});
 
 }  // namespace colav::sim

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <filesystem>
+
+namespace colav::sim {
+
+/// A file of colav's resources (`scenarios/office.yaml`, say): the installed share/colav/ beside
+/// the running program when it is there, else the source tree's resources/.
+[[nodiscard]] std::filesystem::path resourceFile(const std::filesystem::path& relative);
+
+/// The scenario the programs open when given none: an office floor, room to room.
+[[nodiscard]] inline std::filesystem::path defaultScenario() {
+  return resourceFile(std::filesystem::path("scenarios") / "office.yaml");
+}
+
+}  // namespace colav::sim
