@@ -413,6 +413,14 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 
 const core::Params& MainWindow::currentParams() const { return params_->params(); }
 
+void MainWindow::setBackend(SimController::BackendFactory factory) {
+  onControllerAndWait([c = controller_, f = std::move(factory)] {
+    c->setBackendFactory(f);
+    c->reset();
+  });
+  sync();
+}
+
 void MainWindow::sync() {
   // The controller's queued snapshots arrive through this thread's event loop.
   onControllerAndWait([] {});
@@ -424,12 +432,13 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   map_->setSnapshot(snapshot);
   plots_->addSnapshot(snapshot);
   const Snapshot& s = *snapshot;
-  status_->setText(QString("%1   t = %2 s   %3   %4")
+  status_->setText(QString("%1 (%5)   t = %2 s   %3   %4")
                        .arg(QString::fromStdString(s.scenario_name))
                        .arg(s.t_s, 0, 'f', 1)
                        .arg(s.ended ? tr("ended: %1").arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
                                     : QString::fromUtf8(core::toString(s.outcome).data()))
-                       .arg(QString::fromStdString(s.message)));
+                       .arg(QString::fromStdString(s.message))
+                       .arg(QString::fromStdString(s.backend)));
   emit snapshotShown(snapshot);
 }
 

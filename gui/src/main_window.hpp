@@ -11,6 +11,7 @@
 #include "colav/core/result.hpp"
 #include "colav/sim/scenario.hpp"
 #include "map_view.hpp"
+#include "sim_controller.hpp"
 #include "snapshot.hpp"
 
 class QComboBox;
@@ -21,7 +22,6 @@ namespace colav::gui {
 class Gamepad;
 class ParamPanel;
 class PlotsPanel;
-class SimController;
 
 /// A scenario to open, with the parameter file and overrides of the command line.
 struct OpenRequest {
@@ -60,6 +60,9 @@ class MainWindow : public QMainWindow {
   Status exportMap(const std::filesystem::path& file);
   /// Writes the run report (SCENARIO.md's JSON) of the drive so far.
   Status writeReport(const std::filesystem::path& json) const;
+  /// Drives from now on the robot `factory` makes (empty: the scenario's simulator), from the
+  /// start of the scenario.
+  void setBackend(SimController::BackendFactory factory);
   /// Waits until the view shows the newest snapshot.
   void sync();
   /// Who drives: autonomous, assisted or direct.

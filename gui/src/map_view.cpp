@@ -290,7 +290,9 @@ void MapView::render(QPainter& painter, const QSize& size) const {
     for (const auto& i : infos) {
       if (i.layer == Layer::kLegend) continue;
       painter.fillRect(14, y + 3, 18, line - 8, i.color);
-      painter.setPen(layerVisible(i.layer) ? QColor(20, 20, 20) : QColor(170, 170, 170));
+      // Greyed when off, or with nothing to show (only a simulator knows the true obstacles).
+      const bool shown = layerVisible(i.layer) && (i.layer != Layer::kWorld || !s.shapes.empty());
+      painter.setPen(shown ? QColor(20, 20, 20) : QColor(170, 170, 170));
       painter.drawText(38, y + fm.ascent(), QString::fromUtf8(i.name));
       y += line;
     }

@@ -30,12 +30,19 @@ void SimController::load(const sim::Scenario& scenario, const core::Params& para
   reset();
 }
 
+void SimController::setBackendFactory(BackendFactory factory) {
+  backend_factory_ = std::move(factory);
+}
+
 void SimController::reset() {
   pause();
-  session_ = std::make_unique<sim::DriveSession>(scenario_, params_);
+  std::unique_ptr<sim::RobotBackend> backend;
+  if (backend_factory_) backend = backend_factory_(scenario_);
+  if (!backend) backend = std::make_unique<sim::SimulatedRobot>(scenario_);
+  session_ = std::make_unique<sim::DriveSession>(scenario_, std::move(backend), params_);
   if (goal_override_) session_->setGoal(*goal_override_);
   session_->setMode(mode_);
-  trail_.assign(1, session_->robot().state().pose.position());
+  trail_.assign(1, session_->pose().position());
   history_.clear();
   publish();
 }
@@ -97,8 +104,8 @@ void SimController::setTeleop(const sim::TeleopInput& input) {
 void SimController::runFor(double seconds) {
   pause();
   if (!session_) return;
-  const double until = session_->robot().state().t_s + seconds - 1e-9;
-  while (!session_->ended() && session_->robot().state().t_s < until) cycleOnce();
+  const double until = session_->now() + seconds - 1e-9;
+  while (!session_->ended() && session_->now() < until) cycleOnce();
   publish();
 }
 
@@ -116,10 +123,10 @@ void SimController::tick() {
 
 void SimController::cycleOnce() {
   if (!session_ || !session_->cycle()) return;
-  const sim::SimState& st = session_->robot().state();
+  const sim::SimState st = state();
   Sample sample;
   sample.t_s = st.t_s;
-  sample.command = session_->robot().model().command();
+  sample.command = st.command;
   sample.velocity = st.velocity;
   sample.clearance_m = st.clearance_m;
   if (const core::StepResult* r = session_->lastResult()) sample.times = r->diagnostics.times;
@@ -129,18 +136,35 @@ void SimController::cycleOnce() {
   if ((p - trail_.back()).norm() >= kTrailStepM) trail_.push_back(p);
 }
 
+sim::SimState SimController::state() const {
+  const sim::RobotBackend& backend = session_->backend();
+  if (auto truth = backend.truth()) {
+    truth->command = backend.command();  // the set-point in force now, not at the last step
+    return *truth;
+  }
+  // No ground truth: what the robot last reported, the clearance its laser sensed.
+  const sim::SensorFrame& f = session_->lastFrame();
+  sim::SimState st;
+  st.t_s = session_->now();
+  st.pose = f.pose;
+  st.velocity = f.velocity;
+  st.command = backend.command();
+  st.clearance_m = session_->sensedClearance();
+  return st;
+}
+
 void SimController::publish() {
   if (!session_) return;
   auto s = std::make_shared<Snapshot>();
-  const sim::SimulatedRobot& robot = session_->robot();
-  const sim::SimState& st = robot.state();
+  const sim::SimState st = state();
   s->t_s = st.t_s;
   s->pose = st.pose;
   s->velocity = st.velocity;
   s->clearance_m = st.clearance_m;
-  s->command = robot.model().command();  // the set-point in force now (a stop shows at once)
+  s->command = st.command;  // the set-point in force now (a stop shows at once)
   s->footprint = {0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
-  s->shapes = robot.world().presentShapes();
+  if (const sim::World* world = session_->backend().world()) s->shapes = world->presentShapes();
+  s->backend = std::string(session_->backend().name());
   s->trail = trail_;
   s->history.assign(history_.begin(), history_.end());
   s->goal = session_->scenario().goal;

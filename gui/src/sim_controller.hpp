@@ -4,6 +4,7 @@
 #include <QTimer>
 
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -15,8 +16,9 @@
 
 namespace colav::gui {
 
-/// Runs a scenario's drive in the simulator, cycle by cycle, on the thread it lives on, and
-/// hands a Snapshot to the views after every cycle. Talk to it only through its slots (queued
+/// Runs a scenario's drive, cycle by cycle, on the thread it lives on, and hands a Snapshot to
+/// the views after every cycle. The robot is the scenario's simulator unless a backend factory
+/// says otherwise (a UDP robot, a log replay). Talk to it only through its slots (queued
 /// from other threads).
 class SimController : public QObject {
   Q_OBJECT
@@ -24,6 +26,12 @@ class SimController : public QObject {
  public:
   explicit SimController(QObject* parent = nullptr);
   ~SimController() override;
+
+  /// Makes the robot backend for a drive of a scenario.
+  using BackendFactory = std::function<std::unique_ptr<sim::RobotBackend>(const sim::Scenario&)>;
+
+  /// The robot for the drives from the next reset on; an empty factory is the simulator.
+  void setBackendFactory(BackendFactory factory);
 
   /// How far back the snapshot's history reaches.
   static constexpr double kHistoryS = 20.0;
@@ -59,10 +67,12 @@ class SimController : public QObject {
   void tick();
   void cycleOnce();
   void publish();
+  [[nodiscard]] sim::SimState state() const;
 
   sim::Scenario scenario_;
   core::Params params_;
   std::optional<sim::GoalSpec> goal_override_;
+  BackendFactory backend_factory_;
   std::unique_ptr<sim::DriveSession> session_;
   std::vector<core::Vec2> trail_;
   std::deque<Sample> history_;

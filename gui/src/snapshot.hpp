@@ -27,8 +27,11 @@ struct Snapshot {
   core::Velocity velocity;
   core::Command command;
   core::Footprint footprint;
-  double clearance_m = 0.0;  ///< the simulator's, footprint to the nearest obstacle (+inf: none near)
-  std::vector<sim::PlacedShape> shapes;
+  /// Footprint to the nearest obstacle (+inf: none near): the simulator's where there is one,
+  /// else the nearest laser hit's.
+  double clearance_m = 0.0;
+  std::vector<sim::PlacedShape> shapes;  ///< the world's, where the backend knows them
+  std::string backend;                   ///< the robot backend's name
   std::vector<core::Vec2> hits;   ///< this scan's hits, world frame
   std::vector<core::Vec2> trail;  ///< where the robot has been
   std::vector<Sample> history;    ///< the last seconds, a sample a cycle, oldest first

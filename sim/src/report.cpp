@@ -29,6 +29,7 @@ std::string toJson(const RunReport& r) {
   j["outcome"] = toString(r.outcome);
   j["reached_goal"] = r.reached_goal;
   j["collided"] = r.collided;
+  j["ground_truth"] = r.ground_truth;
   j["time_s"] = r.time_s;
   j["path_length_m"] = r.path_length_m;
   j["min_clearance_m"] = finiteOrNull(r.min_clearance_m);

@@ -67,10 +67,17 @@ std::optional<double> RunReport::barnScore(double k) const {
 }
 
 DriveSession::DriveSession(const Scenario& scenario, const core::Params& params, RunHooks hooks)
+    : DriveSession(scenario, std::make_unique<SimulatedRobot>(scenario), params, std::move(hooks)) {
+}
+
+DriveSession::DriveSession(const Scenario& scenario, std::unique_ptr<RobotBackend> backend,
+                           const core::Params& params, RunHooks hooks)
     : scenario_(scenario),
       params_(params),
       hooks_(std::move(hooks)),
-      robot_(scenario_),
+      backend_(std::move(backend)),
+      simulator_(dynamic_cast<SimulatedRobot*>(backend_.get())),
+      sensed_min_clearance_(std::numeric_limits<double>::infinity()),
       planner_(core::validate(params) ? params : core::Params{}),
       best_distance_(std::numeric_limits<double>::infinity()) {
   report_.scenario = scenario_.name;
@@ -78,8 +85,9 @@ DriveSession::DriveSession(const Scenario& scenario, const core::Params& params,
   report_.expected = scenario_.expect;
   report_.seed = scenario_.seed;
   report_.reference_path_length_m = scenario_.reference_path_length_m;
+  report_.ground_truth = backend_->truth().has_value();
   setGoal(scenario_.goal);
-  previous_ = robot_.state().pose;
+  previous_ = pose();
   cycle_us_.reserve(static_cast<size_t>(scenario_.duration_s * scenario_.laser.rate_hz) + 2);
   Status ok = checkParamsAgainstRobot(params, scenario_.robot);
   if (ok) ok = core::validate(params);
@@ -88,11 +96,21 @@ DriveSession::DriveSession(const Scenario& scenario, const core::Params& params,
     ended_ = true;  // outcome stays error
     return;
   }
-  if (judge(robot_.state())) {
+  if (const auto t = backend_->truth(); t && judge(*t)) {
     // The ground truth comes from the simulator's steps; the drive itself goes through the
     // interface every robot backend has (see cycle()).
-    robot_.setStepObserver([this](const SimState& st) { return judge(st); });
+    judged_each_step_ = backend_->observeSteps([this](const SimState& st) { return judge(st); });
   }
+}
+
+double DriveSession::now() const {
+  if (const auto t = backend_->truth()) return t->t_s;
+  return std::isfinite(t0_) ? frame_.stamp_s - t0_ : 0.0;
+}
+
+core::Pose2 DriveSession::pose() const {
+  if (const auto t = backend_->truth()) return t->pose;
+  return frame_.pose;
 }
 
 void DriveSession::setGoal(const GoalSpec& goal) {
@@ -100,9 +118,9 @@ void DriveSession::setGoal(const GoalSpec& goal) {
   target_.pose = {goal.position.x(), goal.position.y(), goal.yaw.value_or(0.0)};
   target_.has_heading = goal.yaw.has_value();
   // A goal inside an obstacle can only be approached, never reached (SCENARIO.md).
-  goal_blocked_ = robot_.world().contains(goal.position);
+  goal_blocked_ = backend_->world() != nullptr && backend_->world()->contains(goal.position);
   best_distance_ = std::numeric_limits<double>::infinity();
-  last_progress_s_ = robot_.state().t_s;
+  last_progress_s_ = now();
 }
 
 Status DriveSession::setParams(const core::Params& params) {
@@ -122,8 +140,7 @@ void DriveSession::setTeleop(const TeleopInput& input) {
   teleop_.forward = std::isfinite(input.forward) ? std::clamp(input.forward, -1.0, 1.0) : 0.0;
   teleop_.left = std::isfinite(input.left) ? std::clamp(input.left, -1.0, 1.0) : 0.0;
   if (mode_ != DriveMode::kAutonomous && !teleop_.deadman && !ended_) {
-    RobotBackend& backend = robot_;
-    backend.stop();  // at once: the next cycle is up to a laser period away
+    backend_->stop();  // at once: the next cycle is up to a laser period away
   }
 }
 
@@ -176,13 +193,55 @@ bool DriveSession::judge(const SimState& s) {
   return true;
 }
 
+void DriveSession::judgeFrame() {
+  const core::Footprint fp{0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
+  const core::LaserScan& scan = frame_.scan;
+  const core::Pose2& p = frame_.pose;
+  const double c = std::cos(p.theta), sn = std::sin(p.theta);
+  const core::Vec2 origin{p.x + c * scan.mount.x - sn * scan.mount.y,
+                          p.y + sn * scan.mount.x + c * scan.mount.y};
+  double sensed = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < scan.ranges.size() && i < scan.angles.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r)) continue;
+    const double a = p.theta + scan.mount.theta + scan.angles[i];
+    sensed = std::min(sensed, fp.distanceTo(p, origin + r * core::Vec2(std::cos(a), std::sin(a))));
+  }
+  sensed_clearance_ = sensed;
+  sensed_min_clearance_ = std::min(sensed_min_clearance_, sensed);
+  if (judged_each_step_) return;
+  // No ground truth to step through: judge the drive from the frame (odometry and time), and a
+  // backend that simulates but cannot be stepped through by its state now.
+  SimState s;
+  if (const auto t = backend_->truth()) {
+    s = *t;
+  } else {
+    if (!std::isfinite(t0_)) t0_ = frame_.stamp_s;  // a robot's clock need not start at 0
+    s.t_s = frame_.stamp_s - t0_;
+    s.pose = frame_.pose;
+    s.velocity = frame_.velocity;
+    s.command = backend_->command();
+    s.clearance_m = sensed;
+  }
+  if (report_.cycles == 0 && !report_.ground_truth) previous_ = s.pose;  // the first pose known
+  judge(s);
+}
+
 bool DriveSession::cycle() {
   if (ended_) return false;
   const auto wall_start = std::chrono::steady_clock::now();
-  RobotBackend& backend = robot_;
-  if (!backend.nextFrame(frame_)) {
-    if (!ended_) end(RunOutcome::kTimeout, robot_.state().t_s, "the simulation ended");
-    backend.stop();
+  if (!backend_->nextFrame(frame_)) {
+    if (!ended_) {
+      end(simulator_ != nullptr ? RunOutcome::kTimeout : RunOutcome::kError, now(),
+          simulator_ != nullptr ? "the simulation ended"
+                                : std::string(backend_->name()) + " sent no more frames");
+    }
+    backend_->stop();
+    return false;
+  }
+  judgeFrame();
+  if (ended_) {
+    backend_->stop();
     return false;
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -212,7 +271,7 @@ bool DriveSession::cycle() {
   cycle_us_.push_back(
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   last_ = &res;
-  backend.sendCommand(command);
+  backend_->sendCommand(command);
   ++report_.cycles;
   const auto& d = res.diagnostics;
   if (!d.path_reused && !d.raw_path.empty()) ++report_.replans;
@@ -224,7 +283,7 @@ bool DriveSession::cycle() {
   if (res.outcome == core::Outcome::kNoPath && mode_ == DriveMode::kAutonomous) {
     if (no_path_since_ < 0) no_path_since_ = frame_.stamp_s;
     if (frame_.stamp_s - no_path_since_ >= scenario_.stuck_after_s) {
-      end(RunOutcome::kStuck, frame_.stamp_s,
+      end(RunOutcome::kStuck, now(),
           "no path for " + std::to_string(scenario_.stuck_after_s) + " s: " + res.message);
     }
   } else {
@@ -232,14 +291,14 @@ bool DriveSession::cycle() {
   }
   last_outcome_ = res.outcome;
   if (hooks_.on_cycle) hooks_.on_cycle(frame_, res);
-  if (ended_) backend.stop();
+  if (ended_) backend_->stop();
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return true;
 }
 
 RunReport DriveSession::report() const {
   RunReport r = report_;
-  r.min_clearance_m = robot_.minClearance();
+  r.min_clearance_m = backend_->minClearance().value_or(sensed_min_clearance_);
   std::vector<double> us = cycle_us_;
   r.cycle_us.max = us.empty() ? 0.0 : *std::max_element(us.begin(), us.end());
   r.cycle_us.p50 = percentile(us, 0.50);
@@ -248,7 +307,7 @@ RunReport DriveSession::report() const {
   r.wall_time_s = wall_s_;
   if (!ended_) {
     r.outcome = RunOutcome::kRunning;
-    r.time_s = robot_.state().t_s;
+    r.time_s = now();
   }
   return r;
 }

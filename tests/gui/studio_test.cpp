@@ -15,6 +15,7 @@
 #include <fstream>
 
 #include "colav/core/params.hpp"
+#include "fixtures/odometry_robot.hpp"
 #include "fixtures/run_program.hpp"
 #include "gamepad.hpp"
 #include "main_window.hpp"
@@ -234,6 +235,32 @@ class StudioTest : public QObject {
       // lies behind the wall, a dead end).
       if (std::string(mode) != "autonomous") QVERIFY2(farthest > 28.0, mode);
     }
+  }
+
+  void anotherRobotBackendDrivesBehindTheSameWindow() {
+    MainWindow w(nullptr, false);
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(w.open({kScenarios / "office.yaml", {}, {}}).ok());
+    QVERIFY(!w.latest()->shapes.empty());  // the simulator knows its world
+    w.setBackend([](const colav::sim::Scenario& s) {
+      return std::make_unique<colav::test::OdometryOnlyRobot>(s);
+    });
+    QCOMPARE(QString::fromStdString(w.latest()->backend), QString("odometry robot"));
+    w.runFor(3.0);
+    const colav::gui::Snapshot& s = *w.latest();
+    QVERIFY(s.shapes.empty());  // a robot's world is what its laser sees
+    QVERIFY(!s.hits.empty());
+    QVERIFY(std::abs(s.t_s - 3.0) < 0.11);  // the drive's clock, not the robot's
+    QVERIFY(s.velocity.v > 0.2);             // it drives
+    QVERIFY(std::isfinite(s.clearance_m) && s.clearance_m > 0.0);  // as the laser senses it
+    QVERIFY(!s.report.ground_truth);
+    const fs::path png = scratch("odometry.png");
+    QVERIFY(w.exportMap(png).ok());
+    QVERIFY(fs::file_size(png) > 1000);
+    w.setBackend({});  // back to the simulator
+    QCOMPARE(QString::fromStdString(w.latest()->backend), QString("simulator"));
+    QVERIFY(!w.latest()->shapes.empty());
   }
 
   void aGamepadDrivesOnlyWhileItsDeadmanIsHeld() {

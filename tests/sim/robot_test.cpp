@@ -121,7 +121,7 @@ TEST(SimulatedRobot, StepsAtTheLaserRateAndMeasuresClearanceAndCollision) {
   EXPECT_NEAR(robot.state().clearance_m, 2.9 - 0.254, 1e-12);
   robot.sendCommand({1.0, 0.0, 0.0});
   int steps = 0;
-  robot.setStepObserver([&](const SimState&) {
+  robot.observeSteps([&](const SimState&) {
     ++steps;
     return true;
   });
@@ -131,7 +131,7 @@ TEST(SimulatedRobot, StepsAtTheLaserRateAndMeasuresClearanceAndCollision) {
   while (robot.nextFrame(f) && !robot.collided()) {
   }
   EXPECT_TRUE(robot.collided());
-  EXPECT_LE(robot.minClearance(), 0.0);
+  EXPECT_LE(*robot.minClearance(), 0.0);
   EXPECT_NEAR(robot.state().pose.x, 2.9 - 0.254, 0.02);  // touching the wall's face
 }
 
@@ -140,7 +140,7 @@ TEST(SimulatedRobot, SameScenarioSameRunBitForBit) {
   const auto drive = [&s] {
     SimulatedRobot robot(s);
     std::vector<double> record;
-    robot.setStepObserver([&](const SimState& st) {
+    robot.observeSteps([&](const SimState& st) {
       record.insert(record.end(), {st.t_s, st.pose.x, st.pose.y, st.pose.theta, st.velocity.v});
       return st.t_s < 2.0;
     });

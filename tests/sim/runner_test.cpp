@@ -5,6 +5,7 @@
 
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
+#include "fixtures/odometry_robot.hpp"
 #include "shapes.hpp"
 
 namespace colav::sim {
@@ -143,7 +144,7 @@ TEST(DriveSession, SteppedCycleByCycleItDrivesAsTheRunnerAndTakesNewGoalsAndPara
   }
   const RunReport m = moved.report();
   EXPECT_EQ(m.outcome, RunOutcome::kReached) << m.message;
-  EXPECT_LT((moved.robot().state().pose.position() - behind.position).norm(), s.goal.tolerance_m);
+  EXPECT_LT((moved.simulator()->state().pose.position() - behind.position).norm(), s.goal.tolerance_m);
 }
 
 // Steered straight at a wall, full stick, in every mode: the checks stop the robot short of it.
@@ -158,8 +159,8 @@ TEST(DriveSession, NoModeLetsARobotSteeredAtAWallHitIt) {
     drive.setTeleop({1.0, 0.0, true});
     double max_x = 0.0, top_speed = 0.0;
     while (drive.cycle()) {
-      max_x = std::max(max_x, drive.robot().state().pose.x);
-      top_speed = std::max(top_speed, drive.robot().state().velocity.v);
+      max_x = std::max(max_x, drive.simulator()->state().pose.x);
+      top_speed = std::max(top_speed, drive.simulator()->state().velocity.v);
     }
     const RunReport r = drive.report();
     EXPECT_FALSE(r.collided) << toString(mode);
@@ -178,18 +179,66 @@ TEST(DriveSession, ReleasingTheDeadmanStopsTheRobotAtOnce) {
   drive.setMode(DriveMode::kDirect);
   drive.setTeleop({0.8, 0.2, true});
   for (int i = 0; i < 20; ++i) ASSERT_TRUE(drive.cycle());
-  EXPECT_GT(drive.robot().model().command().v, 1.0);
-  const double before = drive.robot().state().velocity.v;
+  EXPECT_GT(drive.simulator()->model().command().v, 1.0);
+  const double before = drive.simulator()->state().velocity.v;
   EXPECT_GT(before, 1.0);
   drive.setTeleop({0.8, 0.2, false});  // stick still pushed, deadman let go
-  EXPECT_TRUE(drive.robot().model().command().isZero());  // before any further cycle
+  EXPECT_TRUE(drive.simulator()->model().command().isZero());  // before any further cycle
   ASSERT_TRUE(drive.cycle());
-  EXPECT_TRUE(drive.robot().model().command().isZero());
+  EXPECT_TRUE(drive.simulator()->model().command().isZero());
   // Braking at full deceleration (2 m/s^2) through the whole cycle (0.1 s).
-  EXPECT_NEAR(drive.robot().state().velocity.v, before - 0.2, 1e-9);
+  EXPECT_NEAR(drive.simulator()->state().velocity.v, before - 0.2, 1e-9);
   // Switching modes hands nobody the stick: the robot stands.
   drive.setMode(DriveMode::kAssisted);
-  EXPECT_TRUE(drive.robot().model().command().isZero());
+  EXPECT_TRUE(drive.simulator()->model().command().isZero());
+}
+
+using colav::test::OdometryOnlyRobot;
+
+TEST(DriveSession, DrivesAnyBackendAndJudgesOneWithoutGroundTruthFromItsOdometry) {
+  Scenario s = open(6.0, 0.0);
+  s.obstacles = {obstacle(box(3.0, 0.3, 0.1, 1.5))};
+  const RunReport truth = runScenario(s, s.params);
+  ASSERT_EQ(truth.outcome, RunOutcome::kReached) << truth.message;
+  EXPECT_TRUE(truth.ground_truth);
+
+  auto backend = std::make_unique<OdometryOnlyRobot>(s);
+  const OdometryOnlyRobot& robot = *backend;
+  DriveSession drive(s, std::move(backend), s.params);
+  EXPECT_EQ(drive.simulator(), nullptr);
+  EXPECT_EQ(drive.backend().name(), "odometry robot");
+  while (drive.cycle()) {
+  }
+  const RunReport r = drive.report();
+  EXPECT_EQ(r.outcome, RunOutcome::kReached) << r.message;
+  EXPECT_FALSE(r.ground_truth);
+  EXPECT_FALSE(robot.inside().collided());
+  // Judged once a frame instead of once a step: the same drive, ended up to a cycle later.
+  EXPECT_GE(r.time_s, truth.time_s - 1e-9);
+  EXPECT_LE(r.time_s, truth.time_s + 0.1 + 1e-9);
+  EXPECT_NEAR(r.path_length_m, truth.path_length_m, 0.15);
+  EXPECT_LT(r.time_s, 100.0);  // the robot's own clock did not leak into the drive's
+  // The clearance the laser sensed: never less than the true one, and near it at the wall.
+  EXPECT_GE(r.min_clearance_m, truth.min_clearance_m - 0.03);
+  EXPECT_LT(r.min_clearance_m, truth.min_clearance_m + 0.15);
+  EXPECT_NEAR(drive.pose().x, robot.inside().state().pose.x, 1e-9);
+  EXPECT_TRUE(toJson(r).find("\"ground_truth\":false") != std::string::npos);
+}
+
+TEST(DriveSession, ABackendThatFallsSilentEndsTheDriveAsAnErrorAndStopsIt) {
+  const Scenario s = open(12.0, 0.0);
+  auto backend = std::make_unique<OdometryOnlyRobot>(s, 15);
+  const OdometryOnlyRobot& robot = *backend;
+  DriveSession drive(s, std::move(backend), s.params);
+  int cycles = 0;
+  while (drive.cycle()) ++cycles;
+  EXPECT_EQ(cycles, 15);
+  EXPECT_GT(robot.inside().state().velocity.v, 0.5);  // it was under way
+  EXPECT_TRUE(robot.command().isZero());               // and was told to stop
+  const RunReport r = drive.report();
+  EXPECT_EQ(r.outcome, RunOutcome::kError);
+  EXPECT_NE(r.message.find("odometry robot sent no more frames"), std::string::npos) << r.message;
+  EXPECT_NEAR(r.time_s, 1.4, 1e-9);
 }
 
 }  // namespace

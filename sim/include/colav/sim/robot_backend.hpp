@@ -1,10 +1,24 @@
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <string_view>
 
 #include "colav/core/types.hpp"
 
 namespace colav::sim {
+
+class World;
+
+/// The ground truth after one simulation step, as only a simulator knows it.
+struct SimState {
+  double t_s = 0.0;
+  core::Pose2 pose;          ///< true pose
+  core::Velocity velocity;   ///< true velocity, robot frame
+  core::Command command;     ///< the set-point being followed (after the base's limits)
+  double clearance_m = 0.0;  ///< footprint to the nearest obstacle (+inf: none near)
+  bool collided = false;     ///< the footprint touches or overlaps an obstacle
+};
 
 /// What a robot reports once per scan: the scan, the odometry pose and the measured velocity
 /// (robot frame), stamped with the robot's time when the scan was taken.
@@ -15,8 +29,9 @@ struct SensorFrame {
   core::Velocity velocity;
 };
 
-/// A robot the planner drives: the simulator here, a UDP robot and a log replay later. The
-/// runner and the studio talk only to this interface.
+/// A robot the planner drives: the simulator, a UDP robot, a log replay. The runner and the
+/// studio talk only to this interface. What only a simulation knows (the true state, the world's
+/// shapes) is optional: a backend without it is judged from its odometry, once a frame.
 class RobotBackend {
  public:
   virtual ~RobotBackend() = default;
@@ -30,6 +45,26 @@ class RobotBackend {
   virtual void sendCommand(const core::Command& command) = 0;
   /// Stops the robot: a zero command now, whatever comes after.
   virtual void stop() = 0;
+  /// The set-point in force now (after the base's limits where the backend knows them).
+  [[nodiscard]] virtual core::Command command() const = 0;
+
+  /// The true state now, where the backend has one (a simulator, or a robot that runs one and
+  /// reports it); empty for a real robot.
+  [[nodiscard]] virtual std::optional<SimState> truth() const { return std::nullopt; }
+  /// The smallest true clearance so far, where known.
+  [[nodiscard]] virtual std::optional<double> minClearance() const { return std::nullopt; }
+  /// Has `observer` called after every simulation step (its false ends the drive: nextFrame
+  /// then returns false); false when the backend has no steps to observe.
+  virtual bool observeSteps(std::function<bool(const SimState&)> observer) {
+    (void)observer;
+    return false;
+  }
+  /// The world's obstacles, where the backend knows them (for views and the judgement of a goal
+  /// inside an obstacle); null otherwise.
+  [[nodiscard]] virtual const World* world() const { return nullptr; }
+  /// Whether nextFrame() waits for the wall clock (a real or remote robot) rather than
+  /// computing the next frame at once (a simulator, a log replayed as fast as possible).
+  [[nodiscard]] virtual bool realTime() const { return false; }
 };
 
 }  // namespace colav::sim

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <functional>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +44,9 @@ struct RunReport {
   std::uint64_t seed = 0;
   double wall_time_s = 0.0;
   std::optional<double> reference_path_length_m;
+  /// Whether a ground truth judged the drive (a simulator); otherwise the robot's odometry did,
+  /// no collision could be seen and the clearance is the one the laser sensed.
+  bool ground_truth = true;
   /// The parameters a batch sweep set for this run, as name=value texts.
   std::vector<std::string> swept;
 
@@ -74,13 +79,19 @@ struct TeleopInput {
   bool deadman = false;  ///< the robot moves only while it is held
 };
 
-/// One drive of a scenario in the simulator, a planner cycle at a time (the studio steps it; the
-/// runner loops it). The simulator judges the drive after every step: a collision, the goal
-/// reached, no progress for stuck_after_s, or the time limit ends it.
+/// One drive of a scenario, a planner cycle at a time (the studio steps it; the runner loops it),
+/// on any robot backend: the scenario's simulator by default. A collision, the goal reached, no
+/// progress for stuck_after_s, or the time limit ends it. A backend with a ground truth (the
+/// simulator) is judged after every step on it; any other from its odometry once a frame, its
+/// clearance then the one its laser senses.
 class DriveSession {
  public:
   /// Checks `params` against the robot; a problem ends the drive at once with outcome error.
   DriveSession(const Scenario& scenario, const core::Params& params, RunHooks hooks = {});
+  /// The same on `backend` (not null): the scenario then gives the goal, the limits and the
+  /// time allowed; its world is the backend's own.
+  DriveSession(const Scenario& scenario, std::unique_ptr<RobotBackend> backend,
+               const core::Params& params, RunHooks hooks = {});
   DriveSession(const DriveSession&) = delete;
   DriveSession& operator=(const DriveSession&) = delete;
 
@@ -105,7 +116,15 @@ class DriveSession {
   void setTeleop(const TeleopInput& input);
 
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
-  [[nodiscard]] const SimulatedRobot& robot() const { return robot_; }
+  [[nodiscard]] const RobotBackend& backend() const { return *backend_; }
+  /// The backend as the simulator, or null when it is another.
+  [[nodiscard]] const SimulatedRobot* simulator() const { return simulator_; }
+  /// The drive's clock: the true time where known, else the last frame's stamp.
+  [[nodiscard]] double now() const;
+  /// The robot's pose now: the true one where known, else the last frame's odometry.
+  [[nodiscard]] core::Pose2 pose() const;
+  /// The last frame's footprint to its nearest laser hit (+inf: no hit).
+  [[nodiscard]] double sensedClearance() const { return sensed_clearance_; }
   [[nodiscard]] const core::Planner& planner() const { return planner_; }
   /// The last cycle's frame and result (valid once a cycle ran).
   [[nodiscard]] const SensorFrame& lastFrame() const { return frame_; }
@@ -113,13 +132,19 @@ class DriveSession {
 
  private:
   bool judge(const SimState& s);
+  void judgeFrame();
   [[nodiscard]] bool atGoal(const core::Pose2& p) const;
   void end(RunOutcome outcome, double t, std::string why);
 
   Scenario scenario_;
   core::Params params_;
   RunHooks hooks_;
-  SimulatedRobot robot_;
+  std::unique_ptr<RobotBackend> backend_;
+  SimulatedRobot* simulator_ = nullptr;
+  bool judged_each_step_ = false;
+  double sensed_min_clearance_;
+  double sensed_clearance_ = std::numeric_limits<double>::infinity();
+  double t0_ = std::numeric_limits<double>::quiet_NaN();  ///< first frame's stamp (no truth)
   core::Planner planner_;
   core::Target target_;
   bool goal_blocked_ = false;

@@ -12,16 +12,6 @@
 
 namespace colav::sim {
 
-/// The ground truth after one simulation step, as only the simulator knows it.
-struct SimState {
-  double t_s = 0.0;
-  core::Pose2 pose;          ///< true pose
-  core::Velocity velocity;   ///< true velocity, robot frame
-  core::Command command;     ///< the set-point being followed (after the base's limits)
-  double clearance_m = 0.0;  ///< footprint to the nearest obstacle (+inf: none near)
-  bool collided = false;     ///< the footprint touches or overlaps an obstacle
-};
-
 /// The simulator as a robot backend: the scenario's world, robot and laser, stepped at a fixed
 /// step in simulated time (as fast as the machine allows), a scan at the laser's rate. The same
 /// scenario gives the same run, bit for bit.
@@ -35,16 +25,17 @@ class SimulatedRobot final : public RobotBackend {
   bool nextFrame(SensorFrame& frame) override;
   void sendCommand(const core::Command& command) override { model_.setCommand(command); }
   void stop() override { model_.setCommand({}); }
-
-  /// Called after every step; returning false ends the drive (nextFrame then returns false).
-  void setStepObserver(std::function<bool(const SimState&)> observer) {
+  [[nodiscard]] core::Command command() const override { return model_.command(); }
+  [[nodiscard]] std::optional<SimState> truth() const override { return state_; }
+  [[nodiscard]] std::optional<double> minClearance() const override { return min_clearance_; }
+  bool observeSteps(std::function<bool(const SimState&)> observer) override {
     observer_ = std::move(observer);
+    return true;
   }
+  [[nodiscard]] const World* world() const override { return &world_; }
 
   [[nodiscard]] const SimState& state() const { return state_; }
-  [[nodiscard]] double minClearance() const { return min_clearance_; }
   [[nodiscard]] bool collided() const { return collided_; }
-  [[nodiscard]] const World& world() const { return world_; }
   [[nodiscard]] const RobotModel& model() const { return model_; }
   [[nodiscard]] double stepSeconds() const { return step_s_; }
 
