@@ -23,3 +23,4 @@ target_include_directories(colav_core PUBLIC
 target_link_libraries(colav_core PUBLIC Eigen3::Eigen PRIVATE colav_warnings)
 
 add_subdirectory(io)
+add_subdirectory(link)

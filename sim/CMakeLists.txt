@@ -18,13 +18,16 @@ add_library(colav_sim
   src/runner.cpp
   src/report.cpp
   src/resources.cpp
+  src/udp_transport.cpp
+  src/robot_node.cpp
+  src/link_robot.cpp
 )
 target_include_directories(colav_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The source tree's resources (the default scenario), for programs run from the build tree.
 target_compile_definitions(colav_sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_include_directories(colav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(colav_sim
-  PUBLIC colav_core
+  PUBLIC colav_core colav_link
   PRIVATE colav_io yaml-cpp nlohmann_json::nlohmann_json PNG::PNG
           ${BULLET_COLLISION_LIBRARY} ${BULLET_MATH_LIBRARY} colav_warnings)
 
@@ -40,3 +43,7 @@ add_executable(colav-sim
 )
 target_link_libraries(colav-sim PRIVATE colav_sim colav_core colav_io CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads colav_warnings)
+
+# colav-robot: a simulated robot on the UDP link (and the example of a robot side).
+add_executable(colav-robot apps/colav_robot_main.cpp)
+target_link_libraries(colav-robot PRIVATE colav_sim colav_link CLI11::CLI11 colav_warnings)

@@ -2,11 +2,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 
+#include "colav/sim/link_robot.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
@@ -29,6 +31,12 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& o) {
                   "Reference path lengths for the BARN score (default: path_lengths.txt beside "
                   "a barn_NNN scenario)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--robot", o.robot,
+                  "Drive the robot at udp://HOST:PORT (colav-robot, or a real one) instead of the "
+                  "simulator: the scenario gives the goal, parameters and limits");
+  cmd->add_option("--key", o.key, "Pre-shared key file: authenticate the link (HMAC-SHA256)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--robot-id", o.robot_id, "The robot's id on the link")->capture_default_str();
   cmd->add_flag("-q,--quiet", o.quiet, "Print nothing but errors");
   cmd->add_flag("-v,--verbose", o.verbose,
                 "Print every cycle: pose, command, outcome, path and what the searches did");
@@ -41,6 +49,25 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& o) {
       "--trace t.csv");
   return cmd;
 }
+
+namespace {
+
+Result<std::unique_ptr<LinkRobot>> connectRobot(const RunOptions& o) {
+  auto address = parseUdpUrl(o.robot);
+  if (!address) return address.error();
+  LinkRobotOptions lo;
+  lo.robot_id = o.robot_id;
+  if (!o.key.empty()) {
+    std::string why;
+    lo.key = link::readKeyFile(o.key.string(), &why);
+    if (!lo.key) return Error{why};
+  }
+  auto transport = connectUdp(address->host, address->port);
+  if (!transport) return transport.error();
+  return LinkRobot::connect(std::move(transport.value()), lo);
+}
+
+}  // namespace
 
 int runRunCommand(const RunOptions& o) {
   auto setup = loadRunSetup(o.scenario, o.params, o.path_lengths);
@@ -72,7 +99,40 @@ int runRunCommand(const RunOptions& o) {
     }
   }
 
-  const RunReport report = runScenario(setup->scenario, setup->params, hooks);
+  RunReport report;
+  if (o.robot.empty()) {
+    report = runScenario(setup->scenario, setup->params, hooks);
+  } else {
+    auto robot = connectRobot(o);
+    if (!robot) {
+      std::fprintf(stderr, "colav-sim run: %s\n", robot.error().message.c_str());
+      return 2;
+    }
+    if (o.key.empty()) {
+      std::fprintf(stderr,
+                   "colav-sim run: warning: the link to %s is not authenticated: anyone on the "
+                   "network can drive the robot (give --key)\n",
+                   o.robot.c_str());
+    }
+    holdLowerLimits(robot.value()->robotLimits(), setup->scenario.robot, setup->params);
+    LinkRobot* link = robot.value().get();
+    const auto wall_start = std::chrono::steady_clock::now();
+    DriveSession drive(setup->scenario, std::move(robot.value()), setup->params, hooks);
+    while (drive.cycle()) {
+    }
+    report = drive.report();
+    report.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (!o.quiet) {
+      const link::LinkStatus st = link->status();
+      std::fprintf(stderr,
+                   "colav-sim run: link: rtt %.1f ms (max %.1f), loss %.1f %%, %llu refused, "
+                   "%llu stale scans skipped\n",
+                   1e3 * st.rtt_s, 1e3 * st.rtt_max_s, 100.0 * st.loss,
+                   static_cast<unsigned long long>(st.counters.refused()),
+                   static_cast<unsigned long long>(link->staleScans()));
+    }
+  }
   if (report.outcome == RunOutcome::kError) {
     std::fprintf(stderr, "colav-sim run: %s: %s\n", o.scenario.c_str(), report.message.c_str());
     return 2;

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "params_options.hpp"
 
@@ -17,6 +19,9 @@ struct RunOptions {
   std::filesystem::path report;  ///< JSON report; "-" for standard output
   std::filesystem::path trace;   ///< CSV, one row per simulation step
   std::filesystem::path path_lengths;  ///< reference path lengths (BARN's path_lengths.txt)
+  std::string robot;             ///< udp://HOST:PORT: drive that robot instead of the simulator
+  std::filesystem::path key;     ///< pre-shared key file for the link
+  std::uint32_t robot_id = 1;
   bool quiet = false;
   bool verbose = false;
 };

@@ -79,13 +79,14 @@ DriveSession::DriveSession(const Scenario& scenario, std::unique_ptr<RobotBacken
       simulator_(dynamic_cast<SimulatedRobot*>(backend_.get())),
       sensed_min_clearance_(std::numeric_limits<double>::infinity()),
       planner_(core::validate(params) ? params : core::Params{}),
-      best_distance_(std::numeric_limits<double>::infinity()) {
+      best_distance_(std::numeric_limits<double>::infinity()),
+      reaction_in_force_(params.reaction_time_s) {
   report_.scenario = scenario_.name;
   report_.file = scenario_.file.string();
   report_.expected = scenario_.expect;
   report_.seed = scenario_.seed;
   report_.reference_path_length_m = scenario_.reference_path_length_m;
-  report_.ground_truth = backend_->truth().has_value();
+  report_.ground_truth = backend_->truth().has_value() || backend_->sawCollision().has_value();
   setGoal(scenario_.goal);
   previous_ = pose();
   cycle_us_.reserve(static_cast<size_t>(scenario_.duration_s * scenario_.laser.rate_hz) + 2);
@@ -127,6 +128,7 @@ Status DriveSession::setParams(const core::Params& params) {
   if (Status st = checkParamsAgainstRobot(params, scenario_.robot); !st) return st;
   if (Status st = planner_.setParams(params); !st) return st;
   params_ = params;
+  reaction_in_force_ = params.reaction_time_s;  // the next cycle raises it again if need be
   return {};
 }
 
@@ -222,8 +224,10 @@ void DriveSession::judgeFrame() {
     s.velocity = frame_.velocity;
     s.command = backend_->command();
     s.clearance_m = sensed;
+    s.collided = backend_->sawCollision().value_or(false);  // a remote simulator tells
   }
-  if (report_.cycles == 0 && !report_.ground_truth) previous_ = s.pose;  // the first pose known
+  if (!frame_judged_) previous_ = s.pose;  // the first pose known
+  frame_judged_ = true;
   judge(s);
 }
 
@@ -232,9 +236,10 @@ bool DriveSession::cycle() {
   const auto wall_start = std::chrono::steady_clock::now();
   if (!backend_->nextFrame(frame_)) {
     if (!ended_) {
+      std::string why = backend_->error();
+      if (why.empty()) why = std::string(backend_->name()) + " sent no more frames";
       end(simulator_ != nullptr ? RunOutcome::kTimeout : RunOutcome::kError, now(),
-          simulator_ != nullptr ? "the simulation ended"
-                                : std::string(backend_->name()) + " sent no more frames");
+          simulator_ != nullptr ? "the simulation ended" : why);
     }
     backend_->stop();
     return false;
@@ -243,6 +248,14 @@ bool DriveSession::cycle() {
   if (ended_) {
     backend_->stop();
     return false;
+  }
+  // Over a link a command acts later, and a lost link keeps it for the robot's watchdog time.
+  const double allowance = backend_->reactionAllowance();
+  const double wanted_reaction = std::min(std::max(params_.reaction_time_s, allowance), 2.0);
+  if (std::abs(reaction_in_force_ - wanted_reaction) > 0.01) {
+    core::Params raised = params_;
+    raised.reaction_time_s = wanted_reaction;  // within the parameter's own bound
+    if (planner_.setParams(raised)) reaction_in_force_ = wanted_reaction;
   }
   const auto t0 = std::chrono::steady_clock::now();
   core::Target aim = target_;

@@ -37,29 +37,42 @@ void SimulatedRobot::measure() {
   collided_ = collided_ || state_.collided;
 }
 
-bool SimulatedRobot::nextFrame(SensorFrame& frame) {
+bool SimulatedRobot::scanDue() const {
+  return static_cast<double>(step_) * step_s_ >= static_cast<double>(scans_) * scan_period_s_ - 1e-9;
+}
+
+bool SimulatedRobot::stepOnce() {
   if (ended_) return false;
-  // Step (on integer counts, so no time drifts) until the clock reaches the next scan.
-  const double scan_t = static_cast<double>(scans_) * scan_period_s_;
-  while (static_cast<double>(step_) * step_s_ < scan_t - 1e-9) {
-    model_.step(step_s_);
-    ++step_;
-    world_.setTime(static_cast<double>(step_) * step_s_);
-    state_.t_s = static_cast<double>(step_) * step_s_;
-    state_.pose = model_.pose();
-    state_.velocity = model_.velocity();
-    state_.command = model_.command();
-    measure();
-    if (observer_ && !observer_(state_)) {
-      ended_ = true;
-      return false;
-    }
+  // On integer counts, so no time drifts.
+  model_.step(step_s_);
+  ++step_;
+  world_.setTime(static_cast<double>(step_) * step_s_);
+  state_.t_s = static_cast<double>(step_) * step_s_;
+  state_.pose = model_.pose();
+  state_.velocity = model_.velocity();
+  state_.command = model_.command();
+  measure();
+  if (observer_ && !observer_(state_)) {
+    ended_ = true;
+    return false;
   }
+  return true;
+}
+
+void SimulatedRobot::takeScan(SensorFrame& frame) {
   ++scans_;
   frame.stamp_s = state_.t_s;
   frame.pose = state_.pose;
   frame.velocity = state_.velocity;
   laser_.scan(world_, state_.pose, frame.scan);
+}
+
+bool SimulatedRobot::nextFrame(SensorFrame& frame) {
+  if (ended_) return false;
+  while (!scanDue()) {
+    if (!stepOnce()) return false;
+  }
+  takeScan(frame);
   return true;
 }
 

@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "colav/core/types.hpp"
@@ -51,6 +52,9 @@ class RobotBackend {
   /// The true state now, where the backend has one (a simulator, or a robot that runs one and
   /// reports it); empty for a real robot.
   [[nodiscard]] virtual std::optional<SimState> truth() const { return std::nullopt; }
+  /// Whether the robot has touched an obstacle, where the backend can know (a simulator, here
+  /// or at the far end of a link); empty for a real robot.
+  [[nodiscard]] virtual std::optional<bool> sawCollision() const { return std::nullopt; }
   /// The smallest true clearance so far, where known.
   [[nodiscard]] virtual std::optional<double> minClearance() const { return std::nullopt; }
   /// Has `observer` called after every simulation step (its false ends the drive: nextFrame
@@ -65,6 +69,11 @@ class RobotBackend {
   /// Whether nextFrame() waits for the wall clock (a real or remote robot) rather than
   /// computing the next frame at once (a simulator, a log replayed as fast as possible).
   [[nodiscard]] virtual bool realTime() const { return false; }
+  /// Time beyond one planner cycle before a command acts: a link's round trip and a remote
+  /// robot's watchdog. The planner's reaction time is raised to it.
+  [[nodiscard]] virtual double reactionAllowance() const { return 0.0; }
+  /// Why nextFrame() returned false, when it was a failure.
+  [[nodiscard]] virtual std::string error() const { return {}; }
 };
 
 }  // namespace colav::sim

@@ -151,6 +151,8 @@ class DriveSession {
   RunReport report_;
   bool ended_ = false;
   double best_distance_;
+  double reaction_in_force_;
+  bool frame_judged_ = false;  ///< the planner's reaction time (raised over a link)
   double last_progress_s_ = 0.0;
   bool planner_relocated_ = false;
   core::Pose2 previous_;

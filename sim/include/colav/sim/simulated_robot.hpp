@@ -27,12 +27,19 @@ class SimulatedRobot final : public RobotBackend {
   void stop() override { model_.setCommand({}); }
   [[nodiscard]] core::Command command() const override { return model_.command(); }
   [[nodiscard]] std::optional<SimState> truth() const override { return state_; }
+  [[nodiscard]] std::optional<bool> sawCollision() const override { return collided_; }
   [[nodiscard]] std::optional<double> minClearance() const override { return min_clearance_; }
   bool observeSteps(std::function<bool(const SimState&)> observer) override {
     observer_ = std::move(observer);
     return true;
   }
   [[nodiscard]] const World* world() const override { return &world_; }
+
+  /// Step by step, for a robot that runs in real time (colav-robot): one step of the simulation
+  /// (false once the observer ended it); whether a scan is due now; and taking it.
+  bool stepOnce();
+  [[nodiscard]] bool scanDue() const;
+  void takeScan(SensorFrame& frame);
 
   [[nodiscard]] const SimState& state() const { return state_; }
   [[nodiscard]] bool collided() const { return collided_; }

@@ -1,0 +1,103 @@
+#pragma once
+
+// One side of a link: its identity, its sequence numbers, and the filter every received
+// datagram goes through before anything acts on it.
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "colav/link/protocol.hpp"
+
+namespace colav::link {
+
+/// A random 64-bit session id, new for every process start (never 0).
+[[nodiscard]] std::uint64_t randomSession();
+
+/// What the filter refused, by reason (and what it let through).
+struct LinkCounters {
+  std::uint64_t accepted = 0;
+  std::uint64_t too_short = 0;
+  std::uint64_t malformed = 0;  ///< bad magic, version, type, length or field
+  std::uint64_t bad_checksum = 0;
+  std::uint64_t bad_tag = 0;
+  std::uint64_t unsigned_refused = 0;  ///< keyed link, no tag (an unsigned e-stop is let through)
+  std::uint64_t wrong_robot = 0;
+  std::uint64_t stale = 0;  ///< a sequence not newer than the last of its session and type: old,
+                            ///< duplicated or replayed
+  [[nodiscard]] std::uint64_t refused() const {
+    return too_short + malformed + bad_checksum + bad_tag + unsigned_refused + wrong_robot + stale;
+  }
+};
+
+/// A datagram the filter let through.
+struct Accepted {
+  Message message;
+  bool authenticated = false;
+};
+
+class Endpoint {
+ public:
+  /// `key`: authenticate what we send, and refuse what is not authenticated (but an emergency
+  /// stop). Without a key anyone on the network can drive: warn the person.
+  Endpoint(std::uint32_t robot_id, std::optional<Key> key, std::uint64_t session = randomSession());
+
+  [[nodiscard]] std::uint32_t robotId() const { return robot_id_; }
+  [[nodiscard]] std::uint64_t session() const { return session_; }
+  [[nodiscard]] bool keyed() const { return key_.has_value(); }
+
+  /// Encodes `payload` with this side's header and the next sequence number of its type.
+  [[nodiscard]] std::vector<std::uint8_t> make(const Payload& payload, std::uint64_t stamp_ns);
+
+  /// Decodes and filters a datagram: empty (and counted) when it is malformed, too short, for
+  /// another robot, stale or replayed, or (keyed) its tag does not verify or it has none.
+  [[nodiscard]] std::optional<Accepted> accept(std::span<const std::uint8_t> datagram);
+
+  [[nodiscard]] const LinkCounters& counters() const { return counters_; }
+
+  /// Sender sessions remembered (for replay protection across a peer's restarts).
+  static constexpr std::size_t kRememberedSessions = 1024;
+
+ private:
+  std::uint32_t robot_id_;
+  std::optional<Key> key_;
+  std::uint64_t session_;
+  std::array<std::uint32_t, kMessageTypes> next_sequence_{};
+  /// The last sequence seen per peer session and type; the oldest sessions are forgotten first.
+  std::map<std::uint64_t, std::array<std::uint32_t, kMessageTypes>> seen_;
+  std::deque<std::uint64_t> seen_order_;
+  LinkCounters counters_;
+};
+
+/// A whole laser scan, put together from its segments.
+struct AssembledScan {
+  std::uint32_t scan_id = 0;
+  std::uint64_t stamp_ns = 0;
+  ScanSegment first;  ///< the pose, velocity and geometry (of segment 0)
+  std::vector<std::uint16_t> ranges_mm;
+};
+
+/// Puts scans together from segments in any order; a scan with a segment missing is dropped
+/// when a newer scan completes (counted), never delivered in part.
+class ScanAssembler {
+ public:
+  /// Takes a segment; a scan it completes comes back.
+  [[nodiscard]] std::optional<AssembledScan> add(const ScanSegment& segment);
+  [[nodiscard]] std::uint64_t incomplete() const { return incomplete_; }
+
+ private:
+  struct Partial {
+    AssembledScan scan;
+    std::vector<bool> have;
+    std::size_t missing = 0;
+  };
+  std::map<std::uint32_t, Partial> partial_;
+  std::optional<std::uint32_t> last_complete_;
+  std::uint64_t incomplete_ = 0;
+};
+
+}  // namespace colav::link

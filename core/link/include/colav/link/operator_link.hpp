@@ -1,0 +1,90 @@
+#pragma once
+
+// The operator's end of the link, without sockets: it makes the datagrams an operator sends
+// (heartbeats, velocity commands, emergency stops) and keeps what the robot reports (its limits,
+// state, odometry, whole scans), with the link's health: round-trip time, loss, quiet time.
+
+#include <array>
+#include <deque>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "colav/link/endpoint.hpp"
+#include "colav/link/robot_guard.hpp"
+
+namespace colav::link {
+
+/// What an operator knows of the robot and the link, at a moment.
+struct LinkStatus {
+  bool connected = false;     ///< a robot heartbeat was heard in this robot session
+  bool keyed = false;         ///< our datagrams are authenticated
+  double rtt_s = -1.0;        ///< smoothed round-trip time (< 0: none measured yet)
+  double rtt_max_s = -1.0;    ///< the largest of the last few
+  double loss = 0.0;          ///< fraction of the robot's datagrams lost, over the last seconds
+  double quiet_s = -1.0;      ///< since the last valid datagram (< 0: none yet)
+  double scan_age_s = -1.0;   ///< age of the newest scan (< 0: none yet)
+  RobotState state = RobotState::kIdle;
+  bool emergency_latched = false;
+  bool collided = false;      ///< a simulated robot reports a collision
+  bool in_control = false;    ///< the robot names us as its operator
+  std::string notice;         ///< the robot's last refusal, if recent
+  LinkCounters counters;
+};
+
+class OperatorLink {
+ public:
+  OperatorLink(std::uint32_t robot_id, std::optional<Key> key,
+               std::uint64_t session = randomSession());
+
+  /// A datagram from the robot, at our monotonic time `now_s`.
+  void receive(std::span<const std::uint8_t> datagram, double now_s);
+
+  [[nodiscard]] std::vector<std::uint8_t> heartbeat(double now_s);
+  /// A velocity command for the robot's current session (empty before a heartbeat was heard).
+  [[nodiscard]] std::vector<std::uint8_t> command(const Twist& t, bool deadman, double now_s);
+  /// Hands control back (a zero command with the release flag).
+  [[nodiscard]] std::vector<std::uint8_t> releaseControl(double now_s);
+  [[nodiscard]] std::vector<std::uint8_t> emergencyStop(double now_s);
+  [[nodiscard]] std::vector<std::uint8_t> releaseEmergency(double now_s);
+
+  /// The newest whole scan not taken yet.
+  [[nodiscard]] std::optional<AssembledScan> takeScan();
+  /// The robot's clock at our time `now_s`, estimated from its stamps (the smallest offset seen,
+  /// so one-way latency makes it lag, never lead).
+  [[nodiscard]] double robotTime(double now_s) const;
+
+  [[nodiscard]] LinkStatus status(double now_s) const;
+  [[nodiscard]] bool connected() const { return robot_session_ != 0; }
+  [[nodiscard]] const Heartbeat& robotHeartbeat() const { return robot_heartbeat_; }
+  [[nodiscard]] const std::optional<Odometry>& odometry() const { return odometry_; }
+  [[nodiscard]] double minClearance() const { return min_clearance_m_; }
+  [[nodiscard]] bool keyed() const { return endpoint_.keyed(); }
+
+ private:
+  void countSequence(const Header& h);
+
+  Endpoint endpoint_;
+  std::uint64_t robot_session_ = 0;
+  Heartbeat robot_heartbeat_;
+  std::optional<Odometry> odometry_;
+  ScanAssembler assembler_;
+  std::optional<AssembledScan> scan_;
+  double scan_stamp_s_ = -1.0;  ///< the newest whole scan's, robot clock
+  double last_heard_s_ = -1.0;
+  double clock_offset_s_ = 0.0;
+  bool have_offset_ = false;
+  double rtt_s_ = -1.0;
+  std::deque<double> rtts_;
+  std::string notice_;
+  double notice_s_ = -1e300;
+  double min_clearance_m_ = std::numeric_limits<double>::infinity();
+  // Loss: the robot's sequence gaps per type, in windows of a few seconds.
+  std::array<std::uint32_t, kMessageTypes> last_seq_{};
+  double window_start_s_ = 0.0;
+  double got_ = 0, lost_ = 0, last_loss_ = 0.0;
+};
+
+}  // namespace colav::link

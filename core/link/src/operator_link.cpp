@@ -1,0 +1,139 @@
+#include "colav/link/operator_link.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "colav/link/robot_link.hpp"
+
+namespace colav::link {
+namespace {
+
+constexpr double kLossWindowS = 5.0;
+constexpr std::size_t kRttSamples = 20;
+constexpr double kNoticeShownS = 3.0;
+
+}  // namespace
+
+OperatorLink::OperatorLink(std::uint32_t robot_id, std::optional<Key> key, std::uint64_t session)
+    : endpoint_(robot_id, std::move(key), session) {}
+
+void OperatorLink::countSequence(const Header& h) {
+  std::uint32_t& last = last_seq_[static_cast<std::size_t>(h.type)];
+  if (last != 0 && h.sequence > last) lost_ += h.sequence - last - 1;
+  last = std::max(last, h.sequence);
+  got_ += 1;
+}
+
+void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s) {
+  const auto got = endpoint_.accept(datagram);
+  if (!got) return;
+  const Header& h = got->message.header;
+  const auto* hb = std::get_if<Heartbeat>(&got->message.payload);
+  if (h.session != robot_session_) {
+    // Only a robot's heartbeat opens a session: a new process of the robot starts afresh.
+    if (hb == nullptr || hb->role != Role::kRobot) return;
+    robot_session_ = h.session;
+    have_offset_ = false;
+    last_seq_.fill(0);
+    assembler_ = ScanAssembler();
+    scan_.reset();
+    odometry_.reset();
+  }
+  last_heard_s_ = now_s;
+  countSequence(h);
+  if (now_s - window_start_s_ >= kLossWindowS) {
+    last_loss_ = got_ + lost_ > 0 ? lost_ / (got_ + lost_) : 0.0;
+    got_ = lost_ = 0;
+    window_start_s_ = now_s;
+  }
+  const double offset = now_s - static_cast<double>(h.stamp_ns) * 1e-9;
+  if (!have_offset_ || offset < clock_offset_s_) clock_offset_s_ = offset;
+  have_offset_ = true;
+  if (hb != nullptr) {
+    robot_heartbeat_ = *hb;
+  } else if (const auto* o = std::get_if<Odometry>(&got->message.payload)) {
+    odometry_ = *o;
+    if (o->clearance_mm != kRangeNoReturn) {
+      min_clearance_m_ = std::min(min_clearance_m_, o->clearance_mm / 1000.0);
+    }
+    if (o->echo_stamp_ns != 0 && o->echo_sequence != 0) {
+      const double rtt = now_s - static_cast<double>(o->echo_stamp_ns) * 1e-9;
+      if (rtt >= 0.0 && rtt < 60.0) {
+        rtt_s_ = rtt_s_ < 0 ? rtt : 0.875 * rtt_s_ + 0.125 * rtt;  // as TCP smooths it
+        rtts_.push_back(rtt);
+        if (rtts_.size() > kRttSamples) rtts_.pop_front();
+      }
+    }
+  } else if (const auto* s = std::get_if<ScanSegment>(&got->message.payload)) {
+    if (auto whole = assembler_.add(*s)) {
+      scan_stamp_s_ = static_cast<double>(whole->stamp_ns) * 1e-9;
+      scan_ = std::move(whole);
+    }
+  } else if (const auto* n = std::get_if<Notice>(&got->message.payload)) {
+    notice_ = toString(n->code);
+    notice_s_ = now_s;
+  }
+}
+
+std::vector<std::uint8_t> OperatorLink::heartbeat(double now_s) {
+  Heartbeat hb;
+  hb.role = Role::kOperator;
+  hb.capabilities = endpoint_.keyed() ? kCapKeyed : 0;
+  hb.peer_session = robot_session_;
+  return endpoint_.make(hb, toNanoseconds(now_s));
+}
+
+std::vector<std::uint8_t> OperatorLink::command(const Twist& t, bool deadman, double now_s) {
+  if (robot_session_ == 0) return {};
+  VelocityCommand c{t.v, t.vy, t.omega, static_cast<std::uint8_t>(deadman ? kCmdDeadman : 0),
+                    robot_session_};
+  return endpoint_.make(c, toNanoseconds(now_s));
+}
+
+std::vector<std::uint8_t> OperatorLink::releaseControl(double now_s) {
+  if (robot_session_ == 0) return {};
+  return endpoint_.make(VelocityCommand{0, 0, 0, kCmdReleaseControl, robot_session_},
+                        toNanoseconds(now_s));
+}
+
+std::vector<std::uint8_t> OperatorLink::emergencyStop(double now_s) {
+  return endpoint_.make(EmergencyStop{robot_session_}, toNanoseconds(now_s));
+}
+
+std::vector<std::uint8_t> OperatorLink::releaseEmergency(double now_s) {
+  if (robot_session_ == 0) return {};
+  return endpoint_.make(EmergencyRelease{robot_session_}, toNanoseconds(now_s));
+}
+
+std::optional<AssembledScan> OperatorLink::takeScan() {
+  std::optional<AssembledScan> s = std::move(scan_);
+  scan_.reset();
+  return s;
+}
+
+double OperatorLink::robotTime(double now_s) const { return now_s - clock_offset_s_; }
+
+LinkStatus OperatorLink::status(double now_s) const {
+  LinkStatus s;
+  s.connected = robot_session_ != 0;
+  s.keyed = endpoint_.keyed();
+  s.rtt_s = rtt_s_;
+  s.rtt_max_s = rtts_.empty() ? -1.0 : *std::max_element(rtts_.begin(), rtts_.end());
+  s.loss = last_loss_;
+  if (got_ + lost_ > 20) s.loss = lost_ / (got_ + lost_);
+  s.quiet_s = last_heard_s_ < 0 ? -1.0 : now_s - last_heard_s_;
+  if (odometry_) {
+    s.state = odometry_->state;
+    s.emergency_latched = (odometry_->flags & kOdoEmergencyLatched) != 0;
+    s.collided = (odometry_->flags & kOdoCollided) != 0;
+    s.in_control = odometry_->controller_session == endpoint_.session();
+  } else {
+    s.state = robot_heartbeat_.state;
+  }
+  if (scan_stamp_s_ >= 0) s.scan_age_s = std::max(0.0, robotTime(now_s) - scan_stamp_s_);
+  if (now_s - notice_s_ < kNoticeShownS) s.notice = notice_;
+  s.counters = endpoint_.counters();
+  return s;
+}
+
+}  // namespace colav::link

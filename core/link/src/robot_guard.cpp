@@ -1,0 +1,89 @@
+#include "colav/link/robot_guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace colav::link {
+namespace {
+
+double toward(double from, double to, double step) {
+  return from + std::clamp(to - from, -step, step);
+}
+
+}  // namespace
+
+RobotGuard::RobotGuard(const GuardConfig& config) : config_(config) {}
+
+Twist RobotGuard::clampToLimits(const Twist& t) const {
+  const Limits& l = config_.limits;
+  Twist c{std::isfinite(t.v) ? std::clamp(t.v, -l.max_v_mps, l.max_v_mps) : 0.0,
+          std::isfinite(t.vy) ? std::clamp(t.vy, -l.max_vy_mps, l.max_vy_mps) : 0.0,
+          std::isfinite(t.omega) ? std::clamp(t.omega, -l.max_omega_radps, l.max_omega_radps)
+                                 : 0.0};
+  if (config_.track_width_m > 0.0) {
+    // Scale both down so the faster wheel stays within the limit (the turn is kept in ratio).
+    const double wheel = std::abs(c.v) + std::abs(c.omega) * 0.5 * config_.track_width_m;
+    if (wheel > l.max_v_mps && wheel > 0.0) {
+      const double k = l.max_v_mps / wheel;
+      c.v *= k;
+      c.omega *= k;
+    }
+  }
+  return c;
+}
+
+RobotGuard::Verdict RobotGuard::command(std::uint64_t session, const Twist& wanted, bool deadman,
+                                        bool release, double now_s) {
+  now_s_ = std::max(now_s_, now_s);
+  const bool holder_quiet = now_s - last_command_s_ > config_.control_timeout_s;
+  if (controller_ != 0 && controller_ != session && !holder_quiet) return Verdict::kControlHeld;
+  if (estop_) return Verdict::kEmergencyLatched;
+  last_command_s_ = now_s;
+  commanded_ = true;
+  watchdog_fired_ = false;
+  if (release) {
+    controller_ = 0;
+    wanted_ = {};
+    clamped_ = false;
+    return Verdict::kAccepted;
+  }
+  controller_ = session;
+  const Twist asked = deadman ? wanted : Twist{};
+  wanted_ = clampToLimits(asked);
+  clamped_ = wanted_.v != asked.v || wanted_.vy != asked.vy || wanted_.omega != asked.omega;
+  return Verdict::kAccepted;
+}
+
+void RobotGuard::emergencyStop() {
+  estop_ = true;
+  wanted_ = {};
+}
+
+void RobotGuard::releaseEmergency() {
+  estop_ = false;
+  wanted_ = {};  // at rest until someone asks again
+}
+
+Twist RobotGuard::update(double now_s, double dt_s) {
+  now_s_ = std::max(now_s_, now_s);
+  if (!watchdog_fired_ && commanded_ && now_s_ - last_command_s_ > config_.watchdog_s) {
+    watchdog_fired_ = true;
+    wanted_ = {};
+  }
+  if (controller_ != 0 && now_s_ - last_command_s_ > config_.control_timeout_s) controller_ = 0;
+  const Limits& l = config_.limits;
+  const double dt = std::max(0.0, dt_s);
+  applied_.v = toward(applied_.v, wanted_.v, l.max_acc_mps2 * dt);
+  applied_.vy = toward(applied_.vy, wanted_.vy, l.max_acc_mps2 * dt);
+  applied_.omega = toward(applied_.omega, wanted_.omega, l.max_acc_rot_radps2 * dt);
+  return applied_;
+}
+
+RobotState RobotGuard::state() const {
+  if (estop_) return RobotState::kEmergencyStop;
+  if (watchdog_fired_) return RobotState::kWatchdogStop;
+  if (controller_ != 0) return RobotState::kDriven;
+  return RobotState::kIdle;
+}
+
+}  // namespace colav::link

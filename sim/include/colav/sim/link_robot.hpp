@@ -1,0 +1,86 @@
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "colav/core/params.hpp"
+#include "colav/core/result.hpp"
+#include "colav/link/operator_link.hpp"
+#include "colav/sim/robot_backend.hpp"
+#include "colav/sim/scenario.hpp"
+#include "colav/sim/transport.hpp"
+
+namespace colav::sim {
+
+struct LinkRobotOptions {
+  std::uint32_t robot_id = 1;
+  std::optional<link::Key> key;
+  double connect_timeout_s = 3.0;  ///< waiting for the robot's first heartbeat
+  double max_scan_age_s = 0.3;     ///< an older scan is not planned on
+  double link_timeout_s = 2.0;     ///< nothing valid from the robot for this long ends the drive
+  double command_hold_s = 0.25;    ///< a command is repeated (20 Hz) this long, then zero is sent
+};
+
+/// A robot at the other end of a link (UDP, or an in-process network in tests), as a robot
+/// backend: frames are its whole, fresh scans; commands go out at once and are repeated at
+/// 20 Hz while they are fresh. The planner's reaction time must include the link's round trip and
+/// the robot's watchdog (reactionAllowance). emergencyStop(), releaseEmergency() and status()
+/// may be called from any thread.
+class LinkRobot final : public RobotBackend {
+ public:
+  /// Waits for the robot's heartbeat: the error names the address and what was heard.
+  [[nodiscard]] static Result<std::unique_ptr<LinkRobot>> connect(
+      std::unique_ptr<Transport> transport, const LinkRobotOptions& options);
+  ~LinkRobot() override;
+  LinkRobot(const LinkRobot&) = delete;
+  LinkRobot& operator=(const LinkRobot&) = delete;
+
+  [[nodiscard]] std::string_view name() const override { return name_; }
+  bool nextFrame(SensorFrame& frame) override;
+  void sendCommand(const core::Command& command) override;
+  void stop() override;
+  [[nodiscard]] core::Command command() const override;
+  [[nodiscard]] std::optional<bool> sawCollision() const override;
+  [[nodiscard]] std::optional<double> minClearance() const override;
+  [[nodiscard]] double reactionAllowance() const override;
+  [[nodiscard]] bool realTime() const override { return true; }
+
+  void emergencyStop();
+  void releaseEmergency();
+  [[nodiscard]] link::LinkStatus status() const;
+  /// The robot's advertised limits and watchdog.
+  [[nodiscard]] link::Limits robotLimits() const;
+  [[nodiscard]] double robotWatchdog() const;
+  [[nodiscard]] bool simulated() const;
+  /// Scans dropped as too old to plan on.
+  [[nodiscard]] std::uint64_t staleScans() const;
+  [[nodiscard]] std::string error() const override;
+
+ private:
+  LinkRobot(std::unique_ptr<Transport> transport, const LinkRobotOptions& options);
+  /// Receives one datagram (or waits until `until_s`) and sends what is due.
+  void pump(double until_s);
+  void sendLocked(const std::vector<std::uint8_t>& bytes);
+  void serviceLocked(double now_s);
+
+  std::unique_ptr<Transport> transport_;
+  LinkRobotOptions options_;
+  std::string name_;
+  mutable std::mutex mutex_;
+  link::OperatorLink link_;
+  core::Command command_;
+  bool deadman_ = false;
+  double command_set_s_ = -1e300;
+  double last_command_sent_s_ = -1e300;
+  double last_heartbeat_s_ = -1e300;
+  std::uint64_t stale_scans_ = 0;
+  std::string error_;
+};
+
+/// The lower of the scenario's limits and a robot's advertised ones hold: lowers `robot` and
+/// `params` to `limits` where the robot's are lower.
+void holdLowerLimits(const link::Limits& limits, RobotSpec& robot, core::Params& params);
+
+}  // namespace colav::sim

@@ -1,0 +1,231 @@
+#include "colav/sim/link_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace colav::sim {
+namespace {
+
+constexpr double kCommandPeriodS = 0.05;  // 20 Hz while driving
+constexpr double kHeartbeatPeriodS = 1.0;
+
+}  // namespace
+
+LinkRobot::LinkRobot(std::unique_ptr<Transport> transport, const LinkRobotOptions& options)
+    : transport_(std::move(transport)),
+      options_(options),
+      name_(transport_->describe()),
+      link_(options.robot_id, options.key) {}
+
+Result<std::unique_ptr<LinkRobot>> LinkRobot::connect(std::unique_ptr<Transport> transport,
+                                                      const LinkRobotOptions& options) {
+  std::unique_ptr<LinkRobot> robot(new LinkRobot(std::move(transport), options));
+  const double deadline = robot->transport_->now() + options.connect_timeout_s;
+  while (robot->transport_->now() < deadline) {
+    robot->pump(std::min(deadline, robot->transport_->now() + 0.2));
+    std::lock_guard lock(robot->mutex_);
+    if (robot->link_.connected()) return robot;
+  }
+  std::lock_guard lock(robot->mutex_);
+  const link::LinkCounters& c = robot->link_.status(robot->transport_->now()).counters;
+  std::string heard = "nothing heard";
+  if (c.refused() > 0) {
+    heard = std::to_string(c.refused()) + " datagrams refused (" + std::to_string(c.bad_tag) +
+            " bad tag, " + std::to_string(c.unsigned_refused) + " unsigned, " +
+            std::to_string(c.wrong_robot) + " for another robot id, " +
+            std::to_string(c.malformed + c.too_short + c.bad_checksum) + " malformed)";
+  }
+  return Error{robot->name_ + ": no heartbeat from robot " + std::to_string(options.robot_id) +
+               " within " + std::to_string(options.connect_timeout_s) + " s: " + heard};
+}
+
+LinkRobot::~LinkRobot() {
+  std::lock_guard lock(mutex_);
+  // Stand, then hand control back, so another operator may drive.
+  sendLocked(link_.command({}, false, transport_->now()));
+  sendLocked(link_.releaseControl(transport_->now()));
+}
+
+void LinkRobot::sendLocked(const std::vector<std::uint8_t>& bytes) {
+  if (!bytes.empty()) transport_->send(bytes);
+}
+
+void LinkRobot::serviceLocked(double now_s) {
+  if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS) {
+    last_heartbeat_s_ = now_s;
+    sendLocked(link_.heartbeat(now_s));
+  }
+  if (command_set_s_ > -1e299 && now_s - last_command_sent_s_ >= kCommandPeriodS) {
+    // A command the planner has not renewed for a while is stale: stand instead.
+    const bool fresh = now_s - command_set_s_ <= options_.command_hold_s;
+    const link::Twist t = fresh ? link::Twist{command_.v, command_.vy, command_.omega} : link::Twist{};
+    sendLocked(link_.command(t, fresh && deadman_, now_s));
+    last_command_sent_s_ = now_s;
+  }
+}
+
+void LinkRobot::pump(double until_s) {
+  double wake = until_s;
+  {
+    std::lock_guard lock(mutex_);
+    const double now = transport_->now();
+    serviceLocked(now);
+    wake = std::min({until_s, last_heartbeat_s_ + kHeartbeatPeriodS,
+                     command_set_s_ > -1e299 ? last_command_sent_s_ + kCommandPeriodS : until_s});
+    wake = std::max(wake, now);
+  }
+  // Receiving does not hold the lock: an emergency stop from another thread goes out at once.
+  if (auto d = transport_->receive(wake)) {
+    std::lock_guard lock(mutex_);
+    link_.receive(d->bytes, transport_->now());
+  }
+}
+
+bool LinkRobot::nextFrame(SensorFrame& frame) {
+  for (;;) {
+    std::optional<link::AssembledScan> scan;
+    {
+      std::lock_guard lock(mutex_);
+      const double now = transport_->now();
+      scan = link_.takeScan();
+      if (scan) {
+        const double age = link_.robotTime(now) - static_cast<double>(scan->stamp_ns) * 1e-9;
+        if (age > options_.max_scan_age_s) {
+          ++stale_scans_;  // the world has moved on since: not planned on
+          scan.reset();
+        }
+      }
+      if (!scan) {
+        const link::LinkStatus st = link_.status(now);
+        if (st.quiet_s > options_.link_timeout_s) {
+          error_ = name_ + ": nothing from the robot for " + std::to_string(st.quiet_s) + " s";
+          return false;
+        }
+      }
+    }
+    if (!scan) {
+      pump(transport_->now() + 0.1);
+      continue;
+    }
+    const link::ScanSegment& g = scan->first;
+    frame.stamp_s = static_cast<double>(scan->stamp_ns) * 1e-9;
+    frame.pose = {g.x, g.y, g.theta};
+    frame.velocity = {g.v, g.vy, g.omega};
+    core::LaserScan& s = frame.scan;
+    const size_t n = scan->ranges_mm.size();
+    s.ranges.resize(n);
+    s.angles.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      s.ranges[i] = link::rangeFromMm(scan->ranges_mm[i]);
+      s.angles[i] = g.angle_min + static_cast<double>(i) * g.angle_increment;
+    }
+    s.max_range_m = g.range_max;
+    s.mount = {g.mount_x, g.mount_y, g.mount_theta};
+    return true;
+  }
+}
+
+void LinkRobot::sendCommand(const core::Command& command) {
+  std::lock_guard lock(mutex_);
+  const double now = transport_->now();
+  command_ = command.finite() ? command : core::Command{};
+  deadman_ = command.finite();
+  command_set_s_ = now;
+  sendLocked(link_.command({command_.v, command_.vy, command_.omega}, deadman_, now));
+  last_command_sent_s_ = now;
+}
+
+void LinkRobot::stop() {
+  std::lock_guard lock(mutex_);
+  const double now = transport_->now();
+  command_ = {};
+  deadman_ = false;
+  command_set_s_ = now;
+  sendLocked(link_.command({}, false, now));
+  last_command_sent_s_ = now;
+}
+
+core::Command LinkRobot::command() const {
+  std::lock_guard lock(mutex_);
+  return command_;
+}
+
+std::optional<bool> LinkRobot::sawCollision() const {
+  std::lock_guard lock(mutex_);
+  if ((link_.robotHeartbeat().capabilities & link::kCapSimulated) == 0) return std::nullopt;
+  return link_.status(transport_->now()).collided;
+}
+
+std::optional<double> LinkRobot::minClearance() const {
+  std::lock_guard lock(mutex_);
+  if ((link_.robotHeartbeat().capabilities & link::kCapSimulated) == 0) return std::nullopt;
+  return link_.minClearance();
+}
+
+double LinkRobot::reactionAllowance() const {
+  std::lock_guard lock(mutex_);
+  // A command acts a round trip after the scan it answers was taken (the scan's way here, the
+  // command's way there); on a lost link the robot keeps it for its watchdog time.
+  const link::LinkStatus st = link_.status(transport_->now());
+  constexpr double kUnmeasuredRttS = 0.05;
+  const double rtt = st.rtt_max_s >= 0 ? st.rtt_max_s : kUnmeasuredRttS;
+  return rtt + link_.robotHeartbeat().watchdog_ms / 1000.0;
+}
+
+void LinkRobot::emergencyStop() {
+  std::lock_guard lock(mutex_);
+  const auto bytes = link_.emergencyStop(transport_->now());
+  // Twice: a stop is the one datagram that must not be lost.
+  sendLocked(bytes);
+  sendLocked(link_.emergencyStop(transport_->now()));
+}
+
+void LinkRobot::releaseEmergency() {
+  std::lock_guard lock(mutex_);
+  sendLocked(link_.releaseEmergency(transport_->now()));
+}
+
+link::LinkStatus LinkRobot::status() const {
+  std::lock_guard lock(mutex_);
+  return link_.status(transport_->now());
+}
+
+link::Limits LinkRobot::robotLimits() const {
+  std::lock_guard lock(mutex_);
+  return link_.robotHeartbeat().limits;
+}
+
+double LinkRobot::robotWatchdog() const {
+  std::lock_guard lock(mutex_);
+  return link_.robotHeartbeat().watchdog_ms / 1000.0;
+}
+
+bool LinkRobot::simulated() const {
+  std::lock_guard lock(mutex_);
+  return (link_.robotHeartbeat().capabilities & link::kCapSimulated) != 0;
+}
+
+std::uint64_t LinkRobot::staleScans() const {
+  std::lock_guard lock(mutex_);
+  return stale_scans_;
+}
+
+std::string LinkRobot::error() const {
+  std::lock_guard lock(mutex_);
+  return error_;
+}
+
+void holdLowerLimits(const link::Limits& limits, RobotSpec& robot, core::Params& params) {
+  const auto lower = [](double& ours, double theirs) { ours = std::min(ours, theirs); };
+  lower(robot.max_v_mps, limits.max_v_mps);
+  lower(robot.max_omega_radps, limits.max_omega_radps);
+  lower(robot.max_acc_v_mps2, limits.max_acc_mps2);
+  lower(robot.max_acc_omega_radps2, limits.max_acc_rot_radps2);
+  lower(params.max_v_mps, robot.max_v_mps);
+  lower(params.max_omega_radps, robot.max_omega_radps);
+  lower(params.max_acc_v_mps2, robot.max_acc_v_mps2);
+  lower(params.max_acc_omega_radps2, robot.max_acc_omega_radps2);
+  if (robot.drive == core::DriveType::kOmni) lower(params.max_vy_mps, limits.max_vy_mps);
+}
+
+}  // namespace colav::sim
