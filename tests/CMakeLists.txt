@@ -12,6 +12,7 @@ target_compile_definitions(colav_test_fixtures INTERFACE ${COLAV_TEST_DEFINITION
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(link)
+add_subdirectory(fuzz)
 add_subdirectory(integration)
 if(COLAV_BUILD_SIM)
   add_subdirectory(sim)

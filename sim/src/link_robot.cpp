@@ -34,6 +34,7 @@ Result<std::unique_ptr<LinkRobot>> LinkRobot::connect(std::unique_ptr<Transport>
             " bad tag, " + std::to_string(c.unsigned_refused) + " unsigned, " +
             std::to_string(c.wrong_robot) + " for another robot id, " +
             std::to_string(c.malformed + c.too_short + c.bad_checksum) + " malformed)";
+    if (c.bad_tag > 0) heard += ": the robot's key and ours differ, or only one of us has one";
   }
   return Error{robot->name_ + ": no heartbeat from robot " + std::to_string(options.robot_id) +
                " within " + std::to_string(options.connect_timeout_s) + " s: " + heard};
@@ -51,11 +52,12 @@ void LinkRobot::sendLocked(const std::vector<std::uint8_t>& bytes) {
 }
 
 void LinkRobot::serviceLocked(double now_s) {
-  if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS) {
+  constexpr double kEps = 1e-9;  // a due time reached is due, whatever the rounding
+  if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS - kEps) {
     last_heartbeat_s_ = now_s;
     sendLocked(link_.heartbeat(now_s));
   }
-  if (command_set_s_ > -1e299 && now_s - last_command_sent_s_ >= kCommandPeriodS) {
+  if (command_set_s_ > -1e299 && now_s - last_command_sent_s_ >= kCommandPeriodS - kEps) {
     // A command the planner has not renewed for a while is stale: stand instead.
     const bool fresh = now_s - command_set_s_ <= options_.command_hold_s;
     const link::Twist t = fresh ? link::Twist{command_.v, command_.vy, command_.omega} : link::Twist{};
@@ -72,7 +74,7 @@ void LinkRobot::pump(double until_s) {
     serviceLocked(now);
     wake = std::min({until_s, last_heartbeat_s_ + kHeartbeatPeriodS,
                      command_set_s_ > -1e299 ? last_command_sent_s_ + kCommandPeriodS : until_s});
-    wake = std::max(wake, now);
+    wake = std::max(wake, now + 1e-6);  // the clock moves on, even for a due time just missed
   }
   // Receiving does not hold the lock: an emergency stop from another thread goes out at once.
   if (auto d = transport_->receive(wake)) {

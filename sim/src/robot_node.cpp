@@ -53,7 +53,7 @@ void RobotNode::receive(const Datagram& datagram, double now_s) {
   link_.receive(datagram.bytes, datagram.peer, now_s);
 }
 
-double RobotNode::nextStepTime() const { return robot_.state().t_s + robot_.stepSeconds(); }
+double RobotNode::nextStepTime() const { return robot_.state().t_s; }
 
 link::RobotReport RobotNode::report() const {
   const SimState& s = robot_.state();
@@ -71,7 +71,6 @@ void RobotNode::step() {
   const double t = robot_.state().t_s;
   const link::Twist set = link_.control(report(), t, robot_.stepSeconds());
   robot_.sendCommand({set.v, set.vy, set.omega});
-  robot_.stepOnce();
   if (robot_.scanDue()) {
     SensorFrame f;
     robot_.takeScan(f);
@@ -88,6 +87,7 @@ void RobotNode::step() {
     scan.ranges_m = f.scan.ranges;
     link_.publishScan(scan);
   }
+  robot_.stepOnce();
 }
 
 void RobotNode::serve(const std::atomic<bool>& stop) {

@@ -7,9 +7,11 @@ add_executable(colav_sim_tests
   runner_test.cpp
   scenario_test.cpp
   cli_test.cpp
+  link_drive_test.cpp
 )
 target_link_libraries(colav_sim_tests PRIVATE colav_sim colav_io colav_test_fixtures
                       nlohmann_json::nlohmann_json GTest::gtest_main colav_warnings)
-target_compile_definitions(colav_sim_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>")
-add_dependencies(colav_sim_tests colav-sim)
+target_compile_definitions(colav_sim_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>"
+                           COLAV_ROBOT_EXE="$<TARGET_FILE:colav-robot>")
+add_dependencies(colav_sim_tests colav-sim colav-robot)
 gtest_discover_tests(colav_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 600)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fixtures/background_program.hpp"
 #include "fixtures/run_program.hpp"
 #include "fixtures/shared_data.hpp"
 
@@ -233,6 +234,84 @@ TEST(ColavSimBarn, FiftyFieldsAtLeastNinetyPercentAndNoCollision) {
               collisions, score / 50, score22 / 50);
   EXPECT_EQ(collisions, 0);
   EXPECT_GE(reached, 45) << run.out;
+}
+
+}  // namespace
+}  // namespace colav::sim
+
+namespace colav::sim {
+namespace {
+
+/// colav-robot serving `scenario` on a free port; the port it printed, or 0.
+int startRobot(test::BackgroundProgram& robot) {
+  const auto line = robot.readLine(10.0);
+  if (!line || line->rfind("port ", 0) != 0) return 0;
+  return std::stoi(line->substr(5));
+}
+
+TEST(ColavRobot, TheRunnerDrivesItOverUdpToTheGoalWithoutAndWithAKey) {
+  const fs::path dir = tempDir();
+  const fs::path scenario = kSuite / "empty_room.yaml";
+  const fs::path key = writeFile(dir / "robot.key", "correct horse battery staple\n");
+  for (const bool keyed : {false, true}) {
+    std::vector<std::string> args = {scenario.string(), "--port", "0", "--log"};
+    if (keyed) args.insert(args.end(), {"--key", key.string()});
+    test::BackgroundProgram robot(COLAV_ROBOT_EXE, args);
+    ASSERT_TRUE(robot.started());
+    const int port = startRobot(robot);
+    ASSERT_GT(port, 0);
+    const fs::path report = dir / (keyed ? "keyed.json" : "open.json");
+    const auto run = sim("run " + shellQuoted(scenario.string()) + " --robot udp://127.0.0.1:" +
+                         std::to_string(port) +
+                         (keyed ? " --key " + shellQuoted(key.string()) : std::string()) +
+                         " --report " + shellQuoted(report.string()));
+    EXPECT_EQ(run.exit_code, 0) << run.out;
+    // Without a key the operator side says that anyone can drive; with one it does not.
+    EXPECT_EQ(run.out.find("not authenticated") != std::string::npos, !keyed) << run.out;
+    const auto r = readLines(report);
+    ASSERT_EQ(r.size(), 1u) << run.out;
+    EXPECT_EQ(r[0]["outcome"], "reached") << run.out;
+    EXPECT_FALSE(r[0]["collided"].get<bool>());
+    EXPECT_TRUE(r[0]["ground_truth"].get<bool>());  // the robot's own simulator judged
+    EXPECT_GT(r[0]["min_clearance_m"].get<double>(), 0.0);
+    // In real time, not faster.
+    EXPECT_GT(r[0]["wall_time_s"].get<double>(), 0.8 * r[0]["time_s"].get<double>());
+    // The robot's log: the operator came, drove, and handed control back at the end.
+    std::string log;
+    while (auto line = robot.readLine(1.0)) log += *line + "\n";
+    EXPECT_NE(log.find(keyed ? "connected (authenticated)" : "connected"), std::string::npos) << log;
+    EXPECT_NE(log.find("-> driven"), std::string::npos) << log;
+    EXPECT_NE(log.find("driven -> idle"), std::string::npos) << log;
+    EXPECT_EQ(robot.stop(), 0);
+  }
+}
+
+TEST(ColavRobot, AWrongKeyOrAnAbsentRobotIsAClearError) {
+  const fs::path dir = tempDir();
+  const fs::path scenario = kSuite / "empty_room.yaml";
+  const fs::path key = writeFile(dir / "robot.key", "correct horse battery staple\n");
+  const fs::path wrong = writeFile(dir / "wrong.key", "incorrect horse battery staple\n");
+  const fs::path shorty = writeFile(dir / "short.key", "abc\n");
+  test::BackgroundProgram robot(COLAV_ROBOT_EXE, {scenario.string(), "--port", "0", "--key",
+                                                  key.string()});
+  const int port = startRobot(robot);
+  ASSERT_GT(port, 0);
+  const std::string at = " --robot udp://127.0.0.1:" + std::to_string(port);
+  auto run = sim("run " + shellQuoted(scenario.string()) + at + " --key " + shellQuoted(wrong.string()));
+  EXPECT_EQ(run.exit_code, 2) << run.out;
+  EXPECT_NE(run.out.find("no heartbeat from robot 1"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("key"), std::string::npos) << run.out;
+  run = sim("run " + shellQuoted(scenario.string()) + at + " --key " + shellQuoted(shorty.string()));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("short.key: a key needs at least 16 bytes"), std::string::npos) << run.out;
+  run = sim("run " + shellQuoted(scenario.string()) + " --robot tcp://somewhere:1");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("expected udp://HOST:PORT"), std::string::npos) << run.out;
+  robot.stop();
+  // Nobody there at all.
+  run = sim("run " + shellQuoted(scenario.string()) + at);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("nothing heard"), std::string::npos) << run.out;
 }
 
 }  // namespace

@@ -31,8 +31,16 @@ class Writer {
   void u16(std::uint16_t v) { le(v, 2); }
   void u32(std::uint32_t v) { le(v, 4); }
   void u64(std::uint64_t v) { le(v, 8); }
-  void f32(double v) { u32(std::bit_cast<std::uint32_t>(static_cast<float>(v))); }
-  void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  /// A number that cannot be sent (not finite, or beyond a float's range) marks it bad.
+  void f32(double v) {
+    if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max()) bad_ = true;
+    u32(std::bit_cast<std::uint32_t>(static_cast<float>(v)));
+  }
+  void f64(double v) {
+    if (!std::isfinite(v)) bad_ = true;
+    u64(std::bit_cast<std::uint64_t>(v));
+  }
+  [[nodiscard]] bool bad() const { return bad_; }
   void zeros(int n) { out_.insert(out_.end(), static_cast<std::size_t>(n), 0); }
 
  private:
@@ -40,6 +48,7 @@ class Writer {
     for (int i = 0; i < bytes; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
   }
   std::vector<std::uint8_t>& out_;
+  bool bad_ = false;
 };
 
 /// Little-endian reader over a span whose size the caller has checked; a non-finite float
@@ -53,7 +62,12 @@ class Reader {
   std::uint64_t u64() { return le(8); }
   double f32() { return finite(std::bit_cast<float>(u32())); }
   double f64() { return finite(std::bit_cast<double>(u64())); }
-  void skip(int n) { pos_ += static_cast<std::size_t>(n); }
+  /// Reserved bytes: zero, or the datagram is malformed (so a later version can give them a use).
+  void reserved(int n) {
+    for (int i = 0; i < n; ++i) {
+      if (in_[pos_++] != 0) bad_ = true;
+    }
+  }
   [[nodiscard]] bool bad() const { return bad_; }
   void fail() { bad_ = true; }
 
@@ -72,12 +86,6 @@ class Reader {
   bool bad_ = false;
 };
 
-bool allFinite(std::initializer_list<double> values) {
-  return std::all_of(values.begin(), values.end(), [](double v) {
-    return std::isfinite(v) && std::abs(v) <= 3.0e38;  // and representable as a float
-  });
-}
-
 std::array<std::uint8_t, 32> hmac(const Key& key, std::span<const std::uint8_t> data) {
   std::array<std::uint8_t, 32> tag{};
   unsigned int len = 0;
@@ -94,10 +102,6 @@ std::uint32_t crc(std::span<const std::uint8_t> data) {
 // Encoders of the payloads; false when a field cannot be sent.
 bool put(Writer& w, const Heartbeat& m) {
   const Limits& l = m.limits;
-  if (!allFinite({l.max_v_mps, l.max_vy_mps, l.max_omega_radps, l.max_acc_mps2,
-                  l.max_acc_rot_radps2})) {
-    return false;
-  }
   w.u8(static_cast<std::uint8_t>(m.role));
   w.u8(static_cast<std::uint8_t>(m.state));
   w.u16(m.capabilities);
@@ -112,7 +116,6 @@ bool put(Writer& w, const Heartbeat& m) {
   return true;
 }
 bool put(Writer& w, const VelocityCommand& m) {
-  if (!allFinite({m.v, m.vy, m.omega})) return false;
   w.f32(m.v);
   w.f32(m.vy);
   w.f32(m.omega);
@@ -130,10 +133,6 @@ bool put(Writer& w, const EmergencyRelease& m) {
   return true;
 }
 bool put(Writer& w, const Odometry& m) {
-  if (!allFinite({m.x, m.y, m.theta, m.v, m.vy, m.omega, m.applied_v, m.applied_vy,
-                  m.applied_omega})) {
-    return false;
-  }
   w.f64(m.x);
   w.f64(m.y);
   w.f64(m.theta);
@@ -155,10 +154,6 @@ bool put(Writer& w, const ScanSegment& m) {
   const std::size_t n = m.ranges_mm.size();
   if (n > kMaxBeamsPerSegment || m.segment >= m.segments ||
       static_cast<std::size_t>(m.first_beam) + n > m.beam_count) {
-    return false;
-  }
-  if (!allFinite({m.x, m.y, m.theta, m.v, m.vy, m.omega, m.angle_min, m.angle_increment,
-                  m.range_max, m.mount_x, m.mount_y, m.mount_theta})) {
     return false;
   }
   w.u32(m.scan_id);
@@ -209,7 +204,7 @@ Heartbeat getHeartbeat(Reader& r) {
   m.limits.max_acc_mps2 = r.f32();
   m.limits.max_acc_rot_radps2 = r.f32();
   m.watchdog_ms = r.u16();
-  r.skip(2);
+  r.reserved(2);
   m.peer_session = r.u64();
   return m;
 }
@@ -219,7 +214,7 @@ VelocityCommand getCommand(Reader& r) {
   m.vy = r.f32();
   m.omega = r.f32();
   m.flags = r.u8();
-  r.skip(3);
+  r.reserved(3);
   m.robot_session = r.u64();
   return m;
 }
@@ -265,7 +260,7 @@ ScanSegment getSegment(Reader& r, std::size_t beams) {
   m.beam_count = r.u16();
   m.first_beam = r.u16();
   const std::uint16_t count = r.u16();
-  r.skip(2);
+  r.reserved(2);
   if (count != beams || m.segment >= m.segments ||
       static_cast<std::size_t>(m.first_beam) + count > m.beam_count || !(m.range_max > 0.0)) {
     r.fail();
@@ -280,7 +275,7 @@ Notice getNotice(Reader& r) {
   const std::uint8_t code = r.u8();
   if (code < 1 || code > 4) r.fail();
   m.code = static_cast<NoticeCode>(code);
-  r.skip(7);
+  r.reserved(7);
   m.holder_session = r.u64();
   return m;
 }
@@ -418,7 +413,7 @@ std::vector<std::uint8_t> encode(const Message& message, const Key* key) {
   w.u64(h.stamp_ns);
   w.zeros(4);  // the payload length, filled in below; reserved
   const bool ok = std::visit([&w](const auto& p) { return put(w, p); }, message.payload);
-  if (!ok) return {};
+  if (!ok || w.bad()) return {};
   const std::size_t length = out.size() - kHeaderBytes;
   out[32] = static_cast<std::uint8_t>(length);
   out[33] = static_cast<std::uint8_t>(length >> 8);

@@ -23,6 +23,13 @@ void RobotLink::toPeers(const Payload& payload, double now_s) {
   }
 }
 
+void RobotLink::forgetQuietPeers(double now_s) {
+  if (peers_.size() < kMaxPeers) return;
+  for (auto it = peers_.begin(); it != peers_.end();) {
+    it = now_s - it->second.last_heard_s > kPeerTimeoutS ? peers_.erase(it) : std::next(it);
+  }
+}
+
 void RobotLink::notice(std::uint64_t peer, NoticeCode code, double now_s) {
   Peer& p = peers_[peer];
   if (now_s - p.last_notice_s < 0.5) return;  // told recently
@@ -62,9 +69,21 @@ void RobotLink::sendOdometry(double now_s) {
 
 void RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t peer,
                         double now_s) {
+  const std::uint64_t unauthenticated =
+      endpoint_.counters().unsigned_refused + endpoint_.counters().bad_tag;
   const auto got = endpoint_.accept(datagram);
-  if (!got) return;
+  if (!got) {
+    // Tell a sender we cannot authenticate why it is ignored (signed, rate-limited): a person
+    // with the wrong key, or none, then learns it from the operator side's error.
+    if (endpoint_.keyed() &&
+        endpoint_.counters().unsigned_refused + endpoint_.counters().bad_tag > unauthenticated) {
+      forgetQuietPeers(now_s);
+      notice(peer, NoticeCode::kUnsignedRefused, now_s);
+    }
+    return;
+  }
   const Header& h = got->message.header;
+  forgetQuietPeers(now_s);
   Peer& p = peers_[peer];
   const bool new_peer = now_s - p.last_heard_s > kPeerTimeoutS || p.session != h.session;
   p.last_heard_s = now_s;

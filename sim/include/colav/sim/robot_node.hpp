@@ -29,9 +29,11 @@ class RobotNode {
 
   /// A received datagram, at robot time `now_s`.
   void receive(const Datagram& datagram, double now_s);
-  /// The robot time of the next simulation step.
+  /// The robot time of the next simulation step (the simulator's time now: a step decides the
+  /// set-point for the step ahead).
   [[nodiscard]] double nextStepTime() const;
-  /// One simulation step: the guard's set-point applied, odometry, heartbeats and scans sent.
+  /// One simulation step from now: the guard's set-point applied, odometry, heartbeats and a due
+  /// scan sent, then the simulator advanced.
   void step();
   /// Serves in real time until `stop` is set: datagrams as they come, a step every 10 ms.
   void serve(const std::atomic<bool>& stop);

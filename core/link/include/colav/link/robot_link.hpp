@@ -76,6 +76,8 @@ class RobotLink {
   void toPeers(const Payload& payload, double now_s);
   void sendOdometry(double now_s);
   void notice(std::uint64_t peer, NoticeCode code, double now_s);
+  void forgetQuietPeers(double now_s);
+  static constexpr std::size_t kMaxPeers = 256;
   void note(const std::string& line) const {
     if (log) log(line);
   }
