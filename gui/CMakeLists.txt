@@ -13,6 +13,7 @@ add_library(colav_gui STATIC
   src/joystick_pad.cpp
   src/plots_panel.cpp
   src/gamepad.cpp
+  src/connection_panel.cpp
 )
 set_target_properties(colav_gui PROPERTIES AUTOMOC ON)
 target_include_directories(colav_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

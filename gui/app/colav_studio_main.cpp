@@ -43,18 +43,29 @@ int main(int argc, char** argv) {
   cli.add_option("--params", request.params_file, "Parameter file (YAML) over the scenario's")
       ->check(CLI::ExistingFile);
   cli.add_option("--set", request.sets, "Override one parameter, name=value (repeatable)");
-  cli.add_option("--script", script, "Run a script of studio commands (see --help-script)")
+  cli.add_option("--script", script, "Run a script of studio commands (listed below)")
       ->check(CLI::ExistingFile);
   cli.add_option("--run-for", run_for, "Simulated seconds to run after the script")
       ->check(CLI::Range(0.0, 3600.0));
   cli.add_option("--screenshot", screenshot, "Save the window as PNG at the end");
   cli.add_option("--report", report, "Write the run report (JSON) at the end");
   cli.add_flag("--quit", quit, "Quit when done instead of staying open");
+  std::string robot_url;
+  colav::gui::RobotAddress robot;
+  cli.add_option("--robot", robot_url,
+                 "Drive the robot at udp://HOST:PORT (colav-robot, or a real one) instead of the "
+                 "simulator");
+  cli.add_option("--key", robot.key_file, "The link's pre-shared key file")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--robot-id", robot.robot_id, "The robot's id on the link");
   cli.footer(
       "Without a display: QT_QPA_PLATFORM=offscreen colav-studio --scenario F.yaml --run-for 10 "
       "--screenshot out.png --report r.json --quit\n"
-      "Script commands, one a line: set NAME VALUE | goal X Y [YAW] | run SECONDS | "
-      "screenshot FILE.png | report FILE.json\n"
+      "Script commands, one a line: set NAME VALUE | goal X Y [YAW] | mode autonomous|assisted|"
+      "direct | press KEY | release KEY | run SECONDS | view X Y SCALE | screenshot FILE.png | "
+      "export FILE.png|svg | report FILE.json | connect udp://HOST:PORT [KEY_FILE] [ID] | "
+      "disconnect | estop on|off\n"
+      "The space bar is the emergency stop, anywhere in the window.\n"
       "Exit status: 0 done, 2 bad input (scenario, parameters, script line).");
   try {
     cli.parse(argc, argv);
@@ -72,6 +83,23 @@ int main(int argc, char** argv) {
   }
   window.show();
   window.sync();
+  if (!robot_url.empty()) {
+    auto url = colav::sim::parseUdpUrl(robot_url);
+    if (!url) {
+      std::fprintf(stderr, "colav-studio: %s\n", url.error().message.c_str());
+      return 2;
+    }
+    robot.host = url->host;
+    robot.port = url->port;
+    if (colav::Status st = window.connectRobot(robot); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+      return 2;
+    }
+    if (robot.key_file.empty()) {
+      std::fprintf(stderr, "colav-studio: warning: the link to %s is not authenticated: anyone on "
+                   "the network can drive the robot (give --key)\n", robot_url.c_str());
+    }
+  }
   if (!script.empty()) {
     if (colav::Status st = colav::gui::runScript(window, script); !st) {
       std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());

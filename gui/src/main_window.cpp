@@ -17,6 +17,7 @@
 #include <QMimeData>
 #include <QSettings>
 #include <QToolBar>
+#include <QToolButton>
 
 #include <QPainter>
 #include <QSvgGenerator>
@@ -25,6 +26,7 @@
 
 #include "colav/io/params_file.hpp"
 #include "colav/sim/report.hpp"
+#include "connection_panel.hpp"
 #include "gamepad.hpp"
 #include "joystick_pad.hpp"
 #include "param_panel.hpp"
@@ -80,6 +82,44 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   pad_dock->setWidget(pad);
   addDockWidget(Qt::RightDockWidgetArea, pad_dock);
   connect(pad, &JoystickPad::inputChanged, this, &MainWindow::sendTeleop);
+  connection_ = new ConnectionPanel;
+  auto* robot_dock = new QDockWidget(tr("Robot"), this);
+  robot_dock->setObjectName("robot");
+  auto* robot_scroll = new QScrollArea;
+  robot_scroll->setWidget(connection_);
+  robot_scroll->setWidgetResizable(true);  // its fields keep their height; a small dock scrolls
+  robot_scroll->setMinimumWidth(connection_->sizeHint().width() + 24);
+  robot_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  robot_dock->setWidget(robot_scroll);
+  addDockWidget(Qt::RightDockWidgetArea, robot_dock);
+  resizeDocks({pad_dock, robot_dock}, {200, 460}, Qt::Vertical);
+  connect(connection_, &ConnectionPanel::connectRequested, this, [this](const RobotAddress& a) {
+    if (remember_) {
+      QSettings settings;
+      settings.setValue("robot/host", QString::fromStdString(a.host));
+      settings.setValue("robot/port", a.port);
+      settings.setValue("robot/id", a.robot_id);
+      settings.setValue("robot/key", QString::fromStdString(a.key_file));
+    }
+    onController([c = controller_, a] { c->connectRobot(a); });
+  });
+  connect(connection_, &ConnectionPanel::disconnectRequested, this, &MainWindow::disconnectRobot);
+  connect(connection_, &ConnectionPanel::emergencyStopRequested, this, &MainWindow::emergencyStop);
+  connect(connection_, &ConnectionPanel::releaseRequested, this, &MainWindow::releaseEmergency);
+  connect(controller_, &SimController::robotConnected, this,
+          [this](const LinkRobotPtr& robot, const QString& message) {
+            connection_->setRobot(robot, message);
+            if (!robot && message != tr("simulator")) statusBar()->showMessage(message, 15000);
+          });
+  if (remember_) {
+    QSettings settings;
+    RobotAddress a;
+    a.host = settings.value("robot/host", "127.0.0.1").toString().toStdString();
+    a.port = settings.value("robot/port", 5600).toInt();
+    a.robot_id = settings.value("robot/id", 1).toUInt();
+    a.key_file = settings.value("robot/key").toString().toStdString();
+    connection_->setAddress(a);
+  }
   gamepad_ = new Gamepad(this);
   connect(gamepad_, &Gamepad::inputChanged, this, [this](const sim::TeleopInput& in) {
     // Only the window in focus drives: a pad in the hand of someone looking elsewhere does not.
@@ -234,6 +274,15 @@ void MainWindow::buildActions() {
     setMode(static_cast<sim::DriveMode>(mode_->itemData(i).toInt()));
   });
   bar->addWidget(mode_);
+  bar->addSeparator();
+  // Always in sight, whatever the docks show; the space bar does the same.
+  auto* stop = new QToolButton(this);
+  stop->setObjectName("toolbar_emergency_stop");
+  stop->setText(tr("EMERGENCY STOP (space)"));
+  stop->setStyleSheet("QToolButton { background: #c62828; color: white; font-weight: bold; "
+                      "padding: 4px 10px; }");
+  connect(stop, &QToolButton::clicked, this, &MainWindow::emergencyStop);
+  bar->addWidget(stop);
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(open);
@@ -388,6 +437,12 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
                                            Qt::Key_Right, Qt::Key_W,    Qt::Key_A,
                                            Qt::Key_S,     Qt::Key_D};
   const QEvent::Type type = event->type();
+  if (type == QEvent::KeyPress && isActiveWindow() &&
+      static_cast<QKeyEvent*>(event)->key() == Qt::Key_Space) {
+    // The emergency stop wins over anything a space would do elsewhere in the window.
+    if (!static_cast<QKeyEvent*>(event)->isAutoRepeat()) emergencyStop();
+    return true;
+  }
   if ((type == QEvent::KeyPress || type == QEvent::KeyRelease) && isActiveWindow() &&
       latest_ && latest_->mode != sim::DriveMode::kAutonomous) {
     auto* key = static_cast<QKeyEvent*>(event);
@@ -413,6 +468,43 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 
 const core::Params& MainWindow::currentParams() const { return params_->params(); }
 
+Status MainWindow::connectRobot(const RobotAddress& address) {
+  LinkRobotPtr robot;
+  QString message;
+  QMetaObject::Connection c = connect(
+      controller_, &SimController::robotConnected, this,
+      [&robot, &message](const LinkRobotPtr& r, const QString& m) {
+        robot = r;
+        message = m;
+      },
+      Qt::DirectConnection);
+  onControllerAndWait([ctl = controller_, address] { ctl->connectRobot(address); });
+  disconnect(c);
+  connection_->setRobot(robot, message);
+  if (robot) connection_->setAddress(address);
+  sync();
+  if (!robot) return Error{message.toStdString()};
+  return {};
+}
+
+void MainWindow::disconnectRobot() {
+  onControllerAndWait([c = controller_] { c->disconnectRobot(); });
+  sync();
+}
+
+void MainWindow::emergencyStop() {
+  // At once, on this thread: the drive's thread may be waiting for the robot's next scan.
+  if (const LinkRobotPtr& robot = connection_->robot()) robot->emergencyStop();
+  onController([c = controller_] { c->setEmergencyStop(true); });
+  connection_->setEmergencyShown(true);
+  statusBar()->showMessage(tr("EMERGENCY STOP: release it in the Robot panel"), 10000);
+}
+
+void MainWindow::releaseEmergency() {
+  onController([c = controller_] { c->setEmergencyStop(false); });
+  connection_->setEmergencyShown(false);
+}
+
 void MainWindow::setBackend(SimController::BackendFactory factory) {
   onControllerAndWait([c = controller_, f = std::move(factory)] {
     c->setBackendFactory(f);
@@ -431,6 +523,7 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   latest_ = snapshot;
   map_->setSnapshot(snapshot);
   plots_->addSnapshot(snapshot);
+  connection_->setEmergencyShown(snapshot->emergency);
   const Snapshot& s = *snapshot;
   status_->setText(QString("%1 (%5)   t = %2 s   %3   %4")
                        .arg(QString::fromStdString(s.scenario_name))

@@ -19,6 +19,7 @@ class QLabel;
 
 namespace colav::gui {
 
+class ConnectionPanel;
 class Gamepad;
 class ParamPanel;
 class PlotsPanel;
@@ -63,6 +64,15 @@ class MainWindow : public QMainWindow {
   /// Drives from now on the robot `factory` makes (empty: the scenario's simulator), from the
   /// start of the scenario.
   void setBackend(SimController::BackendFactory factory);
+  /// Connects to a UDP robot and drives it from now on (waits for the answer); the error says
+  /// what was heard.
+  Status connectRobot(const RobotAddress& address);
+  /// Back to the simulator.
+  void disconnectRobot();
+  /// The emergency stop, as its button and the space bar: a robot is told at once, from this
+  /// thread, not at the drive's next cycle.
+  void emergencyStop();
+  void releaseEmergency();
   /// Waits until the view shows the newest snapshot.
   void sync();
   /// Who drives: autonomous, assisted or direct.
@@ -76,6 +86,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] ParamPanel* paramPanel() const { return params_; }
   [[nodiscard]] PlotsPanel* plotsPanel() const { return plots_; }
   [[nodiscard]] Gamepad* gamepad() const { return gamepad_; }
+  [[nodiscard]] ConnectionPanel* connectionPanel() const { return connection_; }
   [[nodiscard]] const SnapshotPtr& latest() const { return latest_; }
   /// The parameters the drive runs with now.
   [[nodiscard]] const core::Params& currentParams() const;
@@ -105,6 +116,7 @@ class MainWindow : public QMainWindow {
   ParamPanel* params_ = nullptr;
   PlotsPanel* plots_ = nullptr;
   Gamepad* gamepad_ = nullptr;
+  ConnectionPanel* connection_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* hover_ = nullptr;
   QComboBox* speed_ = nullptr;

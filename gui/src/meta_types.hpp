@@ -4,6 +4,7 @@
 #include <QMetaType>
 
 #include "colav/core/params.hpp"
+#include "colav/sim/link_robot.hpp"
 #include "colav/sim/scenario.hpp"
 #include "snapshot.hpp"
 
@@ -11,3 +12,16 @@ Q_DECLARE_METATYPE(colav::gui::SnapshotPtr)
 Q_DECLARE_METATYPE(colav::sim::Scenario)
 Q_DECLARE_METATYPE(colav::core::Params)
 Q_DECLARE_METATYPE(colav::sim::GoalSpec)
+
+namespace colav::gui {
+/// Where the studio's robot is: the link's address, the robot's id and the key file (empty: none).
+struct RobotAddress {
+  std::string host = "127.0.0.1";
+  int port = 5600;
+  std::uint32_t robot_id = 1;
+  std::string key_file;
+};
+using LinkRobotPtr = std::shared_ptr<sim::LinkRobot>;
+}  // namespace colav::gui
+Q_DECLARE_METATYPE(colav::gui::RobotAddress)
+Q_DECLARE_METATYPE(colav::gui::LinkRobotPtr)

@@ -1,6 +1,7 @@
 #include "script.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -82,12 +83,35 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
     } else if (cmd == "export") {
       if (w.size() != 2) return wrong("export FILE.png|FILE.svg");
       if (Status st = window.exportMap(w[1]); !st) return Error{where + st.error().message};
+    } else if (cmd == "connect") {
+      if (w.size() < 2 || w.size() > 4) return wrong("connect udp://HOST:PORT [KEY_FILE] [ROBOT_ID]");
+      auto url = sim::parseUdpUrl(w[1]);
+      if (!url) return Error{where + url.error().message};
+      RobotAddress a;
+      a.host = url->host;
+      a.port = url->port;
+      if (w.size() >= 3 && w[2] != "-") a.key_file = w[2];
+      double id = 1;
+      if (w.size() == 4 && (!number(w[3], id) || id < 0 || id != std::floor(id))) {
+        return wrong("connect udp://HOST:PORT [KEY_FILE] [ROBOT_ID]");
+      }
+      a.robot_id = static_cast<std::uint32_t>(id);
+      if (Status st = window.connectRobot(a); !st) return Error{where + st.error().message};
+    } else if (cmd == "disconnect") {
+      if (w.size() != 1) return wrong("disconnect");
+      window.disconnectRobot();
+    } else if (cmd == "estop") {
+      if (w.size() != 2 || (w[1] != "on" && w[1] != "off")) return wrong("estop on|off");
+      if (w[1] == "on") window.emergencyStop();
+      else window.releaseEmergency();
+      window.sync();
     } else if (cmd == "report") {
       if (w.size() != 2) return wrong("report FILE.json");
       if (Status st = window.writeReport(w[1]); !st) return Error{where + st.error().message};
     } else {
       return Error{where + "unknown command '" + cmd +
-                   "' (expected set, goal, mode, press, release, run, view, screenshot, export or report)"};
+                   "' (expected set, goal, mode, press, release, run, view, screenshot, export, report, "
+                   "connect, disconnect or estop)"};
     }
   }
   return {};

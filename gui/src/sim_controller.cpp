@@ -18,6 +18,8 @@ SimController::SimController(QObject* parent) : QObject(parent), timer_(this) {
   qRegisterMetaType<sim::Scenario>();
   qRegisterMetaType<core::Params>();
   qRegisterMetaType<sim::GoalSpec>();
+  qRegisterMetaType<RobotAddress>();
+  qRegisterMetaType<LinkRobotPtr>();
   connect(&timer_, &QTimer::timeout, this, &SimController::tick);
 }
 
@@ -38,11 +40,17 @@ void SimController::reset() {
   pause();
   std::unique_ptr<sim::RobotBackend> backend;
   if (backend_factory_) backend = backend_factory_(scenario_);
-  if (!backend) backend = std::make_unique<sim::SimulatedRobot>(scenario_);
-  session_ = std::make_unique<sim::DriveSession>(scenario_, std::move(backend), params_);
+  sim::Scenario scenario = scenario_;
+  core::Params params = params_;
+  // The lower of the scenario's limits and the robot's hold.
+  if (link_) sim::holdLowerLimits(link_->robotLimits(), scenario.robot, params);
+  if (!backend) backend = std::make_unique<sim::SimulatedRobot>(scenario);
+  session_ = std::make_unique<sim::DriveSession>(scenario, std::move(backend), params);
   if (goal_override_) session_->setGoal(*goal_override_);
   session_->setMode(mode_);
-  trail_.assign(1, session_->pose().position());
+  if (emergency_) session_->setEmergencyStop(true);  // a new drive does not release it
+  trail_.clear();
+  if (session_->simulator() != nullptr) trail_.push_back(session_->pose().position());
   history_.clear();
   publish();
 }
@@ -51,7 +59,10 @@ void SimController::play() {
   if (!session_ || session_->ended()) return;
   playing_ = true;
   const double period_s = 1.0 / scenario_.laser.rate_hz;
-  timer_.start(speed_ > 0 ? static_cast<int>(std::lround(1000.0 * period_s / speed_)) : 0);
+  // A real robot sets the pace itself: each cycle waits for its next scan.
+  const bool real_time = session_->backend().realTime();
+  timer_.start(speed_ > 0 && !real_time ? static_cast<int>(std::lround(1000.0 * period_s / speed_))
+                                         : 0);
   emit playingChanged(true);
 }
 
@@ -101,6 +112,77 @@ void SimController::setTeleop(const sim::TeleopInput& input) {
   if (!input.deadman) publish();  // show the stop at once
 }
 
+namespace {
+
+/// The studio's robot as the drive's backend: the drive owns this, the studio shares the robot
+/// (for its status line and an emergency stop that does not wait for a cycle).
+class SharedLinkRobot final : public sim::RobotBackend {
+ public:
+  explicit SharedLinkRobot(LinkRobotPtr robot) : r_(std::move(robot)) {}
+  [[nodiscard]] std::string_view name() const override { return r_->name(); }
+  bool nextFrame(sim::SensorFrame& frame) override { return r_->nextFrame(frame); }
+  void sendCommand(const core::Command& c) override { r_->sendCommand(c); }
+  void stop() override { r_->stop(); }
+  void emergencyStop() override { r_->emergencyStop(); }
+  void releaseEmergency() override { r_->releaseEmergency(); }
+  [[nodiscard]] core::Command command() const override { return r_->command(); }
+  [[nodiscard]] std::optional<bool> sawCollision() const override { return r_->sawCollision(); }
+  [[nodiscard]] std::optional<double> minClearance() const override { return r_->minClearance(); }
+  [[nodiscard]] bool realTime() const override { return true; }
+  [[nodiscard]] double reactionAllowance() const override { return r_->reactionAllowance(); }
+  [[nodiscard]] std::string error() const override { return r_->error(); }
+
+ private:
+  LinkRobotPtr r_;
+};
+
+}  // namespace
+
+void SimController::connectRobot(const RobotAddress& address) {
+  pause();
+  sim::LinkRobotOptions options;
+  options.robot_id = address.robot_id;
+  if (!address.key_file.empty()) {
+    std::string why;
+    options.key = link::readKeyFile(address.key_file, &why);
+    if (!options.key) {
+      emit robotConnected(nullptr, QString::fromStdString(why));
+      return;
+    }
+  }
+  auto transport = sim::connectUdp(address.host, address.port);
+  if (!transport) {
+    emit robotConnected(nullptr, QString::fromStdString(transport.error().message));
+    return;
+  }
+  auto robot = sim::LinkRobot::connect(std::move(transport.value()), options);
+  if (!robot) {
+    emit robotConnected(nullptr, QString::fromStdString(robot.error().message));
+    return;
+  }
+  link_ = LinkRobotPtr(std::move(robot.value()));
+  backend_factory_ = [link = link_](const sim::Scenario&) {
+    return std::make_unique<SharedLinkRobot>(link);
+  };
+  reset();
+  emit robotConnected(link_, QString::fromStdString(std::string(link_->name())));
+}
+
+void SimController::disconnectRobot() {
+  pause();
+  backend_factory_ = {};
+  session_.reset();  // the drive lets go of the robot first
+  link_.reset();     // then the link: the robot is told to stand and released
+  reset();
+  emit robotConnected(nullptr, tr("simulator"));
+}
+
+void SimController::setEmergencyStop(bool latched) {
+  emergency_ = latched;
+  if (session_) session_->setEmergencyStop(latched);
+  publish();
+}
+
 void SimController::runFor(double seconds) {
   pause();
   if (!session_) return;
@@ -111,7 +193,7 @@ void SimController::runFor(double seconds) {
 
 void SimController::tick() {
   if (!session_) return;
-  if (speed_ > 0) {
+  if (speed_ > 0 || session_->backend().realTime()) {
     cycleOnce();
   } else {
     const auto start = std::chrono::steady_clock::now();
@@ -133,7 +215,7 @@ void SimController::cycleOnce() {
   history_.push_back(sample);
   while (!history_.empty() && history_.front().t_s < st.t_s - kHistoryS) history_.pop_front();
   const core::Vec2 p = st.pose.position();
-  if ((p - trail_.back()).norm() >= kTrailStepM) trail_.push_back(p);
+  if (trail_.empty() || (p - trail_.back()).norm() >= kTrailStepM) trail_.push_back(p);
 }
 
 sim::SimState SimController::state() const {
@@ -165,6 +247,7 @@ void SimController::publish() {
   s->footprint = {0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
   if (const sim::World* world = session_->backend().world()) s->shapes = world->presentShapes();
   s->backend = std::string(session_->backend().name());
+  s->emergency = session_->emergencyStopped();
   s->trail = trail_;
   s->history.assign(history_.begin(), history_.end());
   s->goal = session_->scenario().goal;

@@ -56,12 +56,21 @@ class SimController : public QObject {
   void setMode(colav::sim::DriveMode mode);
   /// The person's stick and deadman; a released deadman stops the robot at once.
   void setTeleop(const colav::sim::TeleopInput& input);
+  /// Connects to the robot at `address` (waits up to 3 s for its heartbeat) and drives it from
+  /// then on, under the lower of the scenario's and its limits; robotConnected tells how it went.
+  void connectRobot(const colav::gui::RobotAddress& address);
+  /// Back to the scenario's simulator (the robot is told to stand and is released).
+  void disconnectRobot();
+  /// Latches or releases the emergency stop of the drive's robot.
+  void setEmergencyStop(bool latched);
 
  signals:
   void snapshotReady(colav::gui::SnapshotPtr snapshot);
   void playingChanged(bool playing);
   /// A parameter change or goal the drive refused, with why.
   void problem(QString message);
+  /// The outcome of connectRobot: the robot (null on failure) and what happened.
+  void robotConnected(colav::gui::LinkRobotPtr robot, QString message);
 
  private:
   void tick();
@@ -73,6 +82,8 @@ class SimController : public QObject {
   core::Params params_;
   std::optional<sim::GoalSpec> goal_override_;
   BackendFactory backend_factory_;
+  LinkRobotPtr link_;
+  bool emergency_ = false;
   std::unique_ptr<sim::DriveSession> session_;
   std::vector<core::Vec2> trail_;
   std::deque<Sample> history_;

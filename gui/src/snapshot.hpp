@@ -32,6 +32,7 @@ struct Snapshot {
   double clearance_m = 0.0;
   std::vector<sim::PlacedShape> shapes;  ///< the world's, where the backend knows them
   std::string backend;                   ///< the robot backend's name
+  bool emergency = false;                ///< the emergency stop is latched
   std::vector<core::Vec2> hits;   ///< this scan's hits, world frame
   std::vector<core::Vec2> trail;  ///< where the robot has been
   std::vector<Sample> history;    ///< the last seconds, a sample a cycle, oldest first

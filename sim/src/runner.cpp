@@ -146,6 +146,12 @@ void DriveSession::setTeleop(const TeleopInput& input) {
   }
 }
 
+void DriveSession::setEmergencyStop(bool latched) {
+  if (latched) backend_->emergencyStop();
+  else if (emergency_) backend_->releaseEmergency();
+  emergency_ = latched;
+}
+
 bool DriveSession::atGoal(const core::Pose2& p) const {
   const GoalSpec& goal = scenario_.goal;
   if ((p.position() - goal.position).norm() > goal.tolerance_m) return false;
@@ -281,6 +287,7 @@ bool DriveSession::cycle() {
     }
     command = planner_.limit(frame_.pose, frame_.velocity, wanted);
   }
+  if (emergency_) command = {};  // the planner runs on, the robot stands
   cycle_us_.push_back(
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   last_ = &res;

@@ -6,8 +6,9 @@ add_executable(colav_gui_tests studio_test.cpp)
 set_target_properties(colav_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(colav_gui_tests PRIVATE colav_gui colav_test_fixtures Qt6::Test SDL2::SDL2
                       colav_warnings)
-target_compile_definitions(colav_gui_tests PRIVATE COLAV_STUDIO_EXE="$<TARGET_FILE:colav-studio>")
-add_dependencies(colav_gui_tests colav-studio)
+target_compile_definitions(colav_gui_tests PRIVATE COLAV_STUDIO_EXE="$<TARGET_FILE:colav-studio>"
+                           COLAV_ROBOT_EXE="$<TARGET_FILE:colav-robot>")
+add_dependencies(colav_gui_tests colav-studio colav-robot)
 add_test(NAME colav_gui_tests COMMAND colav_gui_tests)
 set_tests_properties(colav_gui_tests PROPERTIES
   LABELS gui TIMEOUT 600

@@ -6,6 +6,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSettings>
+#include <QPushButton>
 #include <QSlider>
 #include <QStandardPaths>
 #include <QTest>
@@ -15,6 +16,8 @@
 #include <fstream>
 
 #include "colav/core/params.hpp"
+#include "connection_panel.hpp"
+#include "fixtures/background_program.hpp"
 #include "fixtures/odometry_robot.hpp"
 #include "fixtures/run_program.hpp"
 #include "gamepad.hpp"
@@ -297,6 +300,65 @@ class StudioTest : public QObject {
     SDL_JoystickDetachVirtual(index);
     w.gamepad()->poll();
     QVERIFY(!w.gamepad()->connected());
+  }
+
+  void theStudioDrivesAUdpRobotAndItsEmergencyStopHolds() {
+    colav::test::BackgroundProgram robot(
+        COLAV_ROBOT_EXE, {(kScenarios / "long_hallway.yaml").string(), "--port", "0"});
+    const auto first = robot.readLine(10.0);
+    QVERIFY(first && first->rfind("port ", 0) == 0);
+    colav::gui::RobotAddress a;
+    a.port = std::stoi(first->substr(5));
+    MainWindow w(nullptr, false);
+    w.resize(1400, 900);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+    const colav::Status st = w.connectRobot(a);
+    QVERIFY2(st.ok(), st.ok() ? "" : st.error().message.c_str());
+    QVERIFY(QString::fromStdString(w.latest()->backend).startsWith("udp 127.0.0.1:"));
+    w.runFor(2.0);  // real seconds: the robot's clock
+    QVERIFY2(w.latest()->velocity.v > 0.5, "the planner drives the robot down the hallway");
+    colav::gui::ConnectionPanel* panel = w.connectionPanel();
+    QTest::qWait(150);  // the panel's status refreshes on its own timer
+    QVERIFY2(panel->statusText().contains("rtt") && panel->statusText().contains("in control"),
+             qPrintable(panel->statusText()));
+    QVERIFY(panel->warningText().contains("not authenticated"));
+
+    QTest::keyClick(w.mapView(), Qt::Key_Space);  // the emergency stop, from anywhere
+    w.runFor(1.5);  // braking from at most 2 m/s at 2 m/s^2 takes at most 1 s
+    QCOMPARE(w.latest()->velocity.v, 0.0);
+    QTest::qWait(150);
+    QVERIFY2(panel->warningText().contains("EMERGENCY STOP latched"), qPrintable(panel->warningText()));
+    QVERIFY(panel->robot()->status().emergency_latched);
+    const double x_held = w.latest()->pose.x;
+    w.runFor(1.0);
+    QCOMPARE(w.latest()->pose.x, x_held);  // latched: the planner's commands are refused
+    QTest::mouseClick(panel->findChild<QPushButton*>("release_emergency"), Qt::LeftButton);
+    w.runFor(1.5);
+    QVERIFY2(w.latest()->pose.x > x_held + 0.2, "released, the drive goes on");
+
+    // The robot goes away: the link falls quiet, and the panel says so within about a second.
+    QVERIFY(robot.stop() == 0);
+    QTest::qWait(1400);
+    QVERIFY2(panel->warningText().contains("link quiet"), qPrintable(panel->warningText()));
+    w.disconnectRobot();
+    QCOMPARE(QString::fromStdString(w.latest()->backend), QString("simulator"));
+    QVERIFY(!panel->robot());
+  }
+
+  void connectingToNoRobotSaysSoAndKeepsTheSimulator() {
+    MainWindow w(nullptr, false);
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    colav::gui::RobotAddress a;
+    a.port = 9;  // discard: nobody answers
+    const colav::Status st = w.connectRobot(a);
+    QVERIFY(!st.ok());
+    QVERIFY2(st.error().message.find("no heartbeat from robot 1") != std::string::npos,
+             st.error().message.c_str());
+    QCOMPARE(QString::fromStdString(w.latest()->backend), QString("simulator"));
+    a.key_file = scratch("missing.key").string();
+    QVERIFY(!w.connectRobot(a).ok());
   }
 
   void theProgramRunsOffscreenAndRejectsBadInput() {

@@ -193,6 +193,27 @@ TEST(DriveSession, ReleasingTheDeadmanStopsTheRobotAtOnce) {
   EXPECT_TRUE(drive.simulator()->model().command().isZero());
 }
 
+TEST(DriveSession, AnEmergencyStopHoldsTheRobotInEveryModeUntilReleased) {
+  for (const DriveMode mode : {DriveMode::kAutonomous, DriveMode::kDirect}) {
+    Scenario s = open(12.0, 0.0);
+    DriveSession drive(s, s.params);
+    drive.setMode(mode);
+    drive.setTeleop({1.0, 0.0, true});
+    for (int i = 0; i < 15; ++i) ASSERT_TRUE(drive.cycle());
+    ASSERT_GT(drive.simulator()->state().velocity.v, 1.0) << toString(mode);
+    drive.setEmergencyStop(true);
+    EXPECT_TRUE(drive.simulator()->command().isZero());  // at once
+    for (int i = 0; i < 30; ++i) ASSERT_TRUE(drive.cycle());
+    EXPECT_EQ(drive.simulator()->state().velocity.v, 0.0) << toString(mode);
+    const double x = drive.simulator()->state().pose.x;
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE(drive.cycle());
+    EXPECT_EQ(drive.simulator()->state().pose.x, x) << toString(mode);
+    drive.setEmergencyStop(false);
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE(drive.cycle());
+    EXPECT_GT(drive.simulator()->state().pose.x, x + 0.1) << toString(mode);
+  }
+}
+
 using colav::test::OdometryOnlyRobot;
 
 TEST(DriveSession, DrivesAnyBackendAndJudgesOneWithoutGroundTruthFromItsOdometry) {

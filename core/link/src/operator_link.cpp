@@ -38,6 +38,7 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     assembler_ = ScanAssembler();
     scan_.reset();
     odometry_.reset();
+    last_echo_ = 0;
   }
   last_heard_s_ = now_s;
   countSequence(h);
@@ -56,7 +57,10 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     if (o->clearance_mm != kRangeNoReturn) {
       min_clearance_m_ = std::min(min_clearance_m_, o->clearance_mm / 1000.0);
     }
-    if (o->echo_stamp_ns != 0 && o->echo_sequence != 0) {
+    // A new echo only: an echo repeated while the robot refuses commands (an emergency stop) is
+    // not a round trip.
+    if (o->echo_stamp_ns != 0 && o->echo_sequence != 0 && o->echo_sequence != last_echo_) {
+      last_echo_ = o->echo_sequence;
       const double rtt = now_s - static_cast<double>(o->echo_stamp_ns) * 1e-9;
       if (rtt >= 0.0 && rtt < 60.0) {
         rtt_s_ = rtt_s_ < 0 ? rtt : 0.875 * rtt_s_ + 0.125 * rtt;  // as TCP smooths it

@@ -47,8 +47,8 @@ class LinkRobot final : public RobotBackend {
   [[nodiscard]] double reactionAllowance() const override;
   [[nodiscard]] bool realTime() const override { return true; }
 
-  void emergencyStop();
-  void releaseEmergency();
+  void emergencyStop() override;
+  void releaseEmergency() override;
   [[nodiscard]] link::LinkStatus status() const;
   /// The robot's advertised limits and watchdog.
   [[nodiscard]] link::Limits robotLimits() const;

@@ -46,6 +46,10 @@ class RobotBackend {
   virtual void sendCommand(const core::Command& command) = 0;
   /// Stops the robot: a zero command now, whatever comes after.
   virtual void stop() = 0;
+  /// Stops the robot and keeps it stopped, whatever comes, until releaseEmergency(): a robot
+  /// that latches one itself (over a link) is told to; others are stopped here.
+  virtual void emergencyStop() { stop(); }
+  virtual void releaseEmergency() {}
   /// The set-point in force now (after the base's limits where the backend knows them).
   [[nodiscard]] virtual core::Command command() const = 0;
 

@@ -115,6 +115,11 @@ class DriveSession {
   /// next cycle.
   void setTeleop(const TeleopInput& input);
 
+  /// Latches (true) or releases an emergency stop: while latched the robot is told to stop and
+  /// every cycle commands zero, whatever the mode.
+  void setEmergencyStop(bool latched);
+  [[nodiscard]] bool emergencyStopped() const { return emergency_; }
+
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const RobotBackend& backend() const { return *backend_; }
   /// The backend as the simulator, or null when it is another.
@@ -159,6 +164,7 @@ class DriveSession {
   core::Outcome last_outcome_ = core::Outcome::kDriving;
   DriveMode mode_ = DriveMode::kAutonomous;
   TeleopInput teleop_;
+  bool emergency_ = false;
   double no_path_since_ = -1.0;
   std::vector<double> cycle_us_;
   double wall_s_ = 0.0;

@@ -77,6 +77,7 @@ class OperatorLink {
   double clock_offset_s_ = 0.0;
   bool have_offset_ = false;
   double rtt_s_ = -1.0;
+  std::uint32_t last_echo_ = 0;
   std::deque<double> rtts_;
   std::string notice_;
   double notice_s_ = -1e300;
