@@ -24,7 +24,11 @@ Result<std::unique_ptr<LinkRobot>> LinkRobot::connect(std::unique_ptr<Transport>
   while (robot->transport_->now() < deadline) {
     robot->pump(std::min(deadline, robot->transport_->now() + 0.2));
     std::lock_guard lock(robot->mutex_);
-    if (robot->link_.connected()) return robot;
+    if (robot->link_.connected()) {
+      robot->robot_session_ = robot->link_.robotSession();
+      robot->last_fresh_frame_s_ = robot->transport_->now();
+      return robot;
+    }
   }
   std::lock_guard lock(robot->mutex_);
   const link::LinkCounters& c = robot->link_.status(robot->transport_->now()).counters;
@@ -56,6 +60,15 @@ void LinkRobot::serviceLocked(double now_s) {
   if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS - kEps) {
     last_heartbeat_s_ = now_s;
     sendLocked(link_.heartbeat(now_s));
+  }
+  if (estop_unconfirmed_) {
+    if (link_.status(now_s).emergency_latched) {
+      estop_unconfirmed_ = false;
+    } else if (now_s - last_command_sent_s_ >= kCommandPeriodS - kEps) {
+      sendLocked(link_.emergencyStop(now_s));  // until the robot says it holds
+      last_command_sent_s_ = now_s;
+      return;
+    }
   }
   if (command_set_s_ > -1e299 && now_s - last_command_sent_s_ >= kCommandPeriodS - kEps) {
     // A command the planner has not renewed for a while is stale: stand instead.
@@ -95,12 +108,25 @@ bool LinkRobot::nextFrame(SensorFrame& frame) {
         if (age > options_.max_scan_age_s) {
           ++stale_scans_;  // the world has moved on since: not planned on
           scan.reset();
+        } else {
+          last_frame_age_s_ = std::max(0.0, age);
+          last_fresh_frame_s_ = now;
         }
+      }
+      if (link_.robotSession() != robot_session_) {
+        // A new process of the robot: its odometry frame and state are not the drive's.
+        error_ = name_ + ": the robot restarted (a new session) during the drive";
+        return false;
       }
       if (!scan) {
         const link::LinkStatus st = link_.status(now);
         if (st.quiet_s > options_.link_timeout_s) {
           error_ = name_ + ": nothing from the robot for " + std::to_string(st.quiet_s) + " s";
+          return false;
+        }
+        if (now - last_fresh_frame_s_ > options_.link_timeout_s) {
+          error_ = name_ + ": no fresh scan for " + std::to_string(now - last_fresh_frame_s_) +
+                   " s (" + std::to_string(stale_scans_) + " too old to plan on)";
           return false;
         }
       }
@@ -166,24 +192,27 @@ std::optional<double> LinkRobot::minClearance() const {
 
 double LinkRobot::reactionAllowance() const {
   std::lock_guard lock(mutex_);
-  // A command acts a round trip after the scan it answers was taken (the scan's way here, the
-  // command's way there); on a lost link the robot keeps it for its watchdog time.
+  // A command answers a scan that was already this old; it reaches the robot half a round trip
+  // later (the round trip, to be safe); it is repeated while fresh; and when the link is lost
+  // the robot keeps the last one it got for its watchdog time.
   const link::LinkStatus st = link_.status(transport_->now());
   constexpr double kUnmeasuredRttS = 0.05;
   const double rtt = st.rtt_max_s >= 0 ? st.rtt_max_s : kUnmeasuredRttS;
-  return rtt + link_.robotHeartbeat().watchdog_ms / 1000.0;
+  return last_frame_age_s_ + rtt + options_.command_hold_s +
+         link_.robotHeartbeat().watchdog_ms / 1000.0;
 }
 
 void LinkRobot::emergencyStop() {
   std::lock_guard lock(mutex_);
-  const auto bytes = link_.emergencyStop(transport_->now());
-  // Twice: a stop is the one datagram that must not be lost.
-  sendLocked(bytes);
+  // Twice now, and again at 20 Hz until the robot reports it latched: a stop must not be lost.
   sendLocked(link_.emergencyStop(transport_->now()));
+  sendLocked(link_.emergencyStop(transport_->now()));
+  estop_unconfirmed_ = true;
 }
 
 void LinkRobot::releaseEmergency() {
   std::lock_guard lock(mutex_);
+  estop_unconfirmed_ = false;
   sendLocked(link_.releaseEmergency(transport_->now()));
 }
 

@@ -92,12 +92,13 @@ void RobotNode::step() {
 
 void RobotNode::serve(const std::atomic<bool>& stop) {
   while (!stop.load()) {
+    // A due step first: a flood of datagrams must not starve the control loop (the watchdog).
     const double next = origin_s_ + nextStepTime();
-    if (auto d = transport_.receive(next)) {
-      receive(*d, transport_.now() - origin_s_);
+    if (transport_.now() >= next) {
+      step();
       continue;
     }
-    if (transport_.now() >= next) step();
+    if (auto d = transport_.receive(next)) receive(*d, transport_.now() - origin_s_);
   }
 }
 

@@ -257,6 +257,8 @@ bool DriveSession::cycle() {
   }
   // Over a link a command acts later, and a lost link keeps it for the robot's watchdog time.
   const double allowance = backend_->reactionAllowance();
+  // Beyond the parameter's bound no braking distance is honest: the robot stands.
+  const bool too_slow_to_react = allowance > 2.0;
   const double wanted_reaction = std::min(std::max(params_.reaction_time_s, allowance), 2.0);
   if (std::abs(reaction_in_force_ - wanted_reaction) > 0.01) {
     core::Params raised = params_;
@@ -287,7 +289,7 @@ bool DriveSession::cycle() {
     }
     command = planner_.limit(frame_.pose, frame_.velocity, wanted);
   }
-  if (emergency_) command = {};  // the planner runs on, the robot stands
+  if (emergency_ || too_slow_to_react) command = {};  // the planner runs on, the robot stands
   cycle_us_.push_back(
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   last_ = &res;

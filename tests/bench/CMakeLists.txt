@@ -11,8 +11,9 @@ add_executable(colav-bench
   bench_stages.cpp
   bench_carmen.cpp
   bench_astar.cpp
+  bench_link.cpp
 )
-target_link_libraries(colav-bench PRIVATE colav_core colav_io colav_test_fixtures Boost::boost
+target_link_libraries(colav-bench PRIVATE colav_core colav_io colav_link colav_test_fixtures Boost::boost
                       benchmark::benchmark colav_warnings)
 if(TARGET colav_sim)
   target_sources(colav-bench PRIVATE bench_sim.cpp)
@@ -30,7 +31,7 @@ endif()
 add_test(NAME colav_bench.version COMMAND colav-bench --version)
 set_tests_properties(colav_bench.version PROPERTIES PASS_REGULAR_EXPRESSION "colav-bench ${PROJECT_VERSION}")
 add_test(NAME colav_bench.smoke
-         COMMAND colav-bench "--benchmark_filter=BM_Stage/.*/hallway_door|BM_AStar/.*/hallway_door|BM_Sim/scan/barn_000"
+         COMMAND colav-bench "--benchmark_filter=BM_Stage/.*/hallway_door|BM_AStar/.*/hallway_door|BM_Sim/scan/barn_000|BM_Link/decode"
                  --benchmark_min_time=0.01)
 # A benchmark that finds our A* and Boost's disagreeing, or a stage failing, reports an error.
 set_tests_properties(colav_bench.smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   colav::bench::registerStageBenchmarks();
   colav::bench::registerCarmenBenchmarks();
   colav::bench::registerAStarBenchmarks();
+  colav::bench::registerLinkBenchmarks();
 #ifdef COLAV_BENCH_SIM
   colav::bench::registerSimBenchmarks();
 #endif

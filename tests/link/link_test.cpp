@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <random>
 #include <zlib.h>
 
@@ -233,6 +234,26 @@ TEST(Endpoint, WithAKeyNoForgedTamperedOrReplayedDatagramIsAccepted) {
   EXPECT_TRUE(robot.accept(op.make(EmergencyRelease{0}, 8)).has_value());
 }
 
+TEST(Endpoint, AFloodOfUnsignedStopsCannotMakeOldSignedDatagramsNewAgain) {
+  const Key k = key("the robot's pre-shared key");
+  Endpoint op(7, k), robot(7, k);
+  std::vector<std::vector<std::uint8_t>> captured;
+  for (int i = 0; i < 50; ++i) {
+    captured.push_back(op.make(VelocityCommand{1.0, 0, 0, kCmdDeadman, 1}, 1000 + i));
+    captured.push_back(op.make(EmergencyRelease{1}, 2000 + i));
+    ASSERT_TRUE(robot.accept(captured[captured.size() - 2]).has_value());
+    ASSERT_TRUE(robot.accept(captured.back()).has_value());
+  }
+  // Unsigned stops from ever new sessions, more than the robot remembers: all obeyed...
+  for (std::uint64_t s = 1; s <= 3 * Endpoint::kRememberedSessions; ++s) {
+    Endpoint forger(7, std::nullopt, 0x100000 + s);
+    ASSERT_TRUE(robot.accept(forger.make(EmergencyStop{0}, 5)).has_value());
+  }
+  // ... and none of them made the real operator's session forgotten: its replays stay stale.
+  for (const auto& d : captured) EXPECT_FALSE(robot.accept(d).has_value());
+  EXPECT_EQ(robot.counters().stale, captured.size());
+}
+
 GuardConfig guardConfig() {
   GuardConfig g;
   g.limits = {1.5, 0.0, 2.0, 1.0, 3.0};
@@ -306,6 +327,38 @@ TEST(RobotGuard, TheEmergencyStopStaysLatchedUntilReleased) {
   EXPECT_GT(g.update(4.0, 0.01).v, 0.0);
 }
 
+TEST(RobotGuard, TheWheelLimitHoldsWhileTheSpeedsRamp) {
+  GuardConfig c = guardConfig();
+  c.limits = {1.5, 0.0, 5.0, 0.5, 5.0};
+  c.track_width_m = 0.5;
+  RobotGuard g(c);
+  double t = 0.0;
+  for (; t < 4.0; t += 0.01) {
+    g.command(1, {1.5, 0, 0}, true, false, t);
+    g.update(t, 0.01);
+  }
+  ASSERT_NEAR(g.applied().v, 1.5, 1e-9);
+  // Asked for a slower, sharper turn: omega ramps up faster than v ramps down.
+  for (; t < 8.0; t += 0.01) {
+    g.command(1, {1.0, 0, 2.0}, true, false, t);
+    const Twist a = g.update(t, 0.01);
+    EXPECT_LE(std::abs(a.v) + std::abs(a.omega) * 0.25, 1.5 + 1e-9) << t;
+  }
+}
+
+TEST(RobotGuard, TheOperatorInControlKeepsItThroughAnEmergencyStop) {
+  RobotGuard g(guardConfig());
+  ASSERT_EQ(g.command(1, {1, 0, 0}, true, false, 0.0), RobotGuard::Verdict::kAccepted);
+  g.emergencyStop();
+  for (double t = 0.1; t < 5.0; t += 0.05) {
+    EXPECT_EQ(g.command(1, {1, 0, 0}, true, false, t), RobotGuard::Verdict::kEmergencyLatched);
+    g.update(t, 0.05);
+  }
+  g.releaseEmergency();
+  EXPECT_EQ(g.command(2, {-1, 0, 0}, true, false, 5.0), RobotGuard::Verdict::kControlHeld);
+  EXPECT_EQ(g.controller(), 1u);
+}
+
 TEST(RobotGuard, OneOperatorAtATime) {
   RobotGuard g(guardConfig());
   EXPECT_EQ(g.command(1, {1, 0, 0}, true, false, 0.0), RobotGuard::Verdict::kAccepted);
@@ -344,6 +397,57 @@ TEST(RobotLink, RefusesASecondOperatorAndTellsItSo) {
   EXPECT_FALSE(b.status(0.11).in_control);
   EXPECT_EQ(b.status(0.11).notice, toString(NoticeCode::kControlHeld));
   EXPECT_GT(a.status(0.11).rtt_s, -1.0);  // the odometry echoed a's command at once
+}
+
+TEST(RobotLink, RefusesCommandsThatArriveLaterThanTheWatchdogTime) {
+  RobotLinkConfig cfg;
+  cfg.robot_id = 7;
+  cfg.guard = guardConfig();
+  std::vector<std::vector<std::uint8_t>> out;
+  RobotLink robot(cfg, [&](std::uint64_t, std::span<const std::uint8_t> b) {
+    out.emplace_back(b.begin(), b.end());
+  });
+  OperatorLink op(7, std::nullopt);
+  robot.receive(op.heartbeat(10.0), 1, 10.0);  // the operator's clock and the robot's agree
+  robot.control({}, 10.0, 0.01);
+  for (const auto& d : out) op.receive(d, 10.0);
+  ASSERT_TRUE(op.connected());
+  const auto fresh = op.command({1, 0, 0}, true, 10.5);
+  const auto stalled = op.command({1, 0, 0}, true, 11.0);  // sent at 11.0, held up in the network
+  robot.receive(fresh, 1, 10.51);
+  EXPECT_EQ(robot.guard().state(), RobotState::kDriven);
+  robot.receive(stalled, 1, 12.0);  // a second late: the watchdog (0.3 s) has long fired
+  EXPECT_EQ(robot.lateCommands(), 1u);
+}
+
+TEST(RobotLink, AKeyedRobotSendsItsDataOnlyToAuthenticatedOperators) {
+  RobotLinkConfig cfg;
+  cfg.robot_id = 7;
+  cfg.key = key("the robot's pre-shared key");
+  cfg.guard = guardConfig();
+  std::map<std::uint64_t, int> sent;
+  RobotLink robot(cfg, [&](std::uint64_t peer, std::span<const std::uint8_t>) { ++sent[peer]; });
+  OperatorLink real(7, cfg.key), stranger(7, std::nullopt);
+  robot.receive(real.heartbeat(0.0), 1, 0.0);
+  robot.receive(stranger.emergencyStop(0.0), 2, 0.0);  // obeyed, but earns no data
+  EXPECT_TRUE(robot.guard().emergencyLatched());
+  const int to_stranger = sent[2];
+  for (double t = 0.0; t < 2.0; t += 0.01) robot.control({}, t, 0.01);
+  EXPECT_GT(sent[1], 30);  // heartbeats and 20 Hz odometry
+  EXPECT_EQ(sent[2], to_stranger);
+}
+
+TEST(OperatorLink, ARobotsNewSessionCountsAsARestart) {
+  OperatorLink op(7, std::nullopt);
+  Endpoint first(7, std::nullopt), second(7, std::nullopt);
+  Heartbeat hb;
+  hb.role = Role::kRobot;
+  op.receive(first.make(hb, 1), 0.0);
+  op.receive(first.make(hb, 2), 0.5);
+  EXPECT_EQ(op.robotRestarts(), 0);
+  op.receive(second.make(hb, 1), 1.0);
+  EXPECT_EQ(op.robotRestarts(), 1);
+  EXPECT_EQ(op.robotSession(), second.session());
 }
 
 }  // namespace

@@ -3,10 +3,12 @@
 // duplicate, reorder, delay and corrupt datagrams.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
 #include "colav/sim/link_robot.hpp"
+#include "colav/sim/robot_node.hpp"
 #include "colav/sim/runner.hpp"
 #include "fixtures/virtual_network.hpp"
 
@@ -76,8 +78,10 @@ TEST(LinkDrive, ReachesTheGoalOverTheLinkWithTheRobotsOwnCollisionFigures) {
   EXPECT_NEAR(r.min_clearance_m, *net.robot().simulator().minClearance(), 0.0011);
   EXPECT_TRUE(d.frames_in_order);
   EXPECT_GT(d.frames, 50);
-  // The planner allows for the round trip and the robot's watchdog (0.3 s).
-  EXPECT_GE(d.session->planner().params().reaction_time_s, 0.3);
+  // The planner allows for the scan's age, the round trip, the command's repeats (0.15 s) and
+  // the robot's watchdog (0.3 s).
+  EXPECT_GE(d.session->planner().params().reaction_time_s, 0.3 + 0.15 + 0.004 - 0.0011);
+  EXPECT_NEAR(d.session->planner().params().reaction_time_s, d.robot->reactionAllowance(), 0.011);
   EXPECT_EQ(d.robot->staleScans(), 0u);
   const link::LinkStatus st = d.robot->status();
   EXPECT_NEAR(st.rtt_s, 0.004, 0.0015);  // 2 ms each way
@@ -199,6 +203,55 @@ TEST(LinkDrive, ThroughAFaultyNetworkNothingStaleIsActedOnAndTheDriveEndsSafely)
     EXPECT_EQ(net.robot().simulator().state().velocity.v, 0.0);
   }
   EXPECT_GE(reached, 3);
+}
+
+// A network that, from `flood_from_s` on, delivers garbage as fast as it is read, on a clock
+// that moves 0.1 ms a read, and stops the robot's serve() at `end_s`.
+class FloodTransport final : public Transport {
+ public:
+  FloodTransport(double flood_from_s, double end_s, std::atomic<bool>& stop)
+      : flood_from_s_(flood_from_s), end_s_(end_s), stop_(stop) {}
+  [[nodiscard]] double now() const override { return t_; }
+  void send(std::span<const std::uint8_t>, std::uint64_t) override {}
+  std::optional<Datagram> receive(double until_s) override {
+    if (t_ >= end_s_) stop_ = true;
+    if (pending_) {
+      Datagram d{std::move(*pending_), 1};
+      pending_.reset();
+      return d;
+    }
+    if (t_ < flood_from_s_) {
+      t_ = std::max(t_, std::min(until_s, flood_from_s_));
+      return std::nullopt;
+    }
+    t_ += 1e-4;
+    return Datagram{std::vector<std::uint8_t>(64, 0xAB), 1};
+  }
+  [[nodiscard]] std::string describe() const override { return "flood"; }
+  void inject(std::vector<std::uint8_t> d) { pending_ = std::move(d); }
+
+ private:
+  double t_ = 0.0;
+  double flood_from_s_, end_s_;
+  std::atomic<bool>& stop_;
+  std::optional<std::vector<std::uint8_t>> pending_;
+};
+
+TEST(RobotNode, AFloodOfDatagramsDoesNotStarveTheWatchdog) {
+  const Scenario s = load("long_hallway.yaml");
+  std::atomic<bool> stop{false};
+  FloodTransport net(0.1, 3.0, stop);
+  RobotNode node(s, {}, net);
+  link::Endpoint op(1, std::nullopt);
+  // One command at t = 0, then nothing but garbage from 0.1 s on.
+  net.inject(op.make(link::VelocityCommand{1.0, 0, 0, link::kCmdDeadman, node.link().session()}, 1));
+  node.serve(stop);
+  // The steps went on under the flood: the watchdog fired 0.3 s after the command and the robot
+  // braked to rest (from at most 0.6 m/s at 2 m/s^2).
+  EXPECT_GE(node.simulator().state().t_s, 2.9);
+  EXPECT_EQ(node.simulator().state().velocity.v, 0.0);
+  EXPECT_EQ(node.link().guard().state(), link::RobotState::kWatchdogStop);
+  EXPECT_GT(node.link().counters().malformed, 10000u);
 }
 
 }  // namespace

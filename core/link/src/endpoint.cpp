@@ -61,25 +61,48 @@ std::optional<Accepted> Endpoint::accept(std::span<const std::uint8_t> datagram)
     ++counters_.unsigned_refused;
     return std::nullopt;
   }
+  // What counts as trusted: everything on an open link, only what verified on a keyed one. An
+  // unsigned stop is obeyed but leaves no trace here: it must not push a real operator's
+  // session out of memory (its old datagrams would then look new) nor set what signed ones
+  // must beat.
+  const bool trusted = d.authenticated || !key_;
   auto it = seen_.find(h.session);
   if (it == seen_.end()) {
-    if (seen_order_.size() >= kRememberedSessions) {
-      seen_.erase(seen_order_.front());
-      seen_order_.pop_front();
+    if (!trusted) {
+      ++counters_.accepted;
+      return Accepted{d.message, false};
     }
-    it = seen_.emplace(h.session, std::array<std::uint32_t, kMessageTypes>{}).first;
-    seen_order_.push_back(h.session);
+    if (seen_.size() >= kRememberedSessions) {
+      // Forget the session verified longest ago (an active operator's is never that one).
+      auto oldest = seen_.begin();
+      for (auto s = seen_.begin(); s != seen_.end(); ++s) {
+        if (s->second.used < oldest->second.used) oldest = s;
+      }
+      seen_.erase(oldest);
+    }
+    it = seen_.emplace(h.session, Seen{}).first;
   }
-  std::uint32_t& last = it->second[static_cast<std::size_t>(h.type)];
+  std::uint32_t& last = it->second.last[static_cast<std::size_t>(h.type)];
   if (h.sequence <= last) {
     ++counters_.stale;
     return std::nullopt;
   }
-  // An unsigned datagram does not advance what a signed one must beat: a forged stop with a
-  // huge sequence must not lock out the real ones.
-  if (d.authenticated || !key_) last = h.sequence;
+  if (trusted) {
+    last = h.sequence;
+    it->second.used = ++use_clock_;
+  }
   ++counters_.accepted;
   return Accepted{d.message, d.authenticated};
+}
+
+void ClockOffset::add(double now_s, double stamp_s) {
+  if (!known_ || now_s - window_start_s_ >= kWindowS) {
+    previous_ = known_ ? current_ : 1e300;
+    current_ = 1e300;
+    window_start_s_ = now_s;
+  }
+  current_ = std::min(current_, now_s - stamp_s);
+  known_ = true;
 }
 
 std::optional<AssembledScan> ScanAssembler::add(const ScanSegment& s) {

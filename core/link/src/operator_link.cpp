@@ -32,8 +32,9 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
   if (h.session != robot_session_) {
     // Only a robot's heartbeat opens a session: a new process of the robot starts afresh.
     if (hb == nullptr || hb->role != Role::kRobot) return;
+    if (robot_session_ != 0) ++robot_restarts_;
     robot_session_ = h.session;
-    have_offset_ = false;
+    clock_ = ClockOffset();
     last_seq_.fill(0);
     assembler_ = ScanAssembler();
     scan_.reset();
@@ -47,9 +48,7 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     got_ = lost_ = 0;
     window_start_s_ = now_s;
   }
-  const double offset = now_s - static_cast<double>(h.stamp_ns) * 1e-9;
-  if (!have_offset_ || offset < clock_offset_s_) clock_offset_s_ = offset;
-  have_offset_ = true;
+  clock_.add(now_s, static_cast<double>(h.stamp_ns) * 1e-9);
   if (hb != nullptr) {
     robot_heartbeat_ = *hb;
   } else if (const auto* o = std::get_if<Odometry>(&got->message.payload)) {
@@ -59,7 +58,9 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     }
     // A new echo only: an echo repeated while the robot refuses commands (an emergency stop) is
     // not a round trip.
-    if (o->echo_stamp_ns != 0 && o->echo_sequence != 0 && o->echo_sequence != last_echo_) {
+    // ... and of our own commands: another operator's echo is timed by its clock, not ours.
+    if (o->echo_stamp_ns != 0 && o->echo_sequence != 0 && o->echo_sequence != last_echo_ &&
+        o->controller_session == endpoint_.session()) {
       last_echo_ = o->echo_sequence;
       const double rtt = now_s - static_cast<double>(o->echo_stamp_ns) * 1e-9;
       if (rtt >= 0.0 && rtt < 60.0) {
@@ -115,7 +116,9 @@ std::optional<AssembledScan> OperatorLink::takeScan() {
   return s;
 }
 
-double OperatorLink::robotTime(double now_s) const { return now_s - clock_offset_s_; }
+double OperatorLink::robotTime(double now_s) const {
+  return clock_.known() ? now_s - clock_.value() : now_s;
+}
 
 LinkStatus OperatorLink::status(double now_s) const {
   LinkStatus s;

@@ -198,6 +198,7 @@ Heartbeat getHeartbeat(Reader& r) {
   m.role = static_cast<Role>(role);
   m.state = static_cast<RobotState>(state);
   m.capabilities = r.u16();
+  if ((m.capabilities & ~(kCapOmni | kCapSimulated | kCapKeyed)) != 0) r.fail();  // reserved bits
   m.limits.max_v_mps = r.f32();
   m.limits.max_vy_mps = r.f32();
   m.limits.max_omega_radps = r.f32();
@@ -214,6 +215,7 @@ VelocityCommand getCommand(Reader& r) {
   m.vy = r.f32();
   m.omega = r.f32();
   m.flags = r.u8();
+  if ((m.flags & ~(kCmdDeadman | kCmdReleaseControl)) != 0) r.fail();
   r.reserved(3);
   m.robot_session = r.u64();
   return m;
@@ -233,6 +235,7 @@ Odometry getOdometry(Reader& r) {
   if (state > 4) r.fail();
   m.state = static_cast<RobotState>(state);
   m.flags = r.u8();
+  if ((m.flags & ~(kOdoCollided | kOdoEmergencyLatched | kOdoClamped)) != 0) r.fail();
   m.clearance_mm = r.u16();
   m.echo_sequence = r.u32();
   m.echo_stamp_ns = r.u64();
@@ -384,8 +387,11 @@ std::optional<Key> readKeyFile(const std::string& path, std::string* error) {
   }
   Key key;
   key.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (!key.bytes.empty() && key.bytes.back() == '\n') key.bytes.pop_back();
-  if (!key.bytes.empty() && key.bytes.back() == '\r') key.bytes.pop_back();
+  // One trailing newline (LF, or CR LF) is not part of the key.
+  if (!key.bytes.empty() && key.bytes.back() == '\n') {
+    key.bytes.pop_back();
+    if (!key.bytes.empty() && key.bytes.back() == '\r') key.bytes.pop_back();
+  }
   if (key.bytes.size() < 16) {
     if (error) {
       *error = path + ": a key needs at least 16 bytes, this one has " +

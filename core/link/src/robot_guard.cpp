@@ -37,7 +37,11 @@ RobotGuard::Verdict RobotGuard::command(std::uint64_t session, const Twist& want
   now_s_ = std::max(now_s_, now_s);
   const bool holder_quiet = now_s - last_command_s_ > config_.control_timeout_s;
   if (controller_ != 0 && controller_ != session && !holder_quiet) return Verdict::kControlHeld;
-  if (estop_) return Verdict::kEmergencyLatched;
+  if (estop_) {
+    // The holder is still there, only held: it keeps control through the stop.
+    if (session == controller_) last_command_s_ = now_s;
+    return Verdict::kEmergencyLatched;
+  }
   last_command_s_ = now_s;
   commanded_ = true;
   watchdog_fired_ = false;
@@ -76,6 +80,15 @@ Twist RobotGuard::update(double now_s, double dt_s) {
   applied_.v = toward(applied_.v, wanted_.v, l.max_acc_mps2 * dt);
   applied_.vy = toward(applied_.vy, wanted_.vy, l.max_acc_mps2 * dt);
   applied_.omega = toward(applied_.omega, wanted_.omega, l.max_acc_rot_radps2 * dt);
+  if (config_.track_width_m > 0.0) {
+    // The ramps move v and omega at their own rates: the wheels' limit holds on the way too.
+    const double wheel = std::abs(applied_.v) + std::abs(applied_.omega) * 0.5 * config_.track_width_m;
+    if (wheel > l.max_v_mps) {
+      const double k = l.max_v_mps / wheel;
+      applied_.v *= k;
+      applied_.omega *= k;
+    }
+  }
   return applied_;
 }
 

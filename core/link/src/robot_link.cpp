@@ -19,7 +19,8 @@ void RobotLink::toPeers(const Payload& payload, double now_s) {
   const auto bytes = endpoint_.make(payload, toNanoseconds(now_s));
   if (bytes.empty()) return;
   for (const auto& [id, peer] : peers_) {
-    if (now_s - peer.last_heard_s <= kPeerTimeoutS) send_(id, bytes);
+    // On a keyed link only authenticated operators get the robot's data.
+    if (peer.trusted && now_s - peer.last_heard_s <= kPeerTimeoutS) send_(id, bytes);
   }
 }
 
@@ -85,9 +86,13 @@ void RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
   const Header& h = got->message.header;
   forgetQuietPeers(now_s);
   Peer& p = peers_[peer];
+  const bool trusted = got->authenticated || !endpoint_.keyed();
   const bool new_peer = now_s - p.last_heard_s > kPeerTimeoutS || p.session != h.session;
+  if (p.session != h.session) p.clock = ClockOffset();
   p.last_heard_s = now_s;
   p.session = h.session;
+  p.trusted = trusted;
+  if (trusted) p.clock.add(now_s, static_cast<double>(h.stamp_ns) * 1e-9);
   if (new_peer && h.type == MessageType::kHeartbeat) {
     last_heartbeat_s_ = -1e300;  // introduce ourselves at once, not at the next beat
     note("operator " + std::to_string(h.session) + " connected" +
@@ -96,6 +101,10 @@ void RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
   if (const auto* c = std::get_if<VelocityCommand>(&got->message.payload)) {
     if (c->robot_session != endpoint_.session()) {
       notice(peer, NoticeCode::kWrongSession, now_s);
+      return;
+    }
+    if (p.clock.age(now_s, static_cast<double>(h.stamp_ns) * 1e-9) > config_.guard.watchdog_s) {
+      ++late_commands_;  // the watchdog would already have stopped it: do not start again
       return;
     }
     const auto verdict = guard_.command(h.session, {c->v, c->vy, c->omega},

@@ -20,7 +20,7 @@ struct LinkRobotOptions {
   double connect_timeout_s = 3.0;  ///< waiting for the robot's first heartbeat
   double max_scan_age_s = 0.3;     ///< an older scan is not planned on
   double link_timeout_s = 2.0;     ///< nothing valid from the robot for this long ends the drive
-  double command_hold_s = 0.25;    ///< a command is repeated (20 Hz) this long, then zero is sent
+  double command_hold_s = 0.15;    ///< a command is repeated (20 Hz) this long, then zero is sent
 };
 
 /// A robot at the other end of a link (UDP, or an in-process network in tests), as a robot
@@ -76,6 +76,10 @@ class LinkRobot final : public RobotBackend {
   double last_command_sent_s_ = -1e300;
   double last_heartbeat_s_ = -1e300;
   std::uint64_t stale_scans_ = 0;
+  double last_frame_age_s_ = 0.0;
+  double last_fresh_frame_s_ = -1.0;
+  bool estop_unconfirmed_ = false;  ///< repeated until the robot reports it latched
+  std::uint64_t robot_session_ = 0;
   std::string error_;
 };
 

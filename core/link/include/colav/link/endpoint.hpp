@@ -3,6 +3,7 @@
 // One side of a link: its identity, its sequence numbers, and the filter every received
 // datagram goes through before anything acts on it.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -67,10 +68,35 @@ class Endpoint {
   std::optional<Key> key_;
   std::uint64_t session_;
   std::array<std::uint32_t, kMessageTypes> next_sequence_{};
-  /// The last sequence seen per peer session and type; the oldest sessions are forgotten first.
-  std::map<std::uint64_t, std::array<std::uint32_t, kMessageTypes>> seen_;
-  std::deque<std::uint64_t> seen_order_;
+  /// The last sequence seen per peer session and type; the session verified longest ago is
+  /// forgotten first.
+  struct Seen {
+    std::array<std::uint32_t, kMessageTypes> last{};
+    std::uint64_t used = 0;
+  };
+  std::map<std::uint64_t, Seen> seen_;
+  std::uint64_t use_clock_ = 0;
   LinkCounters counters_;
+};
+
+/// The offset of a peer's clock from ours without synchronised clocks: the smallest
+/// (our time - its stamp) seen, over the last one or two windows so that a drifting clock is
+/// followed. A stamp's age is then our time - offset - stamp: latency beyond the smallest seen.
+class ClockOffset {
+ public:
+  static constexpr double kWindowS = 10.0;
+  void add(double now_s, double stamp_s);
+  [[nodiscard]] bool known() const { return known_; }
+  [[nodiscard]] double value() const { return std::min(current_, previous_); }
+  /// How old a stamp of the peer's is, at our time `now_s` (0 before any sample).
+  [[nodiscard]] double age(double now_s, double stamp_s) const {
+    return known_ ? now_s - value() - stamp_s : 0.0;
+  }
+
+ private:
+  bool known_ = false;
+  double window_start_s_ = 0.0;
+  double current_ = 1e300, previous_ = 1e300;
 };
 
 /// A whole laser scan, put together from its segments.

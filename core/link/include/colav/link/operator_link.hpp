@@ -62,20 +62,23 @@ class OperatorLink {
   [[nodiscard]] const std::optional<Odometry>& odometry() const { return odometry_; }
   [[nodiscard]] double minClearance() const { return min_clearance_m_; }
   [[nodiscard]] bool keyed() const { return endpoint_.keyed(); }
+  /// The robot's session (0: none yet), and how many times it changed (a robot restarted).
+  [[nodiscard]] std::uint64_t robotSession() const { return robot_session_; }
+  [[nodiscard]] int robotRestarts() const { return robot_restarts_; }
 
  private:
   void countSequence(const Header& h);
 
   Endpoint endpoint_;
   std::uint64_t robot_session_ = 0;
+  int robot_restarts_ = 0;
   Heartbeat robot_heartbeat_;
   std::optional<Odometry> odometry_;
   ScanAssembler assembler_;
   std::optional<AssembledScan> scan_;
   double scan_stamp_s_ = -1.0;  ///< the newest whole scan's, robot clock
   double last_heard_s_ = -1.0;
-  double clock_offset_s_ = 0.0;
-  bool have_offset_ = false;
+  ClockOffset clock_;
   double rtt_s_ = -1.0;
   std::uint32_t last_echo_ = 0;
   std::deque<double> rtts_;

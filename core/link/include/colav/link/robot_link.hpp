@@ -64,6 +64,9 @@ class RobotLink {
   [[nodiscard]] const RobotGuard& guard() const { return guard_; }
   [[nodiscard]] const LinkCounters& counters() const { return endpoint_.counters(); }
   [[nodiscard]] std::uint64_t session() const { return endpoint_.session(); }
+  /// Commands refused as older than the watchdog time when they came (a stalled network's
+  /// backlog): a command that late describes a world that has moved on.
+  [[nodiscard]] std::uint64_t lateCommands() const { return late_commands_; }
   /// Told every change of state, and every refused operator, as a line of text.
   std::function<void(const std::string&)> log;
 
@@ -72,6 +75,8 @@ class RobotLink {
     double last_heard_s = -1e300;
     std::uint64_t session = 0;
     double last_notice_s = -1e300;
+    bool trusted = false;  ///< authenticated (or the link has no key): it may have our data
+    ClockOffset clock;     ///< its clock's offset, for the age of its commands
   };
   void toPeers(const Payload& payload, double now_s);
   void sendOdometry(double now_s);
@@ -94,6 +99,7 @@ class RobotLink {
   std::uint32_t echo_sequence_ = 0;
   std::uint64_t echo_stamp_ns_ = 0;
   RobotState last_state_ = RobotState::kIdle;
+  std::uint64_t late_commands_ = 0;
 };
 
 /// Seconds to the nanoseconds of a stamp (0 below zero).
