@@ -21,13 +21,15 @@ add_library(colav_sim
   src/udp_transport.cpp
   src/robot_node.cpp
   src/link_robot.cpp
+  src/recording.cpp
+  src/replan.cpp
 )
 target_include_directories(colav_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The source tree's resources (the default scenario), for programs run from the build tree.
 target_compile_definitions(colav_sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_include_directories(colav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(colav_sim
-  PUBLIC colav_core colav_link
+  PUBLIC colav_core colav_link colav_io
   PRIVATE colav_io yaml-cpp nlohmann_json::nlohmann_json PNG::PNG
           ${BULLET_COLLISION_LIBRARY} ${BULLET_MATH_LIBRARY} colav_warnings)
 
@@ -40,6 +42,7 @@ add_executable(colav-sim
   apps/run_command.cpp
   apps/scenario_setup.cpp
   apps/batch_command.cpp
+  apps/replan_command.cpp
 )
 target_link_libraries(colav-sim PRIVATE colav_sim colav_core colav_io CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads colav_warnings)

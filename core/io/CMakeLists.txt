@@ -5,6 +5,7 @@ add_library(colav_io
   src/params_file.cpp
   src/carmen_log.cpp
   src/movingai.cpp
+  src/mcap.cpp
 )
 add_library(colav::io ALIAS colav_io)
 target_include_directories(colav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -10,6 +10,7 @@
 #include "demo_command.hpp"
 #include "params_options.hpp"
 #include "pathfind_command.hpp"
+#include "replan_command.hpp"
 #include "run_command.hpp"
 
 int main(int argc, char** argv) {
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = colav::sim::addRunCommand(app, run);
   colav::sim::BatchOptions batch;
   CLI::App* batch_cmd = colav::sim::addBatchCommand(app, batch);
+  colav::sim::ReplanOptions replan;
+  CLI::App* replan_cmd = colav::sim::addReplanCommand(app, replan);
   colav::sim::ParamOptions params;
   CLI::App* params_cmd = colav::sim::addParamsCommand(app, params);
 
@@ -44,5 +47,6 @@ int main(int argc, char** argv) {
   if (run_cmd->parsed()) return colav::sim::runRunCommand(run);
   if (batch_cmd->parsed()) return colav::sim::runBatchCommand(batch);
   if (params_cmd->parsed()) return colav::sim::runParamsCommand(params);
+  if (replan_cmd->parsed()) return colav::sim::runReplanCommand(replan);
   return 2;
 }

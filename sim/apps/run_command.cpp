@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 
 #include "colav/sim/link_robot.hpp"
+#include "colav/sim/recording.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
@@ -31,6 +33,9 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& o) {
                   "Reference path lengths for the BARN score (default: path_lengths.txt beside "
                   "a barn_NNN scenario)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--record", o.record,
+                  "Record the drive (MCAP with JSON messages: scans, poses, every cycle, the "
+                  "parameters as they change; Foxglove and PlotJuggler open it)");
   cmd->add_option("--robot", o.robot,
                   "Drive the robot at udp://HOST:PORT (colav-robot, or a real one) instead of the "
                   "simulator: the scenario gives the goal, parameters and limits");
@@ -90,6 +95,21 @@ int runRunCommand(const RunOptions& o) {
     printCycleHeader();
     hooks.on_cycle = [](const SensorFrame& f, const core::StepResult& r) { printCycle(f, r, true); };
   }
+  std::unique_ptr<Recorder> recorder;
+  if (!o.record.empty()) {
+    std::ifstream text_in(o.scenario);
+    const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
+    auto r = Recorder::create(o.record, setup->scenario.name, text,
+                              o.robot.empty() ? "simulator" : o.robot);
+    if (!r) {
+      std::fprintf(stderr, "colav-sim run: %s\n", r.error().message.c_str());
+      return 2;
+    }
+    recorder = std::move(r.value());
+    hooks.on_command = [rec = recorder.get()](const SensorFrame& f, const core::Target& t,
+                                              const core::StepResult& res, const core::Command& c,
+                                              const core::Params& p) { rec->cycle(f, t, res, c, p); };
+  }
   std::ofstream report_file;
   if (!o.report.empty() && o.report != "-") {
     report_file.open(o.report);
@@ -136,6 +156,12 @@ int runRunCommand(const RunOptions& o) {
   if (report.outcome == RunOutcome::kError) {
     std::fprintf(stderr, "colav-sim run: %s: %s\n", o.scenario.c_str(), report.message.c_str());
     return 2;
+  }
+  if (recorder) {
+    if (Status st = recorder->close(&report); !st) {
+      std::fprintf(stderr, "colav-sim run: %s\n", st.error().message.c_str());
+      return 2;
+    }
   }
   const std::string json = toJson(report);
   if (report_file.is_open()) report_file << json << '\n';

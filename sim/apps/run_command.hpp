@@ -19,6 +19,7 @@ struct RunOptions {
   std::filesystem::path report;  ///< JSON report; "-" for standard output
   std::filesystem::path trace;   ///< CSV, one row per simulation step
   std::filesystem::path path_lengths;  ///< reference path lengths (BARN's path_lengths.txt)
+  std::filesystem::path record;  ///< MCAP recording of the drive
   std::string robot;             ///< udp://HOST:PORT: drive that robot instead of the simulator
   std::filesystem::path key;     ///< pre-shared key file for the link
   std::uint32_t robot_id = 1;

@@ -313,6 +313,7 @@ bool DriveSession::cycle() {
   }
   last_outcome_ = res.outcome;
   if (hooks_.on_cycle) hooks_.on_cycle(frame_, res);
+  if (hooks_.on_command) hooks_.on_command(frame_, aim, res, command, planner_.params());
   if (ended_) backend_->stop();
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return true;

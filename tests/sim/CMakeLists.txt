@@ -8,6 +8,7 @@ add_executable(colav_sim_tests
   scenario_test.cpp
   cli_test.cpp
   link_drive_test.cpp
+  recording_test.cpp
 )
 target_link_libraries(colav_sim_tests PRIVATE colav_sim colav_io colav_test_fixtures
                       nlohmann_json::nlohmann_json GTest::gtest_main colav_warnings)

@@ -242,6 +242,38 @@ TEST(ColavSimBarn, FiftyFieldsAtLeastNinetyPercentAndNoCollision) {
 namespace colav::sim {
 namespace {
 
+TEST(ColavSimReplan, RecordsARunAndReplansItAsRecordedOrWithOtherParameters) {
+  const fs::path dir = tempDir();
+  const fs::path log = dir / "drive.mcap", report = dir / "replan.json", csv = dir / "replan.csv";
+  auto run = sim("run " + shellQuoted((kSuite / "doorway.yaml").string()) + " --record " +
+                 shellQuoted(log.string()));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  run = sim("replan " + shellQuoted(log.string()) + " --recorded-params --report " +
+            shellQuoted(report.string()) + " --csv " + shellQuoted(csv.string()));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const auto r = readLines(report);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_GT(r[0]["cycles"].get<int>(), 50);
+  EXPECT_EQ(r[0]["identical"], r[0]["cycles"]);
+  EXPECT_EQ(r[0]["params"], "recorded");
+  std::ifstream in(csv);
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, r[0]["cycles"].get<int>() + 1);  // a header and a row a cycle
+  run = sim("replan " + shellQuoted(log.string()) + " --set l_sec=0.2 --report -");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const auto other = nlohmann::json::parse(run.out);
+  EXPECT_LT(other["identical"].get<int>(), other["cycles"].get<int>());
+  EXPECT_FALSE(other["changed_most"].empty());
+  run = sim("replan " + shellQuoted(log.string()) + " --recorded-params --set l_sec=0.2");
+  EXPECT_EQ(run.exit_code, 2);
+  const fs::path junk = writeFile(dir / "junk.log", "FLASER not a number\n");
+  run = sim("replan " + shellQuoted(junk.string()));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("junk.log"), std::string::npos) << run.out;
+}
+
 /// colav-robot serving `scenario` on a free port; the port it printed, or 0.
 int startRobot(test::BackgroundProgram& robot) {
   const auto line = robot.readLine(10.0);

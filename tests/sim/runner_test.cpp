@@ -84,8 +84,8 @@ TEST(Runner, SameScenarioSameDriveAndTheTraceHasEveryStep) {
   s.obstacles = {obstacle(box(3.0, 0.5, 0.2, 0.8))};
   s.laser.noise_std_m = 0.02;
   std::vector<std::string> trace_a, trace_b;
-  const RunReport a = runScenario(s, s.params, {[&](const SimState& st) { trace_a.push_back(traceRow(st)); }, {}});
-  const RunReport b = runScenario(s, s.params, {[&](const SimState& st) { trace_b.push_back(traceRow(st)); }, {}});
+  const RunReport a = runScenario(s, s.params, {[&](const SimState& st) { trace_a.push_back(traceRow(st)); }, {}, {}});
+  const RunReport b = runScenario(s, s.params, {[&](const SimState& st) { trace_b.push_back(traceRow(st)); }, {}, {}});
   EXPECT_EQ(a.outcome, RunOutcome::kReached);
   EXPECT_EQ(trace_a, trace_b);
   EXPECT_EQ(a.time_s, b.time_s);

@@ -62,6 +62,11 @@ struct RunReport {
 struct RunHooks {
   std::function<void(const SimState&)> on_step;  ///< after every simulation step (and t = 0)
   std::function<void(const SensorFrame&, const core::StepResult&)> on_cycle;
+  /// After every cycle, all a recording needs: the frame, the target the planner aimed at, its
+  /// result, the command sent, and the parameters it ran with.
+  std::function<void(const SensorFrame&, const core::Target&, const core::StepResult&,
+                     const core::Command&, const core::Params&)>
+      on_command;
 };
 
 /// Who drives. In every mode the planner's braking and footprint checks cap the command.

@@ -1,0 +1,86 @@
+#pragma once
+
+// MCAP (https://mcap.dev/spec), the container other robotics tools open (Foxglove, PlotJuggler):
+// a small writer and reader of our own, unchunked and uncompressed, from the public
+// specification. Every message is flushed as it is written, so a program killed mid-drive
+// leaves a file whose whole records can still be read.
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "colav/core/result.hpp"
+
+namespace colav::io {
+
+class McapWriter {
+ public:
+  /// Creates (or truncates) `path` and writes the magic and the header.
+  [[nodiscard]] static Result<std::unique_ptr<McapWriter>> create(const std::filesystem::path& path,
+                                                                 const std::string& library);
+  ~McapWriter();
+  McapWriter(const McapWriter&) = delete;
+  McapWriter& operator=(const McapWriter&) = delete;
+
+  /// A JSON schema (encoding "jsonschema"); ids from 1.
+  std::uint16_t addSchema(const std::string& name, const std::string& json_schema);
+  /// A channel of JSON messages on `topic` with `schema`.
+  std::uint16_t addChannel(std::uint16_t schema, const std::string& topic,
+                           const std::map<std::string, std::string>& metadata = {});
+  /// One message; `log_time_ns` is when it was recorded.
+  void write(std::uint16_t channel, std::uint64_t log_time_ns, const std::string& data);
+  /// Writes the summary (schemas, channels, statistics) and the footer; false when the disk
+  /// refused. Called by the destructor when not called before.
+  Status close();
+  [[nodiscard]] std::uint64_t bytesWritten() const { return offset_; }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  McapWriter(std::filesystem::path path, std::ofstream out);
+  void record(std::uint8_t opcode, const std::string& content);
+
+  std::filesystem::path path_;
+  std::ofstream out_;
+  std::uint64_t offset_ = 0;
+  bool closed_ = false;
+  std::vector<std::string> schema_records_, channel_records_;
+  std::map<std::uint16_t, std::uint64_t> channel_counts_;
+  std::map<std::uint16_t, std::uint32_t> sequences_;
+  std::uint64_t messages_ = 0, start_ns_ = 0, end_ns_ = 0;
+};
+
+struct McapSchema {
+  std::uint16_t id = 0;
+  std::string name, encoding, data;
+};
+struct McapChannel {
+  std::uint16_t id = 0, schema_id = 0;
+  std::string topic, message_encoding;
+  std::map<std::string, std::string> metadata;
+};
+struct McapMessage {
+  std::uint16_t channel_id = 0;
+  std::uint32_t sequence = 0;
+  std::uint64_t log_time_ns = 0, publish_time_ns = 0;
+  std::string data;
+};
+
+/// What a file held: its records up to the first one that is not whole or not valid.
+struct McapFile {
+  std::map<std::uint16_t, McapSchema> schemas;
+  std::map<std::uint16_t, McapChannel> channels;
+  std::vector<McapMessage> messages;
+  bool complete = false;  ///< a footer and the closing magic: the file was closed
+  std::string problem;    ///< why reading stopped early (a truncated or corrupted file)
+};
+
+/// Reads `path`. Not an MCAP file at all (no magic, empty) is an error; a truncated or corrupted
+/// one gives what came before the damage, with `problem` saying where and what.
+[[nodiscard]] Result<McapFile> readMcap(const std::filesystem::path& path);
+
+}  // namespace colav::io

@@ -1,0 +1,275 @@
+#include "colav/io/mcap.hpp"
+
+#include <iterator>
+
+namespace colav::io {
+namespace {
+
+constexpr char kMagic[] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+enum Op : std::uint8_t {
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kStatistics = 0x0B,
+  kDataEnd = 0x0F,
+};
+
+void le(std::string& s, std::uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) s.push_back(static_cast<char>(v >> (8 * i)));
+}
+void str(std::string& s, const std::string& v) {
+  le(s, v.size(), 4);
+  s += v;
+}
+
+/// Reads fields of one record's content; a read past its end marks it bad.
+class Fields {
+ public:
+  explicit Fields(std::string_view c) : c_(c) {}
+  std::uint64_t uint(int bytes) {
+    if (pos_ + static_cast<size_t>(bytes) > c_.size()) {
+      bad_ = true;
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (int i = 0; i < bytes; ++i) {
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(c_[pos_++])) << (8 * i);
+    }
+    return v;
+  }
+  std::string bytes(std::uint64_t n) {
+    if (n > c_.size() - pos_) {
+      bad_ = true;
+      return {};
+    }
+    std::string s(c_.substr(pos_, n));
+    pos_ += n;
+    return s;
+  }
+  std::string string() { return bytes(uint(4)); }
+  std::string rest() { return bytes(c_.size() - pos_); }
+  [[nodiscard]] bool bad() const { return bad_; }
+  [[nodiscard]] bool done() const { return pos_ == c_.size(); }
+
+ private:
+  std::string_view c_;
+  size_t pos_ = 0;
+  bool bad_ = false;
+};
+
+}  // namespace
+
+McapWriter::McapWriter(std::filesystem::path path, std::ofstream out)
+    : path_(std::move(path)), out_(std::move(out)) {}
+
+Result<std::unique_ptr<McapWriter>> McapWriter::create(const std::filesystem::path& path,
+                                                       const std::string& library) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return Error{path.string() + ": cannot create the recording"};
+  std::unique_ptr<McapWriter> w(new McapWriter(path, std::move(out)));
+  w->out_.write(kMagic, sizeof kMagic);
+  w->offset_ = sizeof kMagic;
+  std::string header;
+  str(header, "");  // profile: none of the standard ones
+  str(header, library);
+  w->record(kHeader, header);
+  w->out_.flush();
+  if (!w->out_) return Error{path.string() + ": cannot write the recording"};
+  return w;
+}
+
+McapWriter::~McapWriter() {
+  if (!closed_) (void)close();
+}
+
+void McapWriter::record(std::uint8_t opcode, const std::string& content) {
+  std::string head;
+  head.push_back(static_cast<char>(opcode));
+  le(head, content.size(), 8);
+  out_.write(head.data(), static_cast<std::streamsize>(head.size()));
+  out_.write(content.data(), static_cast<std::streamsize>(content.size()));
+  offset_ += head.size() + content.size();
+}
+
+std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& json_schema) {
+  const auto id = static_cast<std::uint16_t>(schema_records_.size() + 1);
+  std::string c;
+  le(c, id, 2);
+  str(c, name);
+  str(c, "jsonschema");
+  str(c, json_schema);
+  record(kSchema, c);
+  schema_records_.push_back(c);
+  return id;
+}
+
+std::uint16_t McapWriter::addChannel(std::uint16_t schema, const std::string& topic,
+                                     const std::map<std::string, std::string>& metadata) {
+  const auto id = static_cast<std::uint16_t>(channel_records_.size() + 1);
+  std::string c;
+  le(c, id, 2);
+  le(c, schema, 2);
+  str(c, topic);
+  str(c, "json");
+  std::string pairs;
+  for (const auto& [k, v] : metadata) {
+    str(pairs, k);
+    str(pairs, v);
+  }
+  le(c, pairs.size(), 4);
+  c += pairs;
+  record(kChannel, c);
+  channel_records_.push_back(c);
+  channel_counts_[id] = 0;
+  return id;
+}
+
+void McapWriter::write(std::uint16_t channel, std::uint64_t log_time_ns, const std::string& data) {
+  std::string c;
+  c.reserve(22 + data.size());
+  le(c, channel, 2);
+  le(c, ++sequences_[channel], 4);
+  le(c, log_time_ns, 8);
+  le(c, log_time_ns, 8);  // publish time: the same
+  c += data;
+  record(kMessage, c);
+  out_.flush();  // a killed program leaves every message written so far
+  if (messages_ == 0 || log_time_ns < start_ns_) start_ns_ = log_time_ns;
+  if (log_time_ns > end_ns_) end_ns_ = log_time_ns;
+  ++messages_;
+  ++channel_counts_[channel];
+}
+
+Status McapWriter::close() {
+  if (closed_) return {};
+  closed_ = true;
+  std::string data_end;
+  le(data_end, 0, 4);  // no data section CRC
+  record(kDataEnd, data_end);
+  const std::uint64_t summary_start = offset_;
+  for (const auto& s : schema_records_) record(kSchema, s);
+  for (const auto& c : channel_records_) record(kChannel, c);
+  std::string stats;
+  le(stats, messages_, 8);
+  le(stats, schema_records_.size(), 2);
+  le(stats, channel_records_.size(), 4);
+  le(stats, 0, 4);  // attachments
+  le(stats, 0, 4);  // metadata
+  le(stats, 0, 4);  // chunks
+  le(stats, start_ns_, 8);
+  le(stats, end_ns_, 8);
+  std::string counts;
+  for (const auto& [id, n] : channel_counts_) {
+    le(counts, id, 2);
+    le(counts, n, 8);
+  }
+  le(stats, counts.size(), 4);
+  stats += counts;
+  record(kStatistics, stats);
+  std::string footer;
+  le(footer, summary_start, 8);
+  le(footer, 0, 8);  // no summary offset section
+  le(footer, 0, 4);  // no summary CRC
+  record(kFooter, footer);
+  out_.write(kMagic, sizeof kMagic);
+  out_.flush();
+  if (!out_) return Error{path_.string() + ": cannot finish the recording (disk full?)"};
+  return {};
+}
+
+Result<McapFile> readMcap(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path.string() + ": cannot read"};
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (all.size() < sizeof kMagic || all.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0) {
+    return Error{path.string() + (all.empty() ? ": empty file" : ": not an MCAP file (no magic)")};
+  }
+  McapFile f;
+  size_t pos = sizeof kMagic;
+  bool in_summary = false;
+  const auto stop = [&](const std::string& why) {
+    f.problem = path.string() + ": at byte " + std::to_string(pos) + ": " + why;
+  };
+  while (pos < all.size()) {
+    if (all.size() - pos < 9) {
+      stop("truncated record header (the recording was cut short)");
+      break;
+    }
+    const auto op = static_cast<std::uint8_t>(all[pos]);
+    std::uint64_t len = 0;
+    for (int i = 0; i < 8; ++i) {
+      len |= static_cast<std::uint64_t>(static_cast<unsigned char>(all[pos + 1 + static_cast<size_t>(i)])) << (8 * i);
+    }
+    if (len > all.size() - pos - 9) {
+      stop("truncated record (the recording was cut short)");
+      break;
+    }
+    Fields r(std::string_view(all).substr(pos + 9, len));
+    const size_t at = pos;
+    pos += 9 + len;
+    if (op == kSchema && !in_summary) {
+      McapSchema s;
+      s.id = static_cast<std::uint16_t>(r.uint(2));
+      s.name = r.string();
+      s.encoding = r.string();
+      s.data = r.string();
+      if (r.bad() || s.id == 0) {
+        pos = at;
+        stop("malformed schema record");
+        break;
+      }
+      f.schemas[s.id] = s;
+    } else if (op == kChannel && !in_summary) {
+      McapChannel c;
+      c.id = static_cast<std::uint16_t>(r.uint(2));
+      c.schema_id = static_cast<std::uint16_t>(r.uint(2));
+      c.topic = r.string();
+      c.message_encoding = r.string();
+      Fields m(r.bytes(r.uint(4)));
+      while (!r.bad() && !m.bad() && !m.done()) {
+        std::string k = m.string();
+        c.metadata[k] = m.string();
+      }
+      if (r.bad() || m.bad() || (c.schema_id != 0 && f.schemas.count(c.schema_id) == 0)) {
+        pos = at;
+        stop("malformed channel record");
+        break;
+      }
+      f.channels[c.id] = c;
+    } else if (op == kMessage) {
+      McapMessage m;
+      m.channel_id = static_cast<std::uint16_t>(r.uint(2));
+      m.sequence = static_cast<std::uint32_t>(r.uint(4));
+      m.log_time_ns = r.uint(8);
+      m.publish_time_ns = r.uint(8);
+      m.data = r.rest();
+      if (r.bad() || f.channels.count(m.channel_id) == 0) {
+        pos = at;
+        stop("malformed message record (or one on an unknown channel)");
+        break;
+      }
+      f.messages.push_back(std::move(m));
+    } else if (op == kDataEnd) {
+      in_summary = true;  // the summary repeats schemas and channels
+    } else if (op == kFooter) {
+      if (all.size() - pos == sizeof kMagic &&
+          all.compare(pos, sizeof kMagic, kMagic, sizeof kMagic) == 0) {
+        f.complete = true;
+      } else {
+        stop("no closing magic after the footer");
+      }
+      break;
+    } else if (op == kHeader && at != sizeof kMagic) {
+      pos = at;
+      stop("a second header");
+      break;
+    }
+    // Other records (statistics, indexes, attachments, ...) are skipped.
+  }
+  if (!f.complete && f.problem.empty()) stop("no footer (the recording was not closed)");
+  return f;
+}
+
+}  // namespace colav::io

@@ -1,0 +1,85 @@
+#pragma once
+
+// Recordings of drives, in MCAP with JSON messages (see docs in sim/README.md): what the planner
+// was given and what it decided, each cycle, with the parameters whenever they changed, so that
+// a drive can be replayed and re-planned with other parameters.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "colav/core/params.hpp"
+#include "colav/core/planner.hpp"
+#include "colav/core/result.hpp"
+#include "colav/io/mcap.hpp"
+#include "colav/sim/robot_backend.hpp"
+
+namespace colav::sim {
+
+struct RunReport;
+
+/// One cycle as recorded: the planner's inputs, what it decided, and the command sent (which a
+/// person's stick or an emergency stop may have changed).
+struct RecordedCycle {
+  SensorFrame frame;
+  core::Target target;
+  core::Command command;          ///< sent to the robot
+  core::Command planner_command;  ///< the planner's own
+  core::Outcome outcome = core::Outcome::kDriving;
+  std::string message;
+  core::StageTimes times;
+  std::vector<core::Vec2> raw_path, smoothed_path;
+  bool has_triangle = false;
+  core::CollisionTriangle triangle;
+  int params_index = 0;  ///< into Recording::params: the set in force this cycle
+};
+
+struct Recording {
+  std::string scenario_name;
+  std::string scenario_text;  ///< the scenario file as it was (empty for a log import)
+  std::string backend;
+  std::vector<core::Params> params;  ///< the first, then each change
+  std::vector<RecordedCycle> cycles;
+  bool complete = true;  ///< false: the recording was cut short (the recovered prefix)
+  std::string problem;   ///< what stopped the reading early
+};
+
+/// Writes a drive as it goes; every cycle is on disk when cycle() returns.
+class Recorder {
+ public:
+  [[nodiscard]] static Result<std::unique_ptr<Recorder>> create(
+      const std::filesystem::path& file, const std::string& scenario_name,
+      const std::string& scenario_text, const std::string& backend);
+  /// One cycle, with the parameters the planner ran it with (recorded when they change).
+  void cycle(const SensorFrame& frame, const core::Target& target, const core::StepResult& result,
+             const core::Command& sent, const core::Params& params);
+  /// The report at the end, the summary and footer.
+  Status close(const RunReport* report);
+  [[nodiscard]] std::uint64_t bytes() const { return writer_->bytesWritten(); }
+
+ private:
+  explicit Recorder(std::unique_ptr<io::McapWriter> w) : writer_(std::move(w)) {}
+  std::unique_ptr<io::McapWriter> writer_;
+  std::uint16_t scan_ = 0, pose_ = 0, cycle_ = 0, params_ = 0, geometry_ = 0, report_ = 0;
+  std::string last_params_;
+  std::vector<double> last_angles_;
+  core::Pose2 last_mount_;
+  double last_max_range_ = -1.0;
+  int params_index_ = -1;
+  std::uint64_t first_ns_ = 0;
+};
+
+/// Reads one of our recordings; a truncated or damaged file gives its whole cycles before the
+/// damage (`complete` false, `problem` says where). Not a recording at all is an error.
+[[nodiscard]] Result<Recording> readRecording(const std::filesystem::path& file);
+
+/// A CARMEN log (FLASER and ODOM lines) as a recording: each scan with its odometry pose, the
+/// velocity of the nearest ODOM line, and a target 3 m ahead (no goal is logged).
+[[nodiscard]] Result<Recording> importCarmen(const std::filesystem::path& log);
+
+/// Our recording or a CARMEN log, told apart by content (the MCAP magic).
+[[nodiscard]] Result<Recording> readDriveLog(const std::filesystem::path& file);
+
+}  // namespace colav::sim

@@ -1,0 +1,332 @@
+#include "colav/sim/recording.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "colav/core/version.hpp"
+#include "colav/io/carmen_log.hpp"
+#include "colav/io/params_file.hpp"
+#include "colav/sim/report.hpp"
+#include "colav/sim/runner.hpp"
+
+namespace colav::sim {
+namespace {
+
+using nlohmann::json;
+
+// Foxglove's message schemas (field for field), so Foxglove and PlotJuggler show a recording
+// with no set-up; and ours for what no public schema holds.
+constexpr const char* kTimeSchema =
+    R"j({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})j";
+std::string poseSchema() {
+  return R"j({"type":"object","properties":{"position":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"orientation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}})j";
+}
+std::string laserScanSchema() {
+  return std::string(R"j({"title":"foxglove.LaserScan","description":"A single scan from a planar laser range-finder colav: a beam with no finite range is null, and colav_nonfinite says which it was.","type":"object","properties":{"timestamp":)j") +
+         kTimeSchema + R"j(,"frame_id":{"type":"string"},"pose":)j" + poseSchema() +
+         R"j(,"start_angle":{"type":"number"},"end_angle":{"type":"number"},"ranges":{"type":"array","items":{"type":["number","null"]}},"intensities":{"type":"array","items":{"type":"number"}},"colav_nonfinite":{"type":"object"}}})j";
+}
+std::string poseInFrameSchema() {
+  return std::string(R"j({"title":"foxglove.PoseInFrame","description":"A timestamped pose for an object or reference frame in 3D space","type":"object","properties":{"timestamp":)j") +
+         kTimeSchema + R"j(,"frame_id":{"type":"string"},"pose":)j" + poseSchema() + "}}";
+}
+constexpr const char* kCycleSchema =
+    R"j({"title":"colav.Cycle","description":"One planner cycle: its inputs (stamp, pose, velocity, target), what it decided and the command sent","type":"object","properties":{"stamp":{"type":"number"},"pose":{"type":"object"},"velocity":{"type":"object"},"target":{"type":"object"},"command":{"type":"object"},"planner_command":{"type":"object"},"outcome":{"type":"string"},"message":{"type":"string"},"times_us":{"type":"object"},"raw_path":{"type":"array"},"smoothed_path":{"type":"array"},"triangle":{"type":"object"},"params_index":{"type":"integer"}}})j";
+constexpr const char* kParamsSchema =
+    R"j({"title":"colav.Params","description":"The planner's full parameter set, from this cycle on","type":"object","properties":{"index":{"type":"integer"},"yaml":{"type":"string"},"values":{"type":"object"}}})j";
+constexpr const char* kGeometrySchema =
+    R"j({"title":"colav.LaserGeometry","description":"Every beam's angle (robot frame), the mount and the maximum range, from this scan on","type":"object","properties":{"angles":{"type":"array","items":{"type":"number"}},"mount":{"type":"object"},"max_range":{"type":"number"}}})j";
+constexpr const char* kScenarioSchema =
+    R"j({"title":"colav.Scenario","type":"object","properties":{"name":{"type":"string"},"text":{"type":"string"},"backend":{"type":"string"}}})j";
+constexpr const char* kReportSchema =
+    R"j({"title":"colav.RunReport","description":"SCENARIO.md's run report","type":"object"})j";
+
+json stamp(double t) {
+  const double s = std::max(0.0, t);
+  auto sec = static_cast<std::int64_t>(std::floor(s));
+  auto nsec = static_cast<std::int64_t>(std::llround((s - static_cast<double>(sec)) * 1e9));
+  if (nsec >= 1000000000) {
+    ++sec;
+    nsec -= 1000000000;
+  }
+  return {{"sec", sec}, {"nsec", nsec}};
+}
+json pose3(double x, double y, double yaw) {
+  return {{"position", {{"x", x}, {"y", y}, {"z", 0.0}}},
+          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
+}
+json xy(const core::Vec2& v) { return json::array({v.x(), v.y()}); }
+json path(const std::vector<core::Vec2>& p) {
+  json a = json::array();
+  for (const auto& v : p) a.push_back(xy(v));
+  return a;
+}
+json twist(const core::Command& c) { return {{"v", c.v}, {"vy", c.vy}, {"omega", c.omega}}; }
+core::Command twistFrom(const json& j) {
+  return {j.at("v").get<double>(), j.at("vy").get<double>(), j.at("omega").get<double>()};
+}
+core::Vec2 vec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
+std::vector<core::Vec2> pathFrom(const json& j) {
+  std::vector<core::Vec2> p;
+  for (const auto& v : j) p.push_back(vec(v));
+  return p;
+}
+std::uint64_t ns(double t) {
+  return t > 0 && std::isfinite(t) ? static_cast<std::uint64_t>(std::llround(t * 1e9)) : 0;
+}
+
+core::Outcome outcomeFrom(const std::string& s) {
+  for (const auto o : {core::Outcome::kDriving, core::Outcome::kReached, core::Outcome::kNarrowPassage,
+                       core::Outcome::kEscaping, core::Outcome::kNoPath, core::Outcome::kBadInput}) {
+    if (core::toString(o) == s) return o;
+  }
+  return core::Outcome::kBadInput;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Recorder>> Recorder::create(const std::filesystem::path& file,
+                                                   const std::string& scenario_name,
+                                                   const std::string& scenario_text,
+                                                   const std::string& backend) {
+  auto w = io::McapWriter::create(file, std::string("colav ") + kVersion);
+  if (!w) return w.error();
+  std::unique_ptr<Recorder> r(new Recorder(std::move(w.value())));
+  io::McapWriter& m = *r->writer_;
+  const auto scenario = m.addChannel(m.addSchema("colav.Scenario", kScenarioSchema), "/colav/scenario");
+  r->params_ = m.addChannel(m.addSchema("colav.Params", kParamsSchema), "/colav/params");
+  r->geometry_ = m.addChannel(m.addSchema("colav.LaserGeometry", kGeometrySchema), "/colav/laser_geometry");
+  r->scan_ = m.addChannel(m.addSchema("foxglove.LaserScan", laserScanSchema()), "/scan");
+  r->pose_ = m.addChannel(m.addSchema("foxglove.PoseInFrame", poseInFrameSchema()), "/pose");
+  r->cycle_ = m.addChannel(m.addSchema("colav.Cycle", kCycleSchema), "/colav/cycle");
+  r->report_ = m.addChannel(m.addSchema("colav.RunReport", kReportSchema), "/colav/report");
+  m.write(scenario, 0, json{{"name", scenario_name}, {"text", scenario_text}, {"backend", backend}}.dump());
+  return r;
+}
+
+void Recorder::cycle(const SensorFrame& f, const core::Target& target, const core::StepResult& res,
+                     const core::Command& sent, const core::Params& params) {
+  const std::uint64_t t = ns(f.stamp_s);
+  std::string yaml = io::dumpParams(params);
+  if (yaml != last_params_) {
+    ++params_index_;
+    json values;
+    for (const core::ParamSpec& spec : core::parameterTable()) {
+      values[std::string(spec.name)] = core::formatParam(params, spec);
+    }
+    writer_->write(params_, t, json{{"index", params_index_}, {"yaml", yaml}, {"values", values}}.dump());
+    last_params_ = std::move(yaml);
+  }
+  const core::LaserScan& s = f.scan;
+  if (s.angles != last_angles_ || s.max_range_m != last_max_range_ || s.mount.x != last_mount_.x ||
+      s.mount.y != last_mount_.y || s.mount.theta != last_mount_.theta) {
+    writer_->write(geometry_, t,
+                   json{{"angles", s.angles},
+                        {"mount", {{"x", s.mount.x}, {"y", s.mount.y}, {"theta", s.mount.theta}}},
+                        {"max_range", s.max_range_m}}
+                       .dump());
+    last_angles_ = s.angles;
+    last_max_range_ = s.max_range_m;
+    last_mount_ = s.mount;
+  }
+  json ranges = json::array();
+  json nan = json::array(), inf = json::array(), neg_inf = json::array();
+  for (size_t i = 0; i < s.ranges.size(); ++i) {
+    const double r = s.ranges[i];
+    if (std::isfinite(r)) {
+      ranges.push_back(r);
+      continue;
+    }
+    ranges.push_back(nullptr);  // JSON has no NaN or infinity: which one it was is kept beside
+    (std::isnan(r) ? nan : r > 0 ? inf : neg_inf).push_back(i);
+  }
+  json scan{{"timestamp", stamp(f.stamp_s)},
+            {"frame_id", "base_link"},
+            {"pose", pose3(s.mount.x, s.mount.y, s.mount.theta)},
+            {"start_angle", s.angles.empty() ? 0.0 : s.angles.front()},
+            {"end_angle", s.angles.empty() ? 0.0 : s.angles.back()},
+            {"ranges", ranges},
+            {"intensities", json::array()},
+            {"colav_nonfinite", {{"nan", nan}, {"inf", inf}, {"neg_inf", neg_inf}}}};
+  writer_->write(scan_, t, scan.dump());
+  writer_->write(pose_, t,
+                 json{{"timestamp", stamp(f.stamp_s)}, {"frame_id", "odom"},
+                      {"pose", pose3(f.pose.x, f.pose.y, f.pose.theta)}}
+                     .dump());
+  const core::Diagnostics& d = res.diagnostics;
+  json c{{"stamp", f.stamp_s},
+         {"pose", {{"x", f.pose.x}, {"y", f.pose.y}, {"theta", f.pose.theta}}},
+         {"velocity", {{"v", f.velocity.v}, {"vy", f.velocity.vy}, {"omega", f.velocity.omega}}},
+         {"target", {{"x", target.pose.x}, {"y", target.pose.y}, {"theta", target.pose.theta},
+                     {"has_heading", target.has_heading}}},
+         {"command", twist(sent)},
+         {"planner_command", twist(res.command)},
+         {"outcome", std::string(core::toString(res.outcome))},
+         {"message", res.message},
+         {"times_us", {{"grid", d.times.grid_us}, {"search", d.times.search_us},
+                       {"smooth", d.times.smooth_us}, {"command", d.times.command_us},
+                       {"total", d.times.total_us}}},
+         {"raw_path", path(d.raw_path)},
+         {"smoothed_path", path(d.smoothed_path)},
+         {"params_index", params_index_}};
+  if (d.has_triangle) {
+    const core::CollisionTriangle& tr = d.triangle;
+    c["triangle"] = {{"robot", xy(tr.robot)}, {"hit", xy(tr.hit)}, {"collision", xy(tr.collision)},
+                     {"visible", xy(tr.visible)}};
+  }
+  writer_->write(cycle_, t, c.dump());
+}
+
+Status Recorder::close(const RunReport* report) {
+  if (report != nullptr) {
+    writer_->write(report_, ns(report->time_s), toJson(*report));
+  }
+  return writer_->close();
+}
+
+Result<Recording> readRecording(const std::filesystem::path& file) {
+  auto mcap = io::readMcap(file);
+  if (!mcap) return mcap.error();
+  const io::McapFile& m = mcap.value();
+  std::map<std::uint16_t, std::string> topic;
+  for (const auto& [id, ch] : m.channels) topic[id] = ch.topic;
+  Recording rec;
+  rec.complete = m.complete;
+  rec.problem = m.problem;
+  bool scenario_seen = false;
+  core::LaserScan geometry;
+  bool have_geometry = false;
+  std::optional<SensorFrame> frame;  // the cycle's scan and pose wait for its /colav/cycle
+  try {
+    for (const io::McapMessage& msg : m.messages) {
+      const std::string& t = topic[msg.channel_id];
+      if (t == "/colav/scenario") {
+        const json j = json::parse(msg.data);
+        rec.scenario_name = j.at("name").get<std::string>();
+        rec.scenario_text = j.at("text").get<std::string>();
+        rec.backend = j.value("backend", "");
+        scenario_seen = true;
+      } else if (t == "/colav/params") {
+        const json j = json::parse(msg.data);
+        auto p = io::parseParams(j.at("yaml").get<std::string>(), file.string() + ": /colav/params");
+        if (!p) return p.error();
+        rec.params.push_back(p.value());
+      } else if (t == "/colav/laser_geometry") {
+        const json j = json::parse(msg.data);
+        geometry.angles = j.at("angles").get<std::vector<double>>();
+        geometry.max_range_m = j.at("max_range").get<double>();
+        const json& mo = j.at("mount");
+        geometry.mount = {mo.at("x").get<double>(), mo.at("y").get<double>(), mo.at("theta").get<double>()};
+        have_geometry = true;
+      } else if (t == "/scan") {
+        if (!have_geometry) return Error{file.string() + ": a scan before its laser geometry"};
+        const json j = json::parse(msg.data);
+        SensorFrame f;
+        f.scan = geometry;
+        const json& r = j.at("ranges");
+        if (r.size() != geometry.angles.size()) {
+          return Error{file.string() + ": a scan of " + std::to_string(r.size()) + " beams, its geometry has " +
+                       std::to_string(geometry.angles.size())};
+        }
+        f.scan.ranges.resize(r.size());
+        for (size_t i = 0; i < r.size(); ++i) f.scan.ranges[i] = r[i].is_null() ? 0.0 : r[i].get<double>();
+        const json& nf = j.at("colav_nonfinite");
+        const auto mark = [&](const char* key, double value) {
+          for (const auto& i : nf.at(key)) f.scan.ranges.at(i.get<size_t>()) = value;
+        };
+        mark("nan", std::numeric_limits<double>::quiet_NaN());
+        mark("inf", std::numeric_limits<double>::infinity());
+        mark("neg_inf", -std::numeric_limits<double>::infinity());
+        frame = std::move(f);
+      } else if (t == "/colav/cycle") {
+        if (!frame) return Error{file.string() + ": a cycle without its scan"};
+        const json j = json::parse(msg.data);
+        RecordedCycle c;
+        c.frame = std::move(*frame);
+        frame.reset();
+        c.frame.stamp_s = j.at("stamp").get<double>();
+        const json& p = j.at("pose");
+        c.frame.pose = {p.at("x").get<double>(), p.at("y").get<double>(), p.at("theta").get<double>()};
+        const json& v = j.at("velocity");
+        c.frame.velocity = {v.at("v").get<double>(), v.at("vy").get<double>(), v.at("omega").get<double>()};
+        const json& tg = j.at("target");
+        c.target.pose = {tg.at("x").get<double>(), tg.at("y").get<double>(), tg.at("theta").get<double>()};
+        c.target.has_heading = tg.at("has_heading").get<bool>();
+        c.command = twistFrom(j.at("command"));
+        c.planner_command = twistFrom(j.at("planner_command"));
+        c.outcome = outcomeFrom(j.at("outcome").get<std::string>());
+        c.message = j.at("message").get<std::string>();
+        const json& tm = j.at("times_us");
+        c.times = {tm.at("grid").get<double>(), tm.at("search").get<double>(), tm.at("smooth").get<double>(),
+                   tm.at("command").get<double>(), tm.at("total").get<double>()};
+        c.raw_path = pathFrom(j.at("raw_path"));
+        c.smoothed_path = pathFrom(j.at("smoothed_path"));
+        if (j.contains("triangle")) {
+          c.has_triangle = true;
+          const json& tr = j.at("triangle");
+          c.triangle.robot = vec(tr.at("robot"));
+          c.triangle.hit = vec(tr.at("hit"));
+          c.triangle.collision = vec(tr.at("collision"));
+          c.triangle.visible = vec(tr.at("visible"));
+        }
+        c.params_index = j.at("params_index").get<int>();
+        if (c.params_index < 0 || c.params_index >= static_cast<int>(rec.params.size())) {
+          return Error{file.string() + ": a cycle names parameter set " + std::to_string(c.params_index) +
+                       ", the recording has " + std::to_string(rec.params.size())};
+        }
+        rec.cycles.push_back(std::move(c));
+      }
+    }
+  } catch (const json::exception& e) {
+    return Error{file.string() + ": a message is not what a colav recording holds: " + e.what()};
+  }
+  if (!scenario_seen) return Error{file.string() + ": an MCAP file, but not a colav recording (no /colav/scenario)"};
+  return rec;
+}
+
+Result<Recording> importCarmen(const std::filesystem::path& log) {
+  auto carmen = io::readCarmenLog(log);
+  if (!carmen) return carmen.error();
+  Recording rec;
+  rec.scenario_name = log.filename().string();
+  rec.backend = "CARMEN log";
+  rec.params.push_back(core::Params{});
+  const auto& odom = carmen->odometry;
+  for (const io::CarmenLaser& laser : carmen->lasers) {
+    RecordedCycle c;
+    c.frame.stamp_s = laser.ipc_timestamp;
+    c.frame.scan = io::toScan(laser);
+    c.frame.pose = laser.pose;
+    // The velocity of the ODOM line nearest in time.
+    const io::CarmenOdom* near = nullptr;
+    for (const auto& o : odom) {
+      if (near == nullptr || std::abs(o.timestamp - laser.ipc_timestamp) < std::abs(near->timestamp - laser.ipc_timestamp)) {
+        near = &o;
+      }
+    }
+    if (near != nullptr) c.frame.velocity = {near->tv, 0.0, near->rv};
+    c.target.pose = {laser.pose.x + 3.0 * std::cos(laser.pose.theta),
+                     laser.pose.y + 3.0 * std::sin(laser.pose.theta), 0.0};
+    rec.cycles.push_back(std::move(c));
+  }
+  // A log's time stamps need not be sorted: the planner needs them never decreasing.
+  std::stable_sort(rec.cycles.begin(), rec.cycles.end(), [](const RecordedCycle& a, const RecordedCycle& b) {
+    return a.frame.stamp_s < b.frame.stamp_s;
+  });
+  return rec;
+}
+
+Result<Recording> readDriveLog(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return Error{file.string() + ": cannot read"};
+  char head[8] = {};
+  in.read(head, sizeof head);
+  if (in.gcount() == 0) return Error{file.string() + ": empty file"};
+  if (in.gcount() >= 5 && head[0] == '\x89' && std::string(head + 1, 4) == "MCAP") return readRecording(file);
+  return importCarmen(file);
+}
+
+}  // namespace colav::sim

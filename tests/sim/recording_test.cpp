@@ -1,0 +1,272 @@
+// Recordings of drives (MCAP, JSON messages): written, read back bit for bit, read by the
+// reference reader, cut short and damaged; re-planning them, and CARMEN logs.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <nlohmann/json.hpp>
+
+#include "colav/sim/recording.hpp"
+#include "colav/sim/replan.hpp"
+#include "colav/sim/runner.hpp"
+#include "fixtures/run_program.hpp"
+#include "fixtures/shared_data.hpp"
+
+namespace colav::sim {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kScenarios = fs::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("colav_rec_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// What a drive gave its recorder, kept to compare with what comes back.
+struct Seen {
+  std::vector<SensorFrame> frames;
+  std::vector<core::Target> targets;
+  std::vector<core::Command> sent, planned;
+};
+
+/// Drives `scenario` and records it into `file`; `change_at` >= 0 sets l_sec = 0.08 then.
+Seen recordDrive(const fs::path& scenario_file, const fs::path& file, int change_at = -1) {
+  auto s = loadScenario(scenario_file);
+  EXPECT_TRUE(s.ok());
+  auto rec = Recorder::create(file, s->name, "text of the scenario", "simulator");
+  EXPECT_TRUE(rec.ok());
+  Seen seen;
+  RunHooks hooks;
+  hooks.on_command = [&](const SensorFrame& f, const core::Target& t, const core::StepResult& r,
+                         const core::Command& c, const core::Params& p) {
+    seen.frames.push_back(f);
+    seen.targets.push_back(t);
+    seen.sent.push_back(c);
+    seen.planned.push_back(r.command);
+    rec.value()->cycle(f, t, r, c, p);
+  };
+  DriveSession drive(s.value(), s->params, hooks);
+  int n = 0;
+  while (drive.cycle()) {
+    if (++n == change_at) {
+      core::Params p = s->params;
+      p.l_sec_m = 0.08;
+      EXPECT_TRUE(drive.setParams(p).ok());
+    }
+  }
+  const RunReport report = drive.report();
+  EXPECT_TRUE(rec.value()->close(&report).ok());
+  return seen;
+}
+
+void expectSameFrame(const SensorFrame& a, const SensorFrame& b, size_t i) {
+  ASSERT_TRUE(sameBits(a.stamp_s, b.stamp_s)) << i;
+  EXPECT_TRUE(sameBits(a.pose.x, b.pose.x) && sameBits(a.pose.y, b.pose.y) &&
+              sameBits(a.pose.theta, b.pose.theta)) << i;
+  EXPECT_TRUE(sameBits(a.velocity.v, b.velocity.v) && sameBits(a.velocity.omega, b.velocity.omega)) << i;
+  ASSERT_EQ(a.scan.ranges.size(), b.scan.ranges.size()) << i;
+  for (size_t k = 0; k < a.scan.ranges.size(); ++k) {
+    ASSERT_TRUE(sameBits(a.scan.ranges[k], b.scan.ranges[k]) ||
+                (std::isnan(a.scan.ranges[k]) && std::isnan(b.scan.ranges[k])))
+        << "cycle " << i << " beam " << k << ": " << a.scan.ranges[k] << " vs " << b.scan.ranges[k];
+    ASSERT_TRUE(sameBits(a.scan.angles[k], b.scan.angles[k])) << i;
+  }
+  EXPECT_TRUE(sameBits(a.scan.max_range_m, b.scan.max_range_m));
+  EXPECT_TRUE(sameBits(a.scan.mount.x, b.scan.mount.x) && sameBits(a.scan.mount.theta, b.scan.mount.theta));
+}
+
+TEST(Recording, ADriveReadsBackBitForBit) {
+  const fs::path file = scratch("blind.mcap");
+  const Seen seen = recordDrive(kScenarios / "blind_sectors.yaml", file);
+  auto rec = readRecording(file);
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  EXPECT_TRUE(rec->complete) << rec->problem;
+  EXPECT_EQ(rec->scenario_name, "blind_sectors");
+  EXPECT_EQ(rec->scenario_text, "text of the scenario");
+  ASSERT_EQ(rec->cycles.size(), seen.frames.size());
+  ASSERT_GT(seen.frames.size(), 20u);
+  size_t no_return = 0;
+  for (size_t i = 0; i < seen.frames.size(); ++i) {
+    const RecordedCycle& c = rec->cycles[i];
+    expectSameFrame(seen.frames[i], c.frame, i);
+    EXPECT_TRUE(sameBits(c.target.pose.x, seen.targets[i].pose.x) &&
+                sameBits(c.target.pose.y, seen.targets[i].pose.y));
+    EXPECT_TRUE(sameBits(c.command.v, seen.sent[i].v) && sameBits(c.command.omega, seen.sent[i].omega));
+    EXPECT_TRUE(sameBits(c.planner_command.v, seen.planned[i].v));
+    for (double r : c.frame.scan.ranges) no_return += std::isinf(r);
+  }
+  EXPECT_GT(no_return, 100u);  // the blind sectors' beams: +inf, which JSON cannot hold
+}
+
+TEST(Recording, InvalidRangesSurviveAlthoughJsonHasNoNaN) {
+  const fs::path file = scratch("nan.mcap");
+  auto rec = Recorder::create(file, "synthetic", "", "test");
+  ASSERT_TRUE(rec.ok());
+  SensorFrame f;
+  f.stamp_s = 1.25;
+  f.scan = core::LaserScan::uniform(8, M_PI, 10.0);
+  f.scan.ranges = {1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(), 0.0, -1.0, 1e-300, 9.999999999999998};
+  core::StepResult r;
+  rec.value()->cycle(f, {}, r, {}, core::Params{});
+  ASSERT_TRUE(rec.value()->close(nullptr).ok());
+  auto back = readRecording(file);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->cycles.size(), 1u);
+  expectSameFrame(f, back->cycles[0].frame, 0);
+}
+
+TEST(Recording, ReplanningWithTheRecordedParametersGivesTheRecordedCommandsAgain) {
+  const fs::path file = scratch("doorway.mcap");
+  const Seen seen = recordDrive(kScenarios / "doorway.yaml", file, 30);
+  auto rec = readRecording(file);
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  ASSERT_EQ(rec->params.size(), 2u);  // the first set, and the change at cycle 30
+  EXPECT_EQ(rec->params[1].l_sec_m, 0.08);
+  EXPECT_EQ(rec->cycles[29].params_index, 0);
+  EXPECT_EQ(rec->cycles[30].params_index, 1);  // in force from the next cycle on
+  const ReplanResult same = replan(rec.value(), std::nullopt);
+  EXPECT_EQ(same.summary.identical, same.summary.cycles);
+  EXPECT_EQ(same.summary.cycles, static_cast<int>(seen.frames.size()));
+  EXPECT_EQ(same.summary.bad_input, 0);
+  EXPECT_TRUE(same.summary.changed_most.empty());
+  // Other parameters give other commands, and say where they differ most.
+  core::Params wider = rec->params[0];
+  wider.l_sec_m = 0.2;
+  const ReplanResult other = replan(rec.value(), wider);
+  EXPECT_LT(other.summary.identical, other.summary.cycles);
+  ASSERT_FALSE(other.summary.changed_most.empty());
+  const auto change = [](const ReplanCycle& k) { return k.dv() + 0.5 * k.domega(); };
+  double largest = 0.0;
+  for (const ReplanCycle& k : other.cycles) largest = std::max(largest, change(k));
+  EXPECT_EQ(change(other.cycles[static_cast<size_t>(other.summary.changed_most[0])]), largest);
+}
+
+TEST(Recording, CutShortOrDamagedItGivesItsWholeCyclesAndNeverCrashes) {
+  const fs::path file = scratch("whole.mcap");
+  const Seen seen = recordDrive(kScenarios / "empty_room.yaml", file);
+  std::ifstream in(file, std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t previous = 0;
+  for (const double fraction : {0.1, 0.35, 0.6, 0.9, 0.999}) {
+    const fs::path cut = scratch("cut.mcap");
+    std::ofstream(cut, std::ios::binary).write(all.data(), static_cast<std::streamsize>(all.size() * fraction));
+    auto rec = readRecording(cut);
+    ASSERT_TRUE(rec.ok()) << fraction << ": " << rec.error().message;
+    EXPECT_FALSE(rec->complete);
+    EXPECT_NE(rec->problem.find("cut short"), std::string::npos) << rec->problem;
+    EXPECT_LE(rec->cycles.size(), seen.frames.size());
+    EXPECT_GE(rec->cycles.size(), previous);
+    previous = rec->cycles.size();
+    for (size_t i = 0; i < rec->cycles.size(); ++i) expectSameFrame(seen.frames[i], rec->cycles[i].frame, i);
+  }
+  EXPECT_GT(previous, seen.frames.size() * 8 / 10);
+  // A record's length field damaged in the middle: what came before it, and where it broke.
+  std::string damaged = all;
+  const size_t at = damaged.find("/colav/cycle", damaged.size() / 2);
+  ASSERT_NE(at, std::string::npos);
+  const fs::path bad = scratch("damaged.mcap");
+  damaged[damaged.size() / 2] ^= 0x5A;
+  std::ofstream(bad, std::ios::binary).write(damaged.data(), static_cast<std::streamsize>(damaged.size()));
+  auto rec = readRecording(bad);  // an error, or the whole cycles before the damage: no crash
+  if (rec.ok()) {
+    EXPECT_LE(rec->cycles.size(), seen.frames.size());
+  }
+  const fs::path empty = scratch("empty.mcap");
+  std::ofstream(empty).close();
+  auto e = readRecording(empty);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("empty"), std::string::npos);
+  const fs::path text = scratch("text.mcap");
+  std::ofstream(text) << "not a recording\n";
+  auto t = readRecording(text);
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.error().message.find("not an MCAP file"), std::string::npos);
+}
+
+/// Runs the reference reader (@mcap/core) on `file`; empty when Node or the package is missing.
+std::optional<nlohmann::json> referenceRead(const fs::path& file) {
+  const fs::path dir = fs::path(COLAV_SOURCE_DIR) / "tests" / "mcap";
+  if (!fs::exists(dir / "node_modules" / "@mcap" / "core")) return std::nullopt;
+  const auto run = test::runProgram("node", test::shellQuoted((dir / "read_mcap.mjs").string()) + " " +
+                                                test::shellQuoted(file.string()),
+                                    false);
+  if (run.exit_code != 0) return std::nullopt;
+  return nlohmann::json::parse(run.out);
+}
+
+TEST(Recording, TheReferenceMcapReaderReadsEveryChannelSchemaAndMessage) {
+  const fs::path file = scratch("reference.mcap");
+  const Seen seen = recordDrive(kScenarios / "blind_sectors.yaml", file);
+  const auto j = referenceRead(file);
+  if (!j) {
+    if (test::runningInCi()) FAIL() << "node or @mcap/core missing (bash .ci/setup installs them)";
+    GTEST_SKIP() << "node or tests/mcap/node_modules/@mcap/core missing (bash .ci/setup)";
+  }
+  EXPECT_TRUE(j->at("error").is_null()) << j->at("error");
+  EXPECT_TRUE(j->at("done").get<bool>());
+  std::set<std::string> names;
+  for (const auto& s : j->at("schemas")) names.insert(s.at("name").get<std::string>());
+  for (const char* n : {"foxglove.LaserScan", "foxglove.PoseInFrame", "colav.Cycle", "colav.Params",
+                        "colav.Scenario", "colav.LaserGeometry", "colav.RunReport"}) {
+    EXPECT_EQ(names.count(n), 1u) << n;
+  }
+  for (const auto& c : j->at("channels")) EXPECT_EQ(c.at("messageEncoding"), "json");
+  const auto& counts = j->at("counts");
+  const auto n = static_cast<int>(seen.frames.size());
+  EXPECT_EQ(counts.at("/scan").get<int>(), n);
+  EXPECT_EQ(counts.at("/pose").get<int>(), n);
+  EXPECT_EQ(counts.at("/colav/cycle").get<int>(), n);
+  EXPECT_EQ(counts.at("/colav/params").get<int>(), 1);
+  EXPECT_EQ(j->at("statistics").at("messageCount").get<int>(), 3 * n + 4);
+  // The decoded messages hold what was recorded: the first scan's ranges, the first pose.
+  const auto& scan = j->at("first_scan");
+  const SensorFrame& f = seen.frames.front();
+  ASSERT_EQ(scan.at("ranges").size(), f.scan.ranges.size());
+  std::set<size_t> inf;
+  for (const auto& i : scan.at("colav_nonfinite").at("inf")) inf.insert(i.get<size_t>());
+  for (size_t k = 0; k < f.scan.ranges.size(); ++k) {
+    if (std::isfinite(f.scan.ranges[k])) {
+      EXPECT_EQ(scan.at("ranges")[k].get<double>(), f.scan.ranges[k]) << k;
+    } else {
+      EXPECT_TRUE(scan.at("ranges")[k].is_null()) << k;
+      EXPECT_EQ(inf.count(k), 1u) << k;
+    }
+  }
+  EXPECT_EQ(j->at("first_pose").at("pose").at("position").at("x").get<double>(), f.pose.x);
+  EXPECT_EQ(j->at("first_pose").at("frame_id"), "odom");
+  // Cut short, as a killed program leaves it: the reader still gives the whole messages.
+  std::ifstream in(file, std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path cut = scratch("reference_cut.mcap");
+  std::ofstream(cut, std::ios::binary).write(all.data(), static_cast<std::streamsize>(all.size() / 2));
+  const auto k = referenceRead(cut);
+  ASSERT_TRUE(k.has_value());
+  EXPECT_FALSE(k->at("done").get<bool>());
+  auto ours = readRecording(cut);
+  ASSERT_TRUE(ours.ok());
+  EXPECT_EQ(k->at("counts").at("/colav/cycle").get<size_t>(), ours->cycles.size());
+}
+
+TEST(Recording, TheIntelCarmenLogImportsWithAllItsScansAndReplans) {
+  COLAV_REQUIRE_SHARED_DATA(shared);
+  const fs::path log = shared / "carmen" / "intel-corrected.log.gz";
+  auto rec = readDriveLog(log);  // told from a recording by its content
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  EXPECT_EQ(rec->cycles.size(), 910u);
+  EXPECT_EQ(rec->backend, "CARMEN log");
+  const ReplanResult r = replan(rec.value(), core::Params{});
+  EXPECT_EQ(r.summary.cycles, 910);
+  EXPECT_EQ(r.summary.bad_input, 0);
+}
+
+}  // namespace
+}  // namespace colav::sim
