@@ -26,7 +26,8 @@ add_library(colav_sim
 )
 target_include_directories(colav_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The source tree's resources (the default scenario), for programs run from the build tree.
-target_compile_definitions(colav_sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
+target_compile_definitions(colav_sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
+                          COLAV_SOURCE_LOGS_DIR="${PROJECT_SOURCE_DIR}/logs")
 target_include_directories(colav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(colav_sim
   PUBLIC colav_core colav_link colav_io

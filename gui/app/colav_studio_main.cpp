@@ -50,6 +50,17 @@ int main(int argc, char** argv) {
   cli.add_option("--screenshot", screenshot, "Save the window as PNG at the end");
   cli.add_option("--report", report, "Write the run report (JSON) at the end");
   cli.add_flag("--quit", quit, "Quit when done instead of staying open");
+  std::filesystem::path record_dir;
+  bool no_record = false;
+  double record_cap_gb = 1.0;
+  cli.add_option("--record-dir", record_dir,
+                 "Record every drive here (default: $COLAV_RECORD_DIR, the source tree's logs/, or "
+                 "~/.local/share/colav/recordings when installed)");
+  cli.add_flag("--no-record", no_record, "Record nothing");
+  cli.add_option("--record-cap", record_cap_gb,
+                 "Keep the recordings folder within this many GB (the oldest go first)")
+      ->check(CLI::Range(0.001, 10000.0))
+      ->capture_default_str();
   std::string robot_url;
   colav::gui::RobotAddress robot;
   cli.add_option("--robot", robot_url,
@@ -77,6 +88,12 @@ int main(int argc, char** argv) {
 
   // A scripted run (--quit) starts from the scenario and the command line alone.
   colav::gui::MainWindow window(nullptr, !quit);
+  if (no_record) {
+    window.setRecording({});
+  } else {
+    window.setRecording(record_dir.empty() ? colav::sim::defaultRecordingFolder() : record_dir,
+                        static_cast<std::uintmax_t>(record_cap_gb * 1e9));
+  }
   if (colav::Status st = window.open(request); !st) {
     std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
     return 2;

@@ -56,6 +56,7 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   statusBar()->addPermanentWidget(hover_);
 
   controller_ = new SimController;
+  controller_->setRecording(sim::defaultRecordingFolder(), SimController::kDefaultRecordingCap);
   controller_->moveToThread(&sim_thread_);
   connect(&sim_thread_, &QThread::finished, controller_, &QObject::deleteLater);
   sim_thread_.start();
@@ -513,6 +514,10 @@ void MainWindow::setBackend(SimController::BackendFactory factory) {
   sync();
 }
 
+void MainWindow::setRecording(const std::filesystem::path& folder, std::uintmax_t cap_bytes) {
+  onControllerAndWait([c = controller_, folder, cap_bytes] { c->setRecording(folder, cap_bytes); });
+}
+
 void MainWindow::sync() {
   // The controller's queued snapshots arrive through this thread's event loop.
   onControllerAndWait([] {});
@@ -525,13 +530,18 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   plots_->addSnapshot(snapshot);
   connection_->setEmergencyShown(snapshot->emergency);
   const Snapshot& s = *snapshot;
-  status_->setText(QString("%1 (%5)   t = %2 s   %3   %4")
+  status_->setText(QString("%1 (%5)   t = %2 s   %3   %4%6")
                        .arg(QString::fromStdString(s.scenario_name))
                        .arg(s.t_s, 0, 'f', 1)
                        .arg(s.ended ? tr("ended: %1").arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
                                     : QString::fromUtf8(core::toString(s.outcome).data()))
                        .arg(QString::fromStdString(s.message))
-                       .arg(QString::fromStdString(s.backend)));
+                       .arg(QString::fromStdString(s.backend))
+                       .arg(s.recording.empty()
+                                ? QString()
+                                : tr("   recording: %1")
+                                      .arg(QString::fromStdString(
+                                          std::filesystem::path(s.recording).filename().string()))));
   emit snapshotShown(snapshot);
 }
 

@@ -73,6 +73,10 @@ class MainWindow : public QMainWindow {
   /// thread, not at the drive's next cycle.
   void emergencyStop();
   void releaseEmergency();
+  /// Records every drive from the next one on into `folder` (empty: none), the folder kept
+  /// within `cap_bytes`. The default: sim::defaultRecordingFolder(), 1 GiB.
+  void setRecording(const std::filesystem::path& folder,
+                    std::uintmax_t cap_bytes = SimController::kDefaultRecordingCap);
   /// Waits until the view shows the newest snapshot.
   void sync();
   /// Who drives: autonomous, assisted or direct.

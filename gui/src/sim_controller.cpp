@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 namespace colav::gui {
 namespace {
@@ -23,7 +25,21 @@ SimController::SimController(QObject* parent) : QObject(parent), timer_(this) {
   connect(&timer_, &QTimer::timeout, this, &SimController::tick);
 }
 
-SimController::~SimController() = default;
+SimController::~SimController() { finishRecording(); }
+
+void SimController::setRecording(const std::filesystem::path& folder, std::uintmax_t cap_bytes) {
+  record_folder_ = folder;
+  record_cap_ = cap_bytes;
+}
+
+void SimController::finishRecording() {
+  if (!recorder_) return;
+  const sim::RunReport report = session_ ? session_->report() : sim::RunReport{};
+  if (Status st = recorder_->close(session_ ? &report : nullptr); !st) {
+    emit problem(QString::fromStdString(st.error().message));
+  }
+  recorder_.reset();
+}
 
 void SimController::load(const sim::Scenario& scenario, const core::Params& params) {
   scenario_ = scenario;
@@ -40,12 +56,34 @@ void SimController::reset() {
   pause();
   std::unique_ptr<sim::RobotBackend> backend;
   if (backend_factory_) backend = backend_factory_(scenario_);
+  finishRecording();
+  session_.reset();
   sim::Scenario scenario = scenario_;
   core::Params params = params_;
   // The lower of the scenario's limits and the robot's hold.
   if (link_) sim::holdLowerLimits(link_->robotLimits(), scenario.robot, params);
   if (!backend) backend = std::make_unique<sim::SimulatedRobot>(scenario);
-  session_ = std::make_unique<sim::DriveSession>(scenario, std::move(backend), params);
+  sim::RunHooks hooks;
+  recording_file_.clear();
+  if (!record_folder_.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(record_folder_, ec);
+    const std::filesystem::path file = sim::newRecordingPath(record_folder_, scenario.name);
+    std::ifstream text_in(scenario.file);
+    const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
+    auto rec = sim::Recorder::create(file, scenario.name, text, std::string(backend->name()));
+    if (rec) {
+      recorder_ = std::move(rec.value());
+      recording_file_ = file;
+      sim::enforceRecordingCap(record_folder_, record_cap_, file);
+      hooks.on_command = [r = recorder_.get()](const sim::SensorFrame& f, const core::Target& t,
+                                              const core::StepResult& res, const core::Command& c,
+                                              const core::Params& p) { r->cycle(f, t, res, c, p); };
+    } else {
+      emit problem(QString::fromStdString(rec.error().message + " (this drive is not recorded)"));
+    }
+  }
+  session_ = std::make_unique<sim::DriveSession>(scenario, std::move(backend), params, hooks);
   if (goal_override_) session_->setGoal(*goal_override_);
   session_->setMode(mode_);
   if (emergency_) session_->setEmergencyStop(true);  // a new drive does not release it
@@ -171,6 +209,7 @@ void SimController::connectRobot(const RobotAddress& address) {
 void SimController::disconnectRobot() {
   pause();
   backend_factory_ = {};
+  finishRecording();
   session_.reset();  // the drive lets go of the robot first
   link_.reset();     // then the link: the robot is told to stand and released
   reset();
@@ -248,6 +287,7 @@ void SimController::publish() {
   if (const sim::World* world = session_->backend().world()) s->shapes = world->presentShapes();
   s->backend = std::string(session_->backend().name());
   s->emergency = session_->emergencyStopped();
+  s->recording = recording_file_.string();
   s->trail = trail_;
   s->history.assign(history_.begin(), history_.end());
   s->goal = session_->scenario().goal;

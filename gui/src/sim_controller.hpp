@@ -4,11 +4,13 @@
 #include <QTimer>
 
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include "colav/sim/recording.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
 #include "meta_types.hpp"
@@ -32,6 +34,13 @@ class SimController : public QObject {
 
   /// The robot for the drives from the next reset on; an empty factory is the simulator.
   void setBackendFactory(BackendFactory factory);
+
+  /// Records every drive from the next reset on into `folder` (empty: none), keeping the folder's
+  /// recordings within `cap_bytes` (the oldest go first).
+  void setRecording(const std::filesystem::path& folder, std::uintmax_t cap_bytes);
+  /// The file the drive now is recorded into (empty: none).
+  [[nodiscard]] const std::filesystem::path& recordingFile() const { return recording_file_; }
+  static constexpr std::uintmax_t kDefaultRecordingCap = 1ull << 30;  ///< 1 GiB
 
   /// How far back the snapshot's history reaches.
   static constexpr double kHistoryS = 20.0;
@@ -83,6 +92,11 @@ class SimController : public QObject {
   std::optional<sim::GoalSpec> goal_override_;
   BackendFactory backend_factory_;
   LinkRobotPtr link_;
+  void finishRecording();
+  std::filesystem::path record_folder_;
+  std::uintmax_t record_cap_ = kDefaultRecordingCap;
+  std::unique_ptr<sim::Recorder> recorder_;
+  std::filesystem::path recording_file_;
   bool emergency_ = false;
   std::unique_ptr<sim::DriveSession> session_;
   std::vector<core::Vec2> trail_;

@@ -33,6 +33,7 @@ struct Snapshot {
   std::vector<sim::PlacedShape> shapes;  ///< the world's, where the backend knows them
   std::string backend;                   ///< the robot backend's name
   bool emergency = false;                ///< the emergency stop is latched
+  std::string recording;                 ///< the file this drive is recorded into (empty: none)
   std::vector<core::Vec2> hits;   ///< this scan's hits, world frame
   std::vector<core::Vec2> trail;  ///< where the robot has been
   std::vector<Sample> history;    ///< the last seconds, a sample a cycle, oldest first

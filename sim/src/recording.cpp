@@ -1,6 +1,9 @@
 #include "colav/sim/recording.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -317,6 +320,69 @@ Result<Recording> importCarmen(const std::filesystem::path& log) {
     return a.frame.stamp_s < b.frame.stamp_s;
   });
   return rec;
+}
+
+std::filesystem::path defaultRecordingFolder() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("COLAV_RECORD_DIR"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const bool installed = !ec && fs::is_directory(exe.parent_path().parent_path() / "share" / "colav", ec);
+  if (!installed) return COLAV_SOURCE_LOGS_DIR;
+  if (const char* data = std::getenv("XDG_DATA_HOME"); data != nullptr && *data != '\0') {
+    return fs::path(data) / "colav" / "recordings";
+  }
+  const char* home = std::getenv("HOME");
+  return fs::path(home != nullptr ? home : "/tmp") / ".local" / "share" / "colav" / "recordings";
+}
+
+std::filesystem::path newRecordingPath(const std::filesystem::path& folder,
+                                       const std::string& scenario) {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
+  std::string name = scenario;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  }
+  std::filesystem::path p = folder / (std::string(stamp) + "-" + name + ".mcap");
+  for (int k = 2; std::filesystem::exists(p); ++k) {
+    p = folder / (std::string(stamp) + "-" + name + "-" + std::to_string(k) + ".mcap");
+  }
+  return p;
+}
+
+int enforceRecordingCap(const std::filesystem::path& folder, std::uintmax_t cap_bytes,
+                        const std::filesystem::path& keep) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  struct Entry {
+    fs::path path;
+    fs::file_time_type time;
+    std::uintmax_t size;
+  };
+  std::vector<Entry> files;
+  std::uintmax_t total = 0;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (e.path().extension() != ".mcap" || !e.is_regular_file(ec)) continue;
+    files.push_back({e.path(), e.last_write_time(ec), e.file_size(ec)});
+    total += files.back().size;
+  }
+  std::sort(files.begin(), files.end(), [](const Entry& a, const Entry& b) {
+    return a.time != b.time ? a.time < b.time : a.path < b.path;
+  });
+  int removed = 0;
+  for (const Entry& f : files) {
+    if (total <= cap_bytes) break;
+    if (!keep.empty() && fs::equivalent(f.path, keep, ec)) continue;
+    if (fs::remove(f.path, ec)) {
+      total -= f.size;
+      ++removed;
+    }
+  }
+  return removed;
 }
 
 Result<Recording> readDriveLog(const std::filesystem::path& file) {

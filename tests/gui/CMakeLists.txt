@@ -12,7 +12,7 @@ add_dependencies(colav_gui_tests colav-studio colav-robot)
 add_test(NAME colav_gui_tests COMMAND colav_gui_tests)
 set_tests_properties(colav_gui_tests PROPERTIES
   LABELS gui TIMEOUT 600
-  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime")
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime;COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")
 # Offscreen Qt wants a private runtime folder.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg-runtime)
 file(CHMOD ${CMAKE_BINARY_DIR}/xdg-runtime DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)

@@ -11,6 +11,7 @@
 #include <QStandardPaths>
 #include <QTest>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +61,8 @@ class StudioTest : public QObject {
     // Settings go to a test location, never the user's.
     QStandardPaths::setTestModeEnabled(true);
     QSettings().clear();
+    // Recordings go to this test's folder, never the source tree's logs/.
+    qputenv("COLAV_RECORD_DIR", QByteArray::fromStdString(scratch("recordings").string()));
   }
 
   void savedSettingsComeBackAfterARestart() {
@@ -359,6 +362,36 @@ class StudioTest : public QObject {
     QCOMPARE(QString::fromStdString(w.latest()->backend), QString("simulator"));
     a.key_file = scratch("missing.key").string();
     QVERIFY(!w.connectRobot(a).ok());
+  }
+
+  void everyDriveIsRecordedAndTheFolderKeptWithinItsCap() {
+    const fs::path dir = scratch("capped");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // Three older recordings of 1 MB each; the cap leaves room for about two.
+    for (int i = 0; i < 3; ++i) {
+      const fs::path old = dir / ("2020010" + std::to_string(i) + "-000000-old.mcap");
+      std::ofstream(old) << std::string(1000000, 'x');
+      fs::last_write_time(old, fs::file_time_type::clock::now() - std::chrono::hours(24 * (10 - i)));
+    }
+    MainWindow w(nullptr, false);
+    w.setRecording(dir, 2500000);
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    const fs::path file = w.latest()->recording;
+    QVERIFY(!file.empty() && file.parent_path() == dir);
+    QVERIFY(!fs::exists(dir / "20200100-000000-old.mcap"));  // the oldest went first
+    QVERIFY(fs::exists(dir / "20200102-000000-old.mcap"));
+    w.runFor(3.0);
+    const int cycles = w.latest()->report.cycles;
+    QVERIFY(cycles >= 30);
+    w.setRecording({});
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());  // ends the recorded drive
+    QVERIFY(w.latest()->recording.empty());
+    auto rec = colav::sim::readRecording(file);
+    QVERIFY2(rec.ok(), rec.ok() ? "" : rec.error().message.c_str());
+    QVERIFY(rec->complete);
+    QCOMPARE(static_cast<int>(rec->cycles.size()), cycles);
+    QCOMPARE(QString::fromStdString(rec->scenario_name), QString("empty_room"));
   }
 
   void theProgramRunsOffscreenAndRejectsBadInput() {

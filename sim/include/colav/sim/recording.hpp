@@ -79,6 +79,19 @@ class Recorder {
 /// velocity of the nearest ODOM line, and a target 3 m ahead (no goal is logged).
 [[nodiscard]] Result<Recording> importCarmen(const std::filesystem::path& log);
 
+/// Where recordings go by default: $COLAV_RECORD_DIR when set; else the source tree's logs/
+/// for a program run from its build tree; else, installed, the user's data folder
+/// ($XDG_DATA_HOME or ~/.local/share, then colav/recordings).
+[[nodiscard]] std::filesystem::path defaultRecordingFolder();
+/// A new file in `folder` for a drive of `scenario`: YYYYmmdd-HHMMSS-<scenario>.mcap (with -2,
+/// -3, ... if that is taken).
+[[nodiscard]] std::filesystem::path newRecordingPath(const std::filesystem::path& folder,
+                                                     const std::string& scenario);
+/// Removes the oldest recordings (*.mcap) in `folder`, but never `keep`, until they take at
+/// most `cap_bytes` together; how many it removed.
+int enforceRecordingCap(const std::filesystem::path& folder, std::uintmax_t cap_bytes,
+                        const std::filesystem::path& keep = {});
+
 /// Our recording or a CARMEN log, told apart by content (the MCAP magic).
 [[nodiscard]] Result<Recording> readDriveLog(const std::filesystem::path& file);
 
