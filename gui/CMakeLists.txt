@@ -14,6 +14,7 @@ add_library(colav_gui STATIC
   src/plots_panel.cpp
   src/gamepad.cpp
   src/connection_panel.cpp
+  src/timeline.cpp
 )
 set_target_properties(colav_gui PROPERTIES AUTOMOC ON)
 target_include_directories(colav_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -23,6 +23,7 @@ add_library(colav_sim
   src/link_robot.cpp
   src/recording.cpp
   src/replan.cpp
+  src/replay_robot.cpp
 )
 target_include_directories(colav_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The source tree's resources (the default scenario), for programs run from the build tree.

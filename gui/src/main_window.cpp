@@ -26,7 +26,9 @@
 
 #include "colav/io/params_file.hpp"
 #include "colav/sim/report.hpp"
+#include "colav/sim/replay_robot.hpp"
 #include "connection_panel.hpp"
+#include "timeline.hpp"
 #include "gamepad.hpp"
 #include "joystick_pad.hpp"
 #include "param_panel.hpp"
@@ -121,6 +123,13 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
     a.key_file = settings.value("robot/key").toString().toStdString();
     connection_->setAddress(a);
   }
+  timeline_ = new Timeline;
+  timeline_dock_ = new QDockWidget(tr("Replay"), this);
+  timeline_dock_->setObjectName("replay");
+  timeline_dock_->setWidget(timeline_);
+  addDockWidget(Qt::TopDockWidgetArea, timeline_dock_);  // the whole width, under the tool bar
+  timeline_dock_->hide();
+  connect(timeline_, &Timeline::seekRequested, this, &MainWindow::seek);
   gamepad_ = new Gamepad(this);
   connect(gamepad_, &Gamepad::inputChanged, this, [this](const sim::TeleopInput& in) {
     // Only the window in focus drives: a pad in the hand of someone looking elsewhere does not.
@@ -201,7 +210,15 @@ void MainWindow::dropEvent(QDropEvent* event) {
   for (const QUrl& url : event->mimeData()->urls()) {
     const std::string file = url.toLocalFile().toStdString();
     if (file.empty()) continue;
-    // A scenario opens; a parameter file (no 'version:' key) loads over the parameters.
+    // A recording (or a CARMEN log) replays; a scenario opens; a parameter file (no 'version:'
+    // key) loads over the parameters.
+    const std::string ext = std::filesystem::path(file).extension().string();
+    if (ext == ".mcap" || ext == ".log" || ext == ".gz") {
+      if (Status st = openRecording(file); !st) {
+        QMessageBox::warning(this, tr("Cannot replay"), QString::fromStdString(st.error().message));
+      }
+      break;
+    }
     Status st = open({file, {}, {}});
     if (!st) {
       Status as_params = loadParamsFile(file);
@@ -287,6 +304,15 @@ void MainWindow::buildActions() {
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(open);
+  file->addAction(tr("Open recording…"), this, [this] {
+    const QString name = QFileDialog::getOpenFileName(
+        this, tr("Replay a recorded drive"), QString::fromStdString(sim::defaultRecordingFolder().string()),
+        tr("Recordings and CARMEN logs (*.mcap *.log *.gz);;All files (*)"));
+    if (name.isEmpty()) return;
+    if (Status st = openRecording(name.toStdString()); !st) {
+      QMessageBox::warning(this, tr("Cannot replay"), QString::fromStdString(st.error().message));
+    }
+  });
   recent_ = file->addMenu(tr("Open recent"));
   file->addSeparator();
   file->addAction(tr("Load parameters…"), this, [this] {
@@ -469,6 +495,32 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 
 const core::Params& MainWindow::currentParams() const { return params_->params(); }
 
+Status MainWindow::openRecording(const std::filesystem::path& file) {
+  auto rec = sim::readDriveLog(file);
+  if (!rec) return rec.error();
+  if (rec->cycles.empty()) return Error{file.string() + ": no cycle to replay"};
+  if (!rec->complete) statusBar()->showMessage(QString::fromStdString(rec->problem), 15000);
+  auto recording = std::make_shared<const sim::Recording>(std::move(rec.value()));
+  const sim::Scenario scenario = sim::replayScenario(*recording);
+  const core::Params params = recording->params.empty() ? core::Params{} : recording->params.front();
+  scenario_ = scenario;
+  params_->setParams(params, params);  // what reproduces the recording; change them: what if
+  setWindowTitle(tr("colav studio — replay of %1").arg(QString::fromStdString(file.filename().string())));
+  const std::string name = file.filename().string();
+  timeline_dock_->show();  // before the fit below: the map's size changes with it
+  onControllerAndWait([c = controller_, recording, name, params] { c->openRecording(recording, name, params); });
+  connection_->setRobot(nullptr, tr("replay"));
+  sync();
+  QApplication::processEvents();  // the layout settles
+  map_->fitToWorld();
+  return {};
+}
+
+void MainWindow::seek(int index) {
+  onControllerAndWait([c = controller_, index] { c->seek(index); });
+  sync();
+}
+
 Status MainWindow::connectRobot(const RobotAddress& address) {
   LinkRobotPtr robot;
   QString message;
@@ -528,6 +580,8 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   latest_ = snapshot;
   map_->setSnapshot(snapshot);
   plots_->addSnapshot(snapshot);
+  timeline_->setSnapshot(snapshot);
+  if (snapshot->recorded && !timeline_dock_->isVisible()) timeline_dock_->show();
   connection_->setEmergencyShown(snapshot->emergency);
   const Snapshot& s = *snapshot;
   status_->setText(QString("%1 (%5)   t = %2 s   %3   %4%6")

@@ -15,11 +15,13 @@
 #include "snapshot.hpp"
 
 class QComboBox;
+class QDockWidget;
 class QLabel;
 
 namespace colav::gui {
 
 class ConnectionPanel;
+class Timeline;
 class Gamepad;
 class ParamPanel;
 class PlotsPanel;
@@ -77,6 +79,12 @@ class MainWindow : public QMainWindow {
   /// within `cap_bytes`. The default: sim::defaultRecordingFolder(), 1 GiB.
   void setRecording(const std::filesystem::path& folder,
                     std::uintmax_t cap_bytes = SimController::kDefaultRecordingCap);
+  /// Opens a recorded drive (ours, or a CARMEN log) as the robot: the planner re-plans it with
+  /// the current parameters, the recorded paths and commands beside; a timeline to scrub.
+  Status openRecording(const std::filesystem::path& file);
+  /// In a replay, to cycle `index` (from 0).
+  void seek(int index);
+  [[nodiscard]] Timeline* timeline() const { return timeline_; }
   /// Waits until the view shows the newest snapshot.
   void sync();
   /// Who drives: autonomous, assisted or direct.
@@ -121,6 +129,8 @@ class MainWindow : public QMainWindow {
   PlotsPanel* plots_ = nullptr;
   Gamepad* gamepad_ = nullptr;
   ConnectionPanel* connection_ = nullptr;
+  Timeline* timeline_ = nullptr;
+  QDockWidget* timeline_dock_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* hover_ = nullptr;
   QComboBox* speed_ = nullptr;

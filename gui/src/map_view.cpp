@@ -64,6 +64,7 @@ const std::vector<LayerInfo>& layerInfos() {
       {Layer::kRobot, "robot", QColor(20, 60, 200)},
       {Layer::kTrail, "trail", QColor(120, 120, 120)},
       {Layer::kGoal, "goal", QColor(0, 130, 0)},
+      {Layer::kRecorded, "recorded (replay): path, triangle", QColor(110, 60, 160)},
       {Layer::kLegend, "legend", QColor(0, 0, 0)},
   };
   return infos;
@@ -111,6 +112,11 @@ void MapView::fitToWorld() {
   for (const auto& ps : snapshot_->shapes) {
     const double r = ps.shape.kind == sim::Shape::Kind::kCircle ? ps.shape.radius : ps.shape.half.norm();
     box = box.united(QRectF(ps.shape.center.x() - r, ps.shape.center.y() - r, 2 * r, 2 * r));
+  }
+  if (snapshot_->shapes.empty()) {
+    // No world known (a robot, a replay): what the laser sees and where the robot went.
+    for (const auto& h : snapshot_->hits) box = box.united(QRectF(toQt(h), QSizeF(0, 0)));
+    for (const auto& p : snapshot_->trail) box = box.united(QRectF(toQt(p), QSizeF(0, 0)));
   }
   box.adjust(-1.0, -1.0, 1.0, 1.0);
   center_ = box.center();
@@ -249,6 +255,17 @@ void MapView::render(QPainter& painter, const QSize& size) const {
     painter.setBrush(color(Layer::kTriangle));
     painter.drawEllipse(toQt(t.visible), r, r);
   }
+  if (on(Layer::kRecorded) && s.recorded) {
+    // What the planner did then, dashed, beside what it does now with these parameters.
+    const RecordedView& r = *s.recorded;
+    polyline(r.raw_path, cosmetic(color(Layer::kRecorded), 1.2, Qt::DotLine));
+    polyline(r.smoothed_path, cosmetic(color(Layer::kRecorded), 2.0, Qt::DashLine));
+    if (r.has_triangle) {
+      painter.setPen(cosmetic(color(Layer::kRecorded), 1.5, Qt::DashLine));
+      painter.setBrush(Qt::NoBrush);
+      painter.drawPolygon(QPolygonF{toQt(r.triangle.robot), toQt(r.triangle.collision), toQt(r.triangle.visible)});
+    }
+  }
   if (on(Layer::kTarget) && s.has_cycle) {
     const double r = 5.0 / scale_;
     painter.setPen(cosmetic(color(Layer::kTarget), 2.0));
@@ -291,7 +308,8 @@ void MapView::render(QPainter& painter, const QSize& size) const {
       if (i.layer == Layer::kLegend) continue;
       painter.fillRect(14, y + 3, 18, line - 8, i.color);
       // Greyed when off, or with nothing to show (only a simulator knows the true obstacles).
-      const bool shown = layerVisible(i.layer) && (i.layer != Layer::kWorld || !s.shapes.empty());
+      const bool shown = layerVisible(i.layer) && (i.layer != Layer::kWorld || !s.shapes.empty()) &&
+                         (i.layer != Layer::kRecorded || s.recorded.has_value());
       painter.setPen(shown ? QColor(20, 20, 20) : QColor(170, 170, 170));
       painter.drawText(38, y + fm.ascent(), QString::fromUtf8(i.name));
       y += line;

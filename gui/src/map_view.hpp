@@ -25,6 +25,7 @@ enum class Layer : unsigned {
   kTrail = 1u << 9,      ///< where the robot has been
   kGoal = 1u << 10,      ///< the goal and its tolerance
   kLegend = 1u << 11,
+  kRecorded = 1u << 12,  ///< in a replay: the recorded paths, triangle and command, beside the new
 };
 
 /// One layer's name and colour, for toggles and the legend.

@@ -5,6 +5,7 @@
 
 #include "colav/core/params.hpp"
 #include "colav/sim/link_robot.hpp"
+#include "colav/sim/recording.hpp"
 #include "colav/sim/scenario.hpp"
 #include "snapshot.hpp"
 
@@ -22,6 +23,8 @@ struct RobotAddress {
   std::string key_file;
 };
 using LinkRobotPtr = std::shared_ptr<sim::LinkRobot>;
+using RecordingPtr = std::shared_ptr<const sim::Recording>;
 }  // namespace colav::gui
 Q_DECLARE_METATYPE(colav::gui::RobotAddress)
 Q_DECLARE_METATYPE(colav::gui::LinkRobotPtr)
+Q_DECLARE_METATYPE(colav::gui::RecordingPtr)

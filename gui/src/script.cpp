@@ -97,6 +97,13 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
       }
       a.robot_id = static_cast<std::uint32_t>(id);
       if (Status st = window.connectRobot(a); !st) return Error{where + st.error().message};
+    } else if (cmd == "replay") {
+      if (w.size() != 2) return wrong("replay FILE.mcap|CARMEN.log");
+      if (Status st = window.openRecording(w[1]); !st) return Error{where + st.error().message};
+    } else if (cmd == "seek") {
+      double k = 0;
+      if (w.size() != 2 || !number(w[1], k) || k < 0 || k != std::floor(k)) return wrong("seek CYCLE");
+      window.seek(static_cast<int>(k));
     } else if (cmd == "disconnect") {
       if (w.size() != 1) return wrong("disconnect");
       window.disconnectRobot();
@@ -111,7 +118,7 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
     } else {
       return Error{where + "unknown command '" + cmd +
                    "' (expected set, goal, mode, press, release, run, view, screenshot, export, report, "
-                   "connect, disconnect or estop)"};
+                   "connect, disconnect, estop, replay or seek)"};
     }
   }
   return {};

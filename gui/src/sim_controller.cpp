@@ -1,7 +1,11 @@
 #include "sim_controller.hpp"
 
+#include "colav/sim/replan.hpp"
+#include "colav/sim/replay_robot.hpp"
+
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 
@@ -22,6 +26,7 @@ SimController::SimController(QObject* parent) : QObject(parent), timer_(this) {
   qRegisterMetaType<sim::GoalSpec>();
   qRegisterMetaType<RobotAddress>();
   qRegisterMetaType<LinkRobotPtr>();
+  qRegisterMetaType<RecordingPtr>();
   connect(&timer_, &QTimer::timeout, this, &SimController::tick);
 }
 
@@ -42,6 +47,10 @@ void SimController::finishRecording() {
 }
 
 void SimController::load(const sim::Scenario& scenario, const core::Params& params) {
+  if (replay_) {
+    replay_.reset();
+    backend_factory_ = {};
+  }
   scenario_ = scenario;
   params_ = params;
   goal_override_.reset();
@@ -65,7 +74,7 @@ void SimController::reset() {
   if (!backend) backend = std::make_unique<sim::SimulatedRobot>(scenario);
   sim::RunHooks hooks;
   recording_file_.clear();
-  if (!record_folder_.empty()) {
+  if (!record_folder_.empty() && !replay_) {  // a replay is a recording already
     std::error_code ec;
     std::filesystem::create_directories(record_folder_, ec);
     const std::filesystem::path file = sim::newRecordingPath(record_folder_, scenario.name);
@@ -130,6 +139,7 @@ void SimController::setParams(const core::Params& params) {
     return;
   }
   params_ = params;
+  if (replay_) updateMarks();  // where these parameters would change the recorded commands most
 }
 
 void SimController::setGoal(const sim::GoalSpec& goal) {
@@ -199,11 +209,52 @@ void SimController::connectRobot(const RobotAddress& address) {
     return;
   }
   link_ = LinkRobotPtr(std::move(robot.value()));
+  replay_.reset();
   backend_factory_ = [link = link_](const sim::Scenario&) {
     return std::make_unique<SharedLinkRobot>(link);
   };
   reset();
   emit robotConnected(link_, QString::fromStdString(std::string(link_->name())));
+}
+
+void SimController::openRecording(const RecordingPtr& recording, const std::string& name,
+                                  const core::Params& params) {
+  pause();
+  if (link_) {
+    finishRecording();
+    session_.reset();
+    link_.reset();
+    emit robotConnected(nullptr, tr("simulator"));
+  }
+  replay_ = recording;
+  replay_name_ = name;
+  scenario_ = sim::replayScenario(*recording);
+  params_ = params;
+  goal_override_.reset();
+  mode_ = sim::DriveMode::kAutonomous;
+  backend_factory_ = [recording, name](const sim::Scenario&) {
+    return std::make_unique<sim::ReplayRobot>(recording, "replay " + name);
+  };
+  updateMarks();
+  reset();
+  cycleOnce();  // the first recorded cycle, shown
+  publish();
+}
+
+void SimController::updateMarks() {
+  replay_marks_.clear();
+  if (!replay_) return;
+  replay_marks_ = sim::replan(*replay_, params_).summary.changed_most;
+}
+
+void SimController::seek(int index) {
+  if (!replay_) return;
+  pause();
+  reset();
+  const int n = static_cast<int>(replay_->cycles.size());
+  const int to = std::clamp(index, 0, std::max(0, n - 1));
+  for (int i = 0; i <= to && !session_->ended(); ++i) cycleOnce();
+  publish();
 }
 
 void SimController::disconnectRobot() {
@@ -288,6 +339,23 @@ void SimController::publish() {
   s->backend = std::string(session_->backend().name());
   s->emergency = session_->emergencyStopped();
   s->recording = recording_file_.string();
+  if (replay_) {
+    const auto* replay = dynamic_cast<const sim::ReplayRobot*>(&session_->backend());
+    const sim::RecordedCycle* c = replay != nullptr ? replay->current() : nullptr;
+    RecordedView v;
+    v.cycles = static_cast<int>(replay_->cycles.size());
+    v.marks = replay_marks_;
+    if (c != nullptr) {
+      v.raw_path = c->raw_path;
+      v.smoothed_path = c->smoothed_path;
+      v.has_triangle = c->has_triangle;
+      v.triangle = c->triangle;
+      v.command = c->planner_command;
+      v.outcome = c->outcome;
+      v.index = replay->index();
+    }
+    s->recorded = std::move(v);
+  }
   s->trail = trail_;
   s->history.assign(history_.begin(), history_.end());
   s->goal = session_->scenario().goal;

@@ -68,6 +68,13 @@ class SimController : public QObject {
   /// Connects to the robot at `address` (waits up to 3 s for its heartbeat) and drives it from
   /// then on, under the lower of the scenario's and its limits; robotConnected tells how it went.
   void connectRobot(const colav::gui::RobotAddress& address);
+  /// Replays a recorded drive: the recorded scans and poses, the planner run on them now with
+  /// the current parameters (what if), the recorded paths and commands beside; paused at its
+  /// first cycle. `params` are the recording's first set (what reproduces it).
+  void openRecording(const colav::gui::RecordingPtr& recording, const std::string& name,
+                     const colav::core::Params& params);
+  /// In a replay: to cycle `index` (from 0), re-planning every cycle up to it.
+  void seek(int index);
   /// Back to the scenario's simulator (the robot is told to stand and is released).
   void disconnectRobot();
   /// Latches or releases the emergency stop of the drive's robot.
@@ -92,6 +99,10 @@ class SimController : public QObject {
   std::optional<sim::GoalSpec> goal_override_;
   BackendFactory backend_factory_;
   LinkRobotPtr link_;
+  RecordingPtr replay_;
+  std::string replay_name_;
+  std::vector<int> replay_marks_;
+  void updateMarks();
   void finishRecording();
   std::filesystem::path record_folder_;
   std::uintmax_t record_cap_ = kDefaultRecordingCap;

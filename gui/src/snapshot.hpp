@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,18 @@ struct Sample {
   core::StageTimes times;
 };
 
+/// In a replay: what the recorded cycle held, to show beside what the planner does now.
+struct RecordedView {
+  std::vector<core::Vec2> raw_path, smoothed_path;
+  bool has_triangle = false;
+  core::CollisionTriangle triangle;
+  core::Command command;  ///< the planner's then
+  core::Outcome outcome = core::Outcome::kDriving;
+  int index = 0;           ///< the cycle, from 0
+  int cycles = 0;          ///< in the recording
+  std::vector<int> marks;  ///< the cycles where the command changed most with these parameters
+};
+
 /// Everything the views show of one cycle, copied out of the drive: immutable once made, so the
 /// simulation thread hands it to the GUI thread without locks.
 struct Snapshot {
@@ -34,6 +47,7 @@ struct Snapshot {
   std::string backend;                   ///< the robot backend's name
   bool emergency = false;                ///< the emergency stop is latched
   std::string recording;                 ///< the file this drive is recorded into (empty: none)
+  std::optional<RecordedView> recorded;  ///< set in a replay
   std::vector<core::Vec2> hits;   ///< this scan's hits, world frame
   std::vector<core::Vec2> trail;  ///< where the robot has been
   std::vector<Sample> history;    ///< the last seconds, a sample a cycle, oldest first

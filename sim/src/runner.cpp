@@ -244,7 +244,8 @@ bool DriveSession::cycle() {
     if (!ended_) {
       std::string why = backend_->error();
       if (why.empty()) why = std::string(backend_->name()) + " sent no more frames";
-      end(simulator_ != nullptr ? RunOutcome::kTimeout : RunOutcome::kError, now(),
+      const bool normal_end = simulator_ != nullptr || backend_->isReplay();
+      end(normal_end ? RunOutcome::kTimeout : RunOutcome::kError, now(),
           simulator_ != nullptr ? "the simulation ended" : why);
     }
     backend_->stop();

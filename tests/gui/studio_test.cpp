@@ -17,7 +17,9 @@
 #include <fstream>
 
 #include "colav/core/params.hpp"
+#include "colav/sim/recording.hpp"
 #include "connection_panel.hpp"
+#include "timeline.hpp"
 #include "fixtures/background_program.hpp"
 #include "fixtures/odometry_robot.hpp"
 #include "fixtures/run_program.hpp"
@@ -392,6 +394,54 @@ class StudioTest : public QObject {
     QVERIFY(rec->complete);
     QCOMPARE(static_cast<int>(rec->cycles.size()), cycles);
     QCOMPARE(QString::fromStdString(rec->scenario_name), QString("empty_room"));
+  }
+
+  void aRecordedDriveReplaysAndReplansWithOtherParameters() {
+    const fs::path dir = scratch("replay");
+    fs::remove_all(dir);
+    MainWindow w(nullptr, false);
+    w.resize(1400, 900);
+    w.show();
+    w.setRecording(dir);
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    const fs::path file = w.latest()->recording;
+    w.runFor(6.0);
+    const int cycles = w.latest()->report.cycles;
+    w.setRecording({});
+    QVERIFY(w.openRecording(file).ok());
+    QVERIFY(w.latest()->recorded.has_value());
+    QCOMPARE(w.latest()->recorded->cycles, cycles);
+    QVERIFY(QString::fromStdString(w.latest()->backend).startsWith("replay "));
+    QVERIFY(w.latest()->recording.empty());  // a replay is not recorded again
+    // With the recorded parameters the planner decides as it did, cycle by cycle.
+    QVERIFY(w.latest()->recorded->marks.empty());
+    for (const int k : {5, 20, cycles - 1}) {
+      w.seek(k);
+      const colav::gui::Snapshot& s = *w.latest();
+      QCOMPARE(s.recorded->index, k);
+      QCOMPARE(s.command.v, s.recorded->command.v);
+      QCOMPARE(s.command.omega, s.recorded->command.omega);
+      QCOMPARE(s.diagnostics.smoothed_path.size(), s.recorded->smoothed_path.size());
+    }
+    QVERIFY(w.timeline()->text().contains(QString("cycle %1 / %2").arg(cycles).arg(cycles)));
+    // What if: another security distance; the timeline marks where the command changes most.
+    QVERIFY(w.setParam("l_sec", "0.15").ok());
+    w.seek(0);
+    const std::vector<int> marks = w.latest()->recorded->marks;
+    QVERIFY(!marks.empty());
+    w.seek(marks.front());
+    const colav::gui::Snapshot& s = *w.latest();
+    QVERIFY(s.command.v != s.recorded->command.v || s.command.omega != s.recorded->command.omega);
+    const fs::path png = scratch("replay.png");
+    QVERIFY(w.exportMap(png).ok());
+    QVERIFY(fs::file_size(png) > 1000);
+    // Neither a recording nor a CARMEN log: a clear error naming the file and line.
+    const fs::path junk = scratch("junk.mcap");
+    std::ofstream(junk) << "junk";
+    const colav::Status bad = w.openRecording(junk);
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error().message.find("junk.mcap:1:") != std::string::npos, bad.error().message.c_str());
+    QVERIFY(QString::fromStdString(w.latest()->backend).startsWith("replay "));  // as it was
   }
 
   void theProgramRunsOffscreenAndRejectsBadInput() {

@@ -76,6 +76,8 @@ class RobotBackend {
   /// Time beyond one planner cycle before a command acts: a link's round trip and a remote
   /// robot's watchdog. The planner's reaction time is raised to it.
   [[nodiscard]] virtual double reactionAllowance() const { return 0.0; }
+  /// A recorded drive played back: its end is the drive's end, not a failure.
+  [[nodiscard]] virtual bool isReplay() const { return false; }
   /// Why nextFrame() returned false, when it was a failure.
   [[nodiscard]] virtual std::string error() const { return {}; }
 };

@@ -1,0 +1,58 @@
+#include "colav/sim/replay_robot.hpp"
+
+#include <algorithm>
+
+namespace colav::sim {
+
+ReplayRobot::ReplayRobot(std::shared_ptr<const Recording> recording, std::string name)
+    : recording_(std::move(recording)), name_(std::move(name)) {}
+
+bool ReplayRobot::nextFrame(SensorFrame& frame) {
+  if (next_ >= static_cast<int>(recording_->cycles.size())) return false;
+  frame = recording_->cycles[static_cast<size_t>(next_)].frame;
+  ++next_;
+  return true;
+}
+
+std::string ReplayRobot::error() const {
+  return next_ >= static_cast<int>(recording_->cycles.size()) ? "the recording ended" : "";
+}
+
+const RecordedCycle* ReplayRobot::current() const {
+  if (next_ <= 0) return nullptr;
+  return &recording_->cycles[static_cast<size_t>(next_ - 1)];
+}
+
+Scenario replayScenario(const Recording& rec) {
+  Scenario s;
+  if (!rec.scenario_text.empty()) {
+    if (auto parsed = parseScenario(rec.scenario_text, rec.scenario_name + " (recorded)")) s = parsed.value();
+  }
+  if (s.name.empty()) s.name = rec.scenario_name;
+  const core::Params p = rec.params.empty() ? core::Params{} : rec.params.front();
+  if (rec.scenario_text.empty()) {
+    s.robot.drive = p.drive;
+    s.robot.length_m = p.radius_m > 0 ? 2 * p.radius_m : p.length_m;
+    s.robot.width_m = p.radius_m > 0 ? 2 * p.radius_m : p.width_m;
+    s.robot.track_width_m = p.track_width_m;
+    s.robot.max_v_mps = std::max(p.max_v_mps, p.max_vy_mps);
+    s.robot.max_omega_radps = p.max_omega_radps;
+    s.robot.max_acc_v_mps2 = p.max_acc_v_mps2;
+    s.robot.max_acc_omega_radps2 = p.max_acc_omega_radps2;
+    s.params = p;
+    if (!rec.cycles.empty()) {
+      const core::Target& t = rec.cycles.back().target;
+      s.goal.position = t.pose.position();
+      s.robot.start = rec.cycles.front().frame.pose;
+    }
+  }
+  // The recording, not a clock, decides when the replay ends.
+  if (!rec.cycles.empty()) {
+    s.duration_s = std::max(s.duration_s, rec.cycles.back().frame.stamp_s -
+                                              rec.cycles.front().frame.stamp_s + 10.0);
+  }
+  s.stuck_after_s = 1e9;
+  return s;
+}
+
+}  // namespace colav::sim
