@@ -2,7 +2,7 @@
 // (Bullet's AABB tree, exact circles and boxes), from poses along the field's centre line.
 // BM_Sim/drive/<field>: one whole closed-loop drive of the field (simulator and planner, with
 // resources/params/barn.yaml) on one thread; the counter x_real_time is simulated seconds per
-// wall-clock second.
+// wall-clock second. BM_Sim/drive_recorded/barn_000: the same drive recorded to MCAP.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -12,6 +12,7 @@
 #include "bench_registry.hpp"
 #include "colav/io/params_file.hpp"
 #include "colav/sim/laser.hpp"
+#include "colav/sim/recording.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
 #include "colav/sim/world.hpp"
@@ -93,9 +94,45 @@ void driveField(benchmark::State& state, const std::string& name) {
   state.counters["cycle_p50_us"] = last.cycle_us.p50;
 }
 
+/// The same drive, recorded (MCAP, every cycle flushed): side by side with BM_Sim/drive, what
+/// recording costs.
+void driveFieldRecorded(benchmark::State& state, const std::string& name) {
+  const Field f = loadField(name);
+  if (!f.error.empty()) {
+    state.SkipWithError(f.error.c_str());
+    return;
+  }
+  const fs::path file = fs::temp_directory_path() / ("colav_bench_" + name + ".mcap");
+  double simulated = 0.0;
+  std::uint64_t bytes = 0;
+  for (auto _ : state) {
+    auto rec = sim::Recorder::create(file, f.scenario.name, "", "simulator");
+    if (!rec) {
+      state.SkipWithError(rec.error().message.c_str());
+      return;
+    }
+    sim::RunHooks hooks;
+    hooks.on_command = [r = rec.value().get()](const sim::SensorFrame& fr, const core::Target& t,
+                                               const core::StepResult& res, const core::Command& c,
+                                               const core::Params& p) { r->cycle(fr, t, res, c, p); };
+    const sim::RunReport report = sim::runScenario(f.scenario, f.params, hooks);
+    (void)rec.value()->close(&report);
+    bytes = rec.value()->bytes();
+    simulated += report.time_s;
+  }
+  fs::remove(file);
+  state.counters["x_real_time"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["file_MB"] = static_cast<double>(bytes) / 1e6;
+}
+
 }  // namespace
 
 void registerSimBenchmarks() {
+  benchmark::RegisterBenchmark("BM_Sim/drive_recorded/barn_000",
+                               [](benchmark::State& s) { driveFieldRecorded(s, "barn_000"); })
+      ->Unit(benchmark::kMillisecond)
+      ->MeasureProcessCPUTime()
+      ->UseRealTime();
   for (const char* field : {"barn_000", "barn_150", "barn_294"}) {
     benchmark::RegisterBenchmark((std::string("BM_Sim/scan/") + field).c_str(),
                                  [f = std::string(field)](benchmark::State& s) { scanField(s, f); })

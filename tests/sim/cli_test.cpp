@@ -3,14 +3,18 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "colav/sim/recording.hpp"
 #include "fixtures/background_program.hpp"
 #include "fixtures/run_program.hpp"
 #include "fixtures/shared_data.hpp"
@@ -316,6 +320,28 @@ TEST(ColavRobot, TheRunnerDrivesItOverUdpToTheGoalWithoutAndWithAKey) {
     EXPECT_NE(log.find("driven -> idle"), std::string::npos) << log;
     EXPECT_EQ(robot.stop(), 0);
   }
+}
+
+TEST(ColavRobot, ARunnerKilledMidDriveLeavesARecordingThatStillReads) {
+  const fs::path dir = tempDir();
+  const fs::path scenario = kSuite / "long_hallway.yaml", log = dir / "killed.mcap";
+  test::BackgroundProgram robot(COLAV_ROBOT_EXE, {scenario.string(), "--port", "0"});
+  const int port = startRobot(robot);
+  ASSERT_GT(port, 0);
+  test::BackgroundProgram runner(COLAV_SIM_EXE, {"run", scenario.string(), "--robot",
+                                                 "udp://127.0.0.1:" + std::to_string(port),
+                                                 "--record", log.string()});
+  ASSERT_TRUE(runner.started());
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // a real-time drive under way
+  runner.stop(SIGKILL);
+  auto rec = readRecording(log);
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  EXPECT_FALSE(rec->complete);  // no footer: it was killed
+  EXPECT_GE(rec->cycles.size(), 10u) << rec->problem;
+  EXPECT_LE(rec->cycles.size(), 30u);
+  const double moved = rec->cycles.back().frame.pose.x - rec->cycles.front().frame.pose.x;
+  EXPECT_GT(moved, 0.5);  // the recorded drive went somewhere
+  robot.stop();
 }
 
 TEST(ColavRobot, AWrongKeyOrAnAbsentRobotIsAClearError) {
