@@ -510,9 +510,8 @@ Status MainWindow::openRecording(const std::filesystem::path& file) {
   timeline_dock_->show();  // before the fit below: the map's size changes with it
   onControllerAndWait([c = controller_, recording, name, params] { c->openRecording(recording, name, params); });
   connection_->setRobot(nullptr, tr("replay"));
+  fit_on_first_cycle_ = true;  // what the laser sees frames the map: no world is known
   sync();
-  QApplication::processEvents();  // the layout settles
-  map_->fitToWorld();
   return {};
 }
 
@@ -581,6 +580,10 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   map_->setSnapshot(snapshot);
   plots_->addSnapshot(snapshot);
   timeline_->setSnapshot(snapshot);
+  if (fit_on_first_cycle_ && snapshot->has_cycle) {
+    fit_on_first_cycle_ = false;
+    map_->fitToWorld();
+  }
   if (snapshot->recorded && !timeline_dock_->isVisible()) timeline_dock_->show();
   connection_->setEmergencyShown(snapshot->emergency);
   const Snapshot& s = *snapshot;

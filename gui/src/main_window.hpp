@@ -131,6 +131,7 @@ class MainWindow : public QMainWindow {
   ConnectionPanel* connection_ = nullptr;
   Timeline* timeline_ = nullptr;
   QDockWidget* timeline_dock_ = nullptr;
+  bool fit_on_first_cycle_ = false;
   QLabel* status_ = nullptr;
   QLabel* hover_ = nullptr;
   QComboBox* speed_ = nullptr;

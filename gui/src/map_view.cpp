@@ -107,18 +107,26 @@ void MapView::setView(const QPointF& world, double pixels_per_m) {
 
 void MapView::fitToWorld() {
   if (!snapshot_) return;
-  QRectF box(toQt(snapshot_->pose.position()), QSizeF(0, 0));
-  box = box.united(QRectF(toQt(snapshot_->goal.position), QSizeF(0, 0)));
+  // Bounds by hand: QRectF::united ignores rectangles of no size, which points are.
+  double x0 = snapshot_->pose.x, x1 = x0, y0 = snapshot_->pose.y, y1 = y0;
+  const auto add = [&](double x, double y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  add(snapshot_->goal.position.x(), snapshot_->goal.position.y());
   for (const auto& ps : snapshot_->shapes) {
     const double r = ps.shape.kind == sim::Shape::Kind::kCircle ? ps.shape.radius : ps.shape.half.norm();
-    box = box.united(QRectF(ps.shape.center.x() - r, ps.shape.center.y() - r, 2 * r, 2 * r));
+    add(ps.shape.center.x() - r, ps.shape.center.y() - r);
+    add(ps.shape.center.x() + r, ps.shape.center.y() + r);
   }
   if (snapshot_->shapes.empty()) {
     // No world known (a robot, a replay): what the laser sees and where the robot went.
-    for (const auto& h : snapshot_->hits) box = box.united(QRectF(toQt(h), QSizeF(0, 0)));
-    for (const auto& p : snapshot_->trail) box = box.united(QRectF(toQt(p), QSizeF(0, 0)));
+    for (const auto& h : snapshot_->hits) add(h.x(), h.y());
+    for (const auto& p : snapshot_->trail) add(p.x(), p.y());
   }
-  box.adjust(-1.0, -1.0, 1.0, 1.0);
+  const QRectF box(QPointF(x0 - 1.0, y0 - 1.0), QPointF(x1 + 1.0, y1 + 1.0));
   center_ = box.center();
   scale_ = std::clamp(std::min(width() / box.width(), height() / box.height()), 2.0, 2000.0);
   update();
