@@ -45,6 +45,7 @@ add_executable(colav-sim
   apps/scenario_setup.cpp
   apps/batch_command.cpp
   apps/replan_command.cpp
+  apps/export_command.cpp
 )
 target_link_libraries(colav-sim PRIVATE colav_sim colav_core colav_io CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads colav_warnings)

@@ -8,6 +8,7 @@
 #include "colav/core/version.hpp"
 #include "batch_command.hpp"
 #include "demo_command.hpp"
+#include "export_command.hpp"
 #include "params_options.hpp"
 #include "pathfind_command.hpp"
 #include "replan_command.hpp"
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   CLI::App* batch_cmd = colav::sim::addBatchCommand(app, batch);
   colav::sim::ReplanOptions replan;
   CLI::App* replan_cmd = colav::sim::addReplanCommand(app, replan);
+  colav::sim::ExportOptions export_options;
+  CLI::App* export_cmd = colav::sim::addExportCommand(app, export_options);
   colav::sim::ParamOptions params;
   CLI::App* params_cmd = colav::sim::addParamsCommand(app, params);
 
@@ -48,5 +51,6 @@ int main(int argc, char** argv) {
   if (batch_cmd->parsed()) return colav::sim::runBatchCommand(batch);
   if (params_cmd->parsed()) return colav::sim::runParamsCommand(params);
   if (replan_cmd->parsed()) return colav::sim::runReplanCommand(replan);
+  if (export_cmd->parsed()) return colav::sim::runExportCommand(export_options);
   return 2;
 }

@@ -270,6 +270,24 @@ TEST(ColavSimReplan, RecordsARunAndReplansItAsRecordedOrWithOtherParameters) {
   const auto other = nlohmann::json::parse(run.out);
   EXPECT_LT(other["identical"].get<int>(), other["cycles"].get<int>());
   EXPECT_FALSE(other["changed_most"].empty());
+  // The recording's own numbers, a row a cycle: the commands as the report of the replan says.
+  run = sim("export " + shellQuoted(log.string()) + " --csv -", false);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  std::istringstream rows_in(run.out);
+  std::string head, first;
+  std::getline(rows_in, head);
+  std::getline(rows_in, first);
+  EXPECT_EQ(head.rfind("t,x,y,theta,v,vy,omega,cmd_v,", 0), 0u) << head;
+  int exported = 2;
+  for (std::string l; std::getline(rows_in, l);) ++exported;
+  EXPECT_EQ(exported, rows);
+  const auto cell = [](const std::string& row, int k) {
+    std::istringstream cells(row);
+    std::string c;
+    for (int i = 0; i <= k; ++i) std::getline(cells, c, ',');
+    return c;
+  };
+  EXPECT_DOUBLE_EQ(std::stod(cell(first, 10)), r[0]["per_cycle"][0]["recorded"]["v"].get<double>());
   run = sim("replan " + shellQuoted(log.string()) + " --recorded-params --set l_sec=0.2");
   EXPECT_EQ(run.exit_code, 2);
   const fs::path junk = writeFile(dir / "junk.log", "FLASER not a number\n");
