@@ -36,6 +36,15 @@ std::string poseInFrameSchema() {
   return std::string(R"j({"title":"foxglove.PoseInFrame","description":"A timestamped pose for an object or reference frame in 3D space","type":"object","properties":{"timestamp":)j") +
          kTimeSchema + R"j(,"frame_id":{"type":"string"},"pose":)j" + poseSchema() + "}}";
 }
+std::string gridSchema() {
+  return std::string(R"j({"title":"foxglove.Grid","description":"A 2D grid of data (colav: the planner's occupancy grid; cell 0 free, 1 an ellipse's exit, 2 occupied)","type":"object","properties":{"timestamp":)j") +
+         kTimeSchema + R"j(,"frame_id":{"type":"string"},"pose":)j" + poseSchema() +
+         R"j(,"column_count":{"type":"integer","minimum":0},"cell_size":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"}}},"row_stride":{"type":"integer","minimum":0},"cell_stride":{"type":"integer","minimum":0},"fields":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"offset":{"type":"integer","minimum":0},"type":{"type":"integer"}}}},"data":{"type":"string","contentEncoding":"base64"}}})j";
+}
+std::string sceneUpdateSchema() {
+  return std::string(R"j({"title":"foxglove.SceneUpdate","description":"An update to the entities displayed in a 3D scene (colav: the raw and smoothed paths and the collision-free triangle, as line strips)","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array","items":{"type":"object","properties":{"timestamp":)j") +
+         kTimeSchema + R"j(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":{"type":"object"},"frame_locked":{"type":"boolean"},"metadata":{"type":"array"},"lines":{"type":"array"}}}}}})j";
+}
 constexpr const char* kCycleSchema =
     R"j({"title":"colav.Cycle","description":"One planner cycle: its inputs (stamp, pose, velocity, target), what it decided and the command sent","type":"object","properties":{"stamp":{"type":"number"},"pose":{"type":"object"},"velocity":{"type":"object"},"target":{"type":"object"},"command":{"type":"object"},"planner_command":{"type":"object"},"outcome":{"type":"string"},"message":{"type":"string"},"times_us":{"type":"object"},"raw_path":{"type":"array"},"smoothed_path":{"type":"array"},"triangle":{"type":"object"},"params_index":{"type":"integer"}}})j";
 constexpr const char* kParamsSchema =
@@ -105,6 +114,8 @@ Result<std::unique_ptr<Recorder>> Recorder::create(const std::filesystem::path& 
   r->scan_ = m.addChannel(m.addSchema("foxglove.LaserScan", laserScanSchema()), "/scan");
   r->pose_ = m.addChannel(m.addSchema("foxglove.PoseInFrame", poseInFrameSchema()), "/pose");
   r->cycle_ = m.addChannel(m.addSchema("colav.Cycle", kCycleSchema), "/colav/cycle");
+  r->grid_ = m.addChannel(m.addSchema("foxglove.Grid", gridSchema()), "/grid");
+  r->scene_ = m.addChannel(m.addSchema("foxglove.SceneUpdate", sceneUpdateSchema()), "/colav/scene");
   r->report_ = m.addChannel(m.addSchema("colav.RunReport", kReportSchema), "/colav/report");
   m.write(scenario, 0, json{{"name", scenario_name}, {"text", scenario_text}, {"backend", backend}}.dump());
   return r;
@@ -181,6 +192,52 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
                      {"visible", xy(tr.visible)}};
   }
   writer_->write(cycle_, t, c.dump());
+
+  // For Foxglove and PlotJuggler: the paths and the triangle as line strips, every cycle, and
+  // the occupancy grid once a second (it is what most of a recording's size would be).
+  const auto line = [&](const std::vector<core::Vec2>& pts, double r, double g, double b, double width) {
+    json points = json::array();
+    for (const auto& p : pts) points.push_back({{"x", p.x()}, {"y", p.y()}, {"z", 0.0}});
+    return json{{"type", 0}, {"pose", pose3(0, 0, 0)}, {"thickness", width}, {"scale_invariant", true},
+                {"points", points}, {"color", {{"r", r}, {"g", g}, {"b", b}, {"a", 1.0}}},
+                {"colors", json::array()}, {"indices", json::array()}};
+  };
+  json lines = json::array({line(d.raw_path, 0.94, 0.59, 0.08, 1.5), line(d.smoothed_path, 0.08, 0.63, 0.24, 2.5)});
+  if (d.has_triangle) {
+    const core::CollisionTriangle& tr = d.triangle;
+    lines.push_back(line({tr.robot, tr.collision, tr.visible, tr.robot}, 0.0, 0.67, 0.75, 1.5));
+  }
+  const json entity{{"timestamp", stamp(f.stamp_s)}, {"frame_id", "odom"}, {"id", "planner"},
+                    {"lifetime", {{"sec", 0}, {"nsec", 0}}}, {"frame_locked", false},
+                    {"metadata", json::array()}, {"lines", lines}};
+  writer_->write(scene_, t, json{{"deletions", json::array()}, {"entities", json::array({entity})}}.dump());
+  if (f.stamp_s - last_grid_s_ >= 1.0 - 1e-9 && d.grid.width() > 0) {
+    last_grid_s_ = f.stamp_s;
+    const core::OccupancyGrid& g = d.grid;
+    const size_t n = static_cast<size_t>(g.width()) * static_cast<size_t>(g.height());
+    static constexpr char kB64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string b64;
+    b64.reserve((n + 2) / 3 * 4);
+    const std::uint8_t* cells = g.data();
+    for (size_t i = 0; i < n; i += 3) {
+      const std::uint32_t v = (static_cast<std::uint32_t>(cells[i]) << 16) |
+                              (i + 1 < n ? static_cast<std::uint32_t>(cells[i + 1]) << 8 : 0) |
+                              (i + 2 < n ? cells[i + 2] : 0);
+      b64 += kB64[(v >> 18) & 63];
+      b64 += kB64[(v >> 12) & 63];
+      b64 += i + 1 < n ? kB64[(v >> 6) & 63] : '=';
+      b64 += i + 2 < n ? kB64[v & 63] : '=';
+    }
+    writer_->write(grid_, t,
+                   json{{"timestamp", stamp(f.stamp_s)}, {"frame_id", "odom"},
+                        {"pose", pose3(g.origin().x(), g.origin().y(), 0.0)},
+                        {"column_count", g.width()},
+                        {"cell_size", {{"x", g.cellSize()}, {"y", g.cellSize()}}},
+                        {"row_stride", g.width()}, {"cell_stride", 1},
+                        {"fields", json::array({{{"name", "occupancy"}, {"offset", 0}, {"type", 1}}})},
+                        {"data", b64}}
+                       .dump());
+  }
 }
 
 Status Recorder::close(const RunReport* report) {

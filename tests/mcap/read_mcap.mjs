@@ -25,6 +25,11 @@ try {
       const message = JSON.parse(text.decode(record.data));
       if (topic === "/scan" && out.first_scan === undefined) out.first_scan = message;
       if (topic === "/pose" && out.first_pose === undefined) out.first_pose = message;
+      if (topic === "/grid" && out.first_grid === undefined) {
+        out.first_grid = { column_count: message.column_count, row_stride: message.row_stride,
+                           bytes: Buffer.from(message.data, "base64").length,
+                           occupied: [...Buffer.from(message.data, "base64")].filter((c) => c === 2).length };
+      }
       out.last_log_time_ns = record.logTime.toString();
     } else if (record.type === "Statistics") {
       out.statistics = { messageCount: Number(record.messageCount), channelCount: record.channelCount,

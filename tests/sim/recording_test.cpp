@@ -215,8 +215,9 @@ TEST(Recording, TheReferenceMcapReaderReadsEveryChannelSchemaAndMessage) {
   EXPECT_TRUE(j->at("done").get<bool>());
   std::set<std::string> names;
   for (const auto& s : j->at("schemas")) names.insert(s.at("name").get<std::string>());
-  for (const char* n : {"foxglove.LaserScan", "foxglove.PoseInFrame", "colav.Cycle", "colav.Params",
-                        "colav.Scenario", "colav.LaserGeometry", "colav.RunReport"}) {
+  for (const char* n : {"foxglove.LaserScan", "foxglove.PoseInFrame", "foxglove.Grid",
+                        "foxglove.SceneUpdate", "colav.Cycle", "colav.Params", "colav.Scenario",
+                        "colav.LaserGeometry", "colav.RunReport"}) {
     EXPECT_EQ(names.count(n), 1u) << n;
   }
   for (const auto& c : j->at("channels")) EXPECT_EQ(c.at("messageEncoding"), "json");
@@ -225,8 +226,19 @@ TEST(Recording, TheReferenceMcapReaderReadsEveryChannelSchemaAndMessage) {
   EXPECT_EQ(counts.at("/scan").get<int>(), n);
   EXPECT_EQ(counts.at("/pose").get<int>(), n);
   EXPECT_EQ(counts.at("/colav/cycle").get<int>(), n);
+  EXPECT_EQ(counts.at("/colav/scene").get<int>(), n);
   EXPECT_EQ(counts.at("/colav/params").get<int>(), 1);
-  EXPECT_EQ(j->at("statistics").at("messageCount").get<int>(), 3 * n + 4);
+  const int grids = counts.at("/grid").get<int>();  // once a second of a 10 Hz laser
+  EXPECT_GE(grids, n / 10);
+  EXPECT_LE(grids, n / 10 + 1);
+  int total = 0;
+  for (const auto& [topic, count] : counts.items()) total += count.get<int>();
+  EXPECT_EQ(j->at("statistics").at("messageCount").get<int>(), total);
+  // The grid's cells decode from base64 into whole rows, and hold obstacles.
+  const auto& grid = j->at("first_grid");
+  EXPECT_EQ(grid.at("bytes").get<int>() % grid.at("column_count").get<int>(), 0);
+  EXPECT_EQ(grid.at("bytes").get<int>(), 200 * 200);
+  EXPECT_GT(grid.at("occupied").get<int>(), 100);
   // The decoded messages hold what was recorded: the first scan's ranges, the first pose.
   const auto& scan = j->at("first_scan");
   const SensorFrame& f = seen.frames.front();

@@ -63,6 +63,8 @@ class Recorder {
   explicit Recorder(std::unique_ptr<io::McapWriter> w) : writer_(std::move(w)) {}
   std::unique_ptr<io::McapWriter> writer_;
   std::uint16_t scan_ = 0, pose_ = 0, cycle_ = 0, params_ = 0, geometry_ = 0, report_ = 0;
+  std::uint16_t grid_ = 0, scene_ = 0;
+  double last_grid_s_ = -1e300;
   std::string last_params_;
   std::vector<double> last_angles_;
   core::Pose2 last_mount_;
