@@ -85,9 +85,7 @@ void SimController::reset() {
       recorder_ = std::move(rec.value());
       recording_file_ = file;
       sim::enforceRecordingCap(record_folder_, record_cap_, file);
-      hooks.on_command = [r = recorder_.get()](const sim::SensorFrame& f, const core::Target& t,
-                                              const core::StepResult& res, const core::Command& c,
-                                              const core::Params& p) { r->cycle(f, t, res, c, p); };
+      hooks.on_command = [r = recorder_.get()](const sim::CycleRecord& c) { r->cycle(c); };
     } else {
       emit problem(QString::fromStdString(rec.error().message + " (this drive is not recorded)"));
     }

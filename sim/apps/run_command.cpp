@@ -106,9 +106,7 @@ int runRunCommand(const RunOptions& o) {
       return 2;
     }
     recorder = std::move(r.value());
-    hooks.on_command = [rec = recorder.get()](const SensorFrame& f, const core::Target& t,
-                                              const core::StepResult& res, const core::Command& c,
-                                              const core::Params& p) { rec->cycle(f, t, res, c, p); };
+    hooks.on_command = [rec = recorder.get()](const CycleRecord& c) { rec->cycle(c); };
   }
   std::ofstream report_file;
   if (!o.report.empty() && o.report != "-") {

@@ -122,7 +122,8 @@ Result<std::unique_ptr<Recorder>> Recorder::create(const std::filesystem::path& 
 }
 
 void Recorder::cycle(const SensorFrame& f, const core::Target& target, const core::StepResult& res,
-                     const core::Command& sent, const core::Params& params) {
+                     const core::Command& sent, const core::Params& params,
+                     const std::optional<core::Command>& teleop_wanted) {
   const std::uint64_t t = ns(f.stamp_s);
   std::string yaml = io::dumpParams(params);
   if (yaml != last_params_) {
@@ -186,6 +187,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
          {"raw_path", path(d.raw_path)},
          {"smoothed_path", path(d.smoothed_path)},
          {"params_index", params_index_}};
+  if (teleop_wanted) c["teleop_wanted"] = twist(*teleop_wanted);
   if (d.has_triangle) {
     const core::CollisionTriangle& tr = d.triangle;
     c["triangle"] = {{"robot", xy(tr.robot)}, {"hit", xy(tr.hit)}, {"collision", xy(tr.collision)},
@@ -238,6 +240,10 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
                         {"data", b64}}
                        .dump());
   }
+}
+
+void Recorder::cycle(const CycleRecord& c) {
+  cycle(c.frame, c.target, c.result, c.sent, c.params, c.teleop_wanted);
 }
 
 Status Recorder::close(const RunReport* report) {
@@ -333,6 +339,7 @@ Result<Recording> readRecording(const std::filesystem::path& file) {
           c.triangle.visible = vec(tr.at("visible"));
         }
         c.params_index = j.at("params_index").get<int>();
+        if (j.contains("teleop_wanted")) c.teleop_wanted = twistFrom(j.at("teleop_wanted"));
         if (c.params_index < 0 || c.params_index >= static_cast<int>(rec.params.size())) {
           return Error{file.string() + ": a cycle names parameter set " + std::to_string(c.params_index) +
                        ", the recording has " + std::to_string(rec.params.size())};

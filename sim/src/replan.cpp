@@ -20,6 +20,9 @@ ReplanResult replan(const Recording& rec, const std::optional<core::Params>& par
     }
     const core::StepResult& r =
         planner.step(c.frame.stamp_s, c.frame.scan, c.frame.pose, c.frame.velocity, c.target);
+    // A person drove this cycle: the planner capped their command, and that became its command
+    // in flight, as then.
+    if (c.teleop_wanted) (void)planner.limit(c.frame.pose, c.frame.velocity, *c.teleop_wanted);
     ReplanCycle k;
     k.stamp = c.frame.stamp_s;
     k.recorded = c.planner_command;

@@ -281,6 +281,7 @@ bool DriveSession::cycle() {
   const core::StepResult& res =
       planner_.step(frame_.stamp_s, frame_.scan, frame_.pose, frame_.velocity, aim);
   core::Command command = res.command;
+  std::optional<core::Command> teleop_wanted;
   if (mode_ != DriveMode::kAutonomous) {
     core::Command wanted;  // no deadman, no motion
     if (teleop_.deadman && mode_ == DriveMode::kDirect) {
@@ -289,6 +290,7 @@ bool DriveSession::cycle() {
       wanted = {std::min(res.command.v, stick * p.max_v_mps), 0.0, res.command.omega};
     }
     command = planner_.limit(frame_.pose, frame_.velocity, wanted);
+    teleop_wanted = wanted;
   }
   if (emergency_ || too_slow_to_react) command = {};  // the planner runs on, the robot stands
   cycle_us_.push_back(
@@ -314,7 +316,9 @@ bool DriveSession::cycle() {
   }
   last_outcome_ = res.outcome;
   if (hooks_.on_cycle) hooks_.on_cycle(frame_, res);
-  if (hooks_.on_command) hooks_.on_command(frame_, aim, res, command, planner_.params());
+  if (hooks_.on_command) {
+    hooks_.on_command({frame_, aim, res, command, planner_.params(), teleop_wanted});
+  }
   if (ended_) backend_->stop();
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return true;

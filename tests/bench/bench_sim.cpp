@@ -112,9 +112,7 @@ void driveFieldRecorded(benchmark::State& state, const std::string& name) {
       return;
     }
     sim::RunHooks hooks;
-    hooks.on_command = [r = rec.value().get()](const sim::SensorFrame& fr, const core::Target& t,
-                                               const core::StepResult& res, const core::Command& c,
-                                               const core::Params& p) { r->cycle(fr, t, res, c, p); };
+    hooks.on_command = [r = rec.value().get()](const sim::CycleRecord& c) { r->cycle(c); };
     const sim::RunReport report = sim::runScenario(f.scenario, f.params, hooks);
     (void)rec.value()->close(&report);
     bytes = rec.value()->bytes();

@@ -37,29 +37,39 @@ struct Seen {
   std::vector<core::Command> sent, planned;
 };
 
-/// Drives `scenario` and records it into `file`; `change_at` >= 0 sets l_sec = 0.08 then.
-Seen recordDrive(const fs::path& scenario_file, const fs::path& file, int change_at = -1) {
+/// Drives `scenario` and records it into `file`; `change_at` >= 0 sets l_sec = 0.08 then;
+/// `person` drives it with a stick (direct mode, then assisted from `change_at`) for 8 s.
+Seen recordDrive(const fs::path& scenario_file, const fs::path& file, int change_at = -1,
+                 bool person = false) {
   auto s = loadScenario(scenario_file);
   EXPECT_TRUE(s.ok());
+  if (person) s->duration_s = 8.0;
   auto rec = Recorder::create(file, s->name, "text of the scenario", "simulator");
   EXPECT_TRUE(rec.ok());
   Seen seen;
   RunHooks hooks;
-  hooks.on_command = [&](const SensorFrame& f, const core::Target& t, const core::StepResult& r,
-                         const core::Command& c, const core::Params& p) {
-    seen.frames.push_back(f);
-    seen.targets.push_back(t);
-    seen.sent.push_back(c);
-    seen.planned.push_back(r.command);
-    rec.value()->cycle(f, t, r, c, p);
+  hooks.on_command = [&](const CycleRecord& c) {
+    seen.frames.push_back(c.frame);
+    seen.targets.push_back(c.target);
+    seen.sent.push_back(c.sent);
+    seen.planned.push_back(c.result.command);
+    rec.value()->cycle(c);
   };
   DriveSession drive(s.value(), s->params, hooks);
+  if (person) {
+    drive.setMode(DriveMode::kDirect);
+    drive.setTeleop({0.9, 0.35, true});
+  }
   int n = 0;
   while (drive.cycle()) {
     if (++n == change_at) {
       core::Params p = s->params;
       p.l_sec_m = 0.08;
       EXPECT_TRUE(drive.setParams(p).ok());
+      if (person) {
+        drive.setMode(DriveMode::kAssisted);
+        drive.setTeleop({1.0, -0.5, true});
+      }
     }
   }
   const RunReport report = drive.report();
@@ -148,6 +158,23 @@ TEST(Recording, ReplanningWithTheRecordedParametersGivesTheRecordedCommandsAgain
   double largest = 0.0;
   for (const ReplanCycle& k : other.cycles) largest = std::max(largest, change(k));
   EXPECT_EQ(change(other.cycles[static_cast<size_t>(other.summary.changed_most[0])]), largest);
+}
+
+TEST(Recording, ADriveAPersonSteeredReplansToTheSameCommandsToo) {
+  const fs::path file = scratch("person.mcap");
+  const Seen seen = recordDrive(kScenarios / "long_hallway.yaml", file, 40, true);
+  auto rec = readRecording(file);
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  ASSERT_EQ(rec->cycles.size(), seen.frames.size());
+  int steered = 0;
+  for (const RecordedCycle& c : rec->cycles) steered += c.teleop_wanted.has_value();
+  EXPECT_EQ(steered, static_cast<int>(rec->cycles.size()));  // the person drove every cycle
+  // The planner capped the person's commands, which shaped its later ones: replayed the same.
+  const ReplanResult same = replan(rec.value(), std::nullopt);
+  EXPECT_EQ(same.summary.identical, same.summary.cycles);
+  for (size_t i = 0; i < seen.sent.size(); ++i) {
+    EXPECT_TRUE(sameBits(rec->cycles[i].command.v, seen.sent[i].v)) << i;
+  }
 }
 
 TEST(Recording, CutShortOrDamagedItGivesItsWholeCyclesAndNeverCrashes) {

@@ -19,6 +19,7 @@
 namespace colav::sim {
 
 struct RunReport;
+struct CycleRecord;
 
 /// One cycle as recorded: the planner's inputs, what it decided, and the command sent (which a
 /// person's stick or an emergency stop may have changed).
@@ -34,6 +35,7 @@ struct RecordedCycle {
   bool has_triangle = false;
   core::CollisionTriangle triangle;
   int params_index = 0;  ///< into Recording::params: the set in force this cycle
+  std::optional<core::Command> teleop_wanted;  ///< a person's command, capped by Planner::limit
 };
 
 struct Recording {
@@ -54,7 +56,9 @@ class Recorder {
       const std::string& scenario_text, const std::string& backend);
   /// One cycle, with the parameters the planner ran it with (recorded when they change).
   void cycle(const SensorFrame& frame, const core::Target& target, const core::StepResult& result,
-             const core::Command& sent, const core::Params& params);
+             const core::Command& sent, const core::Params& params,
+             const std::optional<core::Command>& teleop_wanted = std::nullopt);
+  void cycle(const CycleRecord& c);
   /// The report at the end, the summary and footer.
   Status close(const RunReport* report);
   [[nodiscard]] std::uint64_t bytes() const { return writer_->bytesWritten(); }

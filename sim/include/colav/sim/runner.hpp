@@ -58,15 +58,22 @@ struct RunReport {
   [[nodiscard]] std::optional<double> barnScore(double k) const;
 };
 
+/// One cycle, with all a recording needs.
+struct CycleRecord {
+  const SensorFrame& frame;
+  const core::Target& target;       ///< what the planner aimed at
+  const core::StepResult& result;   ///< what it decided
+  const core::Command& sent;        ///< the command sent to the robot
+  const core::Params& params;       ///< what the planner ran with
+  std::optional<core::Command> teleop_wanted;  ///< a person's command, capped by Planner::limit
+};
+
 /// Callbacks into a drive, for traces, views and recordings.
 struct RunHooks {
   std::function<void(const SimState&)> on_step;  ///< after every simulation step (and t = 0)
   std::function<void(const SensorFrame&, const core::StepResult&)> on_cycle;
-  /// After every cycle, all a recording needs: the frame, the target the planner aimed at, its
-  /// result, the command sent, and the parameters it ran with.
-  std::function<void(const SensorFrame&, const core::Target&, const core::StepResult&,
-                     const core::Command&, const core::Params&)>
-      on_command;
+  /// After every cycle, all a recording needs.
+  std::function<void(const CycleRecord&)> on_command;
 };
 
 /// Who drives. In every mode the planner's braking and footprint checks cap the command.
