@@ -17,4 +17,17 @@ LaserScan LaserScan::uniform(int beams, double fov_rad, double max_range_m) {
   return scan;
 }
 
+std::vector<Vec2> LaserScan::hitPoints(const Pose2& robot) const {
+  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+  const Vec2 origin{robot.x + c * mount.x - s * mount.y, robot.y + s * mount.x + c * mount.y};
+  std::vector<Vec2> hits;
+  hits.reserve(ranges.size());
+  for (size_t i = 0; i < ranges.size() && i < angles.size(); ++i) {
+    if (!std::isfinite(ranges[i])) continue;
+    const double a = robot.theta + mount.theta + angles[i];
+    hits.push_back(origin + ranges[i] * Vec2(std::cos(a), std::sin(a)));
+  }
+  return hits;
+}
+
 }  // namespace colav::core

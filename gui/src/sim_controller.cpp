@@ -368,16 +368,7 @@ void SimController::publish() {
     s->message = r->message;
     s->diagnostics = r->diagnostics;
     const sim::SensorFrame& f = session_->lastFrame();
-    const double c = std::cos(f.pose.theta), sn = std::sin(f.pose.theta);
-    const core::Vec2 origin{f.pose.x + c * f.scan.mount.x - sn * f.scan.mount.y,
-                            f.pose.y + sn * f.scan.mount.x + c * f.scan.mount.y};
-    s->hits.reserve(f.scan.ranges.size());
-    for (size_t i = 0; i < f.scan.ranges.size(); ++i) {
-      const double r_m = f.scan.ranges[i];
-      if (!std::isfinite(r_m)) continue;
-      const double a = f.pose.theta + f.scan.mount.theta + f.scan.angles[i];
-      s->hits.push_back(origin + r_m * core::Vec2(std::cos(a), std::sin(a)));
-    }
+    s->hits = f.scan.hitPoints(f.pose);
   }
   emit snapshotReady(std::move(s));
 }

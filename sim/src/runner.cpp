@@ -202,22 +202,15 @@ bool DriveSession::judge(const SimState& s) {
 }
 
 void DriveSession::judgeFrame() {
+  // A simulator stepped through has judged the drive already and knows the true clearance.
+  if (judged_each_step_) return;
   const core::Footprint fp{0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
-  const core::LaserScan& scan = frame_.scan;
-  const core::Pose2& p = frame_.pose;
-  const double c = std::cos(p.theta), sn = std::sin(p.theta);
-  const core::Vec2 origin{p.x + c * scan.mount.x - sn * scan.mount.y,
-                          p.y + sn * scan.mount.x + c * scan.mount.y};
   double sensed = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < scan.ranges.size() && i < scan.angles.size(); ++i) {
-    const double r = scan.ranges[i];
-    if (!std::isfinite(r)) continue;
-    const double a = p.theta + scan.mount.theta + scan.angles[i];
-    sensed = std::min(sensed, fp.distanceTo(p, origin + r * core::Vec2(std::cos(a), std::sin(a))));
+  for (const core::Vec2& hit : frame_.scan.hitPoints(frame_.pose)) {
+    sensed = std::min(sensed, fp.distanceTo(frame_.pose, hit));
   }
   sensed_clearance_ = sensed;
   sensed_min_clearance_ = std::min(sensed_min_clearance_, sensed);
-  if (judged_each_step_) return;
   // No ground truth to step through: judge the drive from the frame (odometry and time), and a
   // backend that simulates but cannot be stepped through by its state now.
   SimState s;

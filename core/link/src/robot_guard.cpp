@@ -10,6 +10,18 @@ double toward(double from, double to, double step) {
   return from + std::clamp(to - from, -step, step);
 }
 
+/// Scales v and omega down together (the turn kept in ratio) so that the faster wheel of a
+/// differential drive of `track_width` stays within `max_v`; no track width, no limit.
+void holdWheelLimit(Twist& t, double track_width, double max_v) {
+  if (track_width <= 0.0) return;
+  const double wheel = std::abs(t.v) + std::abs(t.omega) * 0.5 * track_width;
+  if (wheel > max_v && wheel > 0.0) {
+    const double k = max_v / wheel;
+    t.v *= k;
+    t.omega *= k;
+  }
+}
+
 }  // namespace
 
 RobotGuard::RobotGuard(const GuardConfig& config) : config_(config) {}
@@ -20,15 +32,7 @@ Twist RobotGuard::clampToLimits(const Twist& t) const {
           std::isfinite(t.vy) ? std::clamp(t.vy, -l.max_vy_mps, l.max_vy_mps) : 0.0,
           std::isfinite(t.omega) ? std::clamp(t.omega, -l.max_omega_radps, l.max_omega_radps)
                                  : 0.0};
-  if (config_.track_width_m > 0.0) {
-    // Scale both down so the faster wheel stays within the limit (the turn is kept in ratio).
-    const double wheel = std::abs(c.v) + std::abs(c.omega) * 0.5 * config_.track_width_m;
-    if (wheel > l.max_v_mps && wheel > 0.0) {
-      const double k = l.max_v_mps / wheel;
-      c.v *= k;
-      c.omega *= k;
-    }
-  }
+  holdWheelLimit(c, config_.track_width_m, l.max_v_mps);
   return c;
 }
 
@@ -80,15 +84,8 @@ Twist RobotGuard::update(double now_s, double dt_s) {
   applied_.v = toward(applied_.v, wanted_.v, l.max_acc_mps2 * dt);
   applied_.vy = toward(applied_.vy, wanted_.vy, l.max_acc_mps2 * dt);
   applied_.omega = toward(applied_.omega, wanted_.omega, l.max_acc_rot_radps2 * dt);
-  if (config_.track_width_m > 0.0) {
-    // The ramps move v and omega at their own rates: the wheels' limit holds on the way too.
-    const double wheel = std::abs(applied_.v) + std::abs(applied_.omega) * 0.5 * config_.track_width_m;
-    if (wheel > l.max_v_mps) {
-      const double k = l.max_v_mps / wheel;
-      applied_.v *= k;
-      applied_.omega *= k;
-    }
-  }
+  // The ramps move v and omega at their own rates: the wheels' limit holds on the way too.
+  holdWheelLimit(applied_, config_.track_width_m, l.max_v_mps);
   return applied_;
 }
 

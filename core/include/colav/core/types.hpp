@@ -44,6 +44,9 @@ struct LaserScan {
 
   /// A scan of `beams` beams spread evenly over `fov_rad`, centred on the heading.
   static LaserScan uniform(int beams, double fov_rad, double max_range_m);
+  /// The beams with a finite range as points in the frame of `robot` (the robot's pose there):
+  /// the mount applied, then each beam's angle and range.
+  [[nodiscard]] std::vector<Vec2> hitPoints(const Pose2& robot) const;
 };
 
 /// Where the robot should go. `has_heading` asks for a final turn to `pose.theta`.

@@ -140,7 +140,8 @@ class DriveSession {
   [[nodiscard]] double now() const;
   /// The robot's pose now: the true one where known, else the last frame's odometry.
   [[nodiscard]] core::Pose2 pose() const;
-  /// The last frame's footprint to its nearest laser hit (+inf: no hit).
+  /// The last frame's footprint to its nearest laser hit (+inf: no hit; not measured for a
+  /// simulator judged step by step, which knows the true clearance).
   [[nodiscard]] double sensedClearance() const { return sensed_clearance_; }
   [[nodiscard]] const core::Planner& planner() const { return planner_; }
   /// The last cycle's frame and result (valid once a cycle ran).
