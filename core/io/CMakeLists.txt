@@ -1,4 +1,5 @@
-# colav_io: readers of files (parameter files in YAML, CARMEN logs, MovingAI maps).
+# colav_io: readers of files (parameter files in YAML, CARMEN logs, MovingAI maps) and the
+# parameter reference (Markdown, from the parameter table).
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
 add_library(colav_io
@@ -6,6 +7,7 @@ add_library(colav_io
   src/carmen_log.cpp
   src/movingai.cpp
   src/mcap.cpp
+  src/param_reference.cpp
 )
 add_library(colav::io ALIAS colav_io)
 target_include_directories(colav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

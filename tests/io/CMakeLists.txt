@@ -1,4 +1,5 @@
-# colav_io_tests: the file readers (parameters, CARMEN logs, MovingAI maps) and colav-sim pathfind.
+# colav_io_tests: the file readers (parameters, CARMEN logs, MovingAI maps), the parameter
+# reference and colav-sim pathfind.
 find_package(ZLIB REQUIRED)
 
 add_executable(colav_io_tests
@@ -6,6 +7,7 @@ add_executable(colav_io_tests
   carmen_log_test.cpp
   movingai_test.cpp
   colav_sim_test.cpp
+  param_reference_test.cpp
 )
 target_link_libraries(colav_io_tests PRIVATE colav_io colav_core colav_test_fixtures ZLIB::ZLIB
                       GTest::gtest_main colav_warnings)
