@@ -35,9 +35,11 @@ target_link_libraries(colav_sim
   PRIVATE colav_io yaml-cpp nlohmann_json::nlohmann_json PNG::PNG
           ${BULLET_COLLISION_LIBRARY} ${BULLET_MATH_LIBRARY} colav_warnings)
 
-# colav-sim: one program, one source file per subcommand (apps/<name>_command.{hpp,cpp}).
-add_executable(colav-sim
-  apps/colav_sim_main.cpp
+# colav-sim: one program, one source file per subcommand (apps/<name>_command.{hpp,cpp}). The
+# command lines of colav-sim and colav-robot are a library of their own, so the test of their
+# --help (tests/sim/help_test.cpp) walks the very options the programs parse.
+add_library(colav_sim_apps STATIC
+  apps/colav_sim_cli.cpp
   apps/pathfind_command.cpp
   apps/demo_command.cpp
   apps/params_options.cpp
@@ -46,10 +48,24 @@ add_executable(colav-sim
   apps/batch_command.cpp
   apps/replan_command.cpp
   apps/export_command.cpp
+  apps/robot_cli.cpp
 )
-target_link_libraries(colav-sim PRIVATE colav_sim colav_core colav_io CLI11::CLI11
-                      nlohmann_json::nlohmann_json Threads::Threads colav_warnings)
+target_include_directories(colav_sim_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_link_libraries(colav_sim_apps PUBLIC colav_sim colav_core colav_io CLI11::CLI11
+                      PRIVATE nlohmann_json::nlohmann_json Threads::Threads colav_warnings)
+add_executable(colav-sim apps/colav_sim_main.cpp)
+target_link_libraries(colav-sim PRIVATE colav_sim_apps colav_warnings)
 
 # colav-robot: a simulated robot on the UDP link (and the example of a robot side).
 add_executable(colav-robot apps/colav_robot_main.cpp)
-target_link_libraries(colav-robot PRIVATE colav_sim colav_link CLI11::CLI11 colav_warnings)
+target_link_libraries(colav-robot PRIVATE colav_sim_apps colav_sim colav_link CLI11::CLI11
+                      colav_warnings)
+
+# The parameter reference of the user's guide, from the parameter table: regenerate it with
+# `cmake --build build --target param-reference` whenever the table changes (a test fails
+# while the checked-in file is stale).
+add_custom_target(param-reference
+  COMMAND colav-sim params --reference --output ${PROJECT_SOURCE_DIR}/resources/guide/parameters.md
+  DEPENDS colav-sim
+  COMMENT "Writing resources/guide/parameters.md (colav-sim params --reference)"
+  VERBATIM)

@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
                  "simulator");
   cli.add_option("--key", robot.key_file, "The link's pre-shared key file")
       ->check(CLI::ExistingFile);
-  cli.add_option("--robot-id", robot.robot_id, "The robot's id on the link");
+  cli.add_option("--robot-id", robot.robot_id, "The robot's id on the link")->capture_default_str();
+  const std::string doorway = colav::sim::resourceFile("scenarios/doorway.yaml").string();
   cli.footer(
       "Without a display: QT_QPA_PLATFORM=offscreen colav-studio --scenario F.yaml --run-for 10 "
       "--screenshot out.png --report r.json --quit\n"
@@ -76,8 +77,17 @@ int main(int argc, char** argv) {
       "direct | press KEY | release KEY | run SECONDS | view X Y SCALE | screenshot FILE.png | "
       "export FILE.png|svg | report FILE.json | connect udp://HOST:PORT [KEY_FILE] [ID] | "
       "disconnect | estop on|off\n"
-      "The space bar is the emergency stop, anywhere in the window.\n"
-      "Exit status: 0 done, 2 bad input (scenario, parameters, script line).");
+      "The space bar is the emergency stop, anywhere in the window. Qt's own options (-platform "
+      "offscreen, ...) are taken too.\n"
+      "Exit status: 0 done (the window closed, or the work finished with --quit), 2 bad input "
+      "(the command line, the scenario, the parameters, a script line, a robot it cannot reach, "
+      "a screenshot or report it cannot write).\n"
+      "Examples:\n"
+      "  colav-studio\n"
+      "  colav-studio --scenario " + doorway + " --set l_sec=0.1\n"
+      "  QT_QPA_PLATFORM=offscreen colav-studio --scenario " + doorway +
+      " --run-for 10 --screenshot doorway.png --report r.json --quit\n"
+      "  colav-studio --robot udp://127.0.0.1:5600 --key robot.key");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,7 @@
 #include "colav/core/params.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
+#include "help_examples.hpp"
 #include "scenario_setup.hpp"
 
 namespace colav::sim {
@@ -144,7 +145,7 @@ CLI::App* addBatchCommand(CLI::App& app, BatchOptions& o) {
       "Exit status: 0 when every run met its scenario's expectation, 1 when one did not, 2 for "
       "bad input (nothing is run then).\n"
       "Examples:\n"
-      "  colav-sim batch resources/scenarios/*.yaml --report runs.jsonl\n"
+      "  colav-sim batch " + exampleScenarioFolder() + "/*.yaml --report runs.jsonl\n"
       "  colav-sim batch ../shared/benchmarks/barn/*.yaml --set l_sec=0.03,0.05 --jobs 2\n"
       "  colav-sim batch barn/*.yaml --shard $SLURM_ARRAY_TASK_ID/8 --report part.jsonl");
   return cmd;

@@ -6,6 +6,7 @@
 
 #include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
+#include "help_examples.hpp"
 #include "scenario_setup.hpp"
 
 namespace colav::sim {
@@ -22,7 +23,9 @@ CLI::App* addDemoCommand(CLI::App& app, DemoOptions& o) {
   cmd->add_flag("--verbose", o.verbose, "Print every cycle, with what the searches did");
   cmd->footer(
       "Exit status: 0 goal reached without a collision, 1 not reached or collided, 2 bad input.\n"
-      "Example: colav-sim demo --set l_sec=0.1 --set k_v=1.0");
+      "Examples:\n"
+      "  colav-sim demo --set l_sec=0.1 --set k_v=1.0\n"
+      "  colav-sim demo --scenario " + exampleResource("scenarios/doorway.yaml") + " --verbose");
   return cmd;
 }
 

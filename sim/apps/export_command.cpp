@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "colav/sim/recording.hpp"
+#include "help_examples.hpp"
 
 namespace colav::sim {
 
@@ -20,7 +21,12 @@ CLI::App* addExportCommand(CLI::App& app, ExportOptions& o) {
   cmd->add_option("--csv", o.csv, "The CSV file; - for stdout")->required();
   cmd->footer(
       "Columns: t, x, y, theta, v, vy, omega (the robot's), the command sent and the planner's "
-      "(v, vy, omega each), outcome, stage times (us), beams, invalid beams, parameter set.");
+      "(v, vy, omega each), outcome, stage times (us), beams, invalid beams, parameter set.\n"
+      "Exit status: 0 written (a recording cut short exports its whole cycles, with a warning), "
+      "2 a file that does not read or a CSV it cannot write.\n"
+      "Examples:\n"
+      "  colav-sim run " + exampleResource("scenarios/doorway.yaml") + " --record d.mcap\n"
+      "  colav-sim export d.mcap --csv d.csv");
   return cmd;
 }
 

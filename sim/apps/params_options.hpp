@@ -27,9 +27,17 @@ void addParamOptions(CLI::App& cmd, ParamOptions& options);
 [[nodiscard]] Result<core::Params> resolveParams(const ParamOptions& options,
                                                  core::Params base = {});
 
-/// Adds the `params` subcommand: prints the full parameter file that the options give.
-CLI::App* addParamsCommand(CLI::App& app, ParamOptions& options);
+/// What `colav-sim params` was asked to do.
+struct ParamsCommandOptions {
+  ParamOptions params;
+  bool reference = false;        ///< the Markdown parameter reference instead of a file
+  std::filesystem::path output;  ///< empty or "-": stdout
+};
+
+/// Adds the `params` subcommand: prints the full parameter file that the options give, or
+/// with --reference the parameter reference (Markdown, resources/guide/parameters.md).
+CLI::App* addParamsCommand(CLI::App& app, ParamsCommandOptions& options);
 /// Runs it: 0, or 2 with the problem on stderr.
-int runParamsCommand(const ParamOptions& options);
+int runParamsCommand(const ParamsCommandOptions& options);
 
 }  // namespace colav::sim

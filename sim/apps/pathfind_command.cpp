@@ -46,6 +46,14 @@ CLI::App* addPathfindCommand(CLI::App& app, PathfindOptions& options) {
          },
          "A* heuristic: octile (admissible, the default) or manhattan")
       ->check(CLI::IsMember({"octile", "manhattan"}));
+  cmd->footer(
+      "The MovingAI benchmark files (https://movingai.com/benchmarks/grids.html): a .map and "
+      "its .scen of problems with their optimal lengths.\n"
+      "Exit status: 0 every path as long as the optimal one, 1 a mismatch (each described on "
+      "stderr), 2 bad input (a file that does not read, a problem for another map or on a "
+      "blocked cell).\n"
+      "Example: colav-sim pathfind --map ../shared/benchmarks/movingai/arena.map --scen "
+      "../shared/benchmarks/movingai/arena.map.scen");
   return cmd;
 }
 

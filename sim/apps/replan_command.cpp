@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "colav/sim/replan.hpp"
+#include "help_examples.hpp"
 
 namespace colav::sim {
 
@@ -29,7 +30,12 @@ CLI::App* addReplanCommand(CLI::App& app, ReplanOptions& o) {
   cmd->add_flag("-q,--quiet", o.quiet, "Print nothing but errors");
   cmd->footer(
       "Without --params, --set or --recorded-params it re-plans with the defaults.\n"
-      "Exit status: 0 every cycle planned, 1 some cycle was bad input, 2 a bad file or option.");
+      "Exit status: 0 every cycle planned, 1 some cycle was bad input, 2 a bad file or option "
+      "(or an output it cannot write).\n"
+      "Examples:\n"
+      "  colav-sim run " + exampleResource("scenarios/doorway.yaml") + " --record d.mcap\n"
+      "  colav-sim replan d.mcap --set l_sec=0.1 --csv replan.csv\n"
+      "  colav-sim replan d.mcap --recorded-params");
   return cmd;
 }
 

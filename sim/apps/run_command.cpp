@@ -14,6 +14,7 @@
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
+#include "help_examples.hpp"
 #include "scenario_setup.hpp"
 
 namespace colav::sim {
@@ -50,8 +51,12 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& o) {
       "--set.\n"
       "Exit status: 0 when the drive met the scenario's expectation (reached without a "
       "collision, or the expected stuck), 1 when not, 2 for bad input.\n"
-      "Example: colav-sim run resources/scenarios/doorway.yaml --set l_sec=0.08 --report r.json "
-      "--trace t.csv");
+      "Examples:\n"
+      "  colav-sim run " + exampleResource("scenarios/doorway.yaml") +
+      " --set l_sec=0.08 --report r.json --trace t.csv\n"
+      "  colav-robot " + exampleResource("scenarios/doorway.yaml") + " --port 5600 &\n"
+      "  colav-sim run " + exampleResource("scenarios/doorway.yaml") +
+      " --robot udp://127.0.0.1:5600");
   return cmd;
 }
 

@@ -6,6 +6,7 @@ find_package(Boost REQUIRED)  # Boost.Graph's A* is header-only
 
 add_executable(colav-bench
   bench_main.cpp
+  bench_data.cpp
   bench_worlds.cpp
   bench_cycle.cpp
   bench_stages.cpp

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.hpp"
 #include "bench_registry.hpp"
 #include "bench_worlds.hpp"
 #include "boost_astar.hpp"
@@ -62,12 +63,12 @@ void fromWorld(const std::string& name, AStarCase& c) {
 }
 
 void fromMovingAi(const std::string& file, AStarCase& c) {
-  const std::filesystem::path dir = COLAV_SHARED_DIR "/benchmarks/movingai";
+  const std::filesystem::path dir = benchmarksDir() / "movingai";
   const std::filesystem::path map_path = dir / file, scen_path = dir / (file + ".scen");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(map_path, ec) ||
       !std::filesystem::is_regular_file(scen_path, ec)) {
-    c.error = "MovingAI data not found: " + map_path.string() + " and its .scen";
+    c.error = missingData(std::filesystem::is_regular_file(map_path, ec) ? scen_path : map_path);
     return;
   }
   auto map = io::readMovingAiMap(map_path);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.hpp"
 #include "bench_registry.hpp"
 #include "bench_stats.hpp"
 #include "bench_worlds.hpp"
@@ -24,7 +25,6 @@ namespace {
 
 using core::Outcome;
 
-const char* const kLogPath = COLAV_SHARED_DIR "/benchmarks/carmen/intel-corrected.log.gz";
 
 struct LogCycle {
   double stamp = 0.0;
@@ -41,13 +41,13 @@ struct LoadedLog {
 const LoadedLog& intelLog() {
   static const LoadedLog log = [] {
     LoadedLog out;
+    const std::filesystem::path log_path = benchmarksDir() / "carmen" / "intel-corrected.log.gz";
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(kLogPath, ec)) {
-      out.error = std::string("CARMEN log not found: ") + kLogPath +
-                  " (the shared benchmark data; configure with -DCOLAV_SHARED_DIR=<folder>)";
+    if (!std::filesystem::is_regular_file(log_path, ec)) {
+      out.error = missingData(log_path);
       return out;
     }
-    auto read = io::readCarmenLog(kLogPath);
+    auto read = io::readCarmenLog(log_path);
     if (!read) {
       out.error = "cannot read the CARMEN log: " + read.error().message;
       return out;
@@ -61,7 +61,7 @@ const LoadedLog& intelLog() {
                        laser.pose.y + 3.0 * std::sin(laser.pose.theta), laser.pose.theta};
       out.cycles.push_back(std::move(c));
     }
-    if (out.cycles.empty()) out.error = std::string("no FLASER scans in ") + kLogPath;
+    if (out.cycles.empty()) out.error = "no FLASER scans in " + log_path.string();
     return out;
   }();
   return log;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bench_registry.hpp"
+#include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
 #include "map_view.hpp"
@@ -33,8 +34,8 @@ QApplication& application() {
 
 void renderFrame(benchmark::State& state, const std::string& scenario_name, double run_s) {
   application();
-  auto scenario = sim::loadScenario(std::filesystem::path(COLAV_SOURCE_DIR) / "resources" /
-                                    "scenarios" / (scenario_name + ".yaml"));
+  auto scenario = sim::loadScenario(
+      sim::resourceFile(std::filesystem::path("scenarios") / (scenario_name + ".yaml")));
   if (!scenario) {
     state.SkipWithError(scenario.error().message.c_str());
     return;

@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.hpp"
 #include "bench_registry.hpp"
 #include "colav/io/params_file.hpp"
 #include "colav/sim/laser.hpp"
 #include "colav/sim/recording.hpp"
+#include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
 #include "colav/sim/world.hpp"
@@ -22,8 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kBarn = fs::path(COLAV_SHARED_DIR) / "benchmarks" / "barn";
-const fs::path kBarnParams = fs::path(COLAV_SOURCE_DIR) / "resources" / "params" / "barn.yaml";
 
 /// The field and its tuned parameters, or an error message.
 struct Field {
@@ -34,13 +34,20 @@ struct Field {
 
 Field loadField(const std::string& name) {
   Field f;
-  auto s = sim::loadScenario(kBarn / (name + ".yaml"));
+  const fs::path file = benchmarksDir() / "barn" / (name + ".yaml");
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    f.error = missingData(file);
+    return f;
+  }
+  auto s = sim::loadScenario(file);
   if (!s) {
-    f.error = s.error().message + " (the shared benchmark data; configure with -DCOLAV_SHARED_DIR)";
+    f.error = s.error().message;
     return f;
   }
   f.scenario = std::move(s.value());
-  auto p = io::loadParams(kBarnParams, f.scenario.params);
+  // The tuned BARN parameters ship with colav (share/colav/params/ when installed).
+  auto p = io::loadParams(sim::resourceFile(fs::path("params") / "barn.yaml"), f.scenario.params);
   if (!p) {
     f.error = p.error().message;
     return f;

@@ -16,3 +16,22 @@ target_compile_definitions(colav_sim_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:
                            COLAV_ROBOT_EXE="$<TARGET_FILE:colav-robot>")
 add_dependencies(colav_sim_tests colav-sim colav-robot)
 gtest_discover_tests(colav_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 600)
+
+# colav_help_tests: every program's --help (colav-sim and its subcommands, colav-robot, and when
+# built colav-studio and colav-bench), their usage errors, colav-bench's data lookup, and that
+# resources/guide/parameters.md is what `colav-sim params --reference` prints now.
+add_executable(colav_help_tests help_test.cpp)
+target_link_libraries(colav_help_tests PRIVATE colav_sim_apps colav_test_fixtures GTest::gtest_main
+                      colav_warnings)
+target_compile_definitions(colav_help_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>"
+                           COLAV_ROBOT_EXE="$<TARGET_FILE:colav-robot>")
+add_dependencies(colav_help_tests colav-sim colav-robot)
+if(TARGET colav-studio)
+  target_compile_definitions(colav_help_tests PRIVATE COLAV_STUDIO_EXE="$<TARGET_FILE:colav-studio>")
+  add_dependencies(colav_help_tests colav-studio)
+endif()
+if(COLAV_BUILD_BENCHMARKS)  # tests/bench comes after this folder: the target is not there yet
+  target_compile_definitions(colav_help_tests PRIVATE COLAV_BENCH_EXE="$<TARGET_FILE:colav-bench>")
+  add_dependencies(colav_help_tests colav-bench)
+endif()
+gtest_discover_tests(colav_help_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)
