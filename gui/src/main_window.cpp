@@ -347,6 +347,7 @@ void MainWindow::buildActions() {
     a->setCheckable(true);
     a->setChecked(map_->layerVisible(info.layer));
     connect(a, &QAction::toggled, map_, [this, l = info.layer](bool on) { map_->setLayerVisible(l, on); });
+    layer_actions_[info.layer] = a;
   }
 }
 
@@ -402,6 +403,11 @@ Status MainWindow::open(const OpenRequest& request) {
 
 void MainWindow::runFor(double seconds) {
   onControllerAndWait([c = controller_, seconds] { c->runFor(seconds); });
+  sync();
+}
+
+void MainWindow::resetDrive() {
+  onControllerAndWait([c = controller_] { c->reset(); });
   sync();
 }
 
@@ -628,10 +634,17 @@ Status MainWindow::saveParamsFile(const std::filesystem::path& yaml) const {
   return {};
 }
 
-Status MainWindow::exportMap(const std::filesystem::path& file) {
+void MainWindow::setLayerVisible(Layer layer, bool visible) {
+  if (auto it = layer_actions_.find(layer); it != layer_actions_.end()) {
+    it->second->setChecked(visible);  // its toggled() tells the map
+  }
+  map_->setLayerVisible(layer, visible);
+}
+
+Status MainWindow::exportMap(const std::filesystem::path& file, std::optional<QSize> wanted) {
   sync();
   const QString name = QString::fromStdString(file.string());
-  const QSize size = map_->size();
+  const QSize size = wanted ? *wanted : map_->size();
   const std::string ext = file.extension().string();
   if (ext == ".svg") {
     QSvgGenerator svg;

@@ -4,6 +4,8 @@
 #include <QThread>
 
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -49,6 +51,8 @@ class MainWindow : public QMainWindow {
   Status open(const OpenRequest& request);
   /// Runs `seconds` of simulated time now and shows the result (scripts, tests).
   void runFor(double seconds);
+  /// Starts the drive again from t = 0 with the parameters in force (the tool bar's Reset).
+  void resetDrive();
   /// Sets the goal as a click would.
   void setGoal(double x, double y, std::optional<double> yaw);
   /// Sets a parameter as the panel would.
@@ -59,8 +63,11 @@ class MainWindow : public QMainWindow {
   Status loadParamsFile(const std::filesystem::path& yaml);
   /// Saves the parameters in force as a full parameter file.
   Status saveParamsFile(const std::filesystem::path& yaml) const;
-  /// Exports the map view alone, as PNG or SVG by the file's extension.
-  Status exportMap(const std::filesystem::path& file);
+  /// Exports the map view alone, as PNG or SVG by the file's extension; with `size`, that many
+  /// pixels about the view's centre at the view's scale (a crop, or more than the window shows).
+  Status exportMap(const std::filesystem::path& file, std::optional<QSize> size = std::nullopt);
+  /// Shows or hides a layer of the map, as its entry in the View menu does (which follows).
+  void setLayerVisible(Layer layer, bool visible);
   /// Writes the run report (SCENARIO.md's JSON) of the drive so far.
   Status writeReport(const std::filesystem::path& json) const;
   /// Drives from now on the robot `factory` makes (empty: the scenario's simulator), from the
@@ -142,6 +149,7 @@ class MainWindow : public QMainWindow {
   SnapshotPtr latest_;
   QComboBox* mode_ = nullptr;
   QMenu* recent_ = nullptr;
+  std::map<Layer, QAction*> layer_actions_;  ///< the View menu's toggles
   bool remember_ = true;
   std::set<int> held_keys_;
   sim::TeleopInput teleop_;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -52,6 +53,9 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
       double s = 0;
       if (w.size() != 2 || !number(w[1], s) || s < 0 || s > 3600) return wrong("run SECONDS (0 to 3600)");
       window.runFor(s);
+    } else if (cmd == "reset") {
+      if (w.size() != 1) return wrong("reset");
+      window.resetDrive();
     } else if (cmd == "mode") {
       static const std::map<std::string, sim::DriveMode> kModes = {
           {"autonomous", sim::DriveMode::kAutonomous},
@@ -81,8 +85,31 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
       if (w.size() != 2) return wrong("screenshot FILE.png");
       if (Status st = window.screenshot(w[1]); !st) return Error{where + st.error().message};
     } else if (cmd == "export") {
-      if (w.size() != 2) return wrong("export FILE.png|FILE.svg");
-      if (Status st = window.exportMap(w[1]); !st) return Error{where + st.error().message};
+      double width = 0, height = 0;
+      const auto pixels = [](double v) { return v >= 16 && v <= 4000 && v == std::floor(v); };
+      if ((w.size() != 2 && w.size() != 4) ||
+          (w.size() == 4 && (!number(w[2], width) || !number(w[3], height) || !pixels(width) ||
+                             !pixels(height)))) {
+        return wrong("export FILE.png|FILE.svg [WIDTH HEIGHT] (16 to 4000 pixels)");
+      }
+      std::optional<QSize> size;
+      if (w.size() == 4) size = QSize(static_cast<int>(width), static_cast<int>(height));
+      if (Status st = window.exportMap(w[1], size); !st) return Error{where + st.error().message};
+    } else if (cmd == "layer") {
+      // The View menu's layers, by a short name each.
+      static const std::map<std::string, Layer> kLayers = {
+          {"world", Layer::kWorld},       {"grid", Layer::kGrid},
+          {"ellipses", Layer::kEllipses}, {"laser", Layer::kLaser},
+          {"raw_path", Layer::kRawPath},  {"smooth_path", Layer::kSmoothPath},
+          {"triangle", Layer::kTriangle}, {"target", Layer::kTarget},
+          {"robot", Layer::kRobot},       {"trail", Layer::kTrail},
+          {"goal", Layer::kGoal},         {"legend", Layer::kLegend},
+          {"recorded", Layer::kRecorded}};
+      if (w.size() != 3 || kLayers.count(w[1]) == 0 || (w[2] != "on" && w[2] != "off")) {
+        return wrong("layer world|grid|ellipses|laser|raw_path|smooth_path|triangle|target|robot|"
+                     "trail|goal|legend|recorded on|off");
+      }
+      window.setLayerVisible(kLayers.at(w[1]), w[2] == "on");
     } else if (cmd == "connect") {
       if (w.size() < 2 || w.size() > 4) return wrong("connect udp://HOST:PORT [KEY_FILE] [ROBOT_ID]");
       auto url = sim::parseUdpUrl(w[1]);
@@ -117,8 +144,8 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
       if (Status st = window.writeReport(w[1]); !st) return Error{where + st.error().message};
     } else {
       return Error{where + "unknown command '" + cmd +
-                   "' (expected set, goal, mode, press, release, run, view, screenshot, export, report, "
-                   "connect, disconnect, estop, replay or seek)"};
+                   "' (expected set, goal, run, reset, mode, press, release, view, layer, screenshot, export, "
+                   "report, connect, disconnect, estop, replay or seek)"};
     }
   }
   return {};

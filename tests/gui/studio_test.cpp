@@ -2,7 +2,9 @@
 #include <SDL.h>
 
 #include <QApplication>
+#include <QAction>
 #include <QFile>
+#include <QImage>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSettings>
@@ -167,6 +169,45 @@ class StudioTest : public QObject {
     std::string head(400, '\0');
     std::ifstream(svg).read(head.data(), static_cast<std::streamsize>(head.size()));
     QVERIFY(head.find("<svg") != std::string::npos);
+  }
+
+  void scriptsResetTheDriveToggleLayersAndExportACrop() {
+    MainWindow w(nullptr, false);  // independent of other tests' sessions
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    const fs::path first = scratch("crop_first.png"), again = scratch("crop_again.png"),
+                   script = scratch("crop.txt");
+    for (const auto& f : {first, again}) fs::remove(f);
+    // The same 1.2 s twice, the second time after a reset, must give the same picture.
+    std::ofstream(script) << "layer ellipses off\nlayer legend off\nview 3 0 80\nrun 1.2\n"
+                          << "export " << first.string() << " 300 200\nrun 1\nreset\nrun 1.2\n"
+                          << "export " << again.string() << " 300 200\n";
+    const colav::Status st = colav::gui::runScript(w, script);
+    QVERIFY2(st.ok(), st.ok() ? "" : st.error().message.c_str());
+    QVERIFY(!w.mapView()->layerVisible(colav::gui::Layer::kEllipses));
+    QVERIFY(!w.mapView()->layerVisible(colav::gui::Layer::kLegend));
+    QVERIFY(w.mapView()->layerVisible(colav::gui::Layer::kGrid));
+    QVERIFY(std::abs(w.latest()->t_s - 1.2) < 1e-6);
+    const QImage a(QString::fromStdString(first.string()));
+    const QImage b(QString::fromStdString(again.string()));
+    QCOMPARE(a.size(), QSize(300, 200));  // the crop's size, not the map view's
+    QVERIFY(a == b);
+    // The View menu follows a script's layer command.
+    bool menu_follows = false;
+    for (QAction* action : w.findChildren<QAction*>()) {
+      if (action->isCheckable() && action->text() == "ellipse outlines") {
+        menu_follows = !action->isChecked();
+      }
+    }
+    QVERIFY(menu_follows);
+    for (const char* bad : {"layer ellipses maybe\n", "layer nonsense on\n", "reset now\n",
+                            "export x.png 300\n", "export x.png 3 200\n"}) {
+      std::ofstream(script) << bad;
+      const colav::Status wrong = colav::gui::runScript(w, script);
+      QVERIFY2(!wrong.ok(), bad);
+      QVERIFY2(wrong.error().message.find("crop.txt:1:") != std::string::npos, bad);
+    }
   }
 
   void aBadScriptLineStopsTheScriptWithItsNumber() {

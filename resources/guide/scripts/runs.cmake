@@ -1,0 +1,127 @@
+# The guide's numbers: colav-sim batch on the doorway with the parameter values the guide's
+# pictures show, one table row a run, written to resources/guide/runs.md. Only what a run
+# decides goes in (outcome, time, distance, clearance); wall-clock times do not, so the file
+# changes only when the planner's behaviour does.
+#   cmake -DSIM=build/bin/colav-sim -DSOURCE_DIR=. -DWORK=/tmp/x -P resources/guide/scripts/runs.cmake
+# (the guide target runs it).
+cmake_minimum_required(VERSION 3.22)
+foreach(v SIM SOURCE_DIR WORK)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "runs.cmake: give -D${v}=...")
+  endif()
+endforeach()
+set(scenario "${SOURCE_DIR}/resources/scenarios/doorway.yaml")
+set(out "${SOURCE_DIR}/resources/guide/runs.md")
+file(MAKE_DIRECTORY "${WORK}")
+
+# A decimal number's value in 1/10000ths, as an integer (CMake's arithmetic is integer only).
+function(to_tenthousandths text result)
+  if(text MATCHES "^([0-9]+)(\\.([0-9]*))?$")
+    set(whole "${CMAKE_MATCH_1}")
+    set(frac "${CMAKE_MATCH_3}0000")
+    string(SUBSTRING "${frac}" 0 4 frac)
+    string(REGEX REPLACE "^0+([0-9])" "\\1" frac "${frac}")
+    math(EXPR v "${whole} * 10000 + ${frac}")
+  else()
+    set(v 0)  # an exponent: a number too small to show
+  endif()
+  set(${result} ${v} PARENT_SCOPE)
+endfunction()
+
+# `value` (in 1/10000ths) with `digits` (1 to 4) decimals, rounded.
+function(format_fixed value digits result)
+  set(divs 1000 100 10 1)
+  set(scales 10 100 1000 10000)
+  math(EXPR i "${digits} - 1")
+  list(GET divs ${i} div)
+  list(GET scales ${i} scale)
+  math(EXPR r "(${value} + ${div} / 2) / ${div}")
+  math(EXPR whole "${r} / ${scale}")
+  math(EXPR frac "${r} % ${scale}")
+  string(LENGTH "${frac}" len)
+  while(len LESS digits)
+    set(frac "0${frac}")
+    string(LENGTH "${frac}" len)
+  endwhile()
+  set(${result} "${whole}.${frac}" PARENT_SCOPE)
+endfunction()
+
+set(table "")
+set(last_title "")
+# One batch: `title` heads its rows; the rest are --set arguments.
+function(sweep title)
+  string(MAKE_C_IDENTIFIER "${title}" id)
+  set(report "${WORK}/${id}.jsonl")
+  file(REMOVE "${report}")
+  set(args "")
+  foreach(s IN LISTS ARGN)
+    list(APPEND args --set "${s}")
+  endforeach()
+  # Exit 1 only says a run missed the scenario's expectation: the table shows which.
+  execute_process(COMMAND "${SIM}" batch "${scenario}" ${args} --jobs 1 --report "${report}"
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 AND NOT rc EQUAL 1)
+    message(FATAL_ERROR "colav-sim batch ${args}: exit ${rc}: ${err}")
+  endif()
+  file(STRINGS "${report}" lines)
+  set(rows "")
+  foreach(line IN LISTS lines)
+    string(JSON outcome GET "${line}" outcome)
+    string(JSON time GET "${line}" time_s)
+    string(JSON path GET "${line}" path_length_m)
+    string(JSON clearance ERROR_VARIABLE no_clearance GET "${line}" min_clearance_m)
+    string(JSON escapes GET "${line}" escapes)
+    string(JSON nparams LENGTH "${line}" params)
+    set(names "")
+    math(EXPR last "${nparams} - 1")
+    foreach(i RANGE ${last})
+      string(JSON p GET "${line}" params ${i})
+      list(APPEND names "`${p}`")
+    endforeach()
+    list(JOIN names " " names)
+    to_tenthousandths("${time}" t)
+    to_tenthousandths("${path}" d)
+    format_fixed(${t} 2 time_text)
+    format_fixed(${d} 2 path_text)
+    if(outcome STREQUAL "reached" AND t GREATER 0)
+      math(EXPR speed "${d} * 10000 / ${t}")
+      format_fixed(${speed} 2 speed_text)
+    else()
+      set(speed_text "-")
+    endif()
+    if(no_clearance OR clearance STREQUAL "null")
+      set(clearance_text "-")
+    else()
+      to_tenthousandths("${clearance}" c)
+      format_fixed(${c} 3 clearance_text)
+    endif()
+    string(APPEND rows "| ${names} | ${outcome} | ${time_text} | ${path_text} | ${speed_text} | ${clearance_text} | ${escapes} |\n")
+  endforeach()
+  if(NOT title STREQUAL last_title)  # a sweep of the same title adds rows to the last table
+    string(APPEND table "\n### ${title}\n\n| parameters | outcome | time (s) | driven (m) | mean speed (m/s) | least clearance (m) | escapes |\n| --- | --- | ---: | ---: | ---: | ---: | ---: |\n")
+  endif()
+  set(table "${table}${rows}" PARENT_SCOPE)
+  set(last_title "${title}" PARENT_SCOPE)
+endfunction()
+
+sweep("Security distance" l_sec=0.02,0.05,0.15)
+sweep("Velocity gain" l_sec=0.02 k_v=0,0.5,1.0)
+sweep("Turn-rate gain" l_sec=0.02 k_omega=0,0.5,1.0)
+sweep("Grid shift" l_sec=0.02 k_shift=0,1)
+sweep("Cell size" cell_size=0.025 grid_width=400 grid_height=400)
+sweep("Cell size" cell_size=0.05 grid_width=200 grid_height=200)
+sweep("Cell size" cell_size=0.1 grid_width=100 grid_height=100)
+sweep("Smoothing" eps_max=0,5,15)
+sweep("Reaction time" l_sec=0.02 reaction_time=0.05,0.3,0.6,1.0)
+sweep("Margin" l_sec=0.02 margin=0.03,0.06,0.1)
+sweep("Memory" l_sec=0.02 memory=0,3)
+
+file(WRITE "${out}" "# The guide's runs on the doorway
+
+Generated by `cmake --build build --target guide` (`resources/guide/scripts/runs.cmake`): each
+row is one `colav-sim batch resources/scenarios/doorway.yaml --set ...` run, the same drive as
+the studio's pictures in [the guide](guide.md). The scenario expects the goal reached; \"stuck\"
+means no progress for 20 s. Mean speed is the distance driven over the time to the goal.
+Do not edit by hand.
+${table}")
+message(STATUS "wrote ${out}")
