@@ -34,6 +34,7 @@ if(COLAV_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 configure_file(core/include/colav/core/version.hpp.in
@@ -50,3 +51,5 @@ if(COLAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# Install rules, the CMake package config of colav::link and the Debian package (CPack).
+add_subdirectory(packaging)

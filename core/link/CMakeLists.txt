@@ -11,6 +11,10 @@ add_library(colav_link
   src/operator_link.cpp
 )
 add_library(colav::link ALIAS colav_link)
-target_include_directories(colav_link PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(colav_link PRIVATE OpenSSL::Crypto ZLIB::ZLIB colav_warnings)
+target_include_directories(colav_link PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Installed (packaging/) as colav::link for a robot's own project, which may build a shared
+# library from it.
+set_target_properties(colav_link PROPERTIES EXPORT_NAME link POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(colav_link PRIVATE OpenSSL::Crypto ZLIB::ZLIB $<BUILD_INTERFACE:colav_warnings>)
 target_compile_features(colav_link PUBLIC cxx_std_20)

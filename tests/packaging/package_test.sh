@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# The Debian package, end to end: build it with CPack from a built tree, check what it holds and
+# what it depends on, install it with dpkg, validate the installed desktop entry and AppStream
+# metainfo, run the installed colav-sim on an installed scenario and the installed studio
+# offscreen to a screenshot, build and run a robot project that uses find_package(colav), and
+# remove the package again.
+#
+#   package_test.sh BUILD_DIR SOURCE_DIR
+#
+# It installs into /usr, so it needs root (CI runs as root). Without root, or when a colav
+# package is installed already (it would be replaced), it skips (exit 77), except under
+# CI=true, where that is a failure.
+set -euo pipefail
+build=$(cd "$1" && pwd)
+source=$(cd "$2" && pwd)
+
+fail() { echo "package test: FAILED: $*" >&2; exit 1; }
+skip() {
+  if [ "${CI:-}" = "true" ]; then fail "$* (CI=true: the package must be tested)"; fi
+  echo "package test: skipped: $*"
+  exit 77
+}
+step() { echo "== $*"; }
+
+[ "$(id -u)" -eq 0 ] || skip "needs root to install the package with dpkg"
+if dpkg-query -W -f='${Status}' colav 2>/dev/null | grep -q "install ok installed"; then
+  skip "a colav package is installed on this machine already; this test would replace it"
+fi
+for tool in cpack dpkg-deb dpkg-shlibdeps desktop-file-validate appstreamcli cmake; do
+  command -v "$tool" >/dev/null || fail "$tool is missing (bash .ci/setup installs it)"
+done
+
+work=$(mktemp -d /tmp/colav-package-test.XXXXXX)
+installed=0
+cleanup() {
+  if [ "$installed" -eq 1 ]; then dpkg -r colav >/dev/null 2>&1 || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+step "cpack -G DEB"
+(cd "$work" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work/packages" >"$work/cpack.log" 2>&1) ||
+  { cat "$work/cpack.log"; fail "cpack -G DEB failed"; }
+deb=$(find "$work/packages" -maxdepth 1 -name 'colav_*.deb' | head -1)
+[ -n "$deb" ] || fail "cpack made no colav_*.deb in $work/packages"
+echo "   $(basename "$deb"), $(du -h "$deb" | cut -f1)"
+
+step "what the package holds"
+dpkg-deb --contents "$deb" | awk '{print $6}' | sed 's|^\./|/|' >"$work/contents"
+for f in /usr/bin/colav-studio /usr/bin/colav-sim /usr/bin/colav-robot /usr/bin/colav-bench \
+         /usr/share/colav/scenarios/office.yaml /usr/share/colav/scenarios/doorway.yaml \
+         /usr/share/colav/params/default.yaml /usr/include/colav/link/robot_link.hpp \
+         /usr/include/colav/link/robot_guard.hpp /usr/include/colav/link/protocol.hpp \
+         /usr/share/applications/io.github.colav.Studio.desktop \
+         /usr/share/icons/hicolor/scalable/apps/io.github.colav.Studio.svg \
+         /usr/share/metainfo/io.github.colav.Studio.metainfo.xml \
+         /usr/share/doc/colav/copyright /usr/share/doc/colav/CHANGELOG.md \
+         /usr/share/doc/colav/guide/guide.md /usr/share/doc/colav/example_robot/robot_base.cpp; do
+  grep -qx "$f" "$work/contents" || fail "the package lacks $f"
+done
+grep -Eq '^/usr/lib/([a-z0-9_-]+/)?libcolav_link\.a$' "$work/contents" || fail "the package lacks libcolav_link.a"
+grep -Eq '^/usr/lib/([a-z0-9_-]+/)?cmake/colav/colavConfig\.cmake$' "$work/contents" ||
+  fail "the package lacks the CMake package config"
+scenarios=$(grep -c '^/usr/share/colav/scenarios/.*\.yaml$' "$work/contents" || true)
+source_scenarios=$(find "$source/resources/scenarios" -name '*.yaml' | wc -l)
+[ "$scenarios" -eq "$source_scenarios" ] || fail "the package has $scenarios scenarios, the source $source_scenarios"
+if grep -Eq '_test$|/gtest|/gmock' "$work/contents"; then fail "the package holds test programs"; fi
+
+step "its dependencies (filled in from the shared libraries)"
+depends=$(dpkg-deb --field "$deb" Depends)
+echo "   Depends: $depends"
+for d in libc6 libstdc++6 libqt6widgets6 libqt6charts6 libbullet libssl3 libyaml-cpp qt6-qpa-plugins; do
+  grep -q "$d" <<<"$depends" || fail "Depends lacks $d: $depends"
+done
+
+step "dpkg -i"
+dpkg -i "$deb" >"$work/dpkg.log" 2>&1 || { cat "$work/dpkg.log"; fail "dpkg -i failed"; }
+installed=1
+
+step "desktop-file-validate and appstreamcli validate --no-net on what is installed"
+desktop-file-validate /usr/share/applications/io.github.colav.Studio.desktop ||
+  fail "desktop-file-validate rejects the installed entry"
+appstreamcli validate --no-net /usr/share/metainfo/io.github.colav.Studio.metainfo.xml ||
+  fail "appstreamcli rejects the installed metainfo"
+
+# The installed programs run from elsewhere, with a fresh home, so nothing of the source or
+# build tree can stand in for what is installed.
+export HOME="$work/home"
+mkdir -p "$HOME"
+export XDG_RUNTIME_DIR="$work/xdg"
+mkdir -m 700 "$XDG_RUNTIME_DIR"
+unset COLAV_RECORD_DIR XDG_DATA_HOME
+cd "$work"
+
+step "colav-sim run on an installed scenario"
+/usr/bin/colav-sim --version | grep -q "colav-sim" || fail "colav-sim --version"
+/usr/bin/colav-sim run /usr/share/colav/scenarios/empty_room.yaml --report "$work/run.json" -q ||
+  fail "the installed colav-sim run on empty_room.yaml exited $?"
+grep -q '"outcome": *"reached"' "$work/run.json" || fail "empty_room not reached: $(head -c 400 "$work/run.json")"
+/usr/bin/colav-sim params --params /usr/share/colav/params/barn.yaml >/dev/null ||
+  fail "colav-sim params cannot read the installed barn.yaml"
+
+step "colav-robot serves, colav-bench runs"
+/usr/bin/colav-robot --help | grep -q -- "--port" || fail "colav-robot --help"
+/usr/bin/colav-bench --benchmark_filter='BM_Link/decode' --benchmark_min_time=0.01 >"$work/bench.log" 2>&1 ||
+  { cat "$work/bench.log"; fail "colav-bench"; }
+grep -q "BM_Link/decode" "$work/bench.log" || fail "colav-bench ran no benchmark"
+
+step "the installed studio, offscreen, on its default scenario"
+QT_QPA_PLATFORM=offscreen /usr/bin/colav-studio --run-for 2 --screenshot "$work/studio.png" \
+  --report "$work/studio.json" --quit >"$work/studio.log" 2>&1 ||
+  { cat "$work/studio.log"; fail "the installed colav-studio exited $?"; }
+[ "$(head -c 8 "$work/studio.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] ||
+  fail "the studio's screenshot is not a PNG"
+[ "$(stat -c %s "$work/studio.png")" -gt 20000 ] || fail "the studio's screenshot is nearly empty"
+cp "$work/studio.png" "$build/package_test_studio.png"  # to look at
+grep -q '"scenario": *"office"' "$work/studio.json" || fail "the studio did not open the installed office.yaml"
+ls "$HOME"/.local/share/colav/recordings/*.mcap >/dev/null 2>&1 ||
+  fail "the installed studio did not record into ~/.local/share/colav/recordings"
+
+step "a robot's own CMake project: find_package(colav), link colav::link"
+cp -r /usr/share/doc/colav/example_robot "$work/example_robot"
+cmake -S "$work/example_robot" -B "$work/example_build" -G Ninja >"$work/example.log" 2>&1 ||
+  { cat "$work/example.log"; fail "the example robot does not configure against the package"; }
+cmake --build "$work/example_build" >>"$work/example.log" 2>&1 ||
+  { cat "$work/example.log"; fail "the example robot does not build against the package"; }
+"$work/example_build/example_robot" --self-test || fail "the example robot's self-test"
+
+step "dpkg -r"
+dpkg -r colav >"$work/dpkg.log" 2>&1 || { cat "$work/dpkg.log"; fail "dpkg -r failed"; }
+installed=0
+for f in /usr/bin/colav-sim /usr/bin/colav-studio /usr/share/colav/scenarios/office.yaml \
+         /usr/include/colav/link/protocol.hpp; do
+  [ ! -e "$f" ] || fail "$f is still there after dpkg -r"
+done
+echo "package test: passed"
