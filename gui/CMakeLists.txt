@@ -65,10 +65,13 @@ add_custom_target(guide
   # replay.txt replays this recording of the doorway with the defaults (logs/ is git-ignored)
   COMMAND $<TARGET_FILE:colav-sim> run ${COLAV_GUIDE_DOORWAY} --record logs/guide-doorway.mcap
   ${COLAV_GUIDE_COMMANDS}
+  # the Robot panel driving colav-robot over UDP (it starts and stops the robot itself)
+  COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen XDG_RUNTIME_DIR=${COLAV_GUIDE_XDG}
+          sh resources/guide/scripts/robot_panel.sh $<TARGET_FILE_DIR:colav-studio>
   COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:colav-sim> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/guide-runs -P resources/guide/scripts/runs.cmake
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${COLAV_GUIDE_XDG}
-  DEPENDS colav-studio colav-sim
+  DEPENDS colav-studio colav-sim colav-robot
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   COMMENT "Regenerating the guide's pictures and numbers and the README's pictures"
   VERBATIM)
