@@ -39,6 +39,7 @@ set(COLAV_GUIDE_COMMANDS "")
 set(COLAV_GUIDE_SCRIPTS
   resources/screenshots/studio_office.txt  resources/scenarios/office.yaml
   resources/screenshots/studio_doorway.txt resources/scenarios/doorway.yaml
+  resources/guide/scripts/studio.txt       resources/scenarios/doorway.yaml
   resources/guide/scripts/l_sec.txt        resources/scenarios/doorway.yaml
   resources/guide/scripts/k_v.txt          resources/scenarios/doorway.yaml
   resources/guide/scripts/shift.txt        resources/scenarios/doorway.yaml
