@@ -26,6 +26,32 @@ foreach(program colav-studio colav-sim colav-robot colav-bench)
   endif()
 endforeach()
 
+# Manual pages, made at install time by help2man from each program's --help.
+find_program(COLAV_HELP2MAN help2man)
+set(colav-studio_summary "the colav studio: tune the collision avoidance, drive a robot")
+set(colav-sim_summary "run the colav planner on scenarios, batches, recordings and benchmarks")
+set(colav-sim_subcommands demo run batch replan export params pathfind)
+set(colav-robot_summary "a simulated robot on the colav UDP link")
+set(colav-bench_summary "timings of the colav planner and its parts")
+if(COLAV_HELP2MAN)
+  foreach(program colav-studio colav-sim colav-robot colav-bench)
+    if(TARGET ${program})
+      install(CODE "
+        set(COLAV_MAN_HELP2MAN \"${COLAV_HELP2MAN}\")
+        set(COLAV_MAN_PROGRAM \"$<TARGET_FILE:${program}>\")
+        set(COLAV_MAN_NAME ${program})
+        set(COLAV_MAN_SUMMARY \"${${program}_summary}\")
+        set(COLAV_MAN_SUBCOMMANDS \"${${program}_subcommands}\")
+        set(COLAV_MAN_DIR \"${CMAKE_INSTALL_MANDIR}\")
+        set(COLAV_MAN_DATA \"${CMAKE_INSTALL_DATADIR}\")
+        set(COLAV_MAN_WORK \"${CMAKE_CURRENT_BINARY_DIR}\")
+        include(\"${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake\")")
+    endif()
+  endforeach()
+else()
+  message(STATUS "colav: help2man not found; no manual pages will be installed")
+endif()
+
 # Data.
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/resources/scenarios" "${PROJECT_SOURCE_DIR}/resources/params"
         DESTINATION "${CMAKE_INSTALL_DATADIR}/colav")
@@ -55,6 +81,13 @@ install(FILES "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/CHANGELOG
               "${PROJECT_SOURCE_DIR}/core/link/PROTOCOL.md"
         DESTINATION ${COLAV_DOC_DIR})
 install(FILES "${PROJECT_SOURCE_DIR}/LICENSE" DESTINATION ${COLAV_DOC_DIR} RENAME copyright)
+# Debian's form of the release history (changelog.gz), beside CHANGELOG.md.
+add_custom_command(OUTPUT changelog.gz
+                   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/changelog.Debian changelog
+                   COMMAND gzip -n -9 -f changelog
+                   DEPENDS changelog.Debian VERBATIM)
+add_custom_target(colav_debian_changelog ALL DEPENDS changelog.gz)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/changelog.gz" DESTINATION ${COLAV_DOC_DIR})
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/resources/guide/" DESTINATION ${COLAV_DOC_DIR}/guide
         FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.svg")
 install(DIRECTORY example_robot DESTINATION ${COLAV_DOC_DIR})
@@ -69,14 +102,15 @@ set(CPACK_PACKAGE_VENDOR "the colav developers")
 set(CPACK_PACKAGE_CONTACT "${COLAV_PACKAGE_CONTACT}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "laser-based collision avoidance for mobile robots")
 set(CPACK_PACKAGE_DESCRIPTION
-    "colav plans a mobile robot's motion from its 360-degree laser scan, every cycle: an\n"
-    "occupancy grid of speed-dependent ellipses, A* with path reuse and smoothing, and a\n"
-    "search over accelerations for the fastest command the robot can still brake from.\n"
-    "The package has colav-studio, a Qt desktop tool for tuning the planner and driving a\n"
-    "robot remotely over UDP; colav-sim, the headless runner for scenarios and batches;\n"
-    "colav-robot, a simulated robot on the link; colav-bench; the scenario suite; and the\n"
-    "robot side of the link (the protocol codec and the watchdog) as a static library with\n"
-    "a CMake package, find_package(colav).")
+    "colav plans a mobile robot's motion from its 360-degree laser scan, every\n"
+    "cycle: an occupancy grid of speed-dependent ellipses, A* with path reuse and\n"
+    "smoothing, and a search over accelerations for the fastest command the robot\n"
+    "can still brake from.\n"
+    "The package has colav-studio, a Qt desktop tool to tune the planner and to\n"
+    "drive a robot remotely over UDP; colav-sim, the headless runner for scenarios\n"
+    "and batches; colav-robot, a simulated robot on the link; colav-bench; the\n"
+    "scenario suite; and the robot side of the link (the protocol codec and the\n"
+    "watchdog) as a static library with a CMake package, find_package(colav).")
 string(REPLACE ";" "" CPACK_PACKAGE_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION}")
 set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)

@@ -22,12 +22,12 @@ std::unique_ptr<ColavSimCli> makeColavSimCli() {
   cli->export_cmd = addExportCommand(app, cli->export_options);
   cli->params_cmd = addParamsCommand(app, cli->params);
   app.footer(
-      "Each subcommand has its own --help: colav-sim SUBCOMMAND --help.\n"
+      "Each subcommand has its own --help: colav-sim SUBCOMMAND --help.\n\n"
       "Exit status: that of the subcommand (0 done or as expected, 1 a drive, search or "
       "re-plan that did not come out as expected, 2 bad input); 0 for --help and --version; 2 "
       "for a command line that does not parse (no subcommand, an unknown option, a missing "
       "file).\n"
-      "Examples:\n"
+      "\nExamples:\n"
       "  colav-sim demo\n"
       "  colav-sim run " +
       exampleResource("scenarios/doorway.yaml") +

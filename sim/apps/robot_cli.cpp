@@ -31,10 +31,10 @@ void addRobotOptions(CLI::App& app, RobotCliOptions& o) {
   app.footer(
       "Runs the scenario's simulator in real time behind the robot side of the link (the "
       "protocol, the watchdog and the safety rules) until stopped. Prints 'port N' on its first "
-      "line. Stops on SIGINT or SIGTERM.\n"
+      "line. Stops on SIGINT or SIGTERM.\n\n"
       "Exit status: 0 stopped by SIGINT or SIGTERM (or --help, --version), 2 bad input (the "
       "command line, the scenario, the key file, a port it cannot bind).\n"
-      "Examples:\n"
+      "\nExamples:\n"
       "  colav-robot " +
       doorway +
       " --port 5600 --log &\n"

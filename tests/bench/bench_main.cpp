@@ -67,7 +67,9 @@ Google Benchmark's options, passed through (each as --benchmark_NAME=VALUE):
   --v=N                       Google Benchmark's log verbosity
 
 A benchmark that cannot run (its data missing, our A* and Boost's disagreeing) reports ERROR OCCURRED with the reason in its row; the others still run.
+
 Exit status: 0 the selected benchmarks ran (some may report an error), 1 no benchmark matches --benchmark_filter, 2 an option neither colav-bench nor Google Benchmark knows, a --data folder without benchmarks/, or a --benchmark_format or --benchmark_out_format other than console, json, csv.
+
 Examples:
   colav-bench --benchmark_filter=BM_Cycle
   colav-bench --data ../shared --benchmark_filter=BM_Sim/drive --benchmark_format=json > sim.json

@@ -55,6 +55,9 @@ for f in /usr/bin/colav-studio /usr/bin/colav-sim /usr/bin/colav-robot /usr/bin/
          /usr/share/icons/hicolor/scalable/apps/io.github.colav.Studio.svg \
          /usr/share/metainfo/io.github.colav.Studio.metainfo.xml \
          /usr/share/doc/colav/copyright /usr/share/doc/colav/CHANGELOG.md \
+         /usr/share/doc/colav/changelog.gz /usr/share/man/man1/colav-sim.1.gz \
+         /usr/share/man/man1/colav-studio.1.gz /usr/share/man/man1/colav-robot.1.gz \
+         /usr/share/man/man1/colav-bench.1.gz \
          /usr/share/doc/colav/guide/guide.md /usr/share/doc/colav/example_robot/robot_base.cpp; do
   grep -qx "$f" "$work/contents" || fail "the package lacks $f"
 done
@@ -76,6 +79,17 @@ done
 step "dpkg -i"
 dpkg -i "$deb" >"$work/dpkg.log" 2>&1 || { cat "$work/dpkg.log"; fail "dpkg -i failed"; }
 installed=1
+
+step "the manual pages"
+zcat /usr/share/man/man1/colav-sim.1.gz | grep -q '^\.TH COLAV-SIM "1"' || fail "colav-sim.1 has no title line"
+for sub in run batch replan export; do
+  zcat /usr/share/man/man1/colav-sim.1.gz | grep -q "^\.SS \"colav-sim $sub\"" ||
+    fail "colav-sim.1 lacks the $sub subcommand"
+done
+zcat /usr/share/man/man1/colav-sim.1.gz | grep -q '/usr/share/colav/scenarios/' ||
+  fail "colav-sim.1's examples do not name the installed scenarios"
+if zcat /usr/share/man/man1/*colav*.1.gz | grep -q "$source"; then fail "a manual page names the source tree"; fi
+zcat /usr/share/man/man1/colav-robot.1.gz | grep -q 'Exit status' || fail "colav-robot.1 has no exit status"
 
 step "desktop-file-validate and appstreamcli validate --no-net on what is installed"
 desktop-file-validate /usr/share/applications/io.github.colav.Studio.desktop ||

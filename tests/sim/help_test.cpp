@@ -229,6 +229,35 @@ TEST(ProgramHelp, TheStudioListsItsKeyOptions) {
     EXPECT_NE(out.find(std::string("  ") + key), std::string::npos) << key << " not in\n" << out;
   }
 }
+
+TEST(ProgramHelp, TheStudioListsEveryScriptCommandItKnows) {
+  // The studio names the commands it knows when a script has an unknown one; the help lists each.
+  offscreenQt();
+  const fs::path script = fs::temp_directory_path() / ("colav_help_script_" + std::to_string(getpid()) + ".txt");
+  std::ofstream(script) << "no_such_command\n";
+  const test::ProgramRun bad = test::runProgram(
+      COLAV_STUDIO_EXE, "--no-record --quit --script " + test::shellQuoted(script.string()), true);
+  fs::remove(script);
+  EXPECT_EQ(bad.exit_code, 2) << bad.out;
+  const size_t from = bad.out.find("(expected ");
+  const size_t to = bad.out.find(')', from);
+  ASSERT_NE(from, std::string::npos) << bad.out;
+  ASSERT_NE(to, std::string::npos) << bad.out;
+  std::string known = bad.out.substr(from + 10, to - from - 10);
+  for (char& c : known) c = c == ',' ? ' ' : c;
+  std::istringstream words(known);
+  const std::string out = help({"colav-studio", COLAV_STUDIO_EXE, ""}).out;
+  int commands = 0;
+  for (std::string w; words >> w;) {
+    if (w == "or") continue;
+    ++commands;
+    const bool listed = out.find(": " + w + " ") != std::string::npos ||
+                        out.find("| " + w + " ") != std::string::npos ||
+                        out.find("| " + w + "\n") != std::string::npos;
+    EXPECT_TRUE(listed) << "the script command '" << w << "' is not in colav-studio --help:\n" << out;
+  }
+  EXPECT_GE(commands, 15) << known;
+}
 #endif
 
 #ifdef COLAV_BENCH_EXE

@@ -1,4 +1,5 @@
 #include "colav/sim/scenario.hpp"
+#include "colav/sim/resources.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -654,3 +655,15 @@ TEST(ScenarioErrors, MissingMapImage) {
 
 }  // namespace
 }  // namespace colav::sim
+
+TEST(Resources, ColavDataDirOverridesWhereTheProgramsLookForTheirData) {
+  const auto source = colav::sim::resourceFile("scenarios/office.yaml");
+  EXPECT_TRUE(std::filesystem::is_regular_file(source)) << source;
+  ::setenv("COLAV_DATA_DIR", "/opt/robots/colav-data", 1);
+  const auto moved = colav::sim::resourceFile("scenarios/office.yaml");
+  const auto scenario = colav::sim::defaultScenario();
+  ::unsetenv("COLAV_DATA_DIR");
+  EXPECT_EQ(moved, std::filesystem::path("/opt/robots/colav-data/scenarios/office.yaml"));
+  EXPECT_EQ(scenario, moved);
+  EXPECT_EQ(colav::sim::resourceFile("scenarios/office.yaml"), source);
+}

@@ -4,8 +4,9 @@
 
 namespace colav::sim {
 
-/// A file of colav's resources (`scenarios/office.yaml`, say): the installed share/colav/ beside
-/// the running program when it is there, else the source tree's resources/.
+/// A file of colav's resources (`scenarios/office.yaml`, say): under $COLAV_DATA_DIR when that is
+/// set, else the installed share/colav/ beside the running program when it is there, else the
+/// source tree's resources/.
 [[nodiscard]] std::filesystem::path resourceFile(const std::filesystem::path& relative);
 
 /// The scenario the programs open when given none: an office floor, room to room.
