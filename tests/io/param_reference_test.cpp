@@ -9,17 +9,20 @@
 #include <vector>
 
 #include "colav/core/params.hpp"
+#include "fixtures/text_lines.hpp"
 
 namespace colav::io {
 namespace {
 
 using core::ParamKind;
+using test::lines;
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) out.push_back(line);
+/// `text` as Markdown code (appended piece by piece: GCC 12's -O3 warns, falsely, of an
+/// overlapping copy in "`" + s + "`").
+std::string code(std::string_view text) {
+  std::string out(1, '`');
+  out.append(text);
+  out.push_back('`');
   return out;
 }
 
@@ -100,9 +103,9 @@ TEST(ParamReference, EveryRowOfTheTableAppearsWithItsDefaultRangeUnitAndDescript
         }
         break;
       case ParamKind::kEnum:
-        EXPECT_EQ(c[1], "`" + core::formatParam(defaults, spec) + "`");
+        EXPECT_EQ(c[1], code(core::formatParam(defaults, spec)));
         for (std::string_view choice : spec.choices) {
-          EXPECT_NE(c[2].find("`" + std::string(choice) + "`"), std::string::npos) << c[2];
+          EXPECT_NE(c[2].find(code(choice)), std::string::npos) << c[2];
         }
         break;
       case ParamKind::kSectors:

@@ -16,6 +16,7 @@
 
 #include "colav_sim_cli.hpp"
 #include "fixtures/run_program.hpp"
+#include "fixtures/text_lines.hpp"
 #include "robot_cli.hpp"
 
 namespace colav::sim {
@@ -63,13 +64,7 @@ test::ProgramRun help(const HelpCase& c) {
   return test::runProgram(c.program, c.args + " --help", false);
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) out.push_back(line);
-  return out;
-}
+using test::lines;
 
 bool startsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;

@@ -33,7 +33,11 @@ std::string cell(std::string_view text) {
 }
 
 std::string code(std::string_view text) {
-  return "`" + std::string(text) + "`";
+  // Piece by piece: GCC 12 at -O3 warns, falsely, of an overlapping copy in "`" + s + "`".
+  std::string out(1, '`');
+  out.append(text);
+  out.push_back('`');
+  return out;
 }
 
 std::string defaultText(const core::Params& defaults, const core::ParamSpec& spec) {
