@@ -15,8 +15,10 @@ add_library(colav_gui STATIC
   src/gamepad.cpp
   src/connection_panel.cpp
   src/timeline.cpp
+  # The studio's icon (the desktop entry's too, packaging/), as :/colav/icons/.
+  ${PROJECT_SOURCE_DIR}/resources/colav.qrc
 )
-set_target_properties(colav_gui PROPERTIES AUTOMOC ON)
+set_target_properties(colav_gui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(colav_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(colav_gui
   PUBLIC colav_sim colav_core Qt6::Widgets Qt6::Svg Qt6::Charts

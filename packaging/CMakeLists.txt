@@ -72,7 +72,7 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/colavConfig.cmake"
 # The desktop: entry, icon, AppStream metainfo.
 if(TARGET colav-studio)
   install(FILES ${COLAV_APP_ID}.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
-  install(FILES icons/${COLAV_APP_ID}.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+  install(FILES "${PROJECT_SOURCE_DIR}/resources/icons/${COLAV_APP_ID}.svg" DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
   install(FILES ${COLAV_APP_ID}.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 endif()
 

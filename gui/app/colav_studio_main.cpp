@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);  // takes Qt's own options (-platform, ...) out of argv
   QApplication::setApplicationName("colav-studio");
   QApplication::setOrganizationName("colav");
+  // The desktop entry (packaging/) it belongs to, so a desktop shows its icon and name.
+  QGuiApplication::setDesktopFileName("io.github.colav.Studio");
   QApplication::setApplicationVersion(colav::kVersion);
 
   CLI::App cli{"colav-studio: tune the colav planner on simulated scenarios and drive robots"};

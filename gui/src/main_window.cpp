@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QIcon>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -35,10 +36,16 @@
 #include "plots_panel.hpp"
 #include "sim_controller.hpp"
 
+// The compiled-in resources (resources/colav.qrc) of this static library: named here, so the
+// linker keeps them; Q_INIT_RESOURCE must be called outside any namespace.
+static void initColavResources() { Q_INIT_RESOURCE(colav); }
+
 namespace colav::gui {
 
 MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), remember_(remember) {
   setWindowTitle(tr("colav studio"));
+  initColavResources();
+  setWindowIcon(QIcon(QStringLiteral(":/colav/icons/io.github.colav.Studio.svg")));
   map_ = new MapView(this);
   setCentralWidget(map_);
 

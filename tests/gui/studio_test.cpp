@@ -69,6 +69,23 @@ class StudioTest : public QObject {
     qputenv("COLAV_RECORD_DIR", QByteArray::fromStdString(scratch("recordings").string()));
   }
 
+  void theWindowShowsTheDesktopEntrysIcon() {
+    // The icon compiled in is the one the package installs for the desktop entry.
+    MainWindow w(nullptr, false);
+    const QImage drawn = w.windowIcon().pixmap(64, 64).toImage();
+    QVERIFY(!drawn.isNull());
+    QFile installed(QString::fromStdString(
+        (fs::path(COLAV_SOURCE_DIR) / "resources/icons/io.github.colav.Studio.svg").string()));
+    QVERIFY(installed.open(QIODevice::ReadOnly));
+    QFile compiled(":/colav/icons/io.github.colav.Studio.svg");
+    QVERIFY(compiled.open(QIODevice::ReadOnly));
+    QCOMPARE(compiled.readAll(), installed.readAll());
+    // Drawn, not blank: the icon's dark tile fills the middle.
+    const QColor middle = drawn.pixelColor(32, 20);
+    QVERIFY2(middle.alpha() == 255 && middle.lightness() < 100,
+             qPrintable(QString("middle pixel %1").arg(middle.name(QColor::HexArgb))));
+  }
+
   void savedSettingsComeBackAfterARestart() {
     {
       MainWindow w;
