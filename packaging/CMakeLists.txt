@@ -7,10 +7,14 @@
 #   bin/                      colav-studio, colav-sim, colav-robot, colav-bench
 #   share/colav/              the scenario suite (scenarios/) and parameter files (params/),
 #                             found by the programs beside their bin/ (sim/src/resources.cpp)
-#   include/colav/link/       the robot side's headers; lib/<arch>/libcolav_link.a
-#   lib/<arch>/cmake/colav/   the CMake package: find_package(colav) gives colav::link
+#   include/colav/link/       the robot side's headers; lib/libcolav_link.a
+#   lib/cmake/colav/          the CMake package: find_package(colav) gives colav::link
+#                             (lib/ is GNUInstallDirs' LIBDIR: lib/<arch> for a /usr prefix
+#                             configured as such, lib/ otherwise, as in the package)
 #   share/applications/, share/icons/, share/metainfo/   the studio's desktop entry, icon, AppStream
-#   share/doc/colav/          README, changelog, licence, the protocol, the guide, the example robot
+#   share/doc/colav/          README (and its pictures), changelog, licence, the protocol, the
+#                             guide, the example robot
+#   share/man/man1/           a manual page for each program, from its --help (help2man)
 include(CMakePackageConfigHelpers)
 
 set(COLAV_APP_ID "io.github.colav.Studio")
@@ -89,7 +93,10 @@ add_custom_command(OUTPUT changelog.gz
 add_custom_target(colav_debian_changelog ALL DEPENDS changelog.gz)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/changelog.gz" DESTINATION ${COLAV_DOC_DIR})
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/resources/guide/" DESTINATION ${COLAV_DOC_DIR}/guide
-        FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.svg")
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "scripts" EXCLUDE)
+# The README's pictures, where its links look for them.
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/resources/screenshots"
+        DESTINATION ${COLAV_DOC_DIR}/resources FILES_MATCHING PATTERN "*.png")
 install(DIRECTORY example_robot DESTINATION ${COLAV_DOC_DIR})
 
 # The Debian package (cpack -G DEB). Its dependencies come from the programs' shared libraries
@@ -101,7 +108,8 @@ set(CPACK_PACKAGE_NAME colav)
 set(CPACK_PACKAGE_VENDOR "the colav developers")
 set(CPACK_PACKAGE_CONTACT "${COLAV_PACKAGE_CONTACT}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "laser-based collision avoidance for mobile robots")
-set(CPACK_PACKAGE_DESCRIPTION
+# One string (CONCAT): a list would lose the text's semicolons.
+string(CONCAT CPACK_PACKAGE_DESCRIPTION
     "colav plans a mobile robot's motion from its 360-degree laser scan, every\n"
     "cycle: an occupancy grid of speed-dependent ellipses, A* with path reuse and\n"
     "smoothing, and a search over accelerations for the fastest command the robot\n"
@@ -111,7 +119,6 @@ set(CPACK_PACKAGE_DESCRIPTION
     "and batches; colav-robot, a simulated robot on the link; colav-bench; the\n"
     "scenario suite; and the robot side of the link (the protocol codec and the\n"
     "watchdog) as a static library with a CMake package, find_package(colav).")
-string(REPLACE ";" "" CPACK_PACKAGE_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION}")
 set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_PACKAGE_DIRECTORY "${CMAKE_BINARY_DIR}/packages")

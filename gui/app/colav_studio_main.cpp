@@ -23,6 +23,15 @@ void quietOffscreen(QtMsgType type, const QMessageLogContext& context, const QSt
   std::fprintf(stderr, "%s\n", text.constData());
 }
 
+/// The script commands for --help, from the table the script reader runs.
+std::string scriptHelp() {
+  std::string out = "Script commands (--script), one a line; # starts a comment:\n";
+  for (const colav::gui::ScriptCommandInfo& c : colav::gui::scriptCommands()) {
+    out += "  " + std::string(c.usage) + "\n      " + std::string(c.what) + "\n";
+  }
+  return out + "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,14 +82,9 @@ int main(int argc, char** argv) {
   cli.add_option("--robot-id", robot.robot_id, "The robot's id on the link")->capture_default_str();
   const std::string doorway = colav::sim::resourceFile("scenarios/doorway.yaml").string();
   cli.footer(
-      "Without a display: QT_QPA_PLATFORM=offscreen colav-studio --scenario F.yaml --run-for 10 "
-      "--screenshot out.png --report r.json --quit\n\n"
-      "Script commands, one a line (# starts a comment): set NAME VALUE | goal X Y [YAW] | "
-      "run SECONDS | reset | mode autonomous|assisted|direct | press KEY | release KEY | "
-      "view X Y PIXELS_PER_METRE | layer NAME on|off | screenshot FILE.png | "
-      "export FILE.png|svg [WIDTH HEIGHT] | report FILE.json | "
-      "connect udp://HOST:PORT [KEY_FILE] [ID] | disconnect | estop on|off | "
-      "replay FILE.mcap|CARMEN.log | seek CYCLE\n\n"
+      std::string("Without a display: QT_QPA_PLATFORM=offscreen colav-studio --scenario F.yaml "
+                  "--run-for 10 --screenshot out.png --report r.json --quit\n\n") +
+      scriptHelp() +
       "The space bar is the emergency stop, anywhere in the window. Qt's own options (-platform "
       "offscreen, ...) are taken too.\n\n"
       "Exit status: 0 done (the window closed, or the work finished with --quit), 2 bad input "

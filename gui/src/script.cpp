@@ -1,5 +1,7 @@
 #include "script.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -19,7 +21,226 @@ bool number(const std::string& text, double& out) {
   return ec == std::errc{} && ptr == end && std::isfinite(out);
 }
 
+/// A script line being run: its words, and how to say it was wrong.
+struct Call {
+  MainWindow& window;
+  const std::vector<std::string>& w;
+  const std::string& where;
+  const std::string& line;
+  std::string_view usage;
+  [[nodiscard]] Error wrong() const {
+    return Error{where + "expected '" + std::string(usage) + "', got '" + line + "'"};
+  }
+  [[nodiscard]] Status failed(const Status& st) const {
+    return st ? st : Status{Error{where + st.error().message}};
+  }
+};
+
+struct ScriptCommand {
+  ScriptCommandInfo info;
+  Status (*run)(const Call&);
+};
+
+Status setCommand(const Call& c) {
+  if (c.w.size() != 3) return c.wrong();
+  return c.failed(c.window.setParam(c.w[1], c.w[2]));
+}
+
+Status goalCommand(const Call& c) {
+  const auto& w = c.w;
+  double x = 0, y = 0, yaw = 0;
+  if ((w.size() != 3 && w.size() != 4) || !number(w[1], x) || !number(w[2], y) ||
+      (w.size() == 4 && !number(w[3], yaw))) {
+    return c.wrong();
+  }
+  c.window.setGoal(x, y, w.size() == 4 ? std::optional<double>(yaw) : std::nullopt);
+  c.window.sync();
+  return {};
+}
+
+Status runCommand(const Call& c) {
+  double s = 0;
+  if (c.w.size() != 2 || !number(c.w[1], s) || s < 0 || s > 3600) return c.wrong();
+  c.window.runFor(s);
+  return {};
+}
+
+Status resetCommand(const Call& c) {
+  if (c.w.size() != 1) return c.wrong();
+  c.window.resetDrive();
+  return {};
+}
+
+Status modeCommand(const Call& c) {
+  static const std::map<std::string, sim::DriveMode> kModes = {
+      {"autonomous", sim::DriveMode::kAutonomous},
+      {"assisted", sim::DriveMode::kAssisted},
+      {"direct", sim::DriveMode::kDirect}};
+  if (c.w.size() != 2 || kModes.count(c.w[1]) == 0) return c.wrong();
+  c.window.setMode(kModes.at(c.w[1]));
+  c.window.sync();
+  return {};
+}
+
+Status keyCommand(const Call& c) {
+  static const std::map<std::string, int> kKeys = {
+      {"up", Qt::Key_Up},       {"down", Qt::Key_Down}, {"left", Qt::Key_Left},
+      {"right", Qt::Key_Right}, {"w", Qt::Key_W},       {"a", Qt::Key_A},
+      {"s", Qt::Key_S},         {"d", Qt::Key_D}};
+  if (c.w.size() != 2 || kKeys.count(c.w[1]) == 0) return c.wrong();
+  c.window.driveKey(kKeys.at(c.w[1]), c.w[0] == "press");
+  c.window.sync();
+  return {};
+}
+
+Status viewCommand(const Call& c) {
+  const auto& w = c.w;
+  double x = 0, y = 0, scale = 0;
+  if (w.size() != 4 || !number(w[1], x) || !number(w[2], y) || !number(w[3], scale) ||
+      scale <= 0) {
+    return c.wrong();
+  }
+  c.window.mapView()->setView({x, y}, scale);
+  return {};
+}
+
+Status layerCommand(const Call& c) {
+  // The View menu's layers, by a short name each.
+  static const std::map<std::string, Layer> kLayers = {
+      {"world", Layer::kWorld},       {"grid", Layer::kGrid},
+      {"ellipses", Layer::kEllipses}, {"laser", Layer::kLaser},
+      {"raw_path", Layer::kRawPath},  {"smooth_path", Layer::kSmoothPath},
+      {"triangle", Layer::kTriangle}, {"target", Layer::kTarget},
+      {"robot", Layer::kRobot},       {"trail", Layer::kTrail},
+      {"goal", Layer::kGoal},         {"legend", Layer::kLegend},
+      {"recorded", Layer::kRecorded}};
+  const auto& w = c.w;
+  if (w.size() != 3 || kLayers.count(w[1]) == 0 || (w[2] != "on" && w[2] != "off")) {
+    return c.wrong();
+  }
+  c.window.setLayerVisible(kLayers.at(w[1]), w[2] == "on");
+  return {};
+}
+
+Status screenshotCommand(const Call& c) {
+  if (c.w.size() != 2) return c.wrong();
+  return c.failed(c.window.screenshot(c.w[1]));
+}
+
+Status exportCommand(const Call& c) {
+  const auto& w = c.w;
+  double width = 0, height = 0;
+  const auto pixels = [](double v) { return v >= 16 && v <= 4000 && v == std::floor(v); };
+  if ((w.size() != 2 && w.size() != 4) ||
+      (w.size() == 4 &&
+       (!number(w[2], width) || !number(w[3], height) || !pixels(width) || !pixels(height)))) {
+    return c.wrong();
+  }
+  std::optional<QSize> size;
+  if (w.size() == 4) size = QSize(static_cast<int>(width), static_cast<int>(height));
+  return c.failed(c.window.exportMap(w[1], size));
+}
+
+Status reportCommand(const Call& c) {
+  if (c.w.size() != 2) return c.wrong();
+  return c.failed(c.window.writeReport(c.w[1]));
+}
+
+Status connectCommand(const Call& c) {
+  const auto& w = c.w;
+  if (w.size() < 2 || w.size() > 4) return c.wrong();
+  auto url = sim::parseUdpUrl(w[1]);
+  if (!url) return Error{c.where + url.error().message};
+  RobotAddress a;
+  a.host = url->host;
+  a.port = url->port;
+  if (w.size() >= 3 && w[2] != "-") a.key_file = w[2];
+  double id = 1;
+  if (w.size() == 4 && (!number(w[3], id) || id < 0 || id != std::floor(id))) return c.wrong();
+  a.robot_id = static_cast<std::uint32_t>(id);
+  return c.failed(c.window.connectRobot(a));
+}
+
+Status disconnectCommand(const Call& c) {
+  if (c.w.size() != 1) return c.wrong();
+  c.window.disconnectRobot();
+  return {};
+}
+
+Status estopCommand(const Call& c) {
+  if (c.w.size() != 2 || (c.w[1] != "on" && c.w[1] != "off")) return c.wrong();
+  if (c.w[1] == "on") {
+    c.window.emergencyStop();
+  } else {
+    c.window.releaseEmergency();
+  }
+  c.window.sync();
+  return {};
+}
+
+Status replayCommand(const Call& c) {
+  if (c.w.size() != 2) return c.wrong();
+  return c.failed(c.window.openRecording(c.w[1]));
+}
+
+Status seekCommand(const Call& c) {
+  double k = 0;
+  if (c.w.size() != 2 || !number(c.w[1], k) || k < 0 || k != std::floor(k)) return c.wrong();
+  c.window.seek(static_cast<int>(k));
+  return {};
+}
+
+constexpr std::array kCommands{
+    ScriptCommand{{"set", "set NAME VALUE", "set a planner parameter"}, setCommand},
+    ScriptCommand{{"goal", "goal X Y [YAW]", "a new goal (metres, radians)"}, goalCommand},
+    ScriptCommand{{"run", "run SECONDS", "drive this much simulated time (0 to 3600), as fast as possible"},
+                  runCommand},
+    ScriptCommand{{"reset", "reset", "the drive again from t = 0"}, resetCommand},
+    ScriptCommand{{"mode", "mode autonomous|assisted|direct", "who steers"}, modeCommand},
+    ScriptCommand{{"press", "press up|down|left|right|w|a|s|d", "hold a drive key"}, keyCommand},
+    ScriptCommand{{"release", "release up|down|left|right|w|a|s|d", "let a drive key go"},
+                  keyCommand},
+    ScriptCommand{{"view", "view X Y PIXELS_PER_METRE", "centre the map on (X, Y) at this scale"},
+                  viewCommand},
+    ScriptCommand{{"layer",
+                   "layer world|grid|ellipses|laser|raw_path|smooth_path|triangle|target|robot|"
+                   "trail|goal|legend|recorded on|off",
+                   "show or hide a layer of the map"},
+                  layerCommand},
+    ScriptCommand{{"screenshot", "screenshot FILE.png", "save the window"}, screenshotCommand},
+    ScriptCommand{{"export", "export FILE.png|FILE.svg [WIDTH HEIGHT]",
+                   "save the map alone, or a crop of 16 to 4000 pixels about its centre"},
+                  exportCommand},
+    ScriptCommand{{"report", "report FILE.json", "write the run report so far"}, reportCommand},
+    ScriptCommand{{"connect", "connect udp://HOST:PORT [KEY_FILE|-] [ROBOT_ID]",
+                   "drive a robot over UDP"},
+                  connectCommand},
+    ScriptCommand{{"disconnect", "disconnect", "back to the simulator"}, disconnectCommand},
+    ScriptCommand{{"estop", "estop on|off", "latch or release the emergency stop"}, estopCommand},
+    ScriptCommand{{"replay", "replay FILE.mcap|CARMEN.log", "replay a recording with the current parameters"},
+                  replayCommand},
+    ScriptCommand{{"seek", "seek CYCLE", "go to a cycle of the replay"}, seekCommand},
+};
+
+std::string commandNames() {
+  std::string out;
+  for (size_t i = 0; i < kCommands.size(); ++i) {
+    if (i > 0) out += i + 1 == kCommands.size() ? " or " : ", ";
+    out += kCommands[i].info.name;
+  }
+  return out;
+}
+
 }  // namespace
+
+std::span<const ScriptCommandInfo> scriptCommands() {
+  static const auto infos = [] {
+    std::array<ScriptCommandInfo, kCommands.size()> out{};
+    for (size_t i = 0; i < kCommands.size(); ++i) out[i] = kCommands[i].info;
+    return out;
+  }();
+  return infos;
+}
 
 Status runScript(MainWindow& window, const std::filesystem::path& script) {
   std::ifstream in(script);
@@ -34,119 +255,12 @@ Status runScript(MainWindow& window, const std::filesystem::path& script) {
     std::vector<std::string> w;
     for (std::string word; words >> word;) w.push_back(word);
     if (w.empty()) continue;
-    const std::string& cmd = w[0];
-    const auto wrong = [&](const std::string& usage) {
-      return Error{where + "expected '" + usage + "', got '" + line + "'"};
-    };
-    if (cmd == "set") {
-      if (w.size() != 3) return wrong("set NAME VALUE");
-      if (Status st = window.setParam(w[1], w[2]); !st) return Error{where + st.error().message};
-    } else if (cmd == "goal") {
-      double x = 0, y = 0, yaw = 0;
-      if ((w.size() != 3 && w.size() != 4) || !number(w[1], x) || !number(w[2], y) ||
-          (w.size() == 4 && !number(w[3], yaw))) {
-        return wrong("goal X Y [YAW]");
-      }
-      window.setGoal(x, y, w.size() == 4 ? std::optional<double>(yaw) : std::nullopt);
-      window.sync();
-    } else if (cmd == "run") {
-      double s = 0;
-      if (w.size() != 2 || !number(w[1], s) || s < 0 || s > 3600) return wrong("run SECONDS (0 to 3600)");
-      window.runFor(s);
-    } else if (cmd == "reset") {
-      if (w.size() != 1) return wrong("reset");
-      window.resetDrive();
-    } else if (cmd == "mode") {
-      static const std::map<std::string, sim::DriveMode> kModes = {
-          {"autonomous", sim::DriveMode::kAutonomous},
-          {"assisted", sim::DriveMode::kAssisted},
-          {"direct", sim::DriveMode::kDirect}};
-      if (w.size() != 2 || kModes.count(w[1]) == 0) return wrong("mode autonomous|assisted|direct");
-      window.setMode(kModes.at(w[1]));
-      window.sync();
-    } else if (cmd == "press" || cmd == "release") {
-      static const std::map<std::string, int> kKeys = {
-          {"up", Qt::Key_Up},   {"down", Qt::Key_Down}, {"left", Qt::Key_Left},
-          {"right", Qt::Key_Right}, {"w", Qt::Key_W}, {"a", Qt::Key_A},
-          {"s", Qt::Key_S},     {"d", Qt::Key_D}};
-      if (w.size() != 2 || kKeys.count(w[1]) == 0) {
-        return wrong(cmd + " up|down|left|right|w|a|s|d");
-      }
-      window.driveKey(kKeys.at(w[1]), cmd == "press");
-      window.sync();
-    } else if (cmd == "view") {
-      double x = 0, y = 0, scale = 0;
-      if (w.size() != 4 || !number(w[1], x) || !number(w[2], y) || !number(w[3], scale) ||
-          scale <= 0) {
-        return wrong("view X Y PIXELS_PER_METRE");
-      }
-      window.mapView()->setView({x, y}, scale);
-    } else if (cmd == "screenshot") {
-      if (w.size() != 2) return wrong("screenshot FILE.png");
-      if (Status st = window.screenshot(w[1]); !st) return Error{where + st.error().message};
-    } else if (cmd == "export") {
-      double width = 0, height = 0;
-      const auto pixels = [](double v) { return v >= 16 && v <= 4000 && v == std::floor(v); };
-      if ((w.size() != 2 && w.size() != 4) ||
-          (w.size() == 4 && (!number(w[2], width) || !number(w[3], height) || !pixels(width) ||
-                             !pixels(height)))) {
-        return wrong("export FILE.png|FILE.svg [WIDTH HEIGHT] (16 to 4000 pixels)");
-      }
-      std::optional<QSize> size;
-      if (w.size() == 4) size = QSize(static_cast<int>(width), static_cast<int>(height));
-      if (Status st = window.exportMap(w[1], size); !st) return Error{where + st.error().message};
-    } else if (cmd == "layer") {
-      // The View menu's layers, by a short name each.
-      static const std::map<std::string, Layer> kLayers = {
-          {"world", Layer::kWorld},       {"grid", Layer::kGrid},
-          {"ellipses", Layer::kEllipses}, {"laser", Layer::kLaser},
-          {"raw_path", Layer::kRawPath},  {"smooth_path", Layer::kSmoothPath},
-          {"triangle", Layer::kTriangle}, {"target", Layer::kTarget},
-          {"robot", Layer::kRobot},       {"trail", Layer::kTrail},
-          {"goal", Layer::kGoal},         {"legend", Layer::kLegend},
-          {"recorded", Layer::kRecorded}};
-      if (w.size() != 3 || kLayers.count(w[1]) == 0 || (w[2] != "on" && w[2] != "off")) {
-        return wrong("layer world|grid|ellipses|laser|raw_path|smooth_path|triangle|target|robot|"
-                     "trail|goal|legend|recorded on|off");
-      }
-      window.setLayerVisible(kLayers.at(w[1]), w[2] == "on");
-    } else if (cmd == "connect") {
-      if (w.size() < 2 || w.size() > 4) return wrong("connect udp://HOST:PORT [KEY_FILE] [ROBOT_ID]");
-      auto url = sim::parseUdpUrl(w[1]);
-      if (!url) return Error{where + url.error().message};
-      RobotAddress a;
-      a.host = url->host;
-      a.port = url->port;
-      if (w.size() >= 3 && w[2] != "-") a.key_file = w[2];
-      double id = 1;
-      if (w.size() == 4 && (!number(w[3], id) || id < 0 || id != std::floor(id))) {
-        return wrong("connect udp://HOST:PORT [KEY_FILE] [ROBOT_ID]");
-      }
-      a.robot_id = static_cast<std::uint32_t>(id);
-      if (Status st = window.connectRobot(a); !st) return Error{where + st.error().message};
-    } else if (cmd == "replay") {
-      if (w.size() != 2) return wrong("replay FILE.mcap|CARMEN.log");
-      if (Status st = window.openRecording(w[1]); !st) return Error{where + st.error().message};
-    } else if (cmd == "seek") {
-      double k = 0;
-      if (w.size() != 2 || !number(w[1], k) || k < 0 || k != std::floor(k)) return wrong("seek CYCLE");
-      window.seek(static_cast<int>(k));
-    } else if (cmd == "disconnect") {
-      if (w.size() != 1) return wrong("disconnect");
-      window.disconnectRobot();
-    } else if (cmd == "estop") {
-      if (w.size() != 2 || (w[1] != "on" && w[1] != "off")) return wrong("estop on|off");
-      if (w[1] == "on") window.emergencyStop();
-      else window.releaseEmergency();
-      window.sync();
-    } else if (cmd == "report") {
-      if (w.size() != 2) return wrong("report FILE.json");
-      if (Status st = window.writeReport(w[1]); !st) return Error{where + st.error().message};
-    } else {
-      return Error{where + "unknown command '" + cmd +
-                   "' (expected set, goal, run, reset, mode, press, release, view, layer, screenshot, export, "
-                   "report, connect, disconnect, estop, replay or seek)"};
+    const auto command = std::find_if(kCommands.begin(), kCommands.end(),
+                                      [&](const ScriptCommand& c) { return c.info.name == w[0]; });
+    if (command == kCommands.end()) {
+      return Error{where + "unknown command '" + w[0] + "' (expected " + commandNames() + ")"};
     }
+    if (Status st = command->run(Call{window, w, where, line, command->info.usage}); !st) return st;
   }
   return {};
 }

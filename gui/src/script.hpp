@@ -1,7 +1,9 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
+#include <string_view>
 
 #include "colav/core/result.hpp"
 
@@ -9,17 +11,19 @@ namespace colav::gui {
 
 class MainWindow;
 
-/// Runs a studio script: one command a line, `#` starts a comment.
-///   set NAME VALUE        a planner parameter
-///   goal X Y [YAW]        a new goal (metres, radians)
-///   mode MODE             autonomous, assisted or direct
-///   press KEY / release KEY   a drive key: up, down, left, right, w, a, s, d
-///   run SECONDS           simulated time, as fast as possible
-///   view X Y SCALE        centre the map on (X, Y) at SCALE pixels a metre
-///   screenshot FILE.png   the window
-///   export FILE.svg|.png  the map view alone
-///   report FILE.json      the run report so far
-/// The first bad line stops the script; the error names the file and the line.
+/// One command of the studio's scripts.
+struct ScriptCommandInfo {
+  std::string_view name;
+  std::string_view usage;  ///< the whole command with its arguments, as --help and errors show it
+  std::string_view what;   ///< what it does, one line
+};
+
+/// Every command runScript knows, in the order --help lists them: the reader dispatches from
+/// this same table, so the help and the errors cannot miss one.
+[[nodiscard]] std::span<const ScriptCommandInfo> scriptCommands();
+
+/// Runs a studio script: one command a line (see scriptCommands()), `#` starts a comment.
+/// The first bad line stops the script; the error names the file, the line and what was expected.
 Status runScript(MainWindow& window, const std::filesystem::path& script);
 
 }  // namespace colav::gui

@@ -11,13 +11,14 @@
 //   example_robot --self-test                               check the library's rules in-process
 //
 // Exit status: 0 on SIGINT/SIGTERM or a passed self-test, 1 a failed self-test, 2 bad usage
-// or a socket or key error.
+// or a socket or key error. Without --key it warns: anyone on the network could drive it.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -48,7 +49,7 @@ RobotLinkConfig baseConfig() {
   RobotLinkConfig c;
   c.robot_id = 1;
   c.guard.limits.max_v_mps = 0.5;           // REPLACE: your base's top speed, m/s
-  c.guard.limits.max_vy_mps = 0.0;          // > 0 for an omnidirectional base
+  c.guard.limits.max_vy_mps = 0.0;          // > 0, and c.omni = true, for an omnidirectional base
   c.guard.limits.max_omega_radps = 1.5;     // rad/s
   c.guard.limits.max_acc_mps2 = 1.0;        // the deceleration it can brake with, m/s^2
   c.guard.limits.max_acc_rot_radps2 = 3.0;  // rad/s^2
@@ -78,7 +79,8 @@ class Base {
     return r;
   }
   /// REPLACE: a new laser scan when one has come (ranges in metres, evenly spread from
-  /// angle_min; NaN or a negative value for an invalid beam, +inf for no return).
+  /// angle_min; NaN or a negative value for an invalid beam, +inf for no return). `ranges_m`
+  /// is a view: keep the ranges it points at alive until publishScan has returned.
   std::optional<RobotScan> scan() { return std::nullopt; }
 
  private:
@@ -115,14 +117,26 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
       std::fprintf(stderr, "example_robot: %s\n", error.c_str());
       return 2;
     }
+  } else {
+    std::fprintf(stderr,
+                 "example_robot: warning: no --key: anyone on the network can drive this robot\n");
   }
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  // Non-blocking: poll can call a socket readable whose datagram the kernel then drops, and a
+  // blocked read would hold up the control step, and with it the watchdog.
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    std::fprintf(stderr, "example_robot: no UDP socket: %s\n", std::strerror(errno));
+    return 2;
+  }
   sockaddr_in local{};
   local.sin_family = AF_INET;
   local.sin_addr.s_addr = htonl(INADDR_ANY);
   local.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (fd < 0 || bind(fd, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
+  socklen_t local_len = sizeof local;
+  if (bind(fd, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0 ||
+      getsockname(fd, reinterpret_cast<sockaddr*>(&local), &local_len) != 0) {
     std::fprintf(stderr, "example_robot: cannot serve UDP port %d: %s\n", port, std::strerror(errno));
+    close(fd);
     return 2;
   }
   RobotLink link(config, [fd](std::uint64_t peer, std::span<const std::uint8_t> bytes) {
@@ -132,14 +146,15 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
   link.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   std::signal(SIGINT, [](int) { g_stop = 1; });
   std::signal(SIGTERM, [](int) { g_stop = 1; });
-  std::printf("serving the colav link on UDP port %d\n", port);
+  std::printf("serving the colav link on UDP port %d\n", ntohs(local.sin_port));
   std::fflush(stdout);
 
   Base base;
-  std::vector<std::uint8_t> buffer(2048);
-  double next_step = monotonicSeconds();
+  std::vector<std::uint8_t> buffer(2048);  // larger than any valid datagram
+  double last_step = monotonicSeconds();
+  double next_step = last_step + kControlPeriodS;
   while (g_stop == 0) {
-    // Wait for datagrams until the next control step; a step is never skipped for them, so a
+    // Read datagrams until the next control step; a step is never skipped for them, so a
     // flood cannot starve the watchdog.
     const double wait_s = next_step - monotonicSeconds();
     pollfd p{fd, POLLIN, 0};
@@ -154,8 +169,12 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
     }
     const double now = monotonicSeconds();
     if (now < next_step) continue;
-    const Twist set = link.control(base.odometry(), now, kControlPeriodS);
-    base.drive(set, kControlPeriodS);
+    // The time the set-point is for is the time that really passed (capped), so the ramps and
+    // the watchdog's braking keep the base's decelerations even when this loop falls behind.
+    const double dt = std::min(now - last_step, 5 * kControlPeriodS);
+    last_step = now;
+    const Twist set = link.control(base.odometry(), now, dt);
+    base.drive(set, dt);
     if (auto s = base.scan()) link.publishScan(*s);
     next_step += kControlPeriodS;
     if (next_step < now) next_step = now + kControlPeriodS;  // we fell behind: don't catch up
@@ -166,9 +185,9 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
   return 0;
 }
 
-// The library's rules, checked without a network: an operator takes control, the robot ramps
-// up within its accelerations and never beyond its limits, and stops by itself when the
-// operator falls silent.
+// The library's rules, checked without a network: an operator takes control, the robot speeds
+// up no faster than its acceleration and never beyond its top speed, and stops by itself when
+// the operator falls silent.
 int selfTest() {
   std::vector<std::vector<std::uint8_t>> to_operator;
   RobotLinkConfig config = baseConfig();
@@ -193,10 +212,18 @@ int selfTest() {
     std::fprintf(stderr, "self-test: the operator never heard the robot's heartbeat\n");
     return 1;
   }
-  double fastest = 0;
+  double fastest = 0, previous = 0, steepest = 0;
   for (int i = 0; i < 50; ++i) {  // 1 s of commands asking for 10 m/s
     robot.receive(op.command({10.0, 0.0, 0.0}, true, t), kOperator, t);
-    fastest = std::max(fastest, step().v);
+    const double v = step().v;
+    steepest = std::max(steepest, (v - previous) / kControlPeriodS);
+    previous = v;
+    fastest = std::max(fastest, v);
+  }
+  if (steepest > config.guard.limits.max_acc_mps2 + 1e-6) {
+    std::fprintf(stderr, "self-test: sped up at %.3f m/s^2 (limit %.3f)\n", steepest,
+                 config.guard.limits.max_acc_mps2);
+    return 1;
   }
   if (fastest <= 0 || fastest > config.guard.limits.max_v_mps + 1e-9) {
     std::fprintf(stderr, "self-test: commanded 10 m/s, applied %.3f m/s (limit %.3f)\n", fastest,
@@ -216,37 +243,53 @@ int selfTest() {
                  stopped_after, bound);
     return 1;
   }
-  std::printf("self-test passed: top speed %.3f m/s (limit %.3f), stopped %.3f s after the "
-              "operator fell silent (bound %.3f s)\n",
-              fastest, config.guard.limits.max_v_mps, stopped_after, bound);
+  std::printf("self-test passed: top speed %.3f m/s (limit %.3f), acceleration at most %.3f "
+              "m/s^2 (limit %.3f), stopped %.3f s after the operator fell silent (bound %.3f s)\n",
+              fastest, config.guard.limits.max_v_mps, steepest, config.guard.limits.max_acc_mps2,
+              stopped_after, bound);
   return 0;
+}
+
+/// `text` as a whole number in [lo, hi], or nothing.
+std::optional<long> wholeNumber(const char* text, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
+int usage(const char* problem) {
+  if (problem != nullptr) std::fprintf(stderr, "example_robot: %s\n", problem);
+  std::fprintf(stderr,
+               "usage: example_robot --port PORT [--key FILE] [--robot-id N] | --self-test\n");
+  return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int port = -1;
+  std::optional<long> port;
   std::string key_file;
   std::uint32_t robot_id = baseConfig().robot_id;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
     if (a == "--self-test") return selfTest();
-    if (a == "--port" && has_value) {
-      port = std::atoi(argv[++i]);
-    } else if (a == "--key" && has_value) {
-      key_file = argv[++i];
-    } else if (a == "--robot-id" && has_value) {
-      robot_id = static_cast<std::uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+    if (i + 1 >= argc) return usage(("unknown option or missing value: " + a).c_str());
+    const char* value = argv[++i];
+    if (a == "--port") {
+      port = wholeNumber(value, 0, 65535);
+      if (!port) return usage("--port takes a number from 0 (any free port) to 65535");
+    } else if (a == "--key") {
+      key_file = value;
+    } else if (a == "--robot-id") {
+      const auto id = wholeNumber(value, 0, 0xFFFFFFFFL);
+      if (!id) return usage("--robot-id takes a number from 0 to 4294967295");
+      robot_id = static_cast<std::uint32_t>(*id);
     } else {
-      port = -1;
-      break;
+      return usage(("unknown option: " + a).c_str());
     }
   }
-  if (port < 0 || port > 65535) {
-    std::fprintf(stderr,
-                 "usage: example_robot --port PORT [--key FILE] [--robot-id N] | --self-test\n");
-    return 2;
-  }
-  return serve(port, key_file, robot_id);
+  if (!port) return usage(nullptr);
+  return serve(static_cast<int>(*port), key_file, robot_id);
 }

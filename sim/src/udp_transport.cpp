@@ -64,7 +64,9 @@ class UdpTransport final : public Transport {
       d.bytes.resize(2048);  // larger than any valid datagram: an oversized one is seen as such
       sockaddr_storage from{};
       socklen_t len = sizeof from;
-      const ssize_t n = ::recvfrom(fd_, d.bytes.data(), d.bytes.size(), 0,
+      // Never blocks: poll can call a socket readable whose datagram the kernel then drops (a
+      // bad checksum), and a blocked read would hold up the control step and its watchdog.
+      const ssize_t n = ::recvfrom(fd_, d.bytes.data(), d.bytes.size(), MSG_DONTWAIT,
                                    reinterpret_cast<sockaddr*>(&from), &len);
       if (n < 0) {
         if (errno == EINTR || errno == EAGAIN || errno == ECONNREFUSED) {

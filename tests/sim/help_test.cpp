@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -226,7 +227,8 @@ TEST(ProgramHelp, TheStudioListsItsKeyOptions) {
 }
 
 TEST(ProgramHelp, TheStudioListsEveryScriptCommandItKnows) {
-  // The studio names the commands it knows when a script has an unknown one; the help lists each.
+  // An unknown command makes the studio name every command its reader dispatches (from the one
+  // table it runs them from); --help gives each its own line, with its arguments.
   offscreenQt();
   const fs::path script = fs::temp_directory_path() / ("colav_help_script_" + std::to_string(getpid()) + ".txt");
   std::ofstream(script) << "no_such_command\n";
@@ -241,17 +243,17 @@ TEST(ProgramHelp, TheStudioListsEveryScriptCommandItKnows) {
   std::string known = bad.out.substr(from + 10, to - from - 10);
   for (char& c : known) c = c == ',' ? ' ' : c;
   std::istringstream words(known);
-  const std::string out = help({"colav-studio", COLAV_STUDIO_EXE, ""}).out;
+  const std::vector<std::string> help_lines = lines(help({"colav-studio", COLAV_STUDIO_EXE, ""}).out);
   int commands = 0;
   for (std::string w; words >> w;) {
     if (w == "or") continue;
     ++commands;
-    const bool listed = out.find(": " + w + " ") != std::string::npos ||
-                        out.find("| " + w + " ") != std::string::npos ||
-                        out.find("| " + w + "\n") != std::string::npos;
-    EXPECT_TRUE(listed) << "the script command '" << w << "' is not in colav-studio --help:\n" << out;
+    const bool listed = std::any_of(help_lines.begin(), help_lines.end(), [&](const std::string& l) {
+      return l == "  " + w || startsWith(l, "  " + w + " ");
+    });
+    EXPECT_TRUE(listed) << "the script command '" << w << "' has no line of its own in colav-studio --help";
   }
-  EXPECT_GE(commands, 15) << known;
+  EXPECT_GE(commands, 17) << known;
 }
 #endif
 

@@ -8,7 +8,8 @@
 set -eu
 bin=$1
 work=$(mktemp -d)
-trap 'kill "$robot" 2>/dev/null || true; wait "$robot" 2>/dev/null || true; rm -rf "$work"' EXIT
+robot=""
+trap '[ -z "$robot" ] || { kill "$robot" 2>/dev/null; wait "$robot" 2>/dev/null; } || true; rm -rf "$work"' EXIT
 head -c 32 /dev/urandom > "$work/guide.key"
 mkfifo "$work/out"
 "$bin/colav-robot" resources/scenarios/doorway.yaml --port 0 --key "$work/guide.key" > "$work/out" &
