@@ -13,10 +13,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "colav_sim_cli.hpp"
 #include "fixtures/run_program.hpp"
+#include "fixtures/shared_data.hpp"
 #include "fixtures/text_lines.hpp"
 #include "robot_cli.hpp"
 
@@ -324,6 +326,13 @@ TEST(ColavBench, FindsTheDataByDataOrTheEnvironmentAndNamesTheFolderWhenMissing)
   const fs::path empty =
       fs::temp_directory_path() / ("colav_bench_nodata_" + std::to_string(getpid()));
   fs::create_directories(empty);
+  struct RemoveAtEnd {
+    fs::path path;
+    ~RemoveAtEnd() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } remove_at_end{empty};
   const std::string filter =
       " --benchmark_filter='BM_AStar/colav/arena|BM_Link/decode_scan720/crc'"
       " --benchmark_min_time=0.01";
@@ -338,16 +347,13 @@ TEST(ColavBench, FindsTheDataByDataOrTheEnvironmentAndNamesTheFolderWhenMissing)
   EXPECT_NE(missing.out.find("BM_Link/decode_scan720/crc"), std::string::npos) << missing.out;
 
   // --data wins over the environment.
-  const char* shared = COLAV_SHARED_DIR;
-  if (!fs::is_directory(fs::path(shared) / "benchmarks" / "movingai")) {
-    GTEST_SKIP() << "shared benchmark data not found at " << shared;
-  }
+  COLAV_REQUIRE_SHARED_DATA(benchmarks);
+  const std::string shared = benchmarks.parent_path().string();
   const test::ProgramRun found = test::runProgram(
       "env", env + COLAV_BENCH_EXE + " --data " + test::shellQuoted(shared) + filter, true);
   EXPECT_EQ(found.exit_code, 0) << found.out;
   EXPECT_EQ(found.out.find("ERROR OCCURRED"), std::string::npos) << found.out;
   EXPECT_NE(found.out.find("BM_AStar/colav/arena"), std::string::npos) << found.out;
-  fs::remove_all(empty);
 }
 #endif
 
