@@ -104,7 +104,7 @@ bool LinkRobot::nextFrame(SensorFrame& frame) {
       const double now = transport_->now();
       scan = link_.takeScan();
       if (scan) {
-        const double age = link_.robotTime(now) - static_cast<double>(scan->stamp_ns) * 1e-9;
+        const double age = link_.robotTime(now) - link::toSeconds(scan->stamp_ns);
         if (age > options_.max_scan_age_s) {
           ++stale_scans_;  // the world has moved on since: not planned on
           scan.reset();
@@ -136,7 +136,7 @@ bool LinkRobot::nextFrame(SensorFrame& frame) {
       continue;
     }
     const link::ScanSegment& g = scan->first;
-    frame.stamp_s = static_cast<double>(scan->stamp_ns) * 1e-9;
+    frame.stamp_s = link::toSeconds(scan->stamp_ns);
     frame.pose = {g.x, g.y, g.theta};
     frame.velocity = {g.v, g.vy, g.omega};
     core::LaserScan& s = frame.scan;

@@ -12,6 +12,7 @@
 #include "colav/core/version.hpp"
 #include "colav/io/carmen_log.hpp"
 #include "colav/io/params_file.hpp"
+#include "colav/link/protocol.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
 
@@ -86,10 +87,6 @@ std::vector<core::Vec2> pathFrom(const json& j) {
   for (const auto& v : j) p.push_back(vec(v));
   return p;
 }
-std::uint64_t ns(double t) {
-  return t > 0 && std::isfinite(t) ? static_cast<std::uint64_t>(std::llround(t * 1e9)) : 0;
-}
-
 core::Outcome outcomeFrom(const std::string& s) {
   for (const auto o : {core::Outcome::kDriving, core::Outcome::kReached, core::Outcome::kNarrowPassage,
                        core::Outcome::kEscaping, core::Outcome::kNoPath, core::Outcome::kBadInput}) {
@@ -118,23 +115,25 @@ Result<std::unique_ptr<Recorder>> Recorder::create(const std::filesystem::path& 
   r->scene_ = m.addChannel(m.addSchema("foxglove.SceneUpdate", sceneUpdateSchema()), "/colav/scene");
   r->report_ = m.addChannel(m.addSchema("colav.RunReport", kReportSchema), "/colav/report");
   m.write(scenario, 0, json{{"name", scenario_name}, {"text", scenario_text}, {"backend", backend}}.dump());
+  m.flush();
   return r;
 }
 
 void Recorder::cycle(const SensorFrame& f, const core::Target& target, const core::StepResult& res,
                      const core::Command& sent, const core::Params& params,
                      const std::optional<core::Command>& teleop_wanted) {
-  const std::uint64_t t = ns(f.stamp_s);
-  std::string yaml = io::dumpParams(params);
-  if (yaml != last_params_) {
+  const std::uint64_t t = link::toNanoseconds(f.stamp_s);
+  if (!last_params_ || !(params == *last_params_)) {  // the file is written only on a change
     ++params_index_;
     json values;
     for (const core::ParamSpec& spec : core::parameterTable()) {
       values[std::string(spec.name)] = core::formatParam(params, spec);
     }
-    writer_->write(params_, t, json{{"index", params_index_}, {"yaml", yaml}, {"values", values}}.dump());
-    last_params_ = std::move(yaml);
+    writer_->write(params_, t,
+                   json{{"index", params_index_}, {"yaml", io::dumpParams(params)}, {"values", values}}.dump());
+    last_params_ = params;
   }
+  const json when = stamp(f.stamp_s);
   const core::LaserScan& s = f.scan;
   if (s.angles != last_angles_ || s.max_range_m != last_max_range_ || s.mount.x != last_mount_.x ||
       s.mount.y != last_mount_.y || s.mount.theta != last_mount_.theta) {
@@ -148,6 +147,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
     last_mount_ = s.mount;
   }
   json ranges = json::array();
+  ranges.get_ref<json::array_t&>().reserve(s.ranges.size());
   json nan = json::array(), inf = json::array(), neg_inf = json::array();
   for (size_t i = 0; i < s.ranges.size(); ++i) {
     const double r = s.ranges[i];
@@ -158,7 +158,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
     ranges.push_back(nullptr);  // JSON has no NaN or infinity: which one it was is kept beside
     (std::isnan(r) ? nan : r > 0 ? inf : neg_inf).push_back(i);
   }
-  json scan{{"timestamp", stamp(f.stamp_s)},
+  json scan{{"timestamp", when},
             {"frame_id", "base_link"},
             {"pose", pose3(s.mount.x, s.mount.y, s.mount.theta)},
             {"start_angle", s.angles.empty() ? 0.0 : s.angles.front()},
@@ -168,13 +168,13 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
             {"colav_nonfinite", {{"nan", nan}, {"inf", inf}, {"neg_inf", neg_inf}}}};
   writer_->write(scan_, t, scan.dump());
   writer_->write(pose_, t,
-                 json{{"timestamp", stamp(f.stamp_s)}, {"frame_id", "odom"},
+                 json{{"timestamp", when}, {"frame_id", "odom"},
                       {"pose", pose3(f.pose.x, f.pose.y, f.pose.theta)}}
                      .dump());
   const core::Diagnostics& d = res.diagnostics;
   json c{{"stamp", f.stamp_s},
          {"pose", {{"x", f.pose.x}, {"y", f.pose.y}, {"theta", f.pose.theta}}},
-         {"velocity", {{"v", f.velocity.v}, {"vy", f.velocity.vy}, {"omega", f.velocity.omega}}},
+         {"velocity", twist(f.velocity)},
          {"target", {{"x", target.pose.x}, {"y", target.pose.y}, {"theta", target.pose.theta},
                      {"has_heading", target.has_heading}}},
          {"command", twist(sent)},
@@ -209,7 +209,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
     const core::CollisionTriangle& tr = d.triangle;
     lines.push_back(line({tr.robot, tr.collision, tr.visible, tr.robot}, 0.0, 0.67, 0.75, 1.5));
   }
-  const json entity{{"timestamp", stamp(f.stamp_s)}, {"frame_id", "odom"}, {"id", "planner"},
+  const json entity{{"timestamp", when}, {"frame_id", "odom"}, {"id", "planner"},
                     {"lifetime", {{"sec", 0}, {"nsec", 0}}}, {"frame_locked", false},
                     {"metadata", json::array()}, {"lines", lines}};
   writer_->write(scene_, t, json{{"deletions", json::array()}, {"entities", json::array({entity})}}.dump());
@@ -231,7 +231,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
       b64 += i + 2 < n ? kB64[v & 63] : '=';
     }
     writer_->write(grid_, t,
-                   json{{"timestamp", stamp(f.stamp_s)}, {"frame_id", "odom"},
+                   json{{"timestamp", when}, {"frame_id", "odom"},
                         {"pose", pose3(g.origin().x(), g.origin().y(), 0.0)},
                         {"column_count", g.width()},
                         {"cell_size", {{"x", g.cellSize()}, {"y", g.cellSize()}}},
@@ -240,6 +240,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
                         {"data", b64}}
                        .dump());
   }
+  writer_->flush();  // every whole cycle is on disk when this returns
 }
 
 void Recorder::cycle(const CycleRecord& c) {
@@ -248,7 +249,7 @@ void Recorder::cycle(const CycleRecord& c) {
 
 Status Recorder::close(const RunReport* report) {
   if (report != nullptr) {
-    writer_->write(report_, ns(report->time_s), toJson(*report));
+    writer_->write(report_, link::toNanoseconds(report->time_s), toJson(*report));
   }
   return writer_->close();
 }
@@ -316,8 +317,7 @@ Result<Recording> readRecording(const std::filesystem::path& file) {
         c.frame.stamp_s = j.at("stamp").get<double>();
         const json& p = j.at("pose");
         c.frame.pose = {p.at("x").get<double>(), p.at("y").get<double>(), p.at("theta").get<double>()};
-        const json& v = j.at("velocity");
-        c.frame.velocity = {v.at("v").get<double>(), v.at("vy").get<double>(), v.at("omega").get<double>()};
+        c.frame.velocity = twistFrom(j.at("velocity"));
         const json& tg = j.at("target");
         c.target.pose = {tg.at("x").get<double>(), tg.at("y").get<double>(), tg.at("theta").get<double>()};
         c.target.has_heading = tg.at("has_heading").get<bool>();

@@ -1,4 +1,4 @@
-# colav_io_tests: the file readers (parameters, CARMEN logs, MovingAI maps), the parameter
+# colav_io_tests: the file readers (parameters, CARMEN logs, MovingAI maps, MCAP), the parameter
 # reference and colav-sim pathfind.
 find_package(ZLIB REQUIRED)
 
@@ -8,6 +8,7 @@ add_executable(colav_io_tests
   movingai_test.cpp
   colav_sim_test.cpp
   param_reference_test.cpp
+  mcap_test.cpp
 )
 target_link_libraries(colav_io_tests PRIVATE colav_io colav_core colav_test_fixtures ZLIB::ZLIB
                       GTest::gtest_main colav_warnings)

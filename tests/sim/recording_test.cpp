@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,8 @@
 
 #include "colav/sim/recording.hpp"
 #include "colav/sim/replan.hpp"
+#include "colav/sim/replay_robot.hpp"
+#include "colav/sim/scenario.hpp"
 #include "colav/sim/runner.hpp"
 #include "fixtures/run_program.hpp"
 #include "fixtures/shared_data.hpp"
@@ -293,6 +296,21 @@ TEST(Recording, TheReferenceMcapReaderReadsEveryChannelSchemaAndMessage) {
   auto ours = readRecording(cut);
   ASSERT_TRUE(ours.ok());
   EXPECT_EQ(k->at("counts").at("/colav/cycle").get<size_t>(), ours->cycles.size());
+}
+
+TEST(Recording, ARoundRobotsLogWithoutAScenarioReplaysOnABodyItsRadiusCovers) {
+  // A log without its scenario (an import) gives the robot's body from the parameters; for a
+  // round robot that body must pass the scenario's own check of the radius against it.
+  for (const double radius : {0.05, 0.25, 0.3, 1.0 / 3.0, 0.7}) {
+    Recording rec;
+    rec.scenario_name = "round";
+    core::Params p;
+    p.radius_m = radius;
+    rec.params.push_back(p);
+    const Scenario s = replayScenario(rec);
+    EXPECT_TRUE(checkParamsAgainstRobot(p, s.robot).ok()) << "radius " << radius;
+    EXPECT_NEAR(s.robot.length_m, std::min(p.length_m, std::sqrt(2.0) * radius), 1e-6);
+  }
 }
 
 TEST(Recording, TheIntelCarmenLogImportsWithAllItsScansAndReplans) {

@@ -39,17 +39,18 @@ class Fields {
     }
     return v;
   }
-  std::string bytes(std::uint64_t n) {
+  /// The next `n` bytes, as a view into the record's content.
+  std::string_view view(std::uint64_t n) {
     if (n > c_.size() - pos_) {
       bad_ = true;
       return {};
     }
-    std::string s(c_.substr(pos_, n));
+    const std::string_view v = c_.substr(pos_, n);
     pos_ += n;
-    return s;
+    return v;
   }
-  std::string string() { return bytes(uint(4)); }
-  std::string rest() { return bytes(c_.size() - pos_); }
+  std::string string() { return std::string(view(uint(4))); }
+  std::string rest() { return std::string(view(c_.size() - pos_)); }
   [[nodiscard]] bool bad() const { return bad_; }
   [[nodiscard]] bool done() const { return pos_ == c_.size(); }
 
@@ -80,17 +81,20 @@ Result<std::unique_ptr<McapWriter>> McapWriter::create(const std::filesystem::pa
   return w;
 }
 
+void McapWriter::flush() { out_.flush(); }
+
 McapWriter::~McapWriter() {
   if (!closed_) (void)close();
 }
 
-void McapWriter::record(std::uint8_t opcode, const std::string& content) {
+void McapWriter::record(std::uint8_t opcode, std::string_view content, std::string_view more) {
   std::string head;
   head.push_back(static_cast<char>(opcode));
-  le(head, content.size(), 8);
+  le(head, content.size() + more.size(), 8);
   out_.write(head.data(), static_cast<std::streamsize>(head.size()));
   out_.write(content.data(), static_cast<std::streamsize>(content.size()));
-  offset_ += head.size() + content.size();
+  out_.write(more.data(), static_cast<std::streamsize>(more.size()));
+  offset_ += head.size() + content.size() + more.size();
 }
 
 std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& json_schema) {
@@ -128,14 +132,11 @@ std::uint16_t McapWriter::addChannel(std::uint16_t schema, const std::string& to
 
 void McapWriter::write(std::uint16_t channel, std::uint64_t log_time_ns, const std::string& data) {
   std::string c;
-  c.reserve(22 + data.size());
   le(c, channel, 2);
   le(c, ++sequences_[channel], 4);
   le(c, log_time_ns, 8);
   le(c, log_time_ns, 8);  // publish time: the same
-  c += data;
-  record(kMessage, c);
-  out_.flush();  // a killed program leaves every message written so far
+  record(kMessage, c, data);  // the data written as it is, not copied behind the fields
   if (messages_ == 0 || log_time_ns < start_ns_) start_ns_ = log_time_ns;
   if (log_time_ns > end_ns_) end_ns_ = log_time_ns;
   ++messages_;
@@ -197,11 +198,9 @@ Result<McapFile> readMcap(const std::filesystem::path& path) {
       stop("truncated record header (the recording was cut short)");
       break;
     }
-    const auto op = static_cast<std::uint8_t>(all[pos]);
-    std::uint64_t len = 0;
-    for (int i = 0; i < 8; ++i) {
-      len |= static_cast<std::uint64_t>(static_cast<unsigned char>(all[pos + 1 + static_cast<size_t>(i)])) << (8 * i);
-    }
+    Fields head(std::string_view(all).substr(pos, 9));
+    const auto op = static_cast<std::uint8_t>(head.uint(1));
+    const std::uint64_t len = head.uint(8);
     if (len > all.size() - pos - 9) {
       stop("truncated record (the recording was cut short)");
       break;
@@ -227,7 +226,7 @@ Result<McapFile> readMcap(const std::filesystem::path& path) {
       c.schema_id = static_cast<std::uint16_t>(r.uint(2));
       c.topic = r.string();
       c.message_encoding = r.string();
-      Fields m(r.bytes(r.uint(4)));
+      Fields m(r.view(r.uint(4)));
       while (!r.bad() && !m.bad() && !m.done()) {
         std::string k = m.string();
         c.metadata[k] = m.string();

@@ -24,7 +24,7 @@ Endpoint::Endpoint(std::uint32_t robot_id, std::optional<Key> key, std::uint64_t
 
 std::vector<std::uint8_t> Endpoint::make(const Payload& payload, std::uint64_t stamp_ns) {
   Message m;
-  m.header.type = static_cast<MessageType>(payload.index() + 1);
+  m.header.type = typeOf(payload);
   m.header.robot_id = robot_id_;
   m.header.session = session_;
   m.header.sequence = ++next_sequence_[static_cast<std::size_t>(m.header.type)];

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "colav/link/robot_link.hpp"
-
 namespace colav::link {
 namespace {
 
@@ -48,7 +46,7 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     got_ = lost_ = 0;
     window_start_s_ = now_s;
   }
-  clock_.add(now_s, static_cast<double>(h.stamp_ns) * 1e-9);
+  clock_.add(now_s, toSeconds(h.stamp_ns));
   if (hb != nullptr) {
     robot_heartbeat_ = *hb;
   } else if (const auto* o = std::get_if<Odometry>(&got->message.payload)) {
@@ -62,7 +60,7 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     if (o->echo_stamp_ns != 0 && o->echo_sequence != 0 && o->echo_sequence != last_echo_ &&
         o->controller_session == endpoint_.session()) {
       last_echo_ = o->echo_sequence;
-      const double rtt = now_s - static_cast<double>(o->echo_stamp_ns) * 1e-9;
+      const double rtt = now_s - toSeconds(o->echo_stamp_ns);
       if (rtt >= 0.0 && rtt < 60.0) {
         rtt_s_ = rtt_s_ < 0 ? rtt : 0.875 * rtt_s_ + 0.125 * rtt;  // as TCP smooths it
         rtts_.push_back(rtt);
@@ -71,7 +69,7 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     }
   } else if (const auto* s = std::get_if<ScanSegment>(&got->message.payload)) {
     if (auto whole = assembler_.add(*s)) {
-      scan_stamp_s_ = static_cast<double>(whole->stamp_ns) * 1e-9;
+      scan_stamp_s_ = toSeconds(whole->stamp_ns);
       scan_ = std::move(whole);
     }
   } else if (const auto* n = std::get_if<Notice>(&got->message.payload)) {

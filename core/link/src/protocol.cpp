@@ -186,10 +186,6 @@ bool put(Writer& w, const Notice& m) {
   return true;
 }
 
-MessageType typeOf(const Payload& p) {
-  return static_cast<MessageType>(p.index() + 1);  // the variant follows the type numbers
-}
-
 // Decoders: `r` holds exactly the payload (its size checked against the type).
 Heartbeat getHeartbeat(Reader& r) {
   Heartbeat m;
@@ -573,6 +569,10 @@ std::uint16_t rangeToMm(double range_m, double range_max_m) {
   if (range_m > range_max_m || std::isinf(range_m)) return kRangeNoReturn;
   const double mm = std::round(range_m * 1000.0);
   return mm > kRangeMaxMm ? kRangeNoReturn : static_cast<std::uint16_t>(mm);
+}
+
+std::uint64_t toNanoseconds(double s) {
+  return s > 0.0 && std::isfinite(s) ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0;
 }
 
 double rangeFromMm(std::uint16_t mm) {

@@ -1,13 +1,10 @@
 #include "colav/link/robot_link.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace colav::link {
-
-std::uint64_t toNanoseconds(double s) {
-  return s > 0.0 && std::isfinite(s) ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0;
-}
 
 RobotLink::RobotLink(RobotLinkConfig config, Send send, std::uint64_t session)
     : config_(std::move(config)),
@@ -92,7 +89,7 @@ void RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
   p.last_heard_s = now_s;
   p.session = h.session;
   p.trusted = trusted;
-  if (trusted) p.clock.add(now_s, static_cast<double>(h.stamp_ns) * 1e-9);
+  if (trusted) p.clock.add(now_s, toSeconds(h.stamp_ns));
   if (new_peer && h.type == MessageType::kHeartbeat) {
     last_heartbeat_s_ = -1e300;  // introduce ourselves at once, not at the next beat
     note("operator " + std::to_string(h.session) + " connected" +
@@ -103,7 +100,7 @@ void RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
       notice(peer, NoticeCode::kWrongSession, now_s);
       return;
     }
-    if (p.clock.age(now_s, static_cast<double>(h.stamp_ns) * 1e-9) > config_.guard.watchdog_s) {
+    if (p.clock.age(now_s, toSeconds(h.stamp_ns)) > config_.guard.watchdog_s) {
       ++late_commands_;  // the watchdog would already have stopped it: do not start again
       return;
     }

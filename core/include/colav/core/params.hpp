@@ -18,6 +18,7 @@ enum class Heuristic { kOctile, kManhattan };
 struct AngleSector {
   double from_rad = 0.0;
   double to_rad = 0.0;
+  friend bool operator==(const AngleSector&, const AngleSector&) = default;
 };
 
 /// Every parameter of the planner. The in-class initialisers are the defaults, the only place
@@ -81,6 +82,9 @@ struct Params {
   [[nodiscard]] double halfWidth() const { return radius_m > 0 ? radius_m : 0.5 * width_m; }
   /// Time from a scan until the robot can act on a new command: one cycle plus the rest.
   [[nodiscard]] double reactionTime() const { return dt_s + reaction_time_s; }
+
+  /// Every field equal (a recording notes a change of parameters by it).
+  friend bool operator==(const Params&, const Params&) = default;
 };
 
 enum class ParamKind { kReal, kInt, kEnum, kSectors };

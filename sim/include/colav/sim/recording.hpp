@@ -69,12 +69,11 @@ class Recorder {
   std::uint16_t scan_ = 0, pose_ = 0, cycle_ = 0, params_ = 0, geometry_ = 0, report_ = 0;
   std::uint16_t grid_ = 0, scene_ = 0;
   double last_grid_s_ = -1e300;
-  std::string last_params_;
+  std::optional<core::Params> last_params_;
   std::vector<double> last_angles_;
   core::Pose2 last_mount_;
   double last_max_range_ = -1.0;
   int params_index_ = -1;
-  std::uint64_t first_ns_ = 0;
 };
 
 /// Reads one of our recordings; a truncated or damaged file gives its whole cycles before the

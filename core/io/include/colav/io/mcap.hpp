@@ -2,7 +2,7 @@
 
 // MCAP (https://mcap.dev/spec), the container other robotics tools open (Foxglove, PlotJuggler):
 // a small writer and reader of our own, unchunked and uncompressed, from the public
-// specification. Every message is flushed as it is written, so a program killed mid-drive
+// specification. What was written before a flush() is on disk, so a program killed mid-drive
 // leaves a file whose whole records can still be read.
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "colav/core/result.hpp"
@@ -34,6 +35,9 @@ class McapWriter {
                            const std::map<std::string, std::string>& metadata = {});
   /// One message; `log_time_ns` is when it was recorded.
   void write(std::uint16_t channel, std::uint64_t log_time_ns, const std::string& data);
+  /// Puts everything written so far on disk (a writer flushes once per whole unit of its data:
+  /// a recorder, once a cycle).
+  void flush();
   /// Writes the summary (schemas, channels, statistics) and the footer; false when the disk
   /// refused. Called by the destructor when not called before.
   Status close();
@@ -42,7 +46,8 @@ class McapWriter {
 
  private:
   McapWriter(std::filesystem::path path, std::ofstream out);
-  void record(std::uint8_t opcode, const std::string& content);
+  /// One record: its opcode, then `content` and `more` as one body.
+  void record(std::uint8_t opcode, std::string_view content, std::string_view more = {});
 
   std::filesystem::path path_;
   std::ofstream out_;

@@ -182,6 +182,11 @@ enum class DecodeError {
 };
 [[nodiscard]] const char* toString(DecodeError error);
 
+/// The type number a payload goes on the wire with (the variant follows the type numbers).
+[[nodiscard]] inline MessageType typeOf(const Payload& p) {
+  return static_cast<MessageType>(p.index() + 1);
+}
+
 /// Encodes `message` into at most kMaxDatagramBytes: with an HMAC tag when `key` is given (and
 /// the authenticated flag set), else a CRC-32. Empty when the payload does not fit (a segment
 /// of more than kMaxBeamsPerSegment beams) or holds a non-finite number.
@@ -207,5 +212,10 @@ struct Decoded {
 [[nodiscard]] std::uint16_t rangeToMm(double range_m, double range_max_m);
 /// And back: invalid as NaN, no return as +inf.
 [[nodiscard]] double rangeFromMm(std::uint16_t mm);
+
+/// Seconds to the nanoseconds of a stamp (0 below zero, or not finite).
+[[nodiscard]] std::uint64_t toNanoseconds(double s);
+/// A stamp's nanoseconds as seconds.
+[[nodiscard]] inline double toSeconds(std::uint64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
 }  // namespace colav::link

@@ -102,7 +102,4 @@ class RobotLink {
   std::uint64_t late_commands_ = 0;
 };
 
-/// Seconds to the nanoseconds of a stamp (0 below zero).
-[[nodiscard]] std::uint64_t toNanoseconds(double s);
-
 }  // namespace colav::link
