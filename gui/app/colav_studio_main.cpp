@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   cli.add_flag("--quit", quit, "Quit when done instead of staying open");
   std::filesystem::path record_dir;
   bool no_record = false;
-  double record_cap_gb = 1.0;
+  double record_cap_gb = colav::gui::SimController::kDefaultRecordingCap / 1e9;
   cli.add_option("--record-dir", record_dir,
                  "Record every drive here (default: $COLAV_RECORD_DIR, the source tree's logs/, or "
                  "~/.local/share/colav/recordings when installed)");

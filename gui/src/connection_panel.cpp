@@ -131,6 +131,7 @@ void ConnectionPanel::setRobot(LinkRobotPtr robot, const QString& message) {
 }
 
 void ConnectionPanel::setEmergencyShown(bool latched) {
+  if (latched == sim_latched_) return;  // told every snapshot; the timer refreshes the rest
   sim_latched_ = latched;
   refresh();
 }

@@ -83,7 +83,7 @@ class MainWindow : public QMainWindow {
   void emergencyStop();
   void releaseEmergency();
   /// Records every drive from the next one on into `folder` (empty: none), the folder kept
-  /// within `cap_bytes`. The default: sim::defaultRecordingFolder(), 1 GiB.
+  /// within `cap_bytes`. The default: sim::defaultRecordingFolder(), 1 GB.
   void setRecording(const std::filesystem::path& folder,
                     std::uintmax_t cap_bytes = SimController::kDefaultRecordingCap);
   /// Opens a recorded drive (ours, or a CARMEN log) as the robot: the planner re-plans it with

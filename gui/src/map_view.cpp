@@ -53,19 +53,19 @@ QPen cosmetic(const QColor& color, double px, Qt::PenStyle style = Qt::SolidLine
 
 const std::vector<LayerInfo>& layerInfos() {
   static const std::vector<LayerInfo> infos = {
-      {Layer::kWorld, "obstacles (true)", QColor(90, 90, 100)},
-      {Layer::kGrid, "grid: ellipses / exits / hits", QColor(230, 80, 70)},
-      {Layer::kEllipses, "ellipse outlines", QColor(200, 60, 60)},
-      {Layer::kLaser, "laser hits", QColor(30, 110, 230)},
-      {Layer::kRawPath, "A* path", QColor(240, 150, 20)},
-      {Layer::kSmoothPath, "smoothed path", QColor(20, 160, 60)},
-      {Layer::kTriangle, "triangle, collision point", QColor(0, 170, 190)},
-      {Layer::kTarget, "local target", QColor(200, 0, 200)},
-      {Layer::kRobot, "robot", QColor(20, 60, 200)},
-      {Layer::kTrail, "trail", QColor(120, 120, 120)},
-      {Layer::kGoal, "goal", QColor(0, 130, 0)},
-      {Layer::kRecorded, "recorded (replay): path, triangle", QColor(110, 60, 160)},
-      {Layer::kLegend, "legend", QColor(0, 0, 0)},
+      {Layer::kWorld, "world", "obstacles (true)", QColor(90, 90, 100)},
+      {Layer::kGrid, "grid", "grid: ellipses / exits / hits", QColor(230, 80, 70)},
+      {Layer::kEllipses, "ellipses", "ellipse outlines", QColor(200, 60, 60)},
+      {Layer::kLaser, "laser", "laser hits", QColor(30, 110, 230)},
+      {Layer::kRawPath, "raw_path", "A* path", QColor(240, 150, 20)},
+      {Layer::kSmoothPath, "smooth_path", "smoothed path", QColor(20, 160, 60)},
+      {Layer::kTriangle, "triangle", "triangle, collision point", QColor(0, 170, 190)},
+      {Layer::kTarget, "target", "local target", QColor(200, 0, 200)},
+      {Layer::kRobot, "robot", "robot", QColor(20, 60, 200)},
+      {Layer::kTrail, "trail", "trail", QColor(120, 120, 120)},
+      {Layer::kGoal, "goal", "goal", QColor(0, 130, 0)},
+      {Layer::kRecorded, "recorded", "recorded (replay): path, triangle", QColor(110, 60, 160)},
+      {Layer::kLegend, "legend", "legend", QColor(0, 0, 0)},
   };
   return infos;
 }

@@ -31,7 +31,8 @@ enum class Layer : unsigned {
 /// One layer's name and colour, for toggles and the legend.
 struct LayerInfo {
   Layer layer;
-  const char* name;
+  const char* key;   ///< its short name in scripts (layer KEY on|off)
+  const char* name;  ///< as the View menu and the legend say it
   QColor color;
 };
 [[nodiscard]] const std::vector<LayerInfo>& layerInfos();

@@ -105,20 +105,14 @@ Status viewCommand(const Call& c) {
 }
 
 Status layerCommand(const Call& c) {
-  // The View menu's layers, by a short name each.
-  static const std::map<std::string, Layer> kLayers = {
-      {"world", Layer::kWorld},       {"grid", Layer::kGrid},
-      {"ellipses", Layer::kEllipses}, {"laser", Layer::kLaser},
-      {"raw_path", Layer::kRawPath},  {"smooth_path", Layer::kSmoothPath},
-      {"triangle", Layer::kTriangle}, {"target", Layer::kTarget},
-      {"robot", Layer::kRobot},       {"trail", Layer::kTrail},
-      {"goal", Layer::kGoal},         {"legend", Layer::kLegend},
-      {"recorded", Layer::kRecorded}};
+  // The View menu's layers, by the short name each has.
   const auto& w = c.w;
-  if (w.size() != 3 || kLayers.count(w[1]) == 0 || (w[2] != "on" && w[2] != "off")) {
-    return c.wrong();
-  }
-  c.window.setLayerVisible(kLayers.at(w[1]), w[2] == "on");
+  if (w.size() != 3 || (w[2] != "on" && w[2] != "off")) return c.wrong();
+  const auto& infos = layerInfos();
+  const auto info = std::find_if(infos.begin(), infos.end(),
+                                 [&](const LayerInfo& i) { return w[1] == i.key; });
+  if (info == infos.end()) return c.wrong();
+  c.window.setLayerVisible(info->layer, w[2] == "on");
   return {};
 }
 

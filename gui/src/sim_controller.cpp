@@ -62,6 +62,17 @@ void SimController::setBackendFactory(BackendFactory factory) {
 }
 
 void SimController::reset() {
+  restart();
+  publish();
+}
+
+void SimController::dropLink() {
+  finishRecording();
+  session_.reset();  // the drive lets go of the robot first
+  link_.reset();     // then the link: the robot is told to stand and released
+}
+
+void SimController::restart() {
   pause();
   std::unique_ptr<sim::RobotBackend> backend;
   if (backend_factory_) backend = backend_factory_(scenario_);
@@ -97,7 +108,6 @@ void SimController::reset() {
   trail_.clear();
   if (session_->simulator() != nullptr) trail_.push_back(session_->pose().position());
   history_.clear();
-  publish();
 }
 
 void SimController::play() {
@@ -186,22 +196,8 @@ class SharedLinkRobot final : public sim::RobotBackend {
 
 void SimController::connectRobot(const RobotAddress& address) {
   pause();
-  sim::LinkRobotOptions options;
-  options.robot_id = address.robot_id;
-  if (!address.key_file.empty()) {
-    std::string why;
-    options.key = link::readKeyFile(address.key_file, &why);
-    if (!options.key) {
-      emit robotConnected(nullptr, QString::fromStdString(why));
-      return;
-    }
-  }
-  auto transport = sim::connectUdp(address.host, address.port);
-  if (!transport) {
-    emit robotConnected(nullptr, QString::fromStdString(transport.error().message));
-    return;
-  }
-  auto robot = sim::LinkRobot::connect(std::move(transport.value()), options);
+  auto robot = sim::LinkRobot::connectUdp(address.host, address.port, address.robot_id,
+                                          address.key_file);
   if (!robot) {
     emit robotConnected(nullptr, QString::fromStdString(robot.error().message));
     return;
@@ -219,13 +215,10 @@ void SimController::openRecording(const RecordingPtr& recording, const std::stri
                                   const core::Params& params) {
   pause();
   if (link_) {
-    finishRecording();
-    session_.reset();
-    link_.reset();
+    dropLink();
     emit robotConnected(nullptr, tr("simulator"));
   }
   replay_ = recording;
-  replay_name_ = name;
   scenario_ = sim::replayScenario(*recording);
   params_ = params;
   goal_override_.reset();
@@ -234,7 +227,7 @@ void SimController::openRecording(const RecordingPtr& recording, const std::stri
     return std::make_unique<sim::ReplayRobot>(recording, "replay " + name);
   };
   updateMarks();
-  reset();
+  restart();
   cycleOnce();  // the first recorded cycle, shown
   publish();
 }
@@ -247,8 +240,7 @@ void SimController::updateMarks() {
 
 void SimController::seek(int index) {
   if (!replay_) return;
-  pause();
-  reset();
+  restart();
   const int n = static_cast<int>(replay_->cycles.size());
   const int to = std::clamp(index, 0, std::max(0, n - 1));
   for (int i = 0; i <= to && !session_->ended(); ++i) cycleOnce();
@@ -258,9 +250,7 @@ void SimController::seek(int index) {
 void SimController::disconnectRobot() {
   pause();
   backend_factory_ = {};
-  finishRecording();
-  session_.reset();  // the drive lets go of the robot first
-  link_.reset();     // then the link: the robot is told to stand and released
+  dropLink();
   reset();
   emit robotConnected(nullptr, tr("simulator"));
 }

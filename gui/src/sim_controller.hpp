@@ -39,8 +39,7 @@ class SimController : public QObject {
   /// recordings within `cap_bytes` (the oldest go first).
   void setRecording(const std::filesystem::path& folder, std::uintmax_t cap_bytes);
   /// The file the drive now is recorded into (empty: none).
-  [[nodiscard]] const std::filesystem::path& recordingFile() const { return recording_file_; }
-  static constexpr std::uintmax_t kDefaultRecordingCap = 1ull << 30;  ///< 1 GiB
+  static constexpr std::uintmax_t kDefaultRecordingCap = 1000000000;  ///< 1 GB (--record-cap 1)
 
   /// How far back the snapshot's history reaches.
   static constexpr double kHistoryS = 20.0;
@@ -92,6 +91,10 @@ class SimController : public QObject {
   void tick();
   void cycleOnce();
   void publish();
+  /// A new drive from t = 0 (reset() without telling the views: the caller publishes).
+  void restart();
+  /// Ends the drive, then the link: the robot is told to stand and released.
+  void dropLink();
   [[nodiscard]] sim::SimState state() const;
 
   sim::Scenario scenario_;
@@ -100,7 +103,6 @@ class SimController : public QObject {
   BackendFactory backend_factory_;
   LinkRobotPtr link_;
   RecordingPtr replay_;
-  std::string replay_name_;
   std::vector<int> replay_marks_;
   void updateMarks();
   void finishRecording();

@@ -58,16 +58,19 @@ void Timeline::paintEvent(QPaintEvent*) {
   p.drawRect(QRectF(x(r.index) - 3, b.top() - 4, 6, b.height() + 8));
 }
 
-void Timeline::seekAt(double px) {
+void Timeline::seekAt(double px, bool dragging) {
   if (!snapshot_ || !snapshot_->recorded || snapshot_->recorded->cycles <= 0) return;
   const QRectF b = bar();
   const double f = std::clamp((px - b.left()) / b.width(), 0.0, 1.0);
-  emit seekRequested(static_cast<int>(std::lround(f * (snapshot_->recorded->cycles - 1))));
+  const int cycle = static_cast<int>(std::lround(f * (snapshot_->recorded->cycles - 1)));
+  // A drag moves over many pixels of one cycle, and a seek re-plans up to it: a drag asks only
+  // for a new cycle (a click always seeks, so it also re-plans the cycle shown).
+  if (!dragging || cycle != snapshot_->recorded->index) emit seekRequested(cycle);
 }
 
-void Timeline::mousePressEvent(QMouseEvent* e) { seekAt(e->position().x()); }
+void Timeline::mousePressEvent(QMouseEvent* e) { seekAt(e->position().x(), false); }
 void Timeline::mouseMoveEvent(QMouseEvent* e) {
-  if (e->buttons() & Qt::LeftButton) seekAt(e->position().x());
+  if (e->buttons() & Qt::LeftButton) seekAt(e->position().x(), true);
 }
 
 }  // namespace colav::gui

@@ -4,7 +4,6 @@
 
 #include "snapshot.hpp"
 
-class QLabel;
 
 namespace colav::gui {
 
@@ -30,7 +29,7 @@ class Timeline : public QWidget {
 
  private:
   [[nodiscard]] QRectF bar() const;
-  void seekAt(double x);
+  void seekAt(double x, bool dragging);
 
   SnapshotPtr snapshot_;
   QString text_;

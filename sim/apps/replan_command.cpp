@@ -22,7 +22,9 @@ CLI::App* addReplanCommand(CLI::App& app, ReplanOptions& o) {
   addParamOptions(*cmd, o.params);
   cmd->add_flag("--recorded-params", o.recorded_params,
                 "Re-plan with the parameters as recorded (each change where it happened): the "
-                "recorded commands come back, bit for bit");
+                "recorded commands come back, bit for bit")
+      ->excludes(cmd->get_option("--params"))
+      ->excludes(cmd->get_option("--set"));
   cmd->add_option("--report", o.report, "Write the summary and every cycle (JSON); - for stdout");
   cmd->add_option("--csv", o.csv,
                   "Write one row per cycle: t, recorded and new v and omega, their differences, "
@@ -50,10 +52,6 @@ int runReplanCommand(const ReplanOptions& o) {
                  rec->problem.c_str(), rec->cycles.size());
   }
   std::optional<core::Params> params;
-  if (o.recorded_params && (!o.params.file.empty() || !o.params.sets.empty())) {
-    std::fprintf(stderr, "colav-sim replan: --recorded-params goes with neither --params nor --set\n");
-    return 2;
-  }
   if (!o.recorded_params) {
     auto p = resolveParams(o.params);
     if (!p) {

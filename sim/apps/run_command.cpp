@@ -65,16 +65,7 @@ namespace {
 Result<std::unique_ptr<LinkRobot>> connectRobot(const RunOptions& o) {
   auto address = parseUdpUrl(o.robot);
   if (!address) return address.error();
-  LinkRobotOptions lo;
-  lo.robot_id = o.robot_id;
-  if (!o.key.empty()) {
-    std::string why;
-    lo.key = link::readKeyFile(o.key.string(), &why);
-    if (!lo.key) return Error{why};
-  }
-  auto transport = connectUdp(address->host, address->port);
-  if (!transport) return transport.error();
-  return LinkRobot::connect(std::move(transport.value()), lo);
+  return LinkRobot::connectUdp(address->host, address->port, o.robot_id, o.key.string());
 }
 
 }  // namespace

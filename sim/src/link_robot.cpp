@@ -17,6 +17,21 @@ LinkRobot::LinkRobot(std::unique_ptr<Transport> transport, const LinkRobotOption
       name_(transport_->describe()),
       link_(options.robot_id, options.key) {}
 
+Result<std::unique_ptr<LinkRobot>> LinkRobot::connectUdp(const std::string& host, int port,
+                                                         std::uint32_t robot_id,
+                                                         const std::string& key_file) {
+  LinkRobotOptions options;
+  options.robot_id = robot_id;
+  if (!key_file.empty()) {
+    std::string why;
+    options.key = link::readKeyFile(key_file, &why);
+    if (!options.key) return Error{why};
+  }
+  auto transport = sim::connectUdp(host, port);
+  if (!transport) return transport.error();
+  return connect(std::move(transport.value()), options);
+}
+
 Result<std::unique_ptr<LinkRobot>> LinkRobot::connect(std::unique_ptr<Transport> transport,
                                                       const LinkRobotOptions& options) {
   std::unique_ptr<LinkRobot> robot(new LinkRobot(std::move(transport), options));

@@ -14,6 +14,7 @@
 #include "colav/io/params_file.hpp"
 #include "colav/link/protocol.hpp"
 #include "colav/sim/report.hpp"
+#include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
 
 namespace colav::sim {
@@ -389,10 +390,7 @@ Result<Recording> importCarmen(const std::filesystem::path& log) {
 std::filesystem::path defaultRecordingFolder() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("COLAV_RECORD_DIR"); env != nullptr && *env != '\0') return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  const bool installed = !ec && fs::is_directory(exe.parent_path().parent_path() / "share" / "colav", ec);
-  if (!installed) return COLAV_SOURCE_LOGS_DIR;
+  if (!installedDataDir()) return COLAV_SOURCE_LOGS_DIR;
   if (const char* data = std::getenv("XDG_DATA_HOME"); data != nullptr && *data != '\0') {
     return fs::path(data) / "colav" / "recordings";
   }

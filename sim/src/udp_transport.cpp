@@ -164,7 +164,7 @@ Result<UdpAddress> parseUdpUrl(const std::string& url) {
   const auto bad = [&url](const std::string& why) {
     return Error{"robot address '" + url + "': " + why + " (expected udp://HOST:PORT)"};
   };
-  if (url.rfind(scheme, 0) != 0) return bad("not a udp:// address");
+  if (!url.starts_with(scheme)) return bad("not a udp:// address");
   std::string rest = url.substr(scheme.size());
   UdpAddress a;
   std::string port;

@@ -77,13 +77,9 @@ Examples:
   colav-bench --benchmark_list_tests=true
 )";
 
-bool startsWith(std::string_view s, std::string_view prefix) {
-  return s.substr(0, prefix.size()) == prefix;
-}
-
 /// Google Benchmark 1.7 prints its usage and exits 0 on a bad format: say what is wrong instead.
 bool validFormat(std::string_view arg, std::string_view flag) {
-  if (!startsWith(arg, flag)) return true;
+  if (!arg.starts_with(flag)) return true;
   const std::string_view value = arg.substr(flag.size());
   return value == "console" || value == "json" || value == "csv";
 }
@@ -105,7 +101,7 @@ int main(int argc, char** argv) {
       std::printf("colav-bench %s\n", colav::kVersion);
       return 0;
     }
-    if (arg == "--data" || startsWith(arg, "--data=")) {
+    if (arg == "--data" || std::string_view(arg).starts_with("--data=")) {
       if (arg == "--data") {
         if (i + 1 >= argc) {
           std::fprintf(stderr,

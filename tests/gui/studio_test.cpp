@@ -13,10 +13,12 @@
 #include <QStandardPaths>
 #include <QTest>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "colav/core/params.hpp"
 #include "colav/sim/recording.hpp"
@@ -33,6 +35,10 @@
 
 namespace fs = std::filesystem;
 using colav::gui::MainWindow;
+using colav::gui::LayerInfo;
+using colav::gui::layerInfos;
+using colav::gui::ScriptCommandInfo;
+using colav::gui::scriptCommands;
 
 namespace {
 
@@ -67,6 +73,25 @@ class StudioTest : public QObject {
     QSettings().clear();
     // Recordings go to this test's folder, never the source tree's logs/.
     qputenv("COLAV_RECORD_DIR", QByteArray::fromStdString(scratch("recordings").string()));
+  }
+
+  void theLayerCommandNamesEveryLayerOfTheMap() {
+    // Its usage (in --help and in errors) lists the layers' keys, which the reader looks up.
+    const auto commands = scriptCommands();
+    const auto layer = std::find_if(commands.begin(), commands.end(),
+                                    [](const ScriptCommandInfo& c) { return c.name == "layer"; });
+    QVERIFY(layer != commands.end());
+    std::string names(layer->usage.substr(std::string_view("layer ").size()));
+    names.resize(names.find(' '));
+    std::set<std::string> listed;
+    for (size_t from = 0; from <= names.size();) {
+      const size_t bar = std::min(names.find('|', from), names.size());
+      listed.insert(names.substr(from, bar - from));
+      from = bar + 1;
+    }
+    std::set<std::string> keys;
+    for (const LayerInfo& i : layerInfos()) keys.insert(i.key);
+    QCOMPARE(listed, keys);
   }
 
   void theWindowShowsTheDesktopEntrysIcon() {

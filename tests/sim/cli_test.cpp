@@ -277,7 +277,7 @@ TEST(ColavSimReplan, RecordsARunAndReplansItAsRecordedOrWithOtherParameters) {
   std::string head, first;
   std::getline(rows_in, head);
   std::getline(rows_in, first);
-  EXPECT_EQ(head.rfind("t,x,y,theta,v,vy,omega,cmd_v,", 0), 0u) << head;
+  EXPECT_TRUE(head.starts_with("t,x,y,theta,v,vy,omega,cmd_v,")) << head;
   int exported = 2;
   for (std::string l; std::getline(rows_in, l);) ++exported;
   EXPECT_EQ(exported, rows);
@@ -299,7 +299,7 @@ TEST(ColavSimReplan, RecordsARunAndReplansItAsRecordedOrWithOtherParameters) {
 /// colav-robot serving `scenario` on a free port; the port it printed, or 0.
 int startRobot(test::BackgroundProgram& robot) {
   const auto line = robot.readLine(10.0);
-  if (!line || line->rfind("port ", 0) != 0) return 0;
+  if (!line || !line->starts_with("port ")) return 0;
   return std::stoi(line->substr(5));
 }
 

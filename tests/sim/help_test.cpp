@@ -69,10 +69,6 @@ test::ProgramRun help(const HelpCase& c) {
 
 using test::lines;
 
-bool startsWith(const std::string& s, const std::string& prefix) {
-  return s.compare(0, prefix.size(), prefix) == 0;
-}
-
 /// The entries of a help text's option sections ("Options:", "Positionals:", "Google
 /// Benchmark's options, ...:") that have no description. The layout is CLI11's: an entry starts
 /// two spaces in; its description starts at column 30, on the same line or the next.
@@ -88,13 +84,13 @@ std::vector<std::string> undescribedEntries(const std::string& text) {
       continue;
     }
     if (l[0] != ' ' && l.back() == ':') {
-      in_options = l.find("ptions") != std::string::npos || startsWith(l, "Positionals");
+      in_options = l.find("ptions") != std::string::npos || l.starts_with("Positionals");
       continue;
     }
-    if (!in_options || !startsWith(l, "  ") || l[2] == ' ') continue;
+    if (!in_options || !l.starts_with("  ") || l[2] == ' ') continue;
     const bool same_line = l.size() > kColumn && l[kColumn - 1] == ' ' &&
                            l.find_first_not_of(' ', kColumn) != std::string::npos;
-    const bool next_line = i + 1 < ls.size() && startsWith(ls[i + 1], std::string(kColumn, ' ')) &&
+    const bool next_line = i + 1 < ls.size() && ls[i + 1].starts_with(std::string(kColumn, ' ')) &&
                            ls[i + 1].find_first_not_of(' ') == kColumn;
     if (!same_line && !next_line) bad.push_back(l);
   }
@@ -107,9 +103,9 @@ std::vector<std::string> examples(const std::string& text) {
   const std::vector<std::string> ls = lines(text);
   std::vector<std::string> out;
   for (size_t i = 0; i < ls.size(); ++i) {
-    if (startsWith(ls[i], "Example: ")) out.push_back(ls[i].substr(9));
+    if (ls[i].starts_with("Example: ")) out.push_back(ls[i].substr(9));
     if (ls[i] == "Examples:") {
-      for (size_t j = i + 1; j < ls.size() && startsWith(ls[j], "  "); ++j) {
+      for (size_t j = i + 1; j < ls.size() && ls[j].starts_with("  "); ++j) {
         out.push_back(ls[j].substr(2));
       }
     }
@@ -155,7 +151,7 @@ TEST(ProgramHelp, FilesNamedInTheExamplesExist) {
       std::istringstream words(e);
       std::string w;
       while (words >> w) {
-        if (w.front() != '/' || w.find('*') != std::string::npos || startsWith(w, "/dev/")) {
+        if (w.front() != '/' || w.find('*') != std::string::npos || w.starts_with("/dev/")) {
           continue;
         }
         ++checked;
@@ -251,7 +247,7 @@ TEST(ProgramHelp, TheStudioListsEveryScriptCommandItKnows) {
     if (w == "or") continue;
     ++commands;
     const bool listed = std::any_of(help_lines.begin(), help_lines.end(), [&](const std::string& l) {
-      return l == "  " + w || startsWith(l, "  " + w + " ");
+      return l == "  " + w || l.starts_with("  " + w + " ");
     });
     EXPECT_TRUE(listed) << "the script command '" << w << "' has no line of its own in colav-studio --help";
   }
@@ -271,7 +267,7 @@ TEST(ProgramHelp, TheBenchListsItsOwnOptionsAndGoogleBenchmarksFlags) {
   }
   // Every flag it lists as passed through, Google Benchmark takes.
   for (const std::string& l : lines(out)) {
-    if (!startsWith(l, "  --benchmark_")) continue;
+    if (!l.starts_with("  --benchmark_")) continue;
     const std::string flag = l.substr(2, l.find('=') - 2);
     if (flag == "--benchmark_format" || flag == "--benchmark_out_format" ||
         flag == "--benchmark_out" || flag == "--benchmark_filter") {

@@ -33,6 +33,11 @@ class LinkRobot final : public RobotBackend {
   /// Waits for the robot's heartbeat: the error names the address and what was heard.
   [[nodiscard]] static Result<std::unique_ptr<LinkRobot>> connect(
       std::unique_ptr<Transport> transport, const LinkRobotOptions& options);
+  /// The robot at `host`:`port` over UDP, with the link's key read from `key_file` (none when
+  /// empty): what every operator front end (colav-sim, the studio) does to connect.
+  [[nodiscard]] static Result<std::unique_ptr<LinkRobot>> connectUdp(
+      const std::string& host, int port, std::uint32_t robot_id,
+      const std::string& key_file);
   ~LinkRobot() override;
   LinkRobot(const LinkRobot&) = delete;
   LinkRobot& operator=(const LinkRobot&) = delete;
