@@ -49,6 +49,7 @@ add_library(colav_sim_apps STATIC
   apps/replan_command.cpp
   apps/export_command.cpp
   apps/robot_cli.cpp
+  apps/output_file.cpp
 )
 target_include_directories(colav_sim_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_link_libraries(colav_sim_apps PUBLIC colav_sim colav_core colav_io CLI11::CLI11

@@ -4,11 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iostream>
 
 #include "colav/sim/recording.hpp"
 #include "help_examples.hpp"
+#include "output_file.hpp"
 
 namespace colav::sim {
 
@@ -40,15 +39,12 @@ int runExportCommand(const ExportOptions& o) {
     std::fprintf(stderr, "colav-sim export: warning: %s; exporting the %zu whole cycles before it\n",
                  rec->problem.c_str(), rec->cycles.size());
   }
-  std::ofstream file;
-  if (o.csv != "-") {
-    file.open(o.csv);
-    if (!file) {
-      std::fprintf(stderr, "colav-sim export: cannot write %s\n", o.csv.c_str());
-      return 2;
-    }
+  auto file = OutputFile::open(o.csv);
+  if (!file) {
+    std::fprintf(stderr, "colav-sim export: %s\n", file.error().message.c_str());
+    return 2;
   }
-  std::ostream& out = o.csv == "-" ? std::cout : file;
+  std::ostream& out = file->stream();
   out.precision(17);
   out << "t,x,y,theta,v,vy,omega,cmd_v,cmd_vy,cmd_omega,planner_v,planner_vy,planner_omega,"
          "outcome,grid_us,search_us,smooth_us,command_us,total_us,beams,invalid_beams,params_index\n";
@@ -63,6 +59,10 @@ int runExportCommand(const ExportOptions& o) {
         << ',' << c.times.grid_us << ',' << c.times.search_us << ',' << c.times.smooth_us << ','
         << c.times.command_us << ',' << c.times.total_us << ',' << f.scan.ranges.size() << ','
         << invalid << ',' << c.params_index << '\n';
+  }
+  if (Status st = file->close(); !st) {
+    std::fprintf(stderr, "colav-sim export: %s\n", st.error().message.c_str());
+    return 2;
   }
   return 0;
 }

@@ -3,11 +3,11 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <utility>
 
 #include "colav/io/param_reference.hpp"
 #include "colav/io/params_file.hpp"
+#include "output_file.hpp"
 
 namespace colav::sim {
 
@@ -57,15 +57,8 @@ int runParamsCommand(const ParamsCommandOptions& o) {
     }
     text = io::dumpParams(params.value());
   }
-  if (o.output.empty() || o.output == "-") {
-    std::fputs(text.c_str(), stdout);
-    return 0;
-  }
-  std::ofstream out(o.output, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) {
-    std::fprintf(stderr, "colav-sim params: cannot write %s\n", o.output.c_str());
+  if (Status st = writeOutput(o.output.empty() ? "-" : o.output, text); !st) {
+    std::fprintf(stderr, "colav-sim params: %s\n", st.error().message.c_str());
     return 2;
   }
   return 0;

@@ -9,6 +9,7 @@
 
 #include "colav/sim/replan.hpp"
 #include "help_examples.hpp"
+#include "output_file.hpp"
 
 namespace colav::sim {
 
@@ -28,7 +29,7 @@ CLI::App* addReplanCommand(CLI::App& app, ReplanOptions& o) {
   cmd->add_option("--report", o.report, "Write the summary and every cycle (JSON); - for stdout");
   cmd->add_option("--csv", o.csv,
                   "Write one row per cycle: t, recorded and new v and omega, their differences, "
-                  "outcomes");
+                  "outcomes; - for stdout");
   cmd->add_flag("-q,--quiet", o.quiet, "Print nothing but errors");
   cmd->footer(
       "Without --params, --set or --recorded-params it re-plans with the defaults.\n"
@@ -63,17 +64,22 @@ int runReplanCommand(const ReplanOptions& o) {
   const ReplanResult r = replan(rec.value(), params);
   const ReplanSummary& s = r.summary;
   if (!o.csv.empty()) {
-    std::ofstream csv(o.csv);
-    if (!csv) {
-      std::fprintf(stderr, "colav-sim replan: cannot write %s\n", o.csv.c_str());
+    auto file = OutputFile::open(o.csv);
+    if (!file) {
+      std::fprintf(stderr, "colav-sim replan: %s\n", file.error().message.c_str());
       return 2;
     }
+    std::ostream& csv = file->stream();
     csv.precision(17);
     csv << "t,v_recorded,omega_recorded,v_new,omega_new,dv,domega,outcome_recorded,outcome_new\n";
     for (const ReplanCycle& k : r.cycles) {
       csv << k.stamp << ',' << k.recorded.v << ',' << k.recorded.omega << ',' << k.replanned.v << ','
           << k.replanned.omega << ',' << k.dv() << ',' << k.domega() << ','
           << core::toString(k.recorded_outcome) << ',' << core::toString(k.replanned_outcome) << '\n';
+    }
+    if (Status st = file->close(); !st) {
+      std::fprintf(stderr, "colav-sim replan: %s\n", st.error().message.c_str());
+      return 2;
     }
   }
   if (!o.report.empty()) {
@@ -100,15 +106,9 @@ int runReplanCommand(const ReplanOptions& o) {
                      {"outcome_new", core::toString(k.replanned_outcome)}});
     }
     j["per_cycle"] = per;
-    if (o.report == "-") {
-      std::cout << j.dump() << '\n';
-    } else {
-      std::ofstream out(o.report);
-      if (!out) {
-        std::fprintf(stderr, "colav-sim replan: cannot write %s\n", o.report.c_str());
-        return 2;
-      }
-      out << j.dump() << '\n';
+    if (Status st = writeOutput(o.report, j.dump() + "\n"); !st) {
+      std::fprintf(stderr, "colav-sim replan: %s\n", st.error().message.c_str());
+      return 2;
     }
   }
   if (!o.quiet && o.report != "-") {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <optional>
 
 #include "colav/sim/link_robot.hpp"
 #include "colav/sim/recording.hpp"
@@ -15,6 +16,7 @@
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
 #include "help_examples.hpp"
+#include "output_file.hpp"
 #include "scenario_setup.hpp"
 
 namespace colav::sim {
@@ -104,13 +106,14 @@ int runRunCommand(const RunOptions& o) {
     recorder = std::move(r.value());
     hooks.on_command = [rec = recorder.get()](const CycleRecord& c) { rec->cycle(c); };
   }
-  std::ofstream report_file;
-  if (!o.report.empty() && o.report != "-") {
-    report_file.open(o.report);
-    if (!report_file) {
+  std::optional<OutputFile> report_file;  // opened before the drive: a bad path fails at once
+  if (!o.report.empty()) {
+    auto out = OutputFile::open(o.report);
+    if (!out) {
       std::fprintf(stderr, "colav-sim run: cannot write the report %s\n", o.report.c_str());
       return 2;
     }
+    report_file = std::move(out.value());
   }
 
   RunReport report;
@@ -157,9 +160,13 @@ int runRunCommand(const RunOptions& o) {
       return 2;
     }
   }
-  const std::string json = toJson(report);
-  if (report_file.is_open()) report_file << json << '\n';
-  if (o.report == "-") std::cout << json << '\n';
+  if (report_file) {
+    report_file->stream() << toJson(report) << '\n';
+    if (Status st = report_file->close(); !st) {
+      std::fprintf(stderr, "colav-sim run: %s\n", st.error().message.c_str());
+      return 2;
+    }
+  }
   if (trace.is_open()) trace.flush();
   if (!o.quiet && o.report != "-") std::cout << summaryLine(report) << '\n';
   return report.metExpectation() ? 0 : 1;
