@@ -290,6 +290,12 @@ void SimController::cycleOnce() {
   sample.velocity = st.velocity;
   sample.clearance_m = st.clearance_m;
   if (const core::StepResult* r = session_->lastResult()) sample.times = r->diagnostics.times;
+  if (replay_) {
+    const auto* replay = dynamic_cast<const sim::ReplayRobot*>(&session_->backend());
+    if (const sim::RecordedCycle* c = replay != nullptr ? replay->current() : nullptr) {
+      sample.recorded_command = c->planner_command;
+    }
+  }
   history_.push_back(sample);
   while (!history_.empty() && history_.front().t_s < st.t_s - kHistoryS) history_.pop_front();
   const core::Vec2 p = st.pose.position();

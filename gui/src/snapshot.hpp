@@ -18,6 +18,9 @@ struct Sample {
   core::Velocity velocity;
   double clearance_m = 0.0;
   core::StageTimes times;
+  /// In a replay: the command the recorded planner chose at this cycle (beside `command`, the
+  /// one chosen now with the current parameters).
+  std::optional<core::Command> recorded_command;
 };
 
 /// In a replay: what the recorded cycle held, to show beside what the planner does now.
