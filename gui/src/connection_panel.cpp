@@ -19,23 +19,30 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent), timer_(this
   backend_->addItem(tr("UDP robot"));
   backend_->setToolTip(tr("Who is driven: the scenario's simulator, or a robot over the colav "
                           "link (colav-robot, or a real base)"));
+  backend_->setAccessibleName(tr("Robot backend"));
+  backend_->setAccessibleDescription(tr("Robot backend"));  // a combo's name is its item here
   form->addRow(tr("Robot"), backend_);
   host_ = new QLineEdit("127.0.0.1");
   host_->setToolTip(tr("The robot's address: a name, an IPv4 or an IPv6 address"));
+  host_->setAccessibleName(tr("Robot address"));
   form->addRow(tr("Address"), host_);
   port_ = new QSpinBox;
   port_->setRange(1, 65535);
   port_->setValue(5600);
+  port_->setAccessibleName(tr("Robot port"));
   form->addRow(tr("Port"), port_);
   robot_id_ = new QSpinBox;
   robot_id_->setRange(0, 1 << 30);
   robot_id_->setValue(1);
+  robot_id_->setAccessibleName(tr("Robot id"));
   form->addRow(tr("Robot id"), robot_id_);
   key_ = new QLineEdit;
   key_->setPlaceholderText(tr("none: unauthenticated"));
+  key_->setAccessibleName(tr("Key file"));
   key_->setToolTip(tr("Pre-shared key file: the link is authenticated with HMAC-SHA256"));
   auto* browse = new QPushButton(tr("…"));
   browse->setFixedWidth(30);
+  browse->setAccessibleName(tr("Choose the key file"));
   connect(browse, &QPushButton::clicked, this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("The link's key file"));
     if (!f.isEmpty()) key_->setText(f);
@@ -45,21 +52,26 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent), timer_(this
   key_row->addWidget(browse);
   form->addRow(tr("Key file"), key_row);
   connect_ = new QPushButton(tr("Connect"));
+  connect_->setAccessibleName(tr("Connect"));
   form->addRow(QString(), connect_);
 
   status_ = new QLabel(tr("simulator"));
   status_->setWordWrap(true);
+  status_->setAccessibleName(tr("Robot status"));
   warning_ = new QLabel;
   warning_->setWordWrap(true);
+  warning_->setAccessibleName(tr("Robot warning"));
   warning_->setStyleSheet("color: #b00000; font-weight: bold;");
   stop_ = new QPushButton(tr("EMERGENCY STOP  (space)"));
   stop_->setObjectName("emergency_stop");
+  stop_->setAccessibleName(tr("Emergency stop (Robot panel)"));
   stop_->setMinimumHeight(44);
   stop_->setStyleSheet("QPushButton { background: #c62828; color: white; font-weight: bold; }");
   stop_->setToolTip(tr("Stops the robot at full deceleration and keeps it stopped until "
                        "released; the space bar does it too, anywhere in the window"));
   release_ = new QPushButton(tr("Release the emergency stop"));
   release_->setObjectName("release_emergency");
+  release_->setAccessibleName(tr("Release emergency stop (Robot panel)"));
   release_->setEnabled(false);
 
   auto* column = new QVBoxLayout(this);
@@ -77,6 +89,7 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent), timer_(this
     }
     connect_->setEnabled(udp() && !connecting_);
     connect_->setText(robot_ ? tr("Disconnect") : tr("Connect"));
+    connect_->setAccessibleName(connect_->text());
   };
   connect(backend_, &QComboBox::currentIndexChanged, this, [this, enableFields](int i) {
     if (i == 0 && robot_) emit disconnectRequested();
@@ -130,6 +143,12 @@ void ConnectionPanel::setRobot(LinkRobotPtr robot, const QString& message) {
   refresh();
 }
 
+void ConnectionPanel::setDriveOver(bool over) {
+  if (over == drive_over_) return;
+  drive_over_ = over;
+  refresh();
+}
+
 void ConnectionPanel::setEmergencyShown(bool latched) {
   if (latched == sim_latched_) return;  // told every snapshot; the timer refreshes the rest
   sim_latched_ = latched;
@@ -152,9 +171,12 @@ void ConnectionPanel::refresh() {
     parts << (st.scan_age_s >= 0 ? tr("scan %1 s old").arg(st.scan_age_s, 0, 'f', 2)
                                  : tr("no scan yet"));
     parts << QString::fromUtf8(link::toString(st.state));
-    if (st.in_control) parts << tr("in control");
+    // Once the drive is over the robot is handed back: no claim of control, and a quiet link
+    // is no longer a drive in danger.
+    if (st.in_control && !drive_over_) parts << tr("in control");
+    if (drive_over_) parts << tr("drive over");
     status_->setText(parts.join(QStringLiteral(" · ")));
-    if (st.quiet_s > kQuietWarningS) {
+    if (st.quiet_s > kQuietWarningS && !drive_over_) {
       warnings << tr("link quiet for %1 s: the robot brakes by itself").arg(st.quiet_s, 0, 'f', 1);
     }
     if (!st.keyed) warnings << tr("not authenticated: anyone on the network can drive this robot");
@@ -163,6 +185,8 @@ void ConnectionPanel::refresh() {
   }
   if (latched) warnings.prepend(tr("EMERGENCY STOP latched"));
   warning_->setText(warnings.join('\n'));
+  status_->setAccessibleDescription(status_->text());  // named labels' texts, over AT-SPI
+  warning_->setAccessibleDescription(warning_->text());
   release_->setEnabled(latched);
 }
 

@@ -37,6 +37,8 @@ class ConnectionPanel : public QWidget {
   [[nodiscard]] QString warningText() const;
   /// Shows the latch of the simulator's emergency stop (a robot's comes over the link).
   void setEmergencyShown(bool latched);
+  /// The drive has ended: the panel claims no control and warns of no quiet link.
+  void setDriveOver(bool over);
 
  signals:
   void connectRequested(colav::gui::RobotAddress address);
@@ -60,6 +62,7 @@ class ConnectionPanel : public QWidget {
   QTimer timer_;
   LinkRobotPtr robot_;
   bool sim_latched_ = false;
+  bool drive_over_ = false;
   bool connecting_ = false;
   std::function<void()> enable_fields_;
 };

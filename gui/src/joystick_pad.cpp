@@ -10,6 +10,9 @@ namespace colav::gui {
 
 JoystickPad::JoystickPad(QWidget* parent) : QWidget(parent) {
   setMinimumSize(100, 100);
+  // Its own size, however big the window: the Robot panel below it takes the rest.
+  setMaximumSize(260, 220);
+  setAccessibleName(tr("Drive stick"));
   setToolTip(tr("Drag to drive; the robot moves only while the button is held"));
 }
 

@@ -19,6 +19,7 @@
 #include <QSettings>
 #include <QToolBar>
 #include <QToolButton>
+#include <QTreeView>
 
 #include <QPainter>
 #include <QSvgGenerator>
@@ -28,7 +29,9 @@
 #include "colav/io/params_file.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/replay_robot.hpp"
+#include "colav/sim/resources.hpp"
 #include "connection_panel.hpp"
+#include "drive_status.hpp"
 #include "timeline.hpp"
 #include "gamepad.hpp"
 #include "joystick_pad.hpp"
@@ -41,6 +44,15 @@
 static void initColavResources() { Q_INIT_RESOURCE(colav); }
 
 namespace colav::gui {
+namespace {
+
+const QString kStopStyle = QStringLiteral(
+    "QToolButton { background: #c62828; color: white; font-weight: bold; padding: 4px 10px; }");
+const QString kStopLatchedStyle = QStringLiteral(
+    "QToolButton { background: #7f0000; color: #ffeb3b; font-weight: bold; padding: 4px 10px; "
+    "border: 2px solid #ffeb3b; }");
+
+}  // namespace
 
 MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), remember_(remember) {
   setWindowTitle(tr("colav studio"));
@@ -56,11 +68,15 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   auto* dock = new QDockWidget(tr("Parameters"), this);
   dock->setObjectName("parameters");
   dock->setWidget(scroll);
-  dock->setMinimumWidth(380);
+  dock->setMinimumWidth(300);
+  params_dock_ = dock;
   addDockWidget(Qt::LeftDockWidgetArea, dock);
 
   status_ = new QLabel(this);
+  status_->setAccessibleName(tr("Drive status"));
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   hover_ = new QLabel(this);
+  hover_->setAccessibleName(tr("Map point"));
   statusBar()->addWidget(status_, 1);
   statusBar()->addPermanentWidget(hover_);
 
@@ -79,17 +95,20 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
           [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(map_, &MapView::goalChosen, this,
           [this](QPointF w, std::optional<double> yaw) { setGoal(w.x(), w.y(), yaw); });
+  map_->setAccessibleName(tr("Map"));
   connect(map_, &MapView::hovered, hover_, &QLabel::setText);
   plots_ = new PlotsPanel;
   auto* plots_dock = new QDockWidget(tr("Plots"), this);
   plots_dock->setObjectName("plots");
   plots_dock->setWidget(plots_);
+  plots_dock_ = plots_dock;
   addDockWidget(Qt::BottomDockWidgetArea, plots_dock);
   resizeDocks({plots_dock}, {260}, Qt::Vertical);
   auto* pad = new JoystickPad;
   auto* pad_dock = new QDockWidget(tr("Drive"), this);
   pad_dock->setObjectName("drive");
   pad_dock->setWidget(pad);
+  pad_dock_ = pad_dock;
   addDockWidget(Qt::RightDockWidgetArea, pad_dock);
   connect(pad, &JoystickPad::inputChanged, this, &MainWindow::sendTeleop);
   connection_ = new ConnectionPanel;
@@ -101,8 +120,10 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   robot_scroll->setMinimumWidth(connection_->sizeHint().width() + 24);
   robot_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   robot_dock->setWidget(robot_scroll);
+  robot_dock_ = robot_dock;
   addDockWidget(Qt::RightDockWidgetArea, robot_dock);
-  resizeDocks({pad_dock, robot_dock}, {200, 460}, Qt::Vertical);
+  // The robot panel gets the height; the stick keeps to its own size.
+  resizeDocks({pad_dock, robot_dock}, {180, 520}, Qt::Vertical);
   connect(connection_, &ConnectionPanel::connectRequested, this, [this](const RobotAddress& a) {
     if (remember_) {
       QSettings settings;
@@ -263,6 +284,9 @@ void MainWindow::buildActions() {
   play_ = bar->addAction(tr("Play"));
   play_->setCheckable(true);
   play_->setShortcut(Qt::Key_P);
+  play_->setToolTip(tr("Play or pause the drive (P)"));
+  // Its text says what a press does (Play, Pause); its name stays, for assistive tools.
+  if (QWidget* w = bar->widgetForAction(play_)) w->setAccessibleName(tr("Play"));
   connect(play_, &QAction::toggled, this, [this](bool on) {
     if (on) onController([c = controller_] { c->play(); });
     else onController([c = controller_] { c->pause(); });
@@ -272,10 +296,23 @@ void MainWindow::buildActions() {
     play_->setChecked(playing);
     play_->setText(playing ? tr("Pause") : tr("Play"));
   });
-  bar->addAction(tr("Step"), this, [this] { onController([c = controller_] { c->step(); }); })
-      ->setShortcut(Qt::Key_N);
-  bar->addAction(tr("Reset"), this, [this] { onController([c = controller_] { c->reset(); }); })
-      ->setShortcut(Qt::Key_R);
+  QAction* step = bar->addAction(tr("Step"), this, [this] { onController([c = controller_] { c->step(); }); });
+  step->setShortcut(Qt::Key_N);
+  step->setToolTip(tr("One planner cycle, then paused (N)"));
+  // Not a bare letter beside WASD: a slip of the hand must not throw a drive away.
+  QAction* reset = bar->addAction(tr("Reset"), this, [this] {
+    if (latest_ && latest_->playing && !latest_->ended) {
+      const auto answer = QMessageBox::question(
+          this, tr("Reset the drive?"),
+          tr("The drive is running. Start it again from the scenario's start?"),
+          QMessageBox::Reset | QMessageBox::Cancel, QMessageBox::Cancel);
+      if (answer != QMessageBox::Reset) return;
+    }
+    clearGoalHistory();
+    onController([c = controller_] { c->reset(); });
+  });
+  reset->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  reset->setToolTip(tr("The drive again from the scenario's start (Ctrl+R)"));
   speed_ = new QComboBox(this);
   speed_->addItem("1x", 1.0);
   speed_->addItem("2x", 2.0);
@@ -287,7 +324,17 @@ void MainWindow::buildActions() {
     onController([c = controller_, f] { c->setSpeed(f); });
   });
   bar->addWidget(speed_);
-  bar->addAction(tr("Fit"), map_, &MapView::fitToWorld)->setShortcut(Qt::Key_F);
+  QAction* fit = bar->addAction(tr("Fit"), map_, &MapView::fitToWorld);
+  fit->setShortcut(Qt::Key_F);
+  fit->setToolTip(tr("Fit the world into the map (F)"));
+  follow_ = bar->addAction(tr("Follow"));
+  follow_->setCheckable(true);
+  follow_->setToolTip(tr("Keep the robot in the middle of the map (a pan ends it)"));
+  connect(follow_, &QAction::toggled, map_, &MapView::setFollow);
+  connect(map_, &MapView::followChanged, follow_, [this](bool on) {
+    const QSignalBlocker block(follow_);
+    follow_->setChecked(on);
+  });
   mode_ = new QComboBox(this);
   mode_->addItem(tr("autonomous"), static_cast<int>(sim::DriveMode::kAutonomous));
   mode_->addItem(tr("assisted"), static_cast<int>(sim::DriveMode::kAssisted));
@@ -303,19 +350,39 @@ void MainWindow::buildActions() {
   // Always in sight, whatever the docks show; the space bar does the same.
   auto* stop = new QToolButton(this);
   stop->setObjectName("toolbar_emergency_stop");
+  stop->setAccessibleName(tr("Emergency stop"));
   stop->setText(tr("EMERGENCY STOP (space)"));
-  stop->setStyleSheet("QToolButton { background: #c62828; color: white; font-weight: bold; "
-                      "padding: 4px 10px; }");
+  stop->setStyleSheet(kStopStyle);
   connect(stop, &QToolButton::clicked, this, &MainWindow::emergencyStop);
   bar->addWidget(stop);
+  stop_button_ = stop;
+  // The release is here too: nothing needed may hide in a closed dock.
+  auto* release = new QToolButton(this);
+  release->setObjectName("toolbar_release_emergency");
+  release->setAccessibleName(tr("Release emergency stop"));
+  release->setText(tr("Release"));
+  release->setToolTip(tr("Release the emergency stop: the drive goes on"));
+  release->setEnabled(false);
+  connect(release, &QToolButton::clicked, this, &MainWindow::releaseEmergency);
+  bar->addWidget(release);
+  release_button_ = release;
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(open);
   file->addAction(tr("Open recording…"), this, [this] {
-    const QString name = QFileDialog::getOpenFileName(
-        this, tr("Replay a recorded drive"), QString::fromStdString(sim::defaultRecordingFolder().string()),
-        tr("Recordings and CARMEN logs (*.mcap *.log *.gz);;All files (*)"));
-    if (name.isEmpty()) return;
+    // The newest first: the drive just made is the one most often replayed.
+    QFileDialog dialog(this, tr("Replay a recorded drive"),
+                       QString::fromStdString(sim::defaultRecordingFolder().string()),
+                       tr("Recordings and CARMEN logs (*.mcap *.log *.gz);;All files (*)"));
+    dialog.setOption(QFileDialog::DontUseNativeDialog);
+    dialog.setFileMode(QFileDialog::ExistingFile);
+    dialog.setViewMode(QFileDialog::Detail);
+    if (auto* tree = dialog.findChild<QTreeView*>()) {
+      tree->setSortingEnabled(true);
+      tree->sortByColumn(3, Qt::DescendingOrder);  // the file model's column 3: date modified
+    }
+    if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return;
+    const QString name = dialog.selectedFiles().front();
     if (Status st = openRecording(name.toStdString()); !st) {
       QMessageBox::warning(this, tr("Cannot replay"), QString::fromStdString(st.error().message));
     }
@@ -348,7 +415,18 @@ void MainWindow::buildActions() {
     }
   });
   file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  undo_goal_ = edit->addAction(tr("Undo goal"), this, &MainWindow::undoGoal);
+  undo_goal_->setShortcut(QKeySequence::Undo);
+  undo_goal_->setEnabled(false);
   QMenu* view = menuBar()->addMenu(tr("&View"));
+  // Every panel, so a closed one comes back.
+  for (QDockWidget* d : {params_dock_, plots_dock_, pad_dock_, robot_dock_, timeline_dock_, layers_dock_}) {
+    if (d != nullptr) view->addAction(d->toggleViewAction());
+  }
+  view->addAction(bar->toggleViewAction());
+  view->addAction(follow_);
+  view->addSeparator();
   for (const LayerInfo& info : layerInfos()) {
     QAction* a = view->addAction(QString::fromUtf8(info.name));
     a->setCheckable(true);
@@ -359,7 +437,12 @@ void MainWindow::buildActions() {
 }
 
 void MainWindow::openDialog() {
-  const QString file = QFileDialog::getOpenFileName(this, tr("Open a scenario"), QString(),
+  // In the scenarios' folder, or beside the scenario open now.
+  QString dir = QString::fromStdString(sim::resourceFile("scenarios").string());
+  if (!scenario_.file.empty() && scenario_.file.has_parent_path()) {
+    dir = QString::fromStdString(scenario_.file.parent_path().string());
+  }
+  const QString file = QFileDialog::getOpenFileName(this, tr("Open a scenario"), dir,
                                                     tr("Scenarios (*.yaml *.yml)"));
   if (file.isEmpty()) return;
   if (Status st = open({file.toStdString(), {}, {}}); !st) {
@@ -379,12 +462,14 @@ Status MainWindow::open(const OpenRequest& request) {
   if (Status st = core::validate(params); !st) return st;
   // Parameters tuned in an earlier session come back (those the person changed), unless this
   // opening names its own.
+  QStringList tuned;  // values kept from an earlier session that differ from the scenario's
   if (remember_ && request.params_file.empty() && request.sets.empty()) {
     QSettings settings;
     const QStringList changed = settings.value("params/changed").toStringList();
     auto last = io::parseParams(settings.value("params/last").toString().toStdString(),
                                 "the last session's parameters");
     if (last && !changed.isEmpty()) {
+      tuned.clear();
       core::Params merged = params;
       for (const QString& name : changed) {
         const core::ParamSpec* spec = core::findParam(name.toStdString());
@@ -393,6 +478,9 @@ Status MainWindow::open(const OpenRequest& request) {
         if (core::setParamFromString(trial, spec->name, core::formatParam(last.value(), *spec)) &&
             sim::checkParamsAgainstRobot(trial, scenario.robot) && core::validate(trial)) {
           merged = trial;
+          if (!(core::formatParam(merged, *spec) == core::formatParam(params, *spec))) {
+            tuned << QString::fromUtf8(spec->name.data(), static_cast<int>(spec->name.size()));
+          }
         }
       }
       params = merged;
@@ -400,6 +488,8 @@ Status MainWindow::open(const OpenRequest& request) {
   }
   scenario_ = scenario;
   params_->setParams(params, scenario.params);
+  params_->announceTuned(tuned);  // said, not carried silently: keep them or reset
+  clearGoalHistory();
   if (remember_) rememberRecent(request.scenario);
   setWindowTitle(tr("colav studio — %1").arg(QString::fromStdString(scenario.name)));
   onControllerAndWait([c = controller_, scenario, params] { c->load(scenario, params); });
@@ -414,6 +504,7 @@ void MainWindow::runFor(double seconds) {
 }
 
 void MainWindow::resetDrive() {
+  clearGoalHistory();
   onControllerAndWait([c = controller_] { c->reset(); });
   sync();
 }
@@ -422,7 +513,27 @@ void MainWindow::setGoal(double x, double y, std::optional<double> yaw) {
   sim::GoalSpec goal = scenario_.goal;
   goal.position = {x, y};
   goal.yaw = yaw;
+  // The goal in force before this one, for Ctrl+Z.
+  goal_history_.push_back(latest_ ? latest_->goal : scenario_.goal);
+  if (undo_goal_ != nullptr) undo_goal_->setEnabled(true);
   onController([c = controller_, goal] { c->setGoal(goal); });
+}
+
+void MainWindow::undoGoal() {
+  if (goal_history_.empty()) return;
+  const sim::GoalSpec goal = goal_history_.back();
+  goal_history_.pop_back();
+  if (undo_goal_ != nullptr) undo_goal_->setEnabled(!goal_history_.empty());
+  onController([c = controller_, goal] { c->setGoal(goal); });
+  statusBar()->showMessage(tr("goal undone: back to (%1, %2)")
+                               .arg(goal.position.x(), 0, 'f', 2)
+                               .arg(goal.position.y(), 0, 'f', 2),
+                           5000);
+}
+
+void MainWindow::clearGoalHistory() {
+  goal_history_.clear();
+  if (undo_goal_ != nullptr) undo_goal_->setEnabled(false);
 }
 
 Status MainWindow::setParam(const std::string& name, const std::string& value) {
@@ -562,12 +673,22 @@ void MainWindow::emergencyStop() {
   if (const LinkRobotPtr& robot = connection_->robot()) robot->emergencyStop();
   onController([c = controller_] { c->setEmergencyStop(true); });
   connection_->setEmergencyShown(true);
-  statusBar()->showMessage(tr("EMERGENCY STOP: release it in the Robot panel"), 10000);
+  showEmergency(true);
+  statusBar()->showMessage(tr("EMERGENCY STOP: release it on the tool bar or in the Robot panel"),
+                           10000);
 }
 
 void MainWindow::releaseEmergency() {
   onController([c = controller_] { c->setEmergencyStop(false); });
   connection_->setEmergencyShown(false);
+  showEmergency(false);
+}
+
+void MainWindow::showEmergency(bool latched) {
+  if (stop_button_ == nullptr) return;
+  stop_button_->setText(latched ? tr("EMERGENCY STOP latched") : tr("EMERGENCY STOP (space)"));
+  stop_button_->setStyleSheet(latched ? kStopLatchedStyle : kStopStyle);
+  release_button_->setEnabled(latched);
 }
 
 void MainWindow::setBackend(SimController::BackendFactory factory) {
@@ -599,19 +720,19 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   }
   if (snapshot->recorded && !timeline_dock_->isVisible()) timeline_dock_->show();
   connection_->setEmergencyShown(snapshot->emergency);
+  connection_->setDriveOver(snapshot->ended);
+  showEmergency(snapshot->emergency);
+  // One status, said the same in every place.
   const Snapshot& s = *snapshot;
-  status_->setText(QString("%1 (%5)   t = %2 s   %3   %4%6")
-                       .arg(QString::fromStdString(s.scenario_name))
-                       .arg(s.t_s, 0, 'f', 1)
-                       .arg(s.ended ? tr("ended: %1").arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
-                                    : QString::fromUtf8(core::toString(s.outcome).data()))
-                       .arg(QString::fromStdString(s.message))
-                       .arg(QString::fromStdString(s.backend))
-                       .arg(s.recording.empty()
-                                ? QString()
-                                : tr("   recording: %1")
-                                      .arg(QString::fromStdString(
-                                          std::filesystem::path(s.recording).filename().string()))));
+  const DriveStatus status = driveStatus(s, teleop_.deadman);
+  status_->setText(statusLine(s, status));
+  status_->setAccessibleDescription(status_->text());  // a named label's text, read over AT-SPI
+  map_->setOverlay(status.headline, status.color);
+  if (play_->isChecked() != s.playing) {
+    const QSignalBlocker block(play_);
+    play_->setChecked(s.playing);
+  }
+  play_->setText(s.playing ? tr("Pause") : tr("Play"));
   emit snapshotShown(snapshot);
 }
 

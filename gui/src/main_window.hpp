@@ -19,6 +19,7 @@
 class QComboBox;
 class QDockWidget;
 class QLabel;
+class QToolButton;
 
 namespace colav::gui {
 
@@ -53,8 +54,11 @@ class MainWindow : public QMainWindow {
   void runFor(double seconds);
   /// Starts the drive again from t = 0 with the parameters in force (the tool bar's Reset).
   void resetDrive();
-  /// Sets the goal as a click would.
+  /// Sets the goal as a click would (Ctrl+Z takes it back). After the drive ended, the drive
+  /// goes on from where the robot stands.
   void setGoal(double x, double y, std::optional<double> yaw);
+  /// Back to the goal before the last one set (Edit > Undo goal, Ctrl+Z).
+  void undoGoal();
   /// Sets a parameter as the panel would.
   Status setParam(const std::string& name, const std::string& value);
   /// Saves the window as PNG.
@@ -126,6 +130,9 @@ class MainWindow : public QMainWindow {
   void keysChanged();
   void showSnapshot(SnapshotPtr snapshot);
   void openDialog();
+  void clearGoalHistory();
+  /// The tool bar's stop shows the latch; its release is enabled only then.
+  void showEmergency(bool latched);
   template <class F>
   void onController(F&& f);
   template <class F>
@@ -143,6 +150,16 @@ class MainWindow : public QMainWindow {
   QLabel* hover_ = nullptr;
   QComboBox* speed_ = nullptr;
   QAction* play_ = nullptr;
+  QAction* follow_ = nullptr;
+  QAction* undo_goal_ = nullptr;
+  QToolButton* stop_button_ = nullptr;
+  QToolButton* release_button_ = nullptr;
+  QDockWidget* params_dock_ = nullptr;
+  QDockWidget* plots_dock_ = nullptr;
+  QDockWidget* pad_dock_ = nullptr;
+  QDockWidget* robot_dock_ = nullptr;
+  QDockWidget* layers_dock_ = nullptr;
+  std::vector<sim::GoalSpec> goal_history_;
   QThread sim_thread_;
   SimController* controller_ = nullptr;
   sim::Scenario scenario_;

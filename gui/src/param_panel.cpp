@@ -12,7 +12,9 @@
 #include <QSlider>
 #include <QSpinBox>
 #include <QToolButton>
+#include <QTimer>
 #include <QVBoxLayout>
+#include <QWheelEvent>
 
 #include <cmath>
 #include <map>
@@ -24,40 +26,117 @@ constexpr int kSliderSteps = 1000;
 
 QString qs(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
 
-int decimalsFor(const core::ParamSpec& spec) {
-  const double step = (spec.max - spec.min) / kSliderSteps;
-  return std::clamp(static_cast<int>(std::ceil(-std::log10(step))) + 1, 2, 5);
-}
-
 bool sameValue(const core::Params& a, const core::Params& b, const core::ParamSpec& spec) {
   return core::formatParam(a, spec) == core::formatParam(b, spec);
 }
 
 }  // namespace
 
+QString ParamPanel::typesetUnit(std::string_view unit) {
+  QString u = qs(unit);
+  u.replace(QLatin1String("^2"), QStringLiteral("\u00b2"));
+  u.replace(QLatin1String("^-1"), QStringLiteral("\u207b\u00b9"));
+  if (u == QLatin1String("deg")) u = QStringLiteral("\u00b0");
+  return u;
+}
+
+int ParamPanel::decimalsFor(const core::ParamSpec& spec) {
+  // Enough for one slider step, and for the default as written in the table's defaults.
+  const double step = (spec.max - spec.min) / kSliderSteps;
+  int d = std::clamp(static_cast<int>(std::ceil(-std::log10(step))), 0, 4);
+  const double def = core::paramValue(core::Params{}, spec);
+  while (d < 4 && std::abs(def * std::pow(10.0, d) - std::round(def * std::pow(10.0, d))) > 1e-6) ++d;
+  return std::max(d, 1);
+}
+
+bool ParamPanel::eventFilter(QObject* watched, QEvent* event) {
+  // The wheel scrolls the panel; it changes only the slider or box the person is working in.
+  if (event->type() == QEvent::Wheel) {
+    auto* w = qobject_cast<QWidget*>(watched);
+    if (w != nullptr && !w->hasFocus()) {
+      event->ignore();
+      return true;  // not to the widget: the scroll area behind it gets it
+    }
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+void ParamPanel::showProblem(const QString& message) {
+  problem_->setText(message);
+  problem_->setVisible(!message.isEmpty());
+  if (!message.isEmpty()) problem_timer_->start();
+  emit problem(message);
+}
+
 ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
   auto* outer = new QVBoxLayout(this);
   auto* buttons = new QHBoxLayout;
+  filter_ = new QLineEdit(this);
+  filter_->setPlaceholderText(tr("Filter: name, group or description"));
+  filter_->setAccessibleName(tr("Parameter filter"));
+  filter_->setClearButtonEnabled(true);
+  connect(filter_, &QLineEdit::textChanged, this, &ParamPanel::setFilter);
+  buttons->addWidget(filter_, 1);
   auto* reset_all = new QPushButton(tr("Reset all"), this);
+  reset_all->setAccessibleName(tr("Reset all parameters"));
   reset_all->setToolTip(tr("Every parameter back to the scenario's value"));
   connect(reset_all, &QPushButton::clicked, this, &ParamPanel::resetAll);
   buttons->addWidget(reset_all);
-  buttons->addStretch();
   outer->addLayout(buttons);
 
-  std::map<std::string_view, QFormLayout*> groups;
+  // Tuned values from an earlier session: announced, with the choice to keep or drop them.
+  notice_ = new QWidget(this);
+  notice_->setObjectName("tuned_notice");
+  notice_->setStyleSheet("#tuned_notice { background: #fff4c2; border: 1px solid #d4b000; }");
+  auto* notice_row = new QHBoxLayout(notice_);
+  notice_row->setContentsMargins(6, 4, 6, 4);
+  notice_text_ = new QLabel(notice_);
+  notice_text_->setWordWrap(true);
+  notice_text_->setAccessibleName(tr("Tuned values notice"));
+  auto* keep = new QPushButton(tr("Keep"), notice_);
+  keep->setAccessibleName(tr("Keep tuned values"));
+  auto* drop = new QPushButton(tr("Reset"), notice_);
+  drop->setAccessibleName(tr("Reset tuned values"));
+  drop->setToolTip(tr("Back to the scenario's values"));
+  notice_row->addWidget(notice_text_, 1);
+  notice_row->addWidget(keep);
+  notice_row->addWidget(drop);
+  connect(keep, &QPushButton::clicked, notice_, &QWidget::hide);
+  connect(drop, &QPushButton::clicked, this, [this] {
+    notice_->hide();
+    resetAll();
+  });
+  notice_->hide();
+  outer->addWidget(notice_);
+
+  problem_ = new QLabel(this);
+  problem_->setWordWrap(true);
+  problem_->setStyleSheet("color: #b00000; font-weight: bold;");
+  problem_->setAccessibleName(tr("Parameter problem"));
+  problem_->hide();
+  outer->addWidget(problem_);
+  problem_timer_ = new QTimer(this);
+  problem_timer_->setSingleShot(true);
+  problem_timer_->setInterval(10000);
+  connect(problem_timer_, &QTimer::timeout, problem_, &QWidget::hide);
+
+  std::map<std::string_view, std::pair<QGroupBox*, QFormLayout*>> groups;
   for (const core::ParamSpec& spec : core::parameterTable()) {
-    QFormLayout*& form = groups[spec.group];
+    auto& [group_box, form] = groups[spec.group];
     if (form == nullptr) {
-      auto* box = new QGroupBox(qs(spec.group), this);
-      form = new QFormLayout(box);
+      group_box = new QGroupBox(qs(spec.group), this);
+      form = new QFormLayout(group_box);
       form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
-      outer->addWidget(box);
+      outer->addWidget(group_box);
     }
     Row row;
     row.spec = &spec;
-    const QString tip = QString("<b>%1</b> [%2]<br>%3<br>range %4 .. %5")
-                            .arg(qs(spec.name), qs(spec.unit), qs(spec.description))
+    row.group = group_box;
+    row.form = form;
+    const QString unit = typesetUnit(spec.unit);
+    const QString tip = QString("<b>%1</b>%2<br>%3<br>range %4 .. %5")
+                            .arg(qs(spec.name), unit.isEmpty() ? QString() : " [" + unit + "]",
+                                 qs(spec.description))
                             .arg(spec.min)
                             .arg(spec.max);
     row.label = new QLabel(qs(spec.name), this);
@@ -71,15 +150,18 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         const bool real = spec.kind == core::ParamKind::kReal;
         auto* slider = new QSlider(Qt::Horizontal, line);
         slider->setObjectName(qs(spec.name) + "_slider");
+        slider->setAccessibleName(qs(spec.name) + " slider");
         slider->setRange(0, kSliderSteps);
         slider->setToolTip(tip);
+        slider->setFocusPolicy(Qt::StrongFocus);  // not the wheel's: it scrolls the panel
+        slider->installEventFilter(this);
         QAbstractSpinBox* box = nullptr;
         if (real) {
           auto* spin = new QDoubleSpinBox(line);
           spin->setRange(spec.min, spec.max);
           spin->setDecimals(decimalsFor(spec));
           spin->setSingleStep((spec.max - spec.min) / 100.0);
-          spin->setSuffix(spec.unit.empty() ? QString() : " " + qs(spec.unit));
+          spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;
           connect(spin, &QDoubleSpinBox::valueChanged, this, [this, &spec](double v) {
             apply(spec, [&spec, v](core::Params& p) { return core::setParamValue(p, spec, v); });
@@ -87,14 +169,20 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         } else {
           auto* spin = new QSpinBox(line);
           spin->setRange(static_cast<int>(spec.min), static_cast<int>(spec.max));
-          spin->setSuffix(spec.unit.empty() ? QString() : " " + qs(spec.unit));
+          spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;
           connect(spin, &QSpinBox::valueChanged, this, [this, &spec](int v) {
             apply(spec, [&spec, v](core::Params& p) { return core::setParamValue(p, spec, v); });
           });
         }
         box->setToolTip(tip);
-        box->setMinimumWidth(110);
+        box->setMinimumWidth(100);
+        box->setAccessibleName(qs(spec.name));
+        // A typed value applies on Enter or on leaving the box, not keystroke by keystroke:
+        // half-typed text ("0" of "0.3") is never the planner's.
+        box->setKeyboardTracking(false);
+        box->setFocusPolicy(Qt::StrongFocus);
+        box->installEventFilter(this);
         connect(slider, &QSlider::valueChanged, this, [this, &spec, real](int pos) {
           double v = spec.min + (spec.max - spec.min) * pos / kSliderSteps;
           if (!real) v = std::round(v);
@@ -117,6 +205,9 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         auto* combo = new QComboBox(line);
         for (const auto& c : spec.choices) combo->addItem(qs(c));
         combo->setToolTip(tip);
+        combo->setAccessibleName(qs(spec.name));
+        combo->setFocusPolicy(Qt::StrongFocus);
+        combo->installEventFilter(this);
         connect(combo, &QComboBox::currentIndexChanged, this, [this, &spec](int i) {
           apply(spec, [&spec, i](core::Params& p) { return core::setParamValue(p, spec, i); });
         });
@@ -132,6 +223,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         auto* edit = new QLineEdit(line);
         edit->setPlaceholderText(tr("from:to degrees, e.g. -100:-80,80:100"));
         edit->setToolTip(tip);
+        edit->setAccessibleName(qs(spec.name));
         connect(edit, &QLineEdit::editingFinished, this, [this, &spec, edit] {
           const std::string text = edit->text().toStdString();
           apply(spec, [&spec, text](core::Params& p) {
@@ -150,11 +242,14 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
     auto* reset = new QToolButton(line);
     reset->setText(QStringLiteral("\u21ba"));
     reset->setToolTip(tr("Back to the scenario's value"));
+    reset->setAccessibleName(tr("Reset %1").arg(qs(spec.name)));
     connect(reset, &QToolButton::clicked, this, [this, &spec] {
       const std::string text = core::formatParam(baseline_, spec);
       apply(spec, [&spec, text](core::Params& p) { return core::setParamFromString(p, spec.name, text); });
     });
     h->addWidget(reset);
+    row.label->setBuddy(row.editor);
+    row.line = line;
     form->addRow(row.label, line);
     rows_.push_back(std::move(row));
   }
@@ -175,10 +270,13 @@ void ParamPanel::apply(const core::ParamSpec& spec,
   Status st = change(next);
   if (st) st = core::validate(next);
   if (!st) {
-    emit problem(QString::fromStdString(st.error().message));
+    showProblem(tr("%1 refused: %2 (kept %3)")
+                    .arg(qs(spec.name), QString::fromStdString(st.error().message),
+                         QString::fromStdString(core::formatParam(params_, spec))));
     refreshAll();  // back to the value in force
     return;
   }
+  if (problem_->isVisible()) showProblem({});
   if (sameValue(next, params_, spec)) return;
   params_ = next;
   refreshAll();
@@ -213,6 +311,50 @@ bool ParamPanel::setValue(std::string_view name, double value) {
   apply(*spec, [spec, value](core::Params& p) { return core::setParamValue(p, *spec, value); });
   return !sameValue(before, params_, *spec) || core::paramValue(params_, *spec) == value;
 }
+
+QWidget* ParamPanel::editorFor(std::string_view name) const {
+  for (const Row& r : rows_) {
+    if (r.spec->name == name) return r.editor;
+  }
+  return nullptr;
+}
+
+void ParamPanel::setFilter(const QString& text) {
+  if (filter_->text() != text) {
+    const QSignalBlocker block(filter_);
+    filter_->setText(text);
+  }
+  const QString t = text.trimmed();
+  std::map<QGroupBox*, bool> any;
+  for (const Row& r : rows_) {
+    const bool show = t.isEmpty() || qs(r.spec->name).contains(t, Qt::CaseInsensitive) ||
+                      qs(r.spec->group).contains(t, Qt::CaseInsensitive) ||
+                      qs(r.spec->description).contains(t, Qt::CaseInsensitive);
+    r.form->setRowVisible(r.line, show);
+    any[r.group] = any[r.group] || show;
+  }
+  for (const auto& [group, show] : any) group->setVisible(show);
+}
+
+int ParamPanel::visibleCount() const {
+  int n = 0;
+  for (const Row& r : rows_) n += !r.group->isHidden() && r.form->isRowVisible(r.line) ? 1 : 0;
+  return n;
+}
+
+void ParamPanel::announceTuned(const QStringList& names) {
+  if (names.isEmpty()) {
+    notice_->hide();
+    return;
+  }
+  notice_text_->setText(tr("%n value(s) differ from the scenario, kept from your last session: %1",
+                           nullptr, static_cast<int>(names.size()))
+                            .arg(names.join(QStringLiteral(", "))));
+  notice_->show();
+}
+
+QString ParamPanel::announcement() const { return notice_->isVisible() ? notice_text_->text() : QString(); }
+QString ParamPanel::problemText() const { return problem_->isVisible() ? problem_->text() : QString(); }
 
 QWidget* ParamPanel::sliderFor(std::string_view name) const {
   for (const Row& r : rows_) {

@@ -8,14 +8,22 @@
 #include "colav/core/params.hpp"
 #include "meta_types.hpp"
 
+class QFormLayout;
+class QGroupBox;
 class QLabel;
+class QLineEdit;
+class QTimer;
 
 namespace colav::gui {
 
 /// Every planner parameter, built from the core's parameter table (never by hand): a slider and
 /// a spin box (a choice for enums, a text field for sectors), the unit, the description as a
 /// tooltip and a reset button, grouped as the table groups them, in its order. Values that
-/// differ from the baseline (the scenario's parameters) are shown in bold.
+/// differ from the baseline (the scenario's parameters) are shown in bold. A typed value applies
+/// when the person presses Enter or leaves the box, never keystroke by keystroke; a refused one
+/// says why above the parameters and the old value comes back. The wheel scrolls the panel and
+/// changes only a slider or box that has the focus. A filter box shows the parameters whose
+/// name, group or description holds its text.
 class ParamPanel : public QWidget {
   Q_OBJECT
 
@@ -32,6 +40,22 @@ class ParamPanel : public QWidget {
   [[nodiscard]] QWidget* sliderFor(std::string_view name) const;
   /// The names of the parameters that differ from the baseline.
   [[nodiscard]] std::vector<std::string> changedNames() const;
+  /// The spin box (or choice, or text field) of a parameter, or nullptr.
+  [[nodiscard]] QWidget* editorFor(std::string_view name) const;
+  /// Shows only the parameters whose name, group or description holds `text` (all: empty).
+  void setFilter(const QString& text);
+  /// How many parameters the filter shows.
+  [[nodiscard]] int visibleCount() const;
+  /// Announces values that differ from the scenario's (tuned in an earlier session) with a
+  /// choice: keep them, or reset to the scenario's. Hidden by either choice.
+  void announceTuned(const QStringList& names);
+  /// The announcement as shown (empty: none), and the last refusal (for tests).
+  [[nodiscard]] QString announcement() const;
+  [[nodiscard]] QString problemText() const;
+  /// The unit as shown: m/s², rad/s², °.
+  [[nodiscard]] static QString typesetUnit(std::string_view unit);
+  /// Decimals shown for a parameter: enough for its slider's step and its default.
+  [[nodiscard]] static int decimalsFor(const core::ParamSpec& spec);
 
  public slots:
   void resetAll();
@@ -43,8 +67,14 @@ class ParamPanel : public QWidget {
   void problem(QString message);
 
  private:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+  void showProblem(const QString& message);
+
   struct Row {
     const core::ParamSpec* spec = nullptr;
+    QGroupBox* group = nullptr;
+    QFormLayout* form = nullptr;
+    QWidget* line = nullptr;
     QLabel* label = nullptr;
     QWidget* slider = nullptr;
     QWidget* editor = nullptr;
@@ -57,6 +87,11 @@ class ParamPanel : public QWidget {
   core::Params baseline_;
   std::vector<Row> rows_;
   bool updating_ = false;
+  QLineEdit* filter_ = nullptr;
+  QLabel* problem_ = nullptr;
+  QTimer* problem_timer_ = nullptr;
+  QWidget* notice_ = nullptr;
+  QLabel* notice_text_ = nullptr;
 };
 
 }  // namespace colav::gui

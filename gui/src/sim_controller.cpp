@@ -16,6 +16,11 @@ namespace {
 constexpr double kTrailStepM = 0.05;
 // As fast as possible still shows the drive: a snapshot at most this often.
 constexpr auto kFastFrame = std::chrono::milliseconds(16);
+// A link with no drive running is serviced this often (its heartbeats are at 1 Hz, the robot's
+// scans at the laser's rate).
+constexpr int kLinkServiceMs = 50;
+// A drive whose robot went less than this far left nothing worth a recording.
+constexpr double kMovedM = 0.01;
 
 }  // namespace
 
@@ -28,6 +33,11 @@ SimController::SimController(QObject* parent) : QObject(parent), timer_(this) {
   qRegisterMetaType<LinkRobotPtr>();
   qRegisterMetaType<RecordingPtr>();
   connect(&timer_, &QTimer::timeout, this, &SimController::tick);
+  connect(&link_timer_, &QTimer::timeout, this, &SimController::serviceLink);
+}
+
+void SimController::serviceLink() {
+  if (link_ && !playing_) link_->service();
 }
 
 SimController::~SimController() { finishRecording(); }
@@ -44,6 +54,12 @@ void SimController::finishRecording() {
     emit problem(QString::fromStdString(st.error().message));
   }
   recorder_.reset();
+  // A drive that never moved (a reset, an opening, a connection) leaves no file behind.
+  if (report.path_length_m < kMovedM && !recording_file_.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(recording_file_, ec);
+    recording_file_.clear();
+  }
 }
 
 void SimController::load(const sim::Scenario& scenario, const core::Params& params) {
@@ -69,6 +85,7 @@ void SimController::reset() {
 void SimController::dropLink() {
   finishRecording();
   session_.reset();  // the drive lets go of the robot first
+  link_timer_.stop();
   link_.reset();     // then the link: the robot is told to stand and released
 }
 
@@ -111,7 +128,16 @@ void SimController::restart() {
 }
 
 void SimController::play() {
-  if (!session_ || session_->ended()) return;
+  if (!session_ || session_->ended()) {
+    if (session_) {
+      emit problem(tr("The drive has ended (%1): set a new goal to drive on, or reset (Ctrl+R)")
+                       .arg(QString::fromUtf8(sim::toString(session_->report().outcome).data())));
+    }
+    emit playingChanged(false);  // the button follows what the drive does
+    return;
+  }
+  if (!playing_) session_->resume();
+  preview_.reset();
   playing_ = true;
   const double period_s = 1.0 / scenario_.laser.rate_hz;
   // A real robot sets the pace itself: each cycle waits for its next scan.
@@ -125,12 +151,15 @@ void SimController::pause() {
   timer_.stop();
   if (playing_) {
     playing_ = false;
+    // A paused robot stands; the link goes on being serviced.
+    if (link_) link_->stop();
     emit playingChanged(false);
   }
 }
 
 void SimController::step() {
   pause();
+  if (session_) session_->resume();
   cycleOnce();
   publish();
 }
@@ -148,11 +177,27 @@ void SimController::setParams(const core::Params& params) {
   }
   params_ = params;
   if (replay_) updateMarks();  // where these parameters would change the recorded commands most
+  if (!playing_) {
+    // Shown at once: the current frame planned again with them.
+    preview_ = session_->previewPlan(params);
+    publish();
+  }
 }
 
 void SimController::setGoal(const sim::GoalSpec& goal) {
   goal_override_ = goal;
-  if (session_ && !session_->ended()) session_->setGoal(goal);
+  if (session_ && session_->ended()) {
+    // As rviz's goal tool: a goal after the end drives on from where the robot stands.
+    if (Status st = session_->driveOn(goal); !st) {
+      emit problem(QString::fromStdString(st.error().message));
+    } else {
+      preview_.reset();
+      play();
+    }
+  } else if (session_) {
+    session_->setGoal(goal);
+    if (!playing_) preview_ = session_->previewPlan(session_->planner().params());
+  }
   publish();
 }
 
@@ -203,6 +248,7 @@ void SimController::connectRobot(const RobotAddress& address) {
     return;
   }
   link_ = LinkRobotPtr(std::move(robot.value()));
+  link_timer_.start(kLinkServiceMs);
   replay_.reset();
   backend_factory_ = [link = link_](const sim::Scenario&) {
     return std::make_unique<SharedLinkRobot>(link);
@@ -264,6 +310,7 @@ void SimController::setEmergencyStop(bool latched) {
 void SimController::runFor(double seconds) {
   pause();
   if (!session_) return;
+  session_->resume();
   const double until = session_->now() + seconds - 1e-9;
   while (!session_->ended() && session_->now() < until) cycleOnce();
   publish();
@@ -278,11 +325,18 @@ void SimController::tick() {
     while (!session_->ended() && std::chrono::steady_clock::now() - start < kFastFrame) cycleOnce();
   }
   publish();
-  if (session_->ended()) pause();
+  if (session_->ended()) {
+    pause();
+    // The drive is over: the robot stands and another operator may take it; the link lives on.
+    if (link_) link_->releaseControl();
+    publish();  // now paused: the views say so
+  }
 }
 
 void SimController::cycleOnce() {
-  if (!session_ || !session_->cycle()) return;
+  if (!session_) return;
+  preview_.reset();
+  if (!session_->cycle()) return;
   const sim::SimState st = state();
   Sample sample;
   sample.t_s = st.t_s;
@@ -355,10 +409,14 @@ void SimController::publish() {
   s->goal = session_->scenario().goal;
   s->report = session_->report();
   s->ended = session_->ended();
+  s->playing = playing_;
   s->scenario_name = scenario_.name;
   s->params = session_->planner().params();
   s->mode = session_->mode();
-  if (const core::StepResult* r = session_->lastResult()) {
+  const core::StepResult* r = preview_ ? &*preview_ : session_->lastResult();
+  s->preview = preview_.has_value();
+  if (preview_) s->params = params_;
+  if (r != nullptr) {
     s->has_cycle = true;
     s->outcome = r->outcome;
     s->message = r->message;

@@ -56,7 +56,11 @@ class SimController : public QObject {
   /// The drive from the start again, keeping the current parameters and goal.
   void reset();
   void setSpeed(double factor);
+  /// New parameters from the next cycle on; while paused, the current frame is planned again
+  /// with them at once (on a copy of the planner) so the views show what they change.
   void setParams(const colav::core::Params& params);
+  /// A new goal; after the drive ended, the drive goes on from where the robot stands (and
+  /// plays), except after a collision or an error.
   void setGoal(const colav::sim::GoalSpec& goal);
   /// Runs `seconds` of simulated time at once (for scripts and tests), then pauses.
   void runFor(double seconds);
@@ -89,6 +93,8 @@ class SimController : public QObject {
 
  private:
   void tick();
+  /// While no cycle runs (paused, ended), the link to a UDP robot is kept alive.
+  void serviceLink();
   void cycleOnce();
   void publish();
   /// A new drive from t = 0 (reset() without telling the views: the caller publishes).
@@ -115,6 +121,9 @@ class SimController : public QObject {
   std::vector<core::Vec2> trail_;
   std::deque<Sample> history_;
   QTimer timer_;
+  QTimer link_timer_;
+  /// The current frame planned again with parameters changed while paused (until the next cycle).
+  std::optional<core::StepResult> preview_;
   double speed_ = 1.0;
   sim::DriveMode mode_ = sim::DriveMode::kAutonomous;
   bool playing_ = false;

@@ -61,6 +61,9 @@ struct Snapshot {
   core::Diagnostics diagnostics;
   sim::RunReport report;
   bool ended = false;
+  bool playing = false;  ///< the drive runs (not paused, not ended)
+  /// The cycle shown is the last frame planned again with parameters changed while paused.
+  bool preview = false;
   std::string scenario_name;
   core::Params params;  ///< what the planner ran this cycle with
   sim::DriveMode mode = sim::DriveMode::kAutonomous;

@@ -85,7 +85,8 @@ void LinkRobot::serviceLocked(double now_s) {
       return;
     }
   }
-  if (command_set_s_ > -1e299 && now_s - last_command_sent_s_ >= kCommandPeriodS - kEps) {
+  if (!released_ && command_set_s_ > -1e299 &&
+      now_s - last_command_sent_s_ >= kCommandPeriodS - kEps) {
     // A command the planner has not renewed for a while is stale: stand instead.
     const bool fresh = now_s - command_set_s_ <= options_.command_hold_s;
     const link::Twist t = fresh ? link::Twist{command_.v, command_.vy, command_.omega} : link::Twist{};
@@ -101,7 +102,9 @@ void LinkRobot::pump(double until_s) {
     const double now = transport_->now();
     serviceLocked(now);
     wake = std::min({until_s, last_heartbeat_s_ + kHeartbeatPeriodS,
-                     command_set_s_ > -1e299 ? last_command_sent_s_ + kCommandPeriodS : until_s});
+                     command_set_s_ > -1e299 && !released_
+                         ? last_command_sent_s_ + kCommandPeriodS
+                         : until_s});
     wake = std::max(wake, now + 1e-6);  // the clock moves on, even for a due time just missed
   }
   // Receiving does not hold the lock: an emergency stop from another thread goes out at once.
@@ -109,6 +112,38 @@ void LinkRobot::pump(double until_s) {
     std::lock_guard lock(mutex_);
     link_.receive(d->bytes, transport_->now());
   }
+}
+
+void LinkRobot::service() {
+  // Everything that is there now, a bounded number (a flood must not hold the caller), then
+  // what is due.
+  constexpr int kMaxDatagrams = 256;
+  for (int i = 0; i < kMaxDatagrams; ++i) {
+    auto d = transport_->receive(transport_->now());
+    if (!d) break;
+    std::lock_guard lock(mutex_);
+    link_.receive(d->bytes, transport_->now());
+  }
+  std::lock_guard lock(mutex_);
+  const double now = transport_->now();
+  serviceLocked(now);
+  if (auto scan = link_.takeScan()) {
+    const double age = link_.robotTime(now) - link::toSeconds(scan->stamp_ns);
+    if (age <= options_.max_scan_age_s) {
+      last_frame_age_s_ = std::max(0.0, age);
+      last_fresh_frame_s_ = now;
+    }
+  }
+}
+
+void LinkRobot::releaseControl() {
+  std::lock_guard lock(mutex_);
+  const double now = transport_->now();
+  command_ = {};
+  deadman_ = false;
+  sendLocked(link_.command({}, false, now));
+  sendLocked(link_.releaseControl(now));
+  released_ = true;
 }
 
 bool LinkRobot::nextFrame(SensorFrame& frame) {
@@ -173,6 +208,7 @@ void LinkRobot::sendCommand(const core::Command& command) {
   const double now = transport_->now();
   command_ = command.finite() ? command : core::Command{};
   deadman_ = command.finite();
+  released_ = false;
   command_set_s_ = now;
   sendLocked(link_.command({command_.v, command_.vy, command_.omega}, deadman_, now));
   last_command_sent_s_ = now;
@@ -183,6 +219,7 @@ void LinkRobot::stop() {
   const double now = transport_->now();
   command_ = {};
   deadman_ = false;
+  released_ = false;
   command_set_s_ = now;
   sendLocked(link_.command({}, false, now));
   last_command_sent_s_ = now;

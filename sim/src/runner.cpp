@@ -138,9 +138,19 @@ void DriveSession::setMode(DriveMode mode) {
 }
 
 void DriveSession::setTeleop(const TeleopInput& input) {
+  // Assisted: the direction is fixed in the world when it is given (a key goes down, the stick
+  // moves), so a held key drives that way rather than swinging with the robot's heading.
+  const bool was_steering = teleop_.deadman && std::hypot(teleop_.forward, teleop_.left) > 0.05;
+  const double was = std::atan2(teleop_.left, teleop_.forward);
   teleop_ = input;
   teleop_.forward = std::isfinite(input.forward) ? std::clamp(input.forward, -1.0, 1.0) : 0.0;
   teleop_.left = std::isfinite(input.left) ? std::clamp(input.left, -1.0, 1.0) : 0.0;
+  if (teleop_.deadman && std::hypot(teleop_.forward, teleop_.left) > 0.05) {
+    const double now_dir = std::atan2(teleop_.left, teleop_.forward);
+    if (!was_steering || std::abs(core::wrapAngle(now_dir - was)) > 1e-3) {
+      assist_direction_ = pose().theta + now_dir;
+    }
+  }
   if (mode_ != DriveMode::kAutonomous && !teleop_.deadman && !ended_) {
     backend_->stop();  // at once: the next cycle is up to a laser period away
   }
@@ -169,8 +179,53 @@ void DriveSession::end(RunOutcome outcome, double t, std::string why) {
   ended_ = true;
 }
 
+bool DriveSession::heldByPerson() const {
+  return emergency_ || (mode_ != DriveMode::kAutonomous && !teleop_.deadman);
+}
+
+Status DriveSession::driveOn(const GoalSpec& goal) {
+  if (!ended_) {
+    setGoal(goal);
+    return {};
+  }
+  if (report_.outcome == RunOutcome::kCollision || report_.outcome == RunOutcome::kError ||
+      frames_over_) {
+    std::string why = "the drive ended (" + std::string(toString(report_.outcome));
+    if (!report_.message.empty()) why += ": " + report_.message;
+    return Error{why + "); only a new drive (reset) goes on from here"};
+  }
+  if (simulator_ != nullptr) simulator_->resume();
+  ended_ = false;
+  report_.outcome = RunOutcome::kError;  // as before any end; report() says running
+  report_.reached_goal = false;
+  report_.message.clear();
+  time_base_s_ = now();
+  held_s_ = 0.0;
+  no_path_since_ = -1.0;
+  planner_.restartProgressWatch();
+  setGoal(goal);
+  return {};
+}
+
+void DriveSession::resume() { resuming_ = true; }
+
+std::optional<core::StepResult> DriveSession::previewPlan(const core::Params& params) const {
+  if (last_ == nullptr || !checkParamsAgainstRobot(params, scenario_.robot)) return std::nullopt;
+  core::Planner copy = planner_;
+  core::Params raised = params;
+  // The reaction time raised over a link as cycle() raises it.
+  raised.reaction_time_s = std::min(std::max(params.reaction_time_s, backend_->reactionAllowance()), 2.0);
+  if (!copy.setParams(raised) && !copy.setParams(params)) return std::nullopt;
+  return copy.step(frame_.stamp_s, frame_.scan, frame_.pose, frame_.velocity, aim_);
+}
+
 bool DriveSession::judge(const SimState& s) {
   if (hooks_.on_step) hooks_.on_step(s);
+  // Time a person holds the robot still counts neither as lack of progress nor against the
+  // time limit: a long emergency stop, released, lets the drive go on.
+  const bool held = heldByPerson();
+  if (held && std::isfinite(last_judged_s_)) held_s_ += std::max(0.0, s.t_s - last_judged_s_);
+  last_judged_s_ = s.t_s;
   report_.path_length_m += (s.pose.position() - previous_.position()).norm();
   previous_ = s.pose;
   if (s.collided) {
@@ -188,13 +243,14 @@ bool DriveSession::judge(const SimState& s) {
     best_distance_ = d;
     last_progress_s_ = s.t_s;
   }
-  if (mode_ != DriveMode::kAutonomous) last_progress_s_ = s.t_s;  // a person drives: never stuck
+  // A person drives, or holds the robot: never stuck.
+  if (mode_ != DriveMode::kAutonomous || held) last_progress_s_ = s.t_s;
   if (s.t_s - last_progress_s_ >= scenario_.stuck_after_s) {
     end(RunOutcome::kStuck, s.t_s,
         "no progress towards the goal for " + std::to_string(scenario_.stuck_after_s) + " s");
     return false;
   }
-  if (s.t_s >= scenario_.duration_s - 1e-9) {
+  if (s.t_s - time_base_s_ - held_s_ >= scenario_.duration_s - 1e-9) {
     end(RunOutcome::kTimeout, s.t_s, "time limit reached");
     return false;
   }
@@ -218,6 +274,11 @@ void DriveSession::judgeFrame() {
     s = *t;
   } else {
     if (!std::isfinite(t0_)) t0_ = frame_.stamp_s;  // a robot's clock need not start at 0
+    if (resuming_ && std::isfinite(last_stamp_s_)) {
+      // A real robot's clock ran on while the drive was paused: the pause is not drive time.
+      const double gap = frame_.stamp_s - last_stamp_s_ - 1.0 / scenario_.laser.rate_hz;
+      if (gap > 0.0) t0_ += gap;
+    }
     s.t_s = frame_.stamp_s - t0_;
     s.pose = frame_.pose;
     s.velocity = frame_.velocity;
@@ -237,6 +298,7 @@ bool DriveSession::cycle() {
     if (!ended_) {
       std::string why = backend_->error();
       if (why.empty()) why = std::string(backend_->name()) + " sent no more frames";
+      frames_over_ = true;
       const bool normal_end = simulator_ != nullptr || backend_->isReplay();
       end(normal_end ? RunOutcome::kTimeout : RunOutcome::kError, now(),
           simulator_ != nullptr ? "the simulation ended" : why);
@@ -245,6 +307,14 @@ bool DriveSession::cycle() {
     return false;
   }
   judgeFrame();
+  last_stamp_s_ = frame_.stamp_s;
+  if (resuming_ || heldByPerson()) {
+    // A pause or a person's stop is no lack of progress for the planner's dead-end watch
+    // either (its clock is the robot's stamps), nor for the no-path clock below.
+    planner_.restartProgressWatch();
+    no_path_since_ = -1.0;
+    resuming_ = false;
+  }
   if (ended_) {
     backend_->stop();
     return false;
@@ -266,11 +336,12 @@ bool DriveSession::cycle() {
   if (mode_ == DriveMode::kAssisted && teleop_.deadman && stick > 0.05) {
     // The planner plans to a point a few metres out in the person's direction.
     constexpr double kAheadM = 3.0;
-    const double dir = frame_.pose.theta + std::atan2(teleop_.left, teleop_.forward);
+    const double dir = assist_direction_;
     aim.pose = {frame_.pose.x + kAheadM * std::cos(dir), frame_.pose.y + kAheadM * std::sin(dir),
                 0.0};
     aim.has_heading = false;
   }
+  aim_ = aim;
   const core::StepResult& res =
       planner_.step(frame_.stamp_s, frame_.scan, frame_.pose, frame_.velocity, aim);
   core::Command command = res.command;
@@ -298,7 +369,8 @@ bool DriveSession::cycle() {
   }
   planner_relocated_ = d.target_in_grid && d.target_relocated;
   // No path for as long as no progress would take is stuck too.
-  if (res.outcome == core::Outcome::kNoPath && mode_ == DriveMode::kAutonomous) {
+  if (res.outcome == core::Outcome::kNoPath && mode_ == DriveMode::kAutonomous &&
+      !heldByPerson()) {
     if (no_path_since_ < 0) no_path_since_ = frame_.stamp_s;
     if (frame_.stamp_s - no_path_since_ >= scenario_.stuck_after_s) {
       end(RunOutcome::kStuck, now(),

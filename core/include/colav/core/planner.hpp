@@ -96,6 +96,10 @@ class Planner {
   [[nodiscard]] const Params& params() const { return params_; }
   /// Forgets the path, the remembered hits and the time.
   void reset();
+  /// Starts the dead-end watch afresh from the next cycle: time the robot was held still by a
+  /// person (an emergency stop, a pause) is no lack of progress. A dead end already declared
+  /// stands.
+  void restartProgressWatch() { partial_active_ = false; }
 
   /// One cycle: the scan taken at `stamp` (seconds, never decreasing), the odometry pose, the
   /// measured velocity (robot frame) and the target (odometry frame). The result stays valid

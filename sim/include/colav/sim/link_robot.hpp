@@ -52,6 +52,14 @@ class LinkRobot final : public RobotBackend {
   [[nodiscard]] double reactionAllowance() const override;
   [[nodiscard]] bool realTime() const override { return true; }
 
+  /// Keeps the link alive while no drive asks for frames (a paused or ended drive): reads what
+  /// came in without waiting, sends the heartbeat and what else is due, and keeps the robot's
+  /// scans current (a fresh one counts as heard; none is planned on). Any thread.
+  void service();
+  /// Stands and hands control back, and sends no more commands until the next sendCommand or
+  /// stop (a drive that is over): another operator may drive, and the link stays alive.
+  void releaseControl();
+
   void emergencyStop() override;
   void releaseEmergency() override;
   [[nodiscard]] link::LinkStatus status() const;
@@ -83,7 +91,8 @@ class LinkRobot final : public RobotBackend {
   std::uint64_t stale_scans_ = 0;
   double last_frame_age_s_ = 0.0;
   double last_fresh_frame_s_ = -1.0;
-  bool estop_unconfirmed_ = false;  ///< repeated until the robot reports it latched
+  bool estop_unconfirmed_ = false;
+  bool released_ = false;  ///< control handed back: no commands until a new one  ///< repeated until the robot reports it latched
   std::uint64_t robot_session_ = 0;
   std::string error_;
 };

@@ -119,6 +119,20 @@ class DriveSession {
   Status setParams(const core::Params& params);
   /// A new goal (the drive's judgement follows it).
   void setGoal(const GoalSpec& goal);
+  /// A new goal after the drive ended (as rviz's goal tool does): the drive goes on from where
+  /// the robot stands, its time limit counted afresh. Refused (nothing changes) after a
+  /// collision or an error, which only a new drive gets past. Before the end: setGoal.
+  Status driveOn(const GoalSpec& goal);
+  /// The drive was paused (no cycles) and goes on now: the pause is no lack of progress and
+  /// does not count against the time limit, however long a real robot's clock ran meanwhile.
+  void resume();
+  /// The planner's plan for the last frame with `params`, as the next cycle would make it, on a
+  /// copy of the planner (the drive itself is untouched): what a change of parameters while
+  /// paused does, shown at once. Null before the first cycle or when `params` are refused.
+  [[nodiscard]] std::optional<core::StepResult> previewPlan(const core::Params& params) const;
+  /// Whether a person holds the robot still now (the emergency stop latched, or a teleop mode
+  /// with the deadman released): that time is no lack of progress.
+  [[nodiscard]] bool heldByPerson() const;
   /// Who drives from the next cycle on. Out of autonomous mode the drive never ends as reached
   /// or stuck: a person is driving.
   void setMode(DriveMode mode);
@@ -172,11 +186,19 @@ class DriveSession {
   double reaction_in_force_;
   bool frame_judged_ = false;  ///< the planner's reaction time (raised over a link)
   double last_progress_s_ = 0.0;
+  double time_base_s_ = 0.0;  ///< the time limit counts from here (a drive gone on after its end)
+  double held_s_ = 0.0;       ///< time a person held the robot still (not against the limit)
+  double last_judged_s_ = std::numeric_limits<double>::quiet_NaN();
+  bool resuming_ = false;     ///< the next frame follows a pause
+  bool frames_over_ = false;  ///< the backend sends no more frames
+  core::Target aim_;          ///< what the last cycle's planner aimed at
+  double last_stamp_s_ = std::numeric_limits<double>::quiet_NaN();  ///< the last frame's stamp
   bool planner_relocated_ = false;
   core::Pose2 previous_;
   core::Outcome last_outcome_ = core::Outcome::kDriving;
   DriveMode mode_ = DriveMode::kAutonomous;
   TeleopInput teleop_;
+  double assist_direction_ = 0.0;  ///< assisted: the person's direction, in the world
   bool emergency_ = false;
   double no_path_since_ = -1.0;
   std::vector<double> cycle_us_;

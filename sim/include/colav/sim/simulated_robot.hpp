@@ -38,6 +38,8 @@ class SimulatedRobot final : public RobotBackend {
   /// Step by step, for a robot that runs in real time (colav-robot): one step of the simulation
   /// (false once the observer ended it); whether a scan is due now; and taking it.
   bool stepOnce();
+  /// Goes on after the observer ended the drive (a new goal after the end): steps again.
+  void resume() { ended_ = false; }
   [[nodiscard]] bool scanDue() const;
   void takeScan(SensorFrame& frame);
 
