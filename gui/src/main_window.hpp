@@ -105,6 +105,8 @@ class MainWindow : public QMainWindow {
   /// The keyboard's and the on-screen stick's input now (the deadman is any drive key held).
   [[nodiscard]] const sim::TeleopInput& teleop() const { return teleop_; }
 
+  /// The tool bar's Play/Pause toggle (checked while the drive runs).
+  [[nodiscard]] QAction* playAction() const { return play_; }
   [[nodiscard]] MapView* mapView() const { return map_; }
   [[nodiscard]] ParamPanel* paramPanel() const { return params_; }
   [[nodiscard]] PlotsPanel* plotsPanel() const { return plots_; }

@@ -24,7 +24,7 @@ constexpr double kMovedM = 0.01;
 
 }  // namespace
 
-SimController::SimController(QObject* parent) : QObject(parent), timer_(this) {
+SimController::SimController(QObject* parent) : QObject(parent), timer_(this), link_timer_(this) {
   qRegisterMetaType<SnapshotPtr>();
   qRegisterMetaType<sim::Scenario>();
   qRegisterMetaType<core::Params>();
@@ -154,6 +154,7 @@ void SimController::pause() {
     // A paused robot stands; the link goes on being serviced.
     if (link_) link_->stop();
     emit playingChanged(false);
+    publish();  // the views say paused
   }
 }
 
@@ -249,6 +250,7 @@ void SimController::connectRobot(const RobotAddress& address) {
   }
   link_ = LinkRobotPtr(std::move(robot.value()));
   link_timer_.start(kLinkServiceMs);
+  link_->stop();  // stands, and the commands it repeats measure the round trip while paused
   replay_.reset();
   backend_factory_ = [link = link_](const sim::Scenario&) {
     return std::make_unique<SharedLinkRobot>(link);
@@ -329,7 +331,6 @@ void SimController::tick() {
     pause();
     // The drive is over: the robot stands and another operator may take it; the link lives on.
     if (link_) link_->releaseControl();
-    publish();  // now paused: the views say so
   }
 }
 

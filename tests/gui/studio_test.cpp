@@ -9,7 +9,13 @@
 #include <QJsonObject>
 #include <QSettings>
 #include <QPushButton>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLineEdit>
 #include <QSlider>
+#include <QSpinBox>
+#include <QToolBar>
+#include <QToolButton>
 #include <QStandardPaths>
 #include <QTest>
 
@@ -60,6 +66,32 @@ bool showDrivingDirect(MainWindow& w) {
   w.sync();
   return true;
 }
+
+/// The widget under `root` a person's assistive tool finds by this accessible name.
+template <class T = QWidget>
+T* byName(QWidget* root, const QString& name) {
+  for (T* w : root->findChildren<T*>()) {
+    if (w->accessibleName() == name) return w;
+  }
+  return nullptr;
+}
+
+/// Selects everything in a focused box and types `text` with real key events, then `end`
+/// (Enter, or Tab to leave the box).
+void typeInto(QAbstractSpinBox* box, const QString& text, Qt::Key end) {
+  QTest::mouseClick(box->findChild<QLineEdit*>(), Qt::LeftButton);
+  QTest::keyClick(box, Qt::Key_A, Qt::ControlModifier);
+  QTest::keyClicks(box, text);
+  if (end != Qt::Key_unknown) QTest::keyClick(box, end);
+}
+
+/// The tool bar's button of the Play action.
+QWidget* playButton(MainWindow& w) {
+  return w.findChild<QToolBar*>("run")->widgetForAction(w.playAction());
+}
+
+/// Waits, with the window's events going on, for `seconds` of wall-clock time.
+void waitReal(double seconds) { QTest::qWait(static_cast<int>(seconds * 1000)); }
 
 }  // namespace
 
@@ -156,6 +188,172 @@ class StudioTest : public QObject {
     QVERIFY(expected > before + 0.01);
     w.runFor(0.2);
     QCOMPARE(w.latest()->params.l_sec_m, expected);
+  }
+
+  void aTypedValueAppliesOnEnterOrLeavingTheBoxAndARefusalSaysWhy() {
+    MainWindow w(nullptr, false);
+    w.resize(1200, 800);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    colav::gui::ParamPanel* panel = w.paramPanel();
+    auto* k_v = qobject_cast<QDoubleSpinBox*>(byName(panel, "k_v"));
+    QVERIFY(k_v != nullptr);
+    const double k_v_before = w.currentParams().k_v;
+    // Half typed, nothing applies: not the "0" of "0.3".
+    typeInto(k_v, "0.3", Qt::Key_unknown);
+    QCOMPARE(w.currentParams().k_v, k_v_before);
+    QTest::keyClick(k_v, Qt::Key_Return);
+    QCOMPARE(w.currentParams().k_v, 0.3);
+    QCOMPARE(k_v->value(), 0.3);
+    auto* slider = qobject_cast<QSlider*>(panel->sliderFor("k_v"));
+    const auto* spec = colav::core::findParam("k_v");
+    QCOMPARE(slider->value(), static_cast<int>(std::lround((0.3 - spec->min) / (spec->max - spec->min) * 1000)));
+    w.runFor(0.2);
+    QCOMPARE(w.latest()->params.k_v, 0.3);  // the planner runs with it
+
+    // l_sec: its half-typed "0" is below l_sec_min, which must not refuse what is being typed.
+    auto* l_sec = qobject_cast<QDoubleSpinBox*>(byName(panel, "l_sec"));
+    typeInto(l_sec, "0.15", Qt::Key_Tab);  // leaving the box applies it too
+    QCOMPARE(w.currentParams().l_sec_m, 0.15);
+    QVERIFY(!l_sec->hasFocus());
+
+    // A value the cross-parameter rules refuse, on Enter: it says why and the old one returns.
+    typeInto(l_sec, "0.005", Qt::Key_Return);  // below l_sec_min (0.01)
+    QCOMPARE(w.currentParams().l_sec_m, 0.15);
+    QCOMPARE(l_sec->value(), 0.15);
+    QVERIFY2(panel->problemText().contains("l_sec"), qPrintable(panel->problemText()));
+
+    // The filter shows the parameters that match; the wheel over an unfocused box changes nothing.
+    panel->setFilter("l_sec");
+    QCOMPARE(panel->visibleCount(), 2);  // l_sec, l_sec_min
+    panel->setFilter({});
+    QVERIFY(panel->visibleCount() > 30);
+    w.setFocus();
+    QWheelEvent wheel(QPointF(5, 5), k_v->mapToGlobal(QPointF(5, 5)), {}, QPoint(0, 120),
+                      Qt::NoButton, {}, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(k_v, &wheel);
+    QCOMPARE(w.currentParams().k_v, 0.3);
+  }
+
+  void aUdpRobotDrivesAfterAWaitBetweenConnectAndPlay() {
+    colav::test::BackgroundProgram robot(
+        COLAV_ROBOT_EXE, {(kScenarios / "long_hallway.yaml").string(), "--port", "0"});
+    const auto first = robot.readLine(10.0);
+    QVERIFY(first && first->rfind("port ", 0) == 0);
+    MainWindow w(nullptr, false);
+    w.resize(1400, 900);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+    colav::gui::ConnectionPanel* panel = w.connectionPanel();
+    auto* backend = panel->findChild<QComboBox*>();
+    backend->setCurrentIndex(1);  // UDP robot
+    auto* port = qobject_cast<QSpinBox*>(byName(panel, "Robot port"));
+    QVERIFY(port != nullptr && port->isEnabled());
+    typeInto(port, QString::fromStdString(first->substr(5)), Qt::Key_Return);
+    QTest::mouseClick(byName<QPushButton>(panel, "Connect"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(panel->robot() != nullptr, 5000);
+    // A person looks around before pressing Play: the link lives on meanwhile.
+    waitReal(4.0);
+    QVERIFY2(!panel->warningText().contains("link quiet"), qPrintable(panel->warningText()));
+    QVERIFY2(panel->statusText().contains("rtt") && !panel->statusText().contains("rtt \u2014"),
+             qPrintable(panel->statusText()));
+    QVERIFY(!w.latest()->ended);
+    QTest::mouseClick(playButton(w), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->velocity.v > 0.3, 8000);
+    QVERIFY2(!w.latest()->ended, w.latest()->report.message.c_str());
+    QVERIFY(w.playAction()->isChecked());
+    QVERIFY2(panel->statusText().contains("in control"), qPrintable(panel->statusText()));
+    // Paused again for a while, then Play: it drives on.
+    QTest::mouseClick(playButton(w), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.latest()->playing, 2000);
+    waitReal(3.0);
+    const double x_paused = w.latest()->pose.x;
+    QTest::mouseClick(playButton(w), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->pose.x > x_paused + 0.3, 8000);
+    QVERIFY2(!w.latest()->ended, w.latest()->report.message.c_str());
+    // A drive that ends says the backend's own reason: the robot goes away.
+    QVERIFY(robot.stop() == 0);
+    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->ended, 8000);
+    QVERIFY2(w.latest()->report.message.find("nothing from the robot") != std::string::npos,
+             w.latest()->report.message.c_str());
+    QVERIFY(!w.playAction()->isChecked());
+    QVERIFY2(!panel->statusText().contains("in control"), qPrintable(panel->statusText()));
+  }
+
+  void aLongEmergencyStopDoesNotEndTheDrive() {
+    MainWindow w(nullptr, false);
+    w.resize(1200, 800);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open({kScenarios / "office.yaml", {}, {}}).ok());
+    w.runFor(3.0);
+    QTest::keyClick(w.mapView(), Qt::Key_Space);
+    w.runFor(30.0);  // longer than the scenario's stuck_after_s (20 s) and the dead-end clock (8 s)
+    QVERIFY2(!w.latest()->ended, w.latest()->report.message.c_str());
+    QVERIFY(w.latest()->emergency);
+    const double x_held = w.latest()->pose.x, y_held = w.latest()->pose.y;
+    auto* release = w.findChild<QToolButton*>("toolbar_release_emergency");
+    QVERIFY(release->isEnabled());
+    QTest::mouseClick(release, Qt::LeftButton);
+    w.runFor(6.0);
+    QVERIFY2(!w.latest()->ended, w.latest()->report.message.c_str());
+    QVERIFY2(std::hypot(w.latest()->pose.x - x_held, w.latest()->pose.y - y_held) > 1.0,
+             "released, the drive goes on");
+    QVERIFY(!release->isEnabled());
+  }
+
+  void aGoalAfterTheEndDrivesOnFromWhereTheRobotStands() {
+    MainWindow w(nullptr, false);
+    w.resize(1200, 800);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    w.runFor(30.0);
+    QVERIFY(w.latest()->ended);
+    QVERIFY2(w.latest()->report.outcome == colav::sim::RunOutcome::kReached, w.latest()->report.message.c_str());
+    const double t_end = w.latest()->t_s;
+    const colav::core::Vec2 at_end = w.latest()->pose.position();
+    // Play on an ended drive: the button does not stay pressed, the status says why.
+    QTest::mouseClick(playButton(w), Qt::LeftButton);
+    w.sync();
+    QVERIFY(!w.playAction()->isChecked());
+    // A click on the map: a new goal, and the drive goes on from here, not from the start.
+    colav::gui::MapView* map = w.mapView();
+    const colav::core::Vec2 start = w.latest()->trail.front();
+    const QPointF goal_world((at_end + start).x() / 2, (at_end + start).y() / 2);
+    QTest::mouseClick(map, Qt::LeftButton, {}, map->toWidget(goal_world).toPoint());
+    QTRY_VERIFY_WITH_TIMEOUT(w.playAction()->isChecked(), 2000);
+    w.runFor(25.0);
+    QVERIFY(w.latest()->ended);
+    QVERIFY2(w.latest()->report.outcome == colav::sim::RunOutcome::kReached, w.latest()->report.message.c_str());
+    QVERIFY(w.latest()->t_s > t_end);
+    QVERIFY((w.latest()->pose.position() - colav::core::Vec2(goal_world.x(), goal_world.y())).norm() < 0.5);
+    // Ctrl+Z: the goal before.
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    w.sync();
+    QVERIFY((w.latest()->goal.position - colav::core::Vec2(goal_world.x(), goal_world.y())).norm() > 0.5);
+  }
+
+  void assistedModeDrivesTheWayAHeldKeyPoints() {
+    MainWindow w(nullptr, false);
+    w.resize(1200, 800);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    w.setMode(colav::sim::DriveMode::kAssisted);
+    w.sync();
+    const colav::core::Pose2 start = w.latest()->pose;
+    QTest::keyPress(w.mapView(), Qt::Key_Up);  // held: the deadman, towards the door
+    w.sync();
+    w.runFor(3.5);
+    QTest::keyRelease(w.mapView(), Qt::Key_Up);
+    const double moved = (w.latest()->pose.position() - start.position()).norm();
+    QVERIFY2(moved > 1.0, qPrintable(QString("moved %1 m in 3.5 s").arg(moved)));
   }
 
   void aClickSetsTheGoalAtThatWorldPointAndADragGivesItAHeading() {
