@@ -4,7 +4,10 @@
 #include <QApplication>
 
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,11 +35,44 @@ std::string scriptHelp() {
   return out + "\n";
 }
 
+/// Whether the command line asks only for --help or --version: answered without a display.
+bool onlyAsks(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    for (const char* flag : {"--help", "-h", "--version"}) {
+      if (std::strcmp(argv[i], flag) == 0) return true;
+    }
+  }
+  return false;
+}
+
+/// Why Qt would find no screen to open the window on (empty: there is one, or another platform
+/// was chosen), so the program can say so instead of aborting.
+std::string noDisplay(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "-platform") == 0) return {};
+  }
+  const char* platform = std::getenv("QT_QPA_PLATFORM");
+  if (platform != nullptr && *platform != '\0' && std::strncmp(platform, "xcb", 3) != 0) return {};
+  const char* x = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((x != nullptr && *x != '\0') || (wayland != nullptr && *wayland != '\0')) return {};
+  return "no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY is set); for a "
+         "scripted run without one, set QT_QPA_PLATFORM=offscreen and pass --quit";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   qInstallMessageHandler(quietOffscreen);
-  QApplication app(argc, argv);  // takes Qt's own options (-platform, ...) out of argv
+  // --help and --version need no display; everything else needs Qt's application.
+  std::optional<QApplication> qt_app;
+  if (!onlyAsks(argc, argv)) {
+    if (const std::string why = noDisplay(argc, argv); !why.empty()) {
+      std::fprintf(stderr, "colav-studio: %s\n", why.c_str());
+      return 2;
+    }
+    qt_app.emplace(argc, argv);  // takes Qt's own options (-platform, ...) out of argv
+  }
   QApplication::setApplicationName("colav-studio");
   QApplication::setOrganizationName("colav");
   // The desktop entry (packaging/) it belongs to, so a desktop shows its icon and name.

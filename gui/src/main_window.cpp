@@ -24,6 +24,7 @@
 #include <QPainter>
 #include <QSvgGenerator>
 
+#include <algorithm>
 #include <fstream>
 
 #include "colav/io/params_file.hpp"
@@ -175,8 +176,25 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   // Drive keys anywhere in the window; losing focus stops the robot.
   qApp->installEventFilter(this);
   setAcceptDrops(true);
-  resize(1400, 900);
+  resize(1400, 860);  // within a 1440 x 900 screen with its panel and the title bar
+  fitDocks();
   if (remember_) restoreSettings();
+}
+
+void MainWindow::fitDocks() {
+  // The map keeps at least about half the window: the docks share the rest, within their sizes.
+  const int w = width(), h = height();
+  const int side = std::clamp(w * 27 / 100, 300, 420);
+  const int right = std::clamp(w * 20 / 100, 230, 300);
+  const int plots = std::clamp(h * 27 / 100, 150, 280);
+  resizeDocks({params_dock_, robot_dock_}, {side, right}, Qt::Horizontal);
+  resizeDocks({plots_dock_}, {plots}, Qt::Vertical);
+}
+
+void MainWindow::resizeEvent(QResizeEvent* event) {
+  QMainWindow::resizeEvent(event);
+  // Only when the map is squeezed: a person's own dock sizes stand otherwise.
+  if (map_->width() < width() * 45 / 100 || map_->height() < height() * 45 / 100) fitDocks();
 }
 
 void MainWindow::restoreSettings() {

@@ -122,6 +122,9 @@ class MainWindow : public QMainWindow {
  private:
   bool eventFilter(QObject* watched, QEvent* event) override;
   void closeEvent(QCloseEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  /// Sizes the docks so the map keeps about half the window.
+  void fitDocks();
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
   void restoreSettings();

@@ -16,3 +16,41 @@ set_tests_properties(colav_gui_tests PROPERTIES
 # Offscreen Qt wants a private runtime folder.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg-runtime)
 file(CHMOD ${CMAKE_BINARY_DIR}/xdg-runtime DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+
+# colav_gui_map_tests: the map view and its layer list, with QTest, offscreen.
+add_executable(colav_gui_map_tests map_test.cpp)
+set_target_properties(colav_gui_map_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(colav_gui_map_tests PRIVATE colav_gui colav_test_fixtures Qt6::Test SDL2::SDL2
+                      colav_warnings)
+add_test(NAME colav_gui_map_tests COMMAND colav_gui_map_tests)
+set_tests_properties(colav_gui_map_tests PROPERTIES
+  LABELS gui TIMEOUT 600
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime;COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")
+
+# colav_gui_plots_tests: the Plots panel with QTest, offscreen.
+add_executable(colav_gui_plots_tests plots_test.cpp)
+set_target_properties(colav_gui_plots_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(colav_gui_plots_tests PRIVATE colav_gui Qt6::Test colav_warnings)
+add_test(NAME colav_gui_plots_tests COMMAND colav_gui_plots_tests)
+set_tests_properties(colav_gui_plots_tests PROPERTIES
+  LABELS gui TIMEOUT 600
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime;COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")
+
+# On the real xcb platform, in a private X session (Xvfb, openbox, D-Bus and the AT-SPI bus:
+# tests/gui/e2e/xvfb_session.sh; .ci/setup installs what it needs).
+# colav_gui_tests_xcb: the QTest studio tests again, on xcb instead of offscreen.
+set(COLAV_XVFB_SESSION ${CMAKE_CURRENT_SOURCE_DIR}/e2e/xvfb_session.sh)
+add_test(NAME colav_gui_tests_xcb COMMAND bash ${COLAV_XVFB_SESSION} $<TARGET_FILE:colav_gui_tests>)
+set_tests_properties(colav_gui_tests_xcb PROPERTIES
+  LABELS "gui;xcb" TIMEOUT 600
+  ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime;COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")
+# studio_e2e_atspi: colav-studio end to end as a person would, through the accessibility tree
+# with real key and mouse events (tests/gui/e2e/studio_e2e.py); screenshots of failures go to
+# e2e-artifacts/ in the build folder. Alone, so that its real-time waits are not starved.
+add_test(NAME studio_e2e_atspi
+  COMMAND bash ${COLAV_XVFB_SESSION} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/studio_e2e.py
+          --studio $<TARGET_FILE:colav-studio> --robot $<TARGET_FILE:colav-robot>
+          --artifacts ${CMAKE_BINARY_DIR}/e2e-artifacts)
+set_tests_properties(studio_e2e_atspi PROPERTIES
+  LABELS "gui;xcb;e2e" TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")

@@ -356,6 +356,31 @@ class StudioTest : public QObject {
     QVERIFY2(moved > 1.0, qPrintable(QString("moved %1 m in 3.5 s").arg(moved)));
   }
 
+  void theWindowIsUsableAt1024By700() {
+    MainWindow w(nullptr, false);
+    QVERIFY(w.open({kScenarios / "office.yaml", {}, {}}).ok());
+    w.show();
+    const QSize least = w.minimumSizeHint().expandedTo(w.minimumSize());
+    qInfo("minimum size %d x %d", least.width(), least.height());
+    // A 1024 x 700 screen, less its panel and the window's title bar.
+    QVERIFY2(least.width() <= 1024 && least.height() <= 640,
+             qPrintable(QString("minimum %1 x %2").arg(least.width()).arg(least.height())));
+    w.resize(1024, 640);
+    QTest::qWait(50);
+    const QSize map = w.mapView()->size();
+    qInfo("map at 1024 x 640: %d x %d", map.width(), map.height());
+    QVERIFY(w.screenshot(scratch("studio_1024.png")).ok());
+    QVERIFY2(map.width() >= 400 && map.height() >= 280,
+             qPrintable(QString("map %1 x %2").arg(map.width()).arg(map.height())));
+    // Maximised, the stick keeps to its size and the Robot panel shows its release.
+    w.resize(1400, 860);
+    QTest::qWait(50);
+    auto* release = w.connectionPanel()->findChild<QPushButton*>("release_emergency");
+    const QPoint bottom = release->mapTo(&w, QPoint(0, release->height()));
+    QVERIFY2(release->isVisible() && bottom.y() <= w.height(),
+             qPrintable(QString("release button ends at y %1 of %2").arg(bottom.y()).arg(w.height())));
+  }
+
   void aClickSetsTheGoalAtThatWorldPointAndADragGivesItAHeading() {
     MainWindow w(nullptr, false);  // independent of other tests' sessions
     w.resize(1200, 800);
@@ -739,6 +764,19 @@ class StudioTest : public QObject {
     const auto bad = colav::test::runProgram(COLAV_STUDIO_EXE, "--set l_sec=9 --quit", true);
     QCOMPARE(bad.exit_code, 2);
     QVERIFY2(bad.out.find("l_sec") != std::string::npos, bad.out.c_str());
+
+    // Without any display: --help and --version answer; a window says why it cannot open.
+    const std::string bare = "-u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM " +
+                             colav::test::shellQuoted(COLAV_STUDIO_EXE);
+    const auto help = colav::test::runProgram("env", bare + " --help", true);
+    QCOMPARE(help.exit_code, 0);
+    QVERIFY2(help.out.find("Script commands") != std::string::npos, help.out.c_str());
+    const auto version = colav::test::runProgram("env", bare + " --version", true);
+    QCOMPARE(version.exit_code, 0);
+    QVERIFY2(version.out.rfind("colav-studio ", 0) == 0, version.out.c_str());
+    const auto window = colav::test::runProgram("env", bare, true);
+    QCOMPARE(window.exit_code, 2);
+    QVERIFY2(window.out.find("no display") != std::string::npos, window.out.c_str());
   }
 };
 
