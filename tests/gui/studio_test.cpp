@@ -702,6 +702,50 @@ class StudioTest : public QObject {
     QCOMPARE(QString::fromStdString(rec->scenario_name), QString("empty_room"));
   }
 
+  void aDriveThatNeverMovedLeavesNoRecording() {
+    const fs::path dir = scratch("unmoved");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    MainWindow w(nullptr, false);
+    w.setRecording(dir);
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    w.resetDrive();
+    w.resetDrive();
+    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    w.runFor(2.0);  // this one moves
+    w.resetDrive();
+    w.setRecording({});
+    w.resetDrive();
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir)) files += e.path().extension() == ".mcap" ? 1 : 0;
+    QCOMPARE(files, 1);
+  }
+
+  void aParameterChangedWhilePausedIsShownAtOnce() {
+    MainWindow w(nullptr, false);
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    w.runFor(2.0);
+    const double t = w.latest()->t_s;
+    const auto cells = [&w] {  // the ellipses' extent: they grow with l_sec
+      double n = 0;
+      for (const auto& e : w.latest()->diagnostics.ellipses) n += e.axes.across;
+      return n;
+    };
+    const double before = cells();
+    auto* l_sec = qobject_cast<QDoubleSpinBox*>(byName(w.paramPanel(), "l_sec"));
+    typeInto(l_sec, "0.2", Qt::Key_Return);
+    w.sync();
+    QCOMPARE(w.latest()->t_s, t);  // no cycle ran: the same frame, planned again
+    QVERIFY(w.latest()->preview);
+    QCOMPARE(w.latest()->params.l_sec_m, 0.2);
+    QVERIFY2(cells() > before, qPrintable(QString("ellipses' half widths %1 -> %2 m").arg(before).arg(cells())));
+    w.runFor(0.2);
+    QVERIFY(!w.latest()->preview);
+    QCOMPARE(w.latest()->params.l_sec_m, 0.2);
+  }
+
   void aRecordedDriveReplaysAndReplansWithOtherParameters() {
     const fs::path dir = scratch("replay");
     fs::remove_all(dir);
