@@ -7,6 +7,7 @@ find_package(SDL2 CONFIG REQUIRED)
 add_library(colav_gui STATIC
   src/sim_controller.cpp
   src/map_view.cpp
+  src/layer_list.cpp
   src/param_panel.cpp
   src/main_window.cpp
   src/script.cpp
@@ -15,6 +16,7 @@ add_library(colav_gui STATIC
   src/gamepad.cpp
   src/connection_panel.cpp
   src/timeline.cpp
+  src/drive_status.cpp
   # The studio's icon (the desktop entry's too, packaging/), as :/colav/icons/.
   ${PROJECT_SOURCE_DIR}/resources/colav.qrc
 )

@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QHBoxLayout>
 #include <QIcon>
 #include <QLabel>
 #include <QMenuBar>
@@ -36,6 +37,7 @@
 #include "timeline.hpp"
 #include "gamepad.hpp"
 #include "joystick_pad.hpp"
+#include "layer_list.hpp"
 #include "param_panel.hpp"
 #include "plots_panel.hpp"
 #include "sim_controller.hpp"
@@ -59,8 +61,33 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   setWindowTitle(tr("colav studio"));
   initColavResources();
   setWindowIcon(QIcon(QStringLiteral(":/colav/icons/io.github.colav.Studio.svg")));
-  map_ = new MapView(this);
-  setCentralWidget(map_);
+  // The map, and beside it (never over it) the list of its layers.
+  auto* centre = new QWidget(this);
+  auto* centre_row = new QHBoxLayout(centre);
+  centre_row->setContentsMargins(0, 0, 0, 0);
+  centre_row->setSpacing(0);
+  map_ = new MapView(centre);
+  layers_ = new LayerList(centre);
+  layers_->setAccessibleName(tr("Layers"));
+  // A narrow window squeezes the list, which then collapses to its title (resizeEvent).
+  connect(layers_, &LayerList::collapsedChanged, this, [this] { layers_auto_collapsed_ = false; });
+  // In a scroll area, so a short window scrolls the list rather than growing for it.
+  auto* layers_scroll = new QScrollArea(centre);
+  layers_scroll->setWidget(layers_);
+  layers_scroll->setWidgetResizable(true);
+  layers_scroll->setFrameShape(QFrame::NoFrame);
+  layers_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  layers_scroll->setMinimumWidth(90);
+  layers_scroll->setMaximumWidth(230);
+  layers_scroll->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Expanding);
+  centre_row->addWidget(map_, 1);
+  centre_row->addWidget(layers_scroll, 0);
+  // Collapsed, the list gives its width back to the map.
+  connect(layers_, &LayerList::collapsedChanged, layers_scroll, [layers_scroll](bool collapsed) {
+    layers_scroll->setMaximumWidth(collapsed ? 90 : 230);
+  });
+  setCentralWidget(centre);
+  connect(layers_, &LayerList::layerToggled, this, &MainWindow::setLayerVisible);
 
   params_ = new ParamPanel;
   auto* scroll = new QScrollArea;
@@ -69,7 +96,7 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   auto* dock = new QDockWidget(tr("Parameters"), this);
   dock->setObjectName("parameters");
   dock->setWidget(scroll);
-  dock->setMinimumWidth(300);
+  dock->setMinimumWidth(280);
   params_dock_ = dock;
   addDockWidget(Qt::LeftDockWidgetArea, dock);
 
@@ -118,7 +145,7 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   auto* robot_scroll = new QScrollArea;
   robot_scroll->setWidget(connection_);
   robot_scroll->setWidgetResizable(true);  // its fields keep their height; a small dock scrolls
-  robot_scroll->setMinimumWidth(connection_->sizeHint().width() + 24);
+  robot_scroll->setMinimumWidth(std::min(connection_->sizeHint().width() + 24, 220));
   robot_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   robot_dock->setWidget(robot_scroll);
   robot_dock_ = robot_dock;
@@ -184,8 +211,8 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
 void MainWindow::fitDocks() {
   // The map keeps at least about half the window: the docks share the rest, within their sizes.
   const int w = width(), h = height();
-  const int side = std::clamp(w * 27 / 100, 300, 420);
-  const int right = std::clamp(w * 20 / 100, 230, 300);
+  const int side = std::clamp(w * 27 / 100, 280, 420);
+  const int right = std::clamp(w * 20 / 100, 210, 300);
   const int plots = std::clamp(h * 27 / 100, 150, 280);
   resizeDocks({params_dock_, robot_dock_}, {side, right}, Qt::Horizontal);
   resizeDocks({plots_dock_}, {plots}, Qt::Vertical);
@@ -193,6 +220,14 @@ void MainWindow::fitDocks() {
 
 void MainWindow::resizeEvent(QResizeEvent* event) {
   QMainWindow::resizeEvent(event);
+  // The layer list collapses when there is no room for it, and opens again when there is.
+  const int room = map_->width() + 230;
+  if (!layers_->collapsed() && room < 700) {
+    layers_->setCollapsed(true);
+    layers_auto_collapsed_ = true;
+  } else if (layers_auto_collapsed_ && layers_->collapsed() && room >= 760) {
+    layers_->setCollapsed(false);  // its collapsedChanged clears layers_auto_collapsed_
+  }
   // Only when the map is squeezed: a person's own dock sizes stand otherwise.
   if (map_->width() < width() * 45 / 100 || map_->height() < height() * 45 / 100) fitDocks();
 }
@@ -439,17 +474,28 @@ void MainWindow::buildActions() {
   undo_goal_->setEnabled(false);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   // Every panel, so a closed one comes back.
-  for (QDockWidget* d : {params_dock_, plots_dock_, pad_dock_, robot_dock_, timeline_dock_, layers_dock_}) {
-    if (d != nullptr) view->addAction(d->toggleViewAction());
+  for (QDockWidget* d : {params_dock_, plots_dock_, pad_dock_, robot_dock_, timeline_dock_}) {
+    view->addAction(d->toggleViewAction());
   }
   view->addAction(bar->toggleViewAction());
+  QAction* list = view->addAction(tr("Layer list"));
+  list->setCheckable(true);
+  list->setChecked(!layers_->collapsed());
+  connect(list, &QAction::toggled, layers_, [this](bool on) { layers_->setCollapsed(!on); });
+  connect(layers_, &LayerList::collapsedChanged, list, [list](bool collapsed) {
+    const QSignalBlocker block(list);
+    list->setChecked(!collapsed);
+  });
   view->addAction(follow_);
   view->addSeparator();
   for (const LayerInfo& info : layerInfos()) {
     QAction* a = view->addAction(QString::fromUtf8(info.name));
     a->setCheckable(true);
     a->setChecked(map_->layerVisible(info.layer));
-    connect(a, &QAction::toggled, map_, [this, l = info.layer](bool on) { map_->setLayerVisible(l, on); });
+    connect(a, &QAction::toggled, map_, [this, l = info.layer](bool on) {
+      map_->setLayerVisible(l, on);
+      layers_->setLayerChecked(l, on);
+    });
     layer_actions_[info.layer] = a;
   }
 }
@@ -746,6 +792,7 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   status_->setText(statusLine(s, status));
   status_->setAccessibleDescription(status_->text());  // a named label's text, read over AT-SPI
   map_->setOverlay(status.headline, status.color);
+  layers_->setSnapshot(snapshot);
   if (play_->isChecked() != s.playing) {
     const QSignalBlocker block(play_);
     play_->setChecked(s.playing);
@@ -785,6 +832,7 @@ void MainWindow::setLayerVisible(Layer layer, bool visible) {
     it->second->setChecked(visible);  // its toggled() tells the map
   }
   map_->setLayerVisible(layer, visible);
+  layers_->setLayerChecked(layer, visible);
 }
 
 Status MainWindow::exportMap(const std::filesystem::path& file, std::optional<QSize> wanted) {

@@ -24,6 +24,7 @@ class QToolButton;
 namespace colav::gui {
 
 class ConnectionPanel;
+class LayerList;
 class Timeline;
 class Gamepad;
 class ParamPanel;
@@ -163,7 +164,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* plots_dock_ = nullptr;
   QDockWidget* pad_dock_ = nullptr;
   QDockWidget* robot_dock_ = nullptr;
-  QDockWidget* layers_dock_ = nullptr;
+  LayerList* layers_ = nullptr;
+  bool layers_auto_collapsed_ = false;  ///< collapsed for lack of room, not by the person
   std::vector<sim::GoalSpec> goal_history_;
   QThread sim_thread_;
   SimController* controller_ = nullptr;

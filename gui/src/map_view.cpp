@@ -1,8 +1,10 @@
 #include "map_view.hpp"
 
+#include <QFontMetrics>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QSet>
 #include <QWheelEvent>
 
 #include <algorithm>
@@ -13,6 +15,8 @@
 namespace colav::gui {
 namespace {
 
+// Every layer on, the legend too: on screen it is never painted (the layer list says what is
+// what), and an export explains itself with it unless a script turns it off.
 constexpr unsigned kDefaultLayers = ~0u;
 
 QColor cellColor(std::uint8_t v) {
@@ -20,7 +24,7 @@ QColor cellColor(std::uint8_t v) {
     case core::kExit:
       return {255, 214, 90, 120};
     case core::kOccupied:
-      return {230, 80, 70, 95};
+      return {230, 80, 70, 80};
     case core::kHit:
       return {150, 20, 20, 220};
     default:
@@ -49,25 +53,170 @@ QPen cosmetic(const QColor& color, double px, Qt::PenStyle style = Qt::SolidLine
   return pen;
 }
 
+QColor withAlpha(QColor c, int alpha) {
+  c.setAlpha(alpha);
+  return c;
+}
+
+// How the layers are drawn, shared by the map and its swatches.
+QPen rawPathPen() {
+  QPen pen = cosmetic(layerInfo(Layer::kRawPath).color, 1.6, Qt::CustomDashLine);
+  pen.setCapStyle(Qt::FlatCap);
+  pen.setDashPattern({5.0, 3.0});
+  return pen;
+}
+QPen smoothPathPen() { return cosmetic(withAlpha(layerInfo(Layer::kSmoothPath).color, 200), 3.5); }
+QPen ellipsePen() { return cosmetic(withAlpha(layerInfo(Layer::kEllipses).color, 120), 1.0); }
+QPen trailPen() { return cosmetic(layerInfo(Layer::kTrail).color, 1.5, Qt::DotLine); }
+QColor triangleFill() { return withAlpha(layerInfo(Layer::kTriangle).color, 70); }
+QPen trianglePen() { return cosmetic(layerInfo(Layer::kTriangle).color.darker(115), 1.5); }
+
+/// An arrow from `a` to `b` (world), its head `head_px` pixels long at `scale` pixels a metre.
+void drawArrow(QPainter& painter, const QPointF& a, const QPointF& b, double scale, double head_px) {
+  const QPointF d = b - a;
+  const double len = std::hypot(d.x(), d.y());
+  if (len <= 0.0) return;
+  painter.drawLine(a, b);
+  const double head = std::min(head_px / scale, 0.45 * len);
+  const double angle = std::atan2(d.y(), d.x());
+  for (const double side : {+1.0, -1.0}) {
+    const double t = angle + M_PI - side * 0.45;
+    painter.drawLine(b, b + head * QPointF(std::cos(t), std::sin(t)));
+  }
+}
+
 }  // namespace
 
 const std::vector<LayerInfo>& layerInfos() {
   static const std::vector<LayerInfo> infos = {
       {Layer::kWorld, "world", "obstacles (true)", QColor(90, 90, 100)},
-      {Layer::kGrid, "grid", "grid: ellipses / exits / hits", QColor(230, 80, 70)},
-      {Layer::kEllipses, "ellipses", "ellipse outlines", QColor(200, 60, 60)},
+      {Layer::kGrid, "grid", "grid (ellipses, exits, hits)", QColor(230, 80, 70)},
+      {Layer::kEllipses, "ellipses", "ellipse outlines", QColor(190, 50, 50)},
       {Layer::kLaser, "laser", "laser hits", QColor(30, 110, 230)},
-      {Layer::kRawPath, "raw_path", "A* path", QColor(240, 150, 20)},
-      {Layer::kSmoothPath, "smooth_path", "smoothed path", QColor(20, 160, 60)},
-      {Layer::kTriangle, "triangle", "triangle, collision point", QColor(0, 170, 190)},
+      {Layer::kRawPath, "raw_path", "A* path", QColor(225, 115, 0)},
+      {Layer::kSmoothPath, "smooth_path", "smoothed path", QColor(20, 150, 60)},
+      {Layer::kTriangle, "triangle", "triangle", QColor(0, 170, 190)},
       {Layer::kTarget, "target", "local target", QColor(200, 0, 200)},
       {Layer::kRobot, "robot", "robot", QColor(20, 60, 200)},
       {Layer::kTrail, "trail", "trail", QColor(120, 120, 120)},
       {Layer::kGoal, "goal", "goal", QColor(0, 130, 0)},
-      {Layer::kRecorded, "recorded", "recorded (replay): path, triangle", QColor(110, 60, 160)},
-      {Layer::kLegend, "legend", "legend", QColor(0, 0, 0)},
+      {Layer::kRecorded, "recorded", "recorded (replay)", QColor(110, 60, 160)},
+      {Layer::kLegend, "legend", "legend in exports", QColor(0, 0, 0)},
   };
   return infos;
+}
+
+const LayerInfo& layerInfo(Layer layer) {
+  for (const auto& i : layerInfos()) {
+    if (i.layer == layer) return i;
+  }
+  return layerInfos().back();
+}
+
+void paintLayerSwatch(QPainter& painter, const QRectF& box, Layer layer) {
+  painter.save();
+  painter.setRenderHint(QPainter::Antialiasing, true);
+  const QColor c = layerInfo(layer).color;
+  const QPointF l(box.left() + 1, box.center().y()), r(box.right() - 1, box.center().y());
+  const QRectF inner = box.adjusted(1, 1, -1, -1);
+  const auto line = [&](const QPen& pen) {
+    painter.setPen(pen);
+    painter.drawLine(l, r);
+  };
+  switch (layer) {
+    case Layer::kRawPath:
+      line(rawPathPen());
+      break;
+    case Layer::kSmoothPath:
+      line(smoothPathPen());
+      break;
+    case Layer::kTrail:
+      line(trailPen());
+      break;
+    case Layer::kRecorded:
+      line(cosmetic(c, 2.0, Qt::DashLine));
+      break;
+    case Layer::kEllipses:
+      painter.setPen(cosmetic(c, 1.2));
+      painter.setBrush(Qt::NoBrush);
+      painter.drawEllipse(inner);
+      break;
+    case Layer::kLaser:
+      painter.setPen(cosmetic(c, 3.0));
+      for (int i = 0; i < 3; ++i) {
+        painter.drawPoint(QPointF(inner.left() + inner.width() * (0.2 + 0.3 * i),
+                                  inner.center().y() + (i == 1 ? -2 : 2)));
+      }
+      break;
+    case Layer::kTriangle:
+      painter.setPen(trianglePen());
+      painter.setBrush(triangleFill());
+      painter.drawPolygon(QPolygonF{inner.bottomLeft(), inner.topRight(), inner.bottomRight()});
+      break;
+    case Layer::kTarget:
+      painter.setPen(cosmetic(c, 2.0));
+      painter.setBrush(Qt::NoBrush);
+      painter.drawRect(QRectF(box.center() - QPointF(3.5, 3.5), QSizeF(7, 7)));
+      break;
+    case Layer::kGoal:
+      painter.setPen(cosmetic(c, 1.8));
+      painter.setBrush(withAlpha(c, 50));
+      painter.drawEllipse(box.center(), inner.height() / 2, inner.height() / 2);
+      break;
+    case Layer::kRobot:
+      painter.setPen(cosmetic(c, 1.8));
+      painter.setBrush(QColor(60, 110, 230, 90));
+      painter.drawRect(inner);
+      break;
+    case Layer::kGrid:
+      painter.setPen(Qt::NoPen);
+      painter.setBrush(withAlpha(c, 110));
+      painter.drawRect(inner);
+      painter.setBrush(QColor(150, 20, 20, 220));
+      painter.drawRect(QRectF(inner.center() - QPointF(2, 2), QSizeF(4, 4)));
+      break;
+    case Layer::kLegend:
+      painter.setPen(cosmetic(QColor(120, 120, 120), 1.0));
+      painter.setBrush(QColor(255, 255, 255));
+      painter.drawRect(inner);
+      painter.drawLine(QPointF(inner.left() + 3, inner.center().y()),
+                       QPointF(inner.right() - 3, inner.center().y()));
+      break;
+    case Layer::kWorld:
+    default:
+      painter.setPen(cosmetic(c.darker(130), 1.0));
+      painter.setBrush(QColor(120, 120, 130, 170));
+      painter.drawRect(inner);
+      break;
+  }
+  painter.restore();
+}
+
+bool layerHasContent(const Snapshot& s, Layer layer) {
+  const core::Diagnostics& d = s.diagnostics;
+  switch (layer) {
+    case Layer::kWorld:
+      return !s.shapes.empty();
+    case Layer::kGrid:
+    case Layer::kTarget:
+      return s.has_cycle;
+    case Layer::kEllipses:
+      return s.has_cycle && !d.ellipses.empty();
+    case Layer::kLaser:
+      return !s.hits.empty();
+    case Layer::kRawPath:
+      return s.has_cycle && d.raw_path.size() > 1;
+    case Layer::kSmoothPath:
+      return s.has_cycle && d.smoothed_path.size() > 1;
+    case Layer::kTriangle:
+      return s.has_cycle && d.has_triangle;
+    case Layer::kTrail:
+      return s.trail.size() > 1;
+    case Layer::kRecorded:
+      return s.recorded.has_value();
+    default:
+      return true;
+  }
 }
 
 MapView::MapView(QWidget* parent) : QWidget(parent), layers_(kDefaultLayers) {
@@ -75,15 +224,19 @@ MapView::MapView(QWidget* parent) : QWidget(parent), layers_(kDefaultLayers) {
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   setAttribute(Qt::WA_OpaquePaintEvent);
+  setAccessibleName(tr("Map"));
+  setAccessibleDescription(tr("The live map. Wheel: zoom; right or middle drag: pan; left click: "
+                              "set the goal, left drag: the goal with a heading."));
 }
 
 void MapView::setSnapshot(SnapshotPtr snapshot) {
   snapshot_ = std::move(snapshot);
   rebuildGridImage();
   if (!fitted_ && snapshot_) {
-    fitToWorld();
+    fit();
     fitted_ = true;
   }
+  if (following_) recentre();
   update();
 }
 
@@ -98,6 +251,7 @@ bool MapView::layerVisible(Layer layer) const {
 }
 
 void MapView::setView(const QPointF& world, double pixels_per_m) {
+  setFollow(false);
   center_ = world;
   scale_ = std::clamp(pixels_per_m, 2.0, 2000.0);
   fitted_ = true;
@@ -106,29 +260,74 @@ void MapView::setView(const QPointF& world, double pixels_per_m) {
 }
 
 void MapView::fitToWorld() {
+  setFollow(false);
+  fit();
+}
+
+void MapView::setFollow(bool follow) {
+  if (follow == following_) return;
+  following_ = follow;
+  if (following_) {
+    user_view_ = true;  // the person's view now: no automatic fitting when it ends
+    fitted_ = true;
+    recentre();
+    update();
+  }
+  emit followChanged(following_);
+}
+
+void MapView::recentre() {
+  if (snapshot_) center_ = toQt(snapshot_->pose.position());
+}
+
+void MapView::setOverlay(const QString& text, const QColor& color) {
+  if (text == overlay_text_ && color == overlay_color_) return;
+  overlay_text_ = text;
+  overlay_color_ = color;
+  update();
+}
+
+void MapView::fit() {
   if (!snapshot_) return;
+  const Snapshot& s = *snapshot_;
   // Bounds by hand: QRectF::united ignores rectangles of no size, which points are.
-  double x0 = snapshot_->pose.x, x1 = x0, y0 = snapshot_->pose.y, y1 = y0;
+  double x0 = s.pose.x, x1 = x0, y0 = s.pose.y, y1 = y0;
   const auto add = [&](double x, double y) {
     x0 = std::min(x0, x);
     x1 = std::max(x1, x);
     y0 = std::min(y0, y);
     y1 = std::max(y1, y);
   };
-  add(snapshot_->goal.position.x(), snapshot_->goal.position.y());
-  for (const auto& ps : snapshot_->shapes) {
-    const double r = ps.shape.kind == sim::Shape::Kind::kCircle ? ps.shape.radius : ps.shape.half.norm();
-    add(ps.shape.center.x() - r, ps.shape.center.y() - r);
-    add(ps.shape.center.x() + r, ps.shape.center.y() + r);
+  const auto addBox = [&](double cx, double cy, double hx, double hy) {
+    add(cx - hx, cy - hy);
+    add(cx + hx, cy + hy);
+  };
+  const double robot_r = s.footprint.isCircle() ? s.footprint.radius
+                                                : std::hypot(s.footprint.half_length, s.footprint.half_width);
+  addBox(s.pose.x, s.pose.y, robot_r, robot_r);
+  addBox(s.goal.position.x(), s.goal.position.y(), s.goal.tolerance_m, s.goal.tolerance_m);
+  for (const auto& ps : s.shapes) {
+    const sim::Shape& sh = ps.shape;
+    if (sh.kind == sim::Shape::Kind::kCircle) {
+      addBox(sh.center.x(), sh.center.y(), sh.radius, sh.radius);
+    } else {
+      // The rotated box's own axis-aligned bounds: its corners' extents.
+      const double c = std::abs(std::cos(sh.yaw)), sn = std::abs(std::sin(sh.yaw));
+      addBox(sh.center.x(), sh.center.y(), c * sh.half.x() + sn * sh.half.y(),
+             sn * sh.half.x() + c * sh.half.y());
+    }
   }
-  if (snapshot_->shapes.empty()) {
+  if (s.shapes.empty()) {
     // No world known (a robot, a replay): what the laser sees and where the robot went.
-    for (const auto& h : snapshot_->hits) add(h.x(), h.y());
-    for (const auto& p : snapshot_->trail) add(p.x(), p.y());
+    for (const auto& h : s.hits) add(h.x(), h.y());
+    for (const auto& p : s.trail) add(p.x(), p.y());
   }
-  const QRectF box(QPointF(x0 - 1.0, y0 - 1.0), QPointF(x1 + 1.0, y1 + 1.0));
+  // A small margin: a few per cent of the extent, and some room for tiny worlds.
+  const double margin = 0.2 + 0.02 * std::max(x1 - x0, y1 - y0);
+  const QRectF box(QPointF(x0 - margin, y0 - margin), QPointF(x1 + margin, y1 + margin));
   center_ = box.center();
   scale_ = std::clamp(std::min(width() / box.width(), height() / box.height()), 2.0, 2000.0);
+  if (following_) recentre();
   update();
 }
 
@@ -172,12 +371,19 @@ void MapView::rebuildGridImage() {
 
 void MapView::paintEvent(QPaintEvent*) {
   QPainter painter(this);
-  render(painter, size());
+  paintMap(painter, size(), true);
+  paintOverlay(painter, size());
 }
 
 void MapView::render(QPainter& painter, const QSize& size) const {
+  paintMap(painter, size, false);
+  if (snapshot_ && layerVisible(Layer::kLegend)) paintLegend(painter, size);
+}
+
+void MapView::paintMap(QPainter& painter, const QSize& size, bool on_screen) const {
   painter.fillRect(QRect(QPoint(0, 0), size), QColor(250, 250, 247));
   if (!snapshot_) {
+    painter.setPen(QColor(90, 90, 90));
     painter.drawText(QRect(QPoint(0, 0), size), Qt::AlignCenter, tr("Open a scenario"));
     return;
   }
@@ -187,12 +393,7 @@ void MapView::render(QPainter& painter, const QSize& size) const {
   painter.setRenderHint(QPainter::Antialiasing, true);
   painter.setTransform(worldTransform(size));
   const auto on = [this](Layer l) { return layerVisible(l); };
-  const auto color = [](Layer l) {
-    for (const auto& i : layerInfos()) {
-      if (i.layer == l) return i.color;
-    }
-    return QColor(Qt::black);
-  };
+  const auto color = [](Layer l) { return layerInfo(l).color; };
 
   if (on(Layer::kGrid) && !grid_image_.isNull()) {
     const core::OccupancyGrid& g = d.grid;
@@ -216,10 +417,25 @@ void MapView::render(QPainter& painter, const QSize& size) const {
       }
     }
   }
-  if (on(Layer::kEllipses) && d.ellipses.size() < 3000) {
-    painter.setPen(cosmetic(color(Layer::kEllipses), 0.6));
+  if (on(Layer::kEllipses) && !d.ellipses.empty() && d.ellipses.size() < 3000) {
+    // One ellipse a hit: neighbouring hits' outlines lie almost on each other and merge into a
+    // band. Draw one outline per patch about an ellipse's width across (a close zoom shows more
+    // of them), thin and translucent, and none a few pixels small (the grid shows those).
+    std::vector<double> across;
+    across.reserve(d.ellipses.size());
+    for (const auto& e : d.ellipses) across.push_back(std::min(e.axes.along, e.axes.across) * scale_);
+    std::nth_element(across.begin(), across.begin() + across.size() / 2, across.end());
+    const double bin = std::clamp(0.9 * across[across.size() / 2], 8.0, 60.0);
+    QSet<quint64> drawn;
+    painter.setPen(ellipsePen());
     painter.setBrush(Qt::NoBrush);
     for (const auto& e : d.ellipses) {
+      if (std::max(e.axes.along, e.axes.across) * scale_ < 4.0) continue;
+      const auto bx = static_cast<qint64>(std::floor(e.center.x() * scale_ / bin));
+      const auto by = static_cast<qint64>(std::floor(e.center.y() * scale_ / bin));
+      const quint64 key = (static_cast<quint64>(bx) << 32) ^ static_cast<quint32>(by);
+      if (drawn.contains(key)) continue;
+      drawn.insert(key);
       painter.save();
       painter.translate(toQt(e.center));
       painter.rotate(e.heading * 180.0 / M_PI);
@@ -230,7 +446,8 @@ void MapView::render(QPainter& painter, const QSize& size) const {
   if (on(Layer::kTrail) && s.trail.size() > 1) {
     QPolygonF trail;
     for (const auto& p : s.trail) trail << toQt(p);
-    painter.setPen(cosmetic(color(Layer::kTrail), 1.5, Qt::DotLine));
+    painter.setPen(trailPen());
+    painter.setBrush(Qt::NoBrush);
     painter.drawPolyline(trail);
   }
   if (on(Layer::kLaser)) {
@@ -238,6 +455,15 @@ void MapView::render(QPainter& painter, const QSize& size) const {
     QPolygonF pts;
     for (const auto& h : s.hits) pts << toQt(h);
     painter.drawPoints(pts);
+  }
+  const auto triangle = [](const core::CollisionTriangle& t) {
+    return QPolygonF{toQt(t.robot), toQt(t.collision), toQt(t.visible)};
+  };
+  if (on(Layer::kTriangle) && s.has_cycle && d.has_triangle) {
+    // Under the paths, so they stay readable across it.
+    painter.setPen(trianglePen());
+    painter.setBrush(triangleFill());
+    painter.drawPolygon(triangle(d.triangle));
   }
   const auto polyline = [&](const std::vector<core::Vec2>& path, const QPen& pen) {
     if (path.size() < 2) return;
@@ -247,19 +473,16 @@ void MapView::render(QPainter& painter, const QSize& size) const {
     painter.setBrush(Qt::NoBrush);
     painter.drawPolyline(line);
   };
-  if (on(Layer::kRawPath)) polyline(d.raw_path, cosmetic(color(Layer::kRawPath), 1.5));
-  if (on(Layer::kSmoothPath)) polyline(d.smoothed_path, cosmetic(color(Layer::kSmoothPath), 2.5));
-  if (on(Layer::kTriangle) && d.has_triangle) {
+  // The smoothed path thick and solid, A*'s thin and dashed over it: both seen where they agree.
+  if (on(Layer::kSmoothPath) && s.has_cycle) polyline(d.smoothed_path, smoothPathPen());
+  if (on(Layer::kRawPath) && s.has_cycle) polyline(d.raw_path, rawPathPen());
+  if (on(Layer::kTriangle) && s.has_cycle && d.has_triangle) {
     const auto& t = d.triangle;
-    QColor fill = color(Layer::kTriangle);
-    fill.setAlpha(60);
-    painter.setPen(cosmetic(color(Layer::kTriangle), 1.5));
-    painter.setBrush(fill);
-    painter.drawPolygon(QPolygonF{toQt(t.robot), toQt(t.collision), toQt(t.visible)});
     const double r = 4.0 / scale_;
     painter.setPen(cosmetic(QColor(220, 0, 0), 2.0));
     painter.drawLine(toQt(t.collision) + QPointF(-r, -r), toQt(t.collision) + QPointF(r, r));
     painter.drawLine(toQt(t.collision) + QPointF(-r, r), toQt(t.collision) + QPointF(r, -r));
+    painter.setPen(trianglePen());
     painter.setBrush(color(Layer::kTriangle));
     painter.drawEllipse(toQt(t.visible), r, r);
   }
@@ -271,7 +494,7 @@ void MapView::render(QPainter& painter, const QSize& size) const {
     if (r.has_triangle) {
       painter.setPen(cosmetic(color(Layer::kRecorded), 1.5, Qt::DashLine));
       painter.setBrush(Qt::NoBrush);
-      painter.drawPolygon(QPolygonF{toQt(r.triangle.robot), toQt(r.triangle.collision), toQt(r.triangle.visible)});
+      painter.drawPolygon(triangle(r.triangle));
     }
   }
   if (on(Layer::kTarget) && s.has_cycle) {
@@ -280,61 +503,146 @@ void MapView::render(QPainter& painter, const QSize& size) const {
     painter.setBrush(Qt::NoBrush);
     painter.drawRect(QRectF(toQt(d.local_target) - QPointF(r, r), QSizeF(2 * r, 2 * r)));
   }
+  const double goal_r = s.goal.tolerance_m;
   if (on(Layer::kGoal)) {
     const QPointF g = toQt(s.goal.position);
-    QColor fill = color(Layer::kGoal);
-    fill.setAlpha(40);
     painter.setPen(cosmetic(color(Layer::kGoal), 2.0));
-    painter.setBrush(fill);
-    painter.drawEllipse(g, s.goal.tolerance_m, s.goal.tolerance_m);
+    painter.setBrush(withAlpha(color(Layer::kGoal), 40));
+    painter.drawEllipse(g, goal_r, goal_r);
     if (s.goal.yaw) {
-      const double L = std::max(s.goal.tolerance_m, 0.3);
-      painter.drawLine(g, g + L * QPointF(std::cos(*s.goal.yaw), std::sin(*s.goal.yaw)));
+      // The heading to arrive with: an arrow out of the circle, at least 28 pixels long.
+      const double L = std::max(goal_r * 1.6, 28.0 / scale_);
+      painter.setBrush(Qt::NoBrush);
+      drawArrow(painter, g, g + L * QPointF(std::cos(*s.goal.yaw), std::sin(*s.goal.yaw)), scale_,
+                10.0);
     }
   }
   if (on(Layer::kRobot)) {
     painter.setPen(cosmetic(color(Layer::kRobot), 2.0));
     painter.setBrush(QColor(60, 110, 230, 90));
-    painter.drawPolygon(footprintPolygon(s.footprint, s.pose));
     const QPointF c = toQt(s.pose.position());
-    painter.drawLine(c, c + s.footprint.half_length * 1.4 *
-                                QPointF(std::cos(s.pose.theta), std::sin(s.pose.theta)));
+    double nose = s.footprint.half_length * 1.4;
+    if (s.footprint.isCircle()) {
+      painter.drawEllipse(c, s.footprint.radius, s.footprint.radius);
+      nose = s.footprint.radius * 1.4;
+    } else {
+      painter.drawPolygon(footprintPolygon(s.footprint, s.pose));
+    }
+    painter.drawLine(c, c + nose * QPointF(std::cos(s.pose.theta), std::sin(s.pose.theta)));
+  }
+  if (on_screen && goal_press_) {
+    // The goal being set: where the button went down, and the heading a drag gives it.
+    const QColor gc = color(Layer::kGoal);
+    painter.setPen(cosmetic(gc, 2.0, Qt::DashLine));
+    painter.setBrush(withAlpha(gc, 30));
+    painter.drawEllipse(*goal_press_, goal_r, goal_r);
+    if (goal_drag_) {
+      const QPointF drag = *goal_drag_ - *goal_press_;
+      if (std::hypot(drag.x(), drag.y()) * scale_ > 8.0) {
+        painter.setPen(cosmetic(gc.darker(120), 2.5));
+        painter.setBrush(Qt::NoBrush);
+        drawArrow(painter, *goal_press_, *goal_drag_, scale_, 12.0);
+      }
+    }
   }
   painter.restore();
+}
 
-  if (on(Layer::kLegend)) {
-    painter.setRenderHint(QPainter::Antialiasing, false);
-    const QFontMetrics fm(painter.font());
-    const int line = fm.height() + 2;
-    const auto& infos = layerInfos();
-    const int w = 200, h = line * static_cast<int>(infos.size() - 1) + 8;
-    painter.setPen(QColor(160, 160, 160));
-    painter.setBrush(QColor(255, 255, 255, 215));
-    painter.drawRect(8, 8, w, h);
-    int y = 12;
-    for (const auto& i : infos) {
-      if (i.layer == Layer::kLegend) continue;
-      painter.fillRect(14, y + 3, 18, line - 8, i.color);
-      // Greyed when off, or with nothing to show (only a simulator knows the true obstacles).
-      const bool shown = layerVisible(i.layer) && (i.layer != Layer::kWorld || !s.shapes.empty()) &&
-                         (i.layer != Layer::kRecorded || s.recorded.has_value());
-      painter.setPen(shown ? QColor(20, 20, 20) : QColor(170, 170, 170));
-      painter.drawText(38, y + fm.ascent(), QString::fromUtf8(i.name));
+void MapView::paintLegend(QPainter& painter, const QSize& size) const {
+  const Snapshot& s = *snapshot_;
+  painter.save();
+  painter.setRenderHint(QPainter::Antialiasing, true);
+  QFont font = painter.font();
+  font.setPointSizeF(font.pointSizeF() > 0 ? font.pointSizeF() * 0.85 : 8.0);
+  painter.setFont(font);
+  const QFontMetrics fm(font);
+  // Compact, in a corner: only the layers shown that have something to show.
+  std::vector<const LayerInfo*> rows;
+  int text_w = 0;
+  for (const auto& i : layerInfos()) {
+    if (i.layer == Layer::kLegend || !layerVisible(i.layer) || !layerHasContent(s, i.layer)) continue;
+    rows.push_back(&i);
+    text_w = std::max(text_w, fm.horizontalAdvance(QString::fromUtf8(i.name)));
+  }
+  const int line = fm.height(), sw = 18, pad = 4;
+  if (!rows.empty()) {
+    const int w = pad + sw + 5 + text_w + pad, h = pad + line * static_cast<int>(rows.size()) + pad;
+    // The corner that hides least of what matters: the robot, the goal, the target and the
+    // paths first, then the laser's hits (the status line has the bottom left).
+    const QTransform t = worldTransform(size);
+    const QRect corners[] = {QRect(size.width() - w - 6, 6, w, h), QRect(6, 6, w, h),
+                             QRect(size.width() - w - 6, size.height() - h - 6, w, h)};
+    QRect box = corners[0];
+    long best = -1;
+    for (const QRect& c : corners) {
+      const QRectF around = QRectF(c).adjusted(-12, -12, 12, 12);
+      long cost = 0;
+      const auto count = [&](const core::Vec2& p, long weight) {
+        if (around.contains(t.map(toQt(p)))) cost += weight;
+      };
+      count(s.pose.position(), 1000);
+      count(s.goal.position, 1000);
+      if (s.has_cycle) {
+        count(s.diagnostics.local_target, 100);
+        for (const auto& p : s.diagnostics.smoothed_path) count(p, 20);
+        for (const auto& p : s.diagnostics.raw_path) count(p, 5);
+      }
+      for (const auto& p : s.hits) count(p, 1);
+      if (best < 0 || cost < best) {
+        best = cost;
+        box = c;
+      }
+    }
+    painter.setPen(QColor(190, 190, 190));
+    painter.setBrush(QColor(255, 255, 255, 200));
+    painter.drawRect(box);
+    int y = box.top() + pad;
+    for (const LayerInfo* i : rows) {
+      paintLayerSwatch(painter, QRectF(box.left() + pad, y + 2, sw, line - 4), i->layer);
+      painter.setPen(QColor(25, 25, 25));
+      painter.drawText(box.left() + pad + sw + 5, y + fm.ascent(), QString::fromUtf8(i->name));
       y += line;
     }
-    // What is happening, bottom left.
-    const QString status = QString("t = %1 s   %2   v = %3 m/s   omega = %4 rad/s%5")
-                               .arg(s.t_s, 0, 'f', 1)
-                               .arg(s.has_cycle ? QString::fromUtf8(core::toString(s.outcome).data())
-                                                : QStringLiteral("ready"))
-                               .arg(s.velocity.v, 0, 'f', 2)
-                               .arg(s.velocity.omega, 0, 'f', 2)
-                               .arg(s.ended ? QString("   drive ended: %1")
-                                                  .arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
-                                            : QString());
-    painter.setPen(QColor(30, 30, 30));
-    painter.drawText(12, size.height() - 10, status);
   }
+  // What is happening, bottom left.
+  const QString status = QString("t = %1 s   %2   v = %3 m/s   omega = %4 rad/s%5")
+                             .arg(s.t_s, 0, 'f', 1)
+                             .arg(s.has_cycle ? QString::fromUtf8(core::toString(s.outcome).data())
+                                              : QStringLiteral("ready"))
+                             .arg(s.velocity.v, 0, 'f', 2)
+                             .arg(s.velocity.omega, 0, 'f', 2)
+                             .arg(s.ended ? QString("   drive ended: %1")
+                                                .arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
+                                          : QString());
+  const QString shown = fm.elidedText(status, Qt::ElideRight, size.width() - 20);
+  const QRect sbox(6, size.height() - line - 2 * pad - 6, fm.horizontalAdvance(shown) + 2 * pad,
+                   line + 2 * pad);
+  painter.setPen(Qt::NoPen);
+  painter.setBrush(QColor(255, 255, 255, 200));
+  painter.drawRect(sbox);
+  painter.setPen(QColor(30, 30, 30));
+  painter.drawText(sbox.left() + pad, sbox.top() + pad + fm.ascent(), shown);
+  painter.restore();
+}
+
+void MapView::paintOverlay(QPainter& painter, const QSize& size) const {
+  if (overlay_text_.isEmpty()) return;
+  painter.save();
+  painter.setRenderHint(QPainter::Antialiasing, true);
+  QFont font = painter.font();
+  font.setBold(true);
+  if (font.pointSizeF() > 0) font.setPointSizeF(font.pointSizeF() * 1.1);
+  painter.setFont(font);
+  const QFontMetrics fm(font);
+  const int pad_x = 8, pad_y = 4;
+  const QString text = fm.elidedText(overlay_text_, Qt::ElideRight, size.width() - 16 - 2 * pad_x);
+  const QRect box(8, 8, fm.horizontalAdvance(text) + 2 * pad_x, fm.height() + 2 * pad_y);
+  painter.setPen(QPen(withAlpha(overlay_color_, 170), 1.5));
+  painter.setBrush(QColor(255, 255, 255, 225));
+  painter.drawRoundedRect(QRectF(box).adjusted(0.5, 0.5, -0.5, -0.5), 4, 4);
+  painter.setPen(overlay_color_);
+  painter.drawText(box.left() + pad_x, box.top() + pad_y + fm.ascent(), text);
+  painter.restore();
 }
 
 QString MapView::describe(const QPointF& world) const {
@@ -353,11 +661,13 @@ QString MapView::describe(const QPointF& world) const {
 }
 
 void MapView::wheelEvent(QWheelEvent* event) {
-  const QPointF before = toWorld(event->position());
+  // Following, the zoom is about the robot, which stays in the middle; else about the cursor.
+  const QPointF at = following_ ? QPointF(width() / 2.0, height() / 2.0) : event->position();
+  const QPointF before = toWorld(at);
   const double factor = std::pow(1.0015, event->angleDelta().y());
   scale_ = std::clamp(scale_ * factor, 2.0, 2000.0);
   // Keep the point under the cursor where it is.
-  const QPointF after = toWorld(event->position());
+  const QPointF after = toWorld(at);
   center_ += before - after;
   fitted_ = true;
   user_view_ = true;
@@ -370,6 +680,8 @@ void MapView::mousePressEvent(QMouseEvent* event) {
     pan_from_ = event->position();
   } else if (event->button() == Qt::LeftButton) {
     goal_press_ = toWorld(event->position());
+    goal_drag_ = goal_press_;
+    update();
   }
   event->accept();
 }
@@ -377,9 +689,16 @@ void MapView::mousePressEvent(QMouseEvent* event) {
 void MapView::mouseMoveEvent(QMouseEvent* event) {
   if (pan_from_) {
     const QPointF delta = event->position() - *pan_from_;
-    center_ -= QPointF(delta.x() / scale_, -delta.y() / scale_);
-    pan_from_ = event->position();
-    user_view_ = true;
+    if (!delta.isNull()) {
+      setFollow(false);  // the person moves the view: it no longer follows the robot
+      center_ -= QPointF(delta.x() / scale_, -delta.y() / scale_);
+      pan_from_ = event->position();
+      user_view_ = true;
+      update();
+    }
+  }
+  if (goal_press_) {
+    goal_drag_ = toWorld(event->position());
     update();
   }
   emit hovered(describe(toWorld(event->position())));
@@ -387,13 +706,15 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
 
 void MapView::mouseReleaseEvent(QMouseEvent* event) {
   if (event->button() == Qt::LeftButton && goal_press_) {
-    const QPointF release = toWorld(event->position());
-    const QPointF drag = release - *goal_press_;
+    const QPointF press = *goal_press_;
+    const QPointF drag = toWorld(event->position()) - press;
+    goal_press_.reset();
+    goal_drag_.reset();
+    update();
     std::optional<double> yaw;
     // A drag of more than a few pixels gives the goal a heading.
     if (std::hypot(drag.x(), drag.y()) * scale_ > 8.0) yaw = std::atan2(drag.y(), drag.x());
-    emit goalChosen(*goal_press_, yaw);
-    goal_press_.reset();
+    emit goalChosen(press, yaw);
   } else if (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton) {
     pan_from_.reset();
   }
@@ -401,8 +722,13 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void MapView::resizeEvent(QResizeEvent*) {
-  // Until the user zooms or pans, the view keeps the whole world in sight.
-  if (!user_view_) fitToWorld();
+  // Following, the robot stays in the middle; until the user zooms or pans, the view keeps the
+  // whole world in sight.
+  if (following_) {
+    recentre();
+  } else if (!user_view_) {
+    fit();
+  }
   update();
 }
 

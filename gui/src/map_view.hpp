@@ -1,13 +1,17 @@
 #pragma once
 
+#include <QColor>
 #include <QImage>
 #include <QPointF>
+#include <QString>
 #include <QWidget>
 
 #include <optional>
 
 #include "meta_types.hpp"
 #include "snapshot.hpp"
+
+class QPainter;
 
 namespace colav::gui {
 
@@ -24,6 +28,8 @@ enum class Layer : unsigned {
   kRobot = 1u << 8,      ///< footprint and heading
   kTrail = 1u << 9,      ///< where the robot has been
   kGoal = 1u << 10,      ///< the goal and its tolerance
+  /// The painted legend and status line: in exports only (render()), never on screen, where
+  /// the layer list beside the map tells the layers apart.
   kLegend = 1u << 11,
   kRecorded = 1u << 12,  ///< in a replay: the recorded paths, triangle and command, beside the new
 };
@@ -32,14 +38,24 @@ enum class Layer : unsigned {
 struct LayerInfo {
   Layer layer;
   const char* key;   ///< its short name in scripts (layer KEY on|off)
-  const char* name;  ///< as the View menu and the legend say it
+  const char* name;  ///< as the View menu, the layer list and the legend say it
   QColor color;
 };
 [[nodiscard]] const std::vector<LayerInfo>& layerInfos();
+[[nodiscard]] const LayerInfo& layerInfo(Layer layer);
+
+/// Paints `layer`'s sample into `box` (pixels) as the map draws it: a dashed or solid line for
+/// paths, a filled patch for areas. The layer list and the exports' legend use it.
+void paintLayerSwatch(QPainter& painter, const QRectF& box, Layer layer);
+
+/// Whether the snapshot has anything to show on `layer` (the true obstacles only where a
+/// simulator knows them, the recorded layer only in a replay, ...).
+[[nodiscard]] bool layerHasContent(const Snapshot& snapshot, Layer layer);
 
 /// The live map: world, laser, grid with its ellipses, paths, triangle, robot, trail and goal.
 /// Wheel zooms about the cursor; right or middle drag pans; a left click sets the goal and a
-/// drag from it gives the goal a heading; hovering reports the world point and the cell.
+/// drag from it gives the goal a heading (an arrow shows it while the button is held); hovering
+/// reports the world point and the cell. It can follow the robot, and shows a status banner.
 class MapView : public QWidget {
   Q_OBJECT
 
@@ -50,15 +66,27 @@ class MapView : public QWidget {
   [[nodiscard]] const SnapshotPtr& snapshot() const { return snapshot_; }
   void setLayerVisible(Layer layer, bool visible);
   [[nodiscard]] bool layerVisible(Layer layer) const;
-  /// Centres the view on `world` at `pixels_per_m`.
+  /// Centres the view on `world` at `pixels_per_m` (ends following the robot).
   void setView(const QPointF& world, double pixels_per_m);
-  /// Fits the world's obstacles, the robot and the goal into the view (until the user zooms or
-  /// pans, a resize fits again).
+  /// Fits the world's obstacles (their true bounding boxes), the robot and the goal into the
+  /// view, with a small margin (until the user zooms or pans, a resize fits again). Ends
+  /// following the robot: the whole world is in view.
   void fitToWorld();
+  /// Follow the robot: every snapshot recentres the view on it, at the same zoom. A hand pan,
+  /// setView() and fitToWorld() end it; each change emits followChanged().
+  void setFollow(bool follow);
+  [[nodiscard]] bool following() const { return following_; }
+  /// A compact status banner over the map's top-left corner, its text bold in `color` (an
+  /// empty text: none). On screen only; exports carry the legend's status line instead.
+  void setOverlay(const QString& text, const QColor& color = QColor(30, 30, 30));
+  [[nodiscard]] const QString& overlayText() const { return overlay_text_; }
   [[nodiscard]] QPointF toWorld(const QPointF& widget) const;
   [[nodiscard]] QPointF toWidget(const QPointF& world) const;
   [[nodiscard]] double pixelsPerMetre() const { return scale_; }
-  /// Paints the view into `painter` over `size` pixels (screen, PNG and SVG export alike).
+  [[nodiscard]] QPointF viewCenter() const { return center_; }
+  /// Paints the view into `painter` over `size` pixels, for export (PNG and SVG): the map, and
+  /// the compact legend with the status line when the legend layer is on; no status banner and
+  /// no goal being dragged, which belong to the screen.
   void render(QPainter& painter, const QSize& size) const;
 
  signals:
@@ -66,6 +94,8 @@ class MapView : public QWidget {
   void goalChosen(QPointF world, std::optional<double> yaw);
   /// The world point and the grid cell's state under the cursor.
   void hovered(QString text);
+  /// Following the robot started or ended (by setFollow(), a hand pan, setView, fitToWorld).
+  void followChanged(bool following);
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -77,6 +107,11 @@ class MapView : public QWidget {
 
  private:
   [[nodiscard]] QTransform worldTransform(const QSize& size) const;
+  void paintMap(QPainter& painter, const QSize& size, bool on_screen) const;
+  void paintLegend(QPainter& painter, const QSize& size) const;
+  void paintOverlay(QPainter& painter, const QSize& size) const;
+  void fit();  ///< fitToWorld() without ending the follow (the automatic fits)
+  void recentre();
   void rebuildGridImage();
   [[nodiscard]] QString describe(const QPointF& world) const;
 
@@ -87,8 +122,12 @@ class MapView : public QWidget {
   double scale_ = 40.0;  // pixels per metre
   bool fitted_ = false;
   bool user_view_ = false;  // zoomed or panned by hand: no more automatic fitting
+  bool following_ = false;
+  QString overlay_text_;
+  QColor overlay_color_;
   std::optional<QPointF> pan_from_;
   std::optional<QPointF> goal_press_;  // world point of a left press
+  std::optional<QPointF> goal_drag_;   // world point under the pointer while it is held
 };
 
 }  // namespace colav::gui

@@ -420,6 +420,7 @@ void SimController::publish() {
   if (r != nullptr) {
     s->has_cycle = true;
     s->outcome = r->outcome;
+    s->planner_command = r->command;
     s->message = r->message;
     s->diagnostics = r->diagnostics;
     const sim::SensorFrame& f = session_->lastFrame();

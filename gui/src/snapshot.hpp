@@ -57,6 +57,7 @@ struct Snapshot {
   sim::GoalSpec goal;
   bool has_cycle = false;         ///< false before the first cycle: no diagnostics yet
   core::Outcome outcome = core::Outcome::kDriving;
+  core::Command planner_command;  ///< what the planner chose this cycle (or in the re-plan)
   std::string message;
   core::Diagnostics diagnostics;
   sim::RunReport report;

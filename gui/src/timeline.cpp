@@ -26,8 +26,8 @@ void Timeline::setSnapshot(const SnapshotPtr& snapshot) {
                 .arg(r.command.v, 0, 'f', 2)
                 .arg(r.command.omega, 0, 'f', 2)
                 .arg(QString::fromUtf8(core::toString(r.outcome).data()))
-                .arg(s.command.v, 0, 'f', 2)
-                .arg(s.command.omega, 0, 'f', 2)
+                .arg(s.planner_command.v, 0, 'f', 2)
+                .arg(s.planner_command.omega, 0, 'f', 2)
                 .arg(QString::fromUtf8(core::toString(s.outcome).data()));
   }
   update();
