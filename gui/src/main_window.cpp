@@ -11,6 +11,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QCloseEvent>
 #include <QDragEnterEvent>
@@ -77,14 +78,14 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   layers_scroll->setWidgetResizable(true);
   layers_scroll->setFrameShape(QFrame::NoFrame);
   layers_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  layers_scroll->setMinimumWidth(90);
+  layers_scroll->setMinimumWidth(76);
   layers_scroll->setMaximumWidth(230);
   layers_scroll->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Expanding);
   centre_row->addWidget(map_, 1);
   centre_row->addWidget(layers_scroll, 0);
   // Collapsed, the list gives its width back to the map.
   connect(layers_, &LayerList::collapsedChanged, layers_scroll, [layers_scroll](bool collapsed) {
-    layers_scroll->setMaximumWidth(collapsed ? 90 : 230);
+    layers_scroll->setMaximumWidth(collapsed ? 76 : 230);
   });
   setCentralWidget(centre);
   connect(layers_, &LayerList::layerToggled, this, &MainWindow::setLayerVisible);
@@ -96,7 +97,8 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   auto* dock = new QDockWidget(tr("Parameters"), this);
   dock->setObjectName("parameters");
   dock->setWidget(scroll);
-  dock->setMinimumWidth(280);
+  // As narrow as its rows allow, without a horizontal scroll bar.
+  dock->setMinimumWidth(params_->minimumSizeHint().width() + scroll->verticalScrollBar()->sizeHint().width() + 4);
   params_dock_ = dock;
   addDockWidget(Qt::LeftDockWidgetArea, dock);
 
@@ -211,7 +213,7 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
 void MainWindow::fitDocks() {
   // The map keeps at least about half the window: the docks share the rest, within their sizes.
   const int w = width(), h = height();
-  const int side = std::clamp(w * 27 / 100, 280, 420);
+  const int side = std::clamp(w * 27 / 100, params_dock_->minimumWidth(), 420);
   const int right = std::clamp(w * 20 / 100, 210, 300);
   const int plots = std::clamp(h * 27 / 100, 150, 280);
   resizeDocks({params_dock_, robot_dock_}, {side, right}, Qt::Horizontal);

@@ -70,6 +70,7 @@ void ParamPanel::showProblem(const QString& message) {
 
 ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
   auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(4, 4, 4, 4);
   auto* buttons = new QHBoxLayout;
   filter_ = new QLineEdit(this);
   filter_->setPlaceholderText(tr("Filter: name, group or description"));
@@ -154,6 +155,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         slider->setRange(0, kSliderSteps);
         slider->setToolTip(tip);
         slider->setFocusPolicy(Qt::StrongFocus);  // not the wheel's: it scrolls the panel
+        slider->setMinimumWidth(36);
         slider->installEventFilter(this);
         QAbstractSpinBox* box = nullptr;
         if (real) {
@@ -176,7 +178,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
           });
         }
         box->setToolTip(tip);
-        box->setMinimumWidth(100);
+        box->setMinimumWidth(86);
         box->setAccessibleName(qs(spec.name));
         // A typed value applies on Enter or on leaving the box, not keystroke by keystroke:
         // half-typed text ("0" of "0.3") is never the planner's.

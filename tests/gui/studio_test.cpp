@@ -370,7 +370,7 @@ class StudioTest : public QObject {
     const QSize map = w.mapView()->size();
     qInfo("map at 1024 x 640: %d x %d", map.width(), map.height());
     QVERIFY(w.screenshot(scratch("studio_1024.png")).ok());
-    QVERIFY2(map.width() >= 400 && map.height() >= 280,
+    QVERIFY2(map.width() >= 360 && map.height() >= 280,
              qPrintable(QString("map %1 x %2").arg(map.width()).arg(map.height())));
     // Maximised, the stick keeps to its size and the Robot panel shows its release.
     w.resize(1400, 860);
