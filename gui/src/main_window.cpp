@@ -19,6 +19,7 @@
 #include <QKeyEvent>
 #include <QMimeData>
 #include <QSettings>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <QTreeView>
@@ -222,16 +223,22 @@ void MainWindow::fitDocks() {
 
 void MainWindow::resizeEvent(QResizeEvent* event) {
   QMainWindow::resizeEvent(event);
-  // The layer list collapses when there is no room for it, and opens again when there is.
-  const int room = map_->width() + 230;
-  if (!layers_->collapsed() && room < 700) {
-    layers_->setCollapsed(true);
-    layers_auto_collapsed_ = true;
-  } else if (layers_auto_collapsed_ && layers_->collapsed() && room >= 760) {
-    layers_->setCollapsed(false);  // its collapsedChanged clears layers_auto_collapsed_
-  }
   // Only when the map is squeezed: a person's own dock sizes stand otherwise.
   if (map_->width() < width() * 45 / 100 || map_->height() < height() * 45 / 100) fitDocks();
+  // Once the layout has settled: the layer list collapses when there is no room for it, and
+  // opens again when there is.
+  QTimer::singleShot(0, this, &MainWindow::fitLayerList);
+}
+
+void MainWindow::fitLayerList() {
+  constexpr int kListWidth = 230, kLeastMap = 470;
+  const int room = map_->width() + layers_->parentWidget()->parentWidget()->width();
+  if (!layers_->collapsed() && room < kLeastMap + kListWidth) {
+    layers_->setCollapsed(true);
+    layers_auto_collapsed_ = true;
+  } else if (layers_auto_collapsed_ && layers_->collapsed() && room >= kLeastMap + kListWidth + 40) {
+    layers_->setCollapsed(false);  // its collapsedChanged clears layers_auto_collapsed_
+  }
 }
 
 void MainWindow::restoreSettings() {

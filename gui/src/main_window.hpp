@@ -126,6 +126,9 @@ class MainWindow : public QMainWindow {
   void resizeEvent(QResizeEvent* event) override;
   /// Sizes the docks so the map keeps about half the window.
   void fitDocks();
+  /// Collapses the layer list when the map would get too little room beside it, and opens it
+  /// again when there is room (unless the person collapsed it).
+  void fitLayerList();
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
   void restoreSettings();
