@@ -36,11 +36,27 @@ constexpr int kYTicks = 5;  // and on a value axis
 // step beyond its top, so that the top tick is not lost to rounding either.
 constexpr double kAnchorNudge = 1e-7;
 constexpr double kTopNudge = 1e-6;
+// Qt Charts (6.4) lays a y tick label out in (axis height / labels) - 2 * kLabelPadding and
+// elides one taller than that to "..."; it measures a label as a text item with kTextMargin
+// around it, and hides a label that overlaps the one below it.
+constexpr double kLabelPadding = 4.0;  // ChartAxisElement::labelPadding()
+constexpr double kTextMargin = 0.5;    // ChartPresenter::textMargin()
+constexpr double kLabelSlack = 1.0;    // px, for Qt's rounding to whole pixels
 // A sample farther than this from the pointer's time is not "at" it.
 constexpr double kReadoutReachS = 0.5;
 constexpr double kMsFromUs = 1000.0;
 
 QString labelFormat(double step) { return QStringLiteral("%.%1f").arg(stepDecimals(step)); }
+
+/// The ticks a dynamic-tick axis from lo to hi puts `step` apart from `anchor`, as Qt Charts
+/// counts them (ChartAxisElement::createValueLabels: the first at or above lo, then summed).
+std::vector<double> ticks(double lo, double hi, double step, double anchor) {
+  std::vector<double> values;
+  if (!(step > 0.0) || !(hi > lo)) return values;
+  double v = anchor - std::floor((anchor - lo) / step) * step;
+  for (int i = 0; v <= hi && i < 1000; ++i, v += step) values.push_back(v);
+  return values;
+}
 
 /// `v` with `decimals` decimals, without "-0.00" for a tiny negative value.
 QString fixed(double v, int decimals) {
@@ -239,6 +255,8 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
     plot.view = new PlotView(plot.chart, this, static_cast<int>(i), this);
     plot.view->setAccessibleName(tr("Plot: %1").arg(plot.name));
     grid->addWidget(plot.view, static_cast<int>(i / 2), static_cast<int>(i % 2));
+    // A new size: the step again, so that the labels keep fitting.
+    connect(plot.chart, &QChart::plotAreaChanged, this, [this, i] { applyYAxis(plots_[i]); });
   }
   display(nullptr);
 }
@@ -272,6 +290,13 @@ PlotsPanel::Plot PlotsPanel::makePlot(Plot p) {
   p.y->setTitleText(p.quantity + " [" + p.unit + "]");
   p.chart->addAxis(p.x, Qt::AlignBottom);
   p.chart->addAxis(p.y, Qt::AlignLeft);
+  {
+    QTextDocument label;  // as ChartPresenter::textBoundingRect measures
+    label.setDocumentMargin(kTextMargin);
+    label.setDefaultFont(p.y->labelsFont());
+    label.setPlainText(QStringLiteral("0.0"));
+    p.label_h = label.size().height();
+  }
   for (const SeriesSpec& spec : p.specs) {
     auto* s = new QLineSeries;
     s->setName(spec.name);
@@ -303,8 +328,52 @@ PlotsPanel::Plot PlotsPanel::makePlot(Plot p) {
   return p;
 }
 
+std::pair<double, int> PlotsPanel::yLabelRoom(const Plot& plot) const {
+  const QRectF area = plot.chart->plotArea();
+  const QMarginsF margins = plot.chart->margins();
+  const double axis_h = plot.chart->size().height() - margins.top() - margins.bottom();
+  if (!(area.height() > 0.0) || !(axis_h > 0.0)) return {0.0, kYTicks + 1};  // not laid out
+  const double span = plot.y_hi - plot.y_lo;
+  const double min_step = (plot.label_h + kLabelSlack) * span / area.height();
+  const int fit = static_cast<int>(
+      std::floor(axis_h / (plot.label_h + 2.0 * kLabelPadding + kLabelSlack)));
+  return {min_step, std::max(fit, 2)};
+}
+
 void PlotsPanel::setYAxis(Plot& plot, double lo, double hi) {
-  const double step = niceStep(hi - lo, kYTicks);
+  plot.y_lo = lo;
+  plot.y_hi = hi;
+  applyYAxis(plot);
+}
+
+void PlotsPanel::applyYAxis(Plot& plot) {
+  // Changing the axis may lay the chart out at once and so come back here (plotAreaChanged):
+  // then once more afterwards, with the newest size.
+  if (plot.applying) {
+    plot.apply_again = true;
+    return;
+  }
+  plot.applying = true;
+  for (int pass = 0; pass < 3; ++pass) {
+    plot.apply_again = false;
+    const double lo = plot.y_lo, hi = plot.y_hi;
+    // At most kYTicks intervals, and no more labels than the chart's height holds: in a short
+    // chart a coarser step (a 1-2-5 one still).
+    const auto [min_step, max_labels] = yLabelRoom(plot);
+    double step = niceStep(hi - lo, kYTicks);
+    for (int k = 0; k < 40; ++k) {
+      const auto n = ticks(lo, hi + kTopNudge * step, step, kAnchorNudge * step).size();
+      if (step >= min_step && static_cast<int>(n) <= max_labels) break;
+      step = niceStep(1.5 * step, 1);  // the next 1-2-5 step
+    }
+    setYTicks(plot, step);
+    if (!plot.apply_again) break;
+  }
+  plot.applying = false;
+}
+
+void PlotsPanel::setYTicks(Plot& plot, double step) {
+  const double lo = plot.y_lo, hi = plot.y_hi;
   const double top = hi + kTopNudge * step;
   if (plot.y->min() != lo || plot.y->max() != top) plot.y->setRange(lo, top);
   if (plot.y->tickInterval() != step) plot.y->setTickInterval(step);
@@ -493,9 +562,7 @@ QStringList PlotsPanel::yTickLabels(int plot) const {
   const double lo = y->min(), hi = y->max(), step = y->tickInterval(), anchor = y->tickAnchor();
   const QByteArray format = y->labelFormat().toLatin1();
   QStringList labels;
-  if (!(step > 0.0) || !(hi > lo)) return labels;
-  double v = anchor - std::floor((anchor - lo) / step) * step;
-  for (int i = 0; v <= hi && i < 1000; ++i, v += step) labels << QString::asprintf(format, v);
+  for (const double v : ticks(lo, hi, step, anchor)) labels << QString::asprintf(format, v);
   return labels;
 }
 

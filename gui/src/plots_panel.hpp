@@ -111,12 +111,22 @@ class PlotsPanel : public QWidget {
     QGraphicsRectItem* box = nullptr;
     QGraphicsTextItem* text = nullptr;
     QString readout;  ///< the text the readout shows, plain
+    double y_lo = 0.0, y_hi = 1.0;  ///< the value range the y axis shows (its top nudged)
+    double label_h = 0.0;  ///< a y tick label's height as Qt Charts measures it
+    bool applying = false, apply_again = false;  ///< applyYAxis under way, and asked for again
   };
   Plot makePlot(Plot p);
   void display(const SnapshotPtr& snapshot);
   void fill(Plot& plot, const std::vector<Sample>& history, bool replay);
   void setXRange(double lo, double hi);
+  /// Shows lo..hi on the plot's y axis, ticks on a 1-2-5 step (again when the chart's size
+  /// changes: the step leaves each label room enough in the chart's height).
   void setYAxis(Plot& plot, double lo, double hi);
+  void applyYAxis(Plot& plot);
+  void setYTicks(Plot& plot, double step);
+  /// The room the chart's height leaves the y tick labels: the smallest step that keeps them
+  /// apart (0: any), and how many of them Qt Charts draws whole (not elided to "...").
+  [[nodiscard]] std::pair<double, int> yLabelRoom(const Plot& plot) const;
   [[nodiscard]] int seriesIndex(int plot, const QString& name) const;
   /// The time under `viewport_pos` on plot i (false: outside the plot area).
   bool timeAt(int plot, QPoint viewport_pos, double& t) const;

@@ -4,6 +4,8 @@
 #include <QChartView>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QGraphicsScene>
+#include <QGraphicsTextItem>
 #include <QImage>
 #include <QLegend>
 #include <QLegendMarker>
@@ -14,6 +16,7 @@
 #include <QToolButton>
 #include <QWheelEvent>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -99,6 +102,64 @@ bool showPanel(PlotsPanel& panel, int w, int h) {
   if (!QTest::qWaitForWindowExposed(&panel)) return false;
   QApplication::processEvents();
   return true;
+}
+
+/// Lets the charts lay themselves out again (a tick change asks for another pass).
+void settle() {
+  for (int k = 0; k < 4; ++k) QApplication::processEvents();
+}
+
+/// A y tick label as the chart draws it: its text and its box (scene coordinates).
+struct DrawnLabel {
+  QString text;
+  QRectF box;
+};
+
+/// The y tick labels plot i draws now, bottom to top: the visible, upright, non-empty texts left
+/// of the plot area (the axis title is rotated, the legend and the readout are right of it or
+/// inside).
+std::vector<DrawnLabel> drawnYLabels(const PlotsPanel& panel, int plot) {
+  const QChartView* view = panel.chartView(plot);
+  const QChart* chart = view->chart();
+  const QRectF area = chart->mapRectToScene(chart->plotArea());
+  std::vector<DrawnLabel> labels;
+  for (QGraphicsItem* item : view->scene()->items()) {
+    const auto* text = qgraphicsitem_cast<QGraphicsTextItem*>(item);
+    if (!text || !text->isVisible() || text->rotation() != 0.0) continue;
+    if (text->toPlainText().isEmpty()) continue;  // the chart's (empty) title
+    const QRectF box = text->sceneBoundingRect();
+    if (box.right() > area.left() + 1.0) continue;
+    const double y = box.center().y();
+    if (y < area.top() - box.height() || y > area.bottom() + box.height()) continue;
+    labels.push_back({text->toPlainText(), box});
+  }
+  std::sort(labels.begin(), labels.end(), [](const DrawnLabel& a, const DrawnLabel& b) {
+    return a.box.center().y() > b.box.center().y();
+  });
+  return labels;
+}
+
+/// Why plot i's y tick labels do not read well (empty: they do): every label yTickLabels names
+/// drawn, whole (not elided to "..."), none over another.
+QString yLabelTrouble(const PlotsPanel& panel, int plot) {
+  const std::vector<DrawnLabel> drawn = drawnYLabels(panel, plot);
+  QStringList texts;
+  for (const DrawnLabel& l : drawn) texts << l.text;
+  const QStringList wanted = panel.yTickLabels(plot);
+  const QString what = QString("plot %1 (%2 px): drawn [%3], wanted [%4]")
+                           .arg(plot)
+                           .arg(panel.chartView(plot)->height())
+                           .arg(texts.join(", "), wanted.join(", "));
+  for (size_t k = 0; k < drawn.size(); ++k) {
+    const QString& text = drawn[k].text;
+    if (text.contains("...") || text.contains(QChar(0x2026))) return "elided: " + what;
+    if (k > 0 && drawn[k].box.bottom() > drawn[k - 1].box.top() + 0.5) {
+      return "overlapping: " + what;
+    }
+  }
+  if (wanted.size() < 2) return "fewer than two ticks: " + what;
+  if (texts != wanted) return "not as wanted: " + what;
+  return {};
 }
 
 }  // namespace
@@ -275,6 +336,61 @@ class PlotsTest : public QObject {
     QVERIFY(panel.yRange(PlotsPanel::kClearance).second > 1.21);
     QVERIFY(panel.yRange(PlotsPanel::kStages).second > 251);
     QCOMPARE(panel.yRange(PlotsPanel::kClearance).first, 0.0);
+  }
+
+  void tickLabelsReadWellInEveryState() {
+    // At t = 0 (no snapshot yet, then an empty one), flat zero, a drive, stage times in ms;
+    // in the panel's usual sizes and its smallest: each chart's y labels whole and apart.
+    const std::vector<std::pair<QString, SnapshotPtr>> states{
+        {"none", nullptr},
+        {"empty", std::make_shared<const Snapshot>()},
+        {"zero", history(0.0, 5.0, [](Sample&) {})},
+        {"driving", history(10.0, 30.0, driving)},
+        {"ms", history(0.0, 12.0, [](Sample& s) {
+           driving(s);
+           s.times.search_us = 2400 + 900 * std::sin(s.t_s);
+         })},
+        {"reversing", history(0.0, 10.0, [](Sample& s) {
+           s.command.v = s.velocity.v = -0.06 + 1.06 * std::abs(std::sin(0.2 * s.t_s));
+           s.clearance_m = 0.2 + 0.75 * std::abs(std::sin(0.3 * s.t_s));
+         })}};
+    for (const QSize size : {QSize(1024, 260), QSize(1000, 242), QSize(1400, 420)}) {
+      for (const auto& [name, snapshot] : states) {
+        PlotsPanel panel;
+        if (snapshot) panel.addSnapshot(snapshot);
+        QVERIFY(showPanel(panel, size.width(), size.height()));
+        settle();
+        for (int i = 0; i < PlotsPanel::kPlotCount; ++i) {
+          const QString trouble = yLabelTrouble(panel, i);
+          QVERIFY2(trouble.isEmpty(), qPrintable(QString("%1 at %2x%3: %4")
+                                                     .arg(name).arg(size.width())
+                                                     .arg(size.height()).arg(trouble)));
+        }
+      }
+    }
+    // Shown first, the snapshots after: the same.
+    PlotsPanel panel;
+    QVERIFY(showPanel(panel, 1000, 242));
+    for (const auto& [name, snapshot] : states) {
+      if (snapshot) panel.addSnapshot(snapshot);
+      settle();
+      for (int i = 0; i < PlotsPanel::kPlotCount; ++i) {
+        const QString trouble = yLabelTrouble(panel, i);
+        QVERIFY2(trouble.isEmpty(), qPrintable(name + " after another: " + trouble));
+      }
+    }
+    // Taller, the finer steps again (five intervals from 0 to 1 m, 0 to 100 µs).
+    panel.addSnapshot(std::make_shared<const Snapshot>());
+    settle();
+    QCOMPARE(panel.yTickLabels(PlotsPanel::kClearance).size(), 3);
+    panel.resize(1000, 600);
+    settle();
+    for (int i = 0; i < PlotsPanel::kPlotCount; ++i) {
+      const QString trouble = yLabelTrouble(panel, i);
+      QVERIFY2(trouble.isEmpty(), qPrintable("tall: " + trouble));
+    }
+    QCOMPARE(panel.yTickLabels(PlotsPanel::kClearance).size(), 6);
+    QCOMPARE(panel.yTickLabels(PlotsPanel::kStages).size(), 6);
   }
 
   void thePlotAreaIsMostOfEachChart() {
