@@ -175,6 +175,10 @@ void ConnectionPanel::refresh() {
     // is no longer a drive in danger.
     if (st.in_control && !drive_over_) parts << tr("in control");
     if (drive_over_) parts << tr("drive over");
+    // Over, a quiet link is no danger to a drive, but the numbers above are old: say so.
+    if (drive_over_ && st.quiet_s > kQuietWarningS) {
+      parts << tr("nothing heard for %1 s").arg(st.quiet_s, 0, 'f', 0);
+    }
     status_->setText(parts.join(QStringLiteral(" · ")));
     if (st.quiet_s > kQuietWarningS && !drive_over_) {
       warnings << tr("link quiet for %1 s: the robot brakes by itself").arg(st.quiet_s, 0, 'f', 1);

@@ -51,8 +51,10 @@ static void initColavResources() { Q_INIT_RESOURCE(colav); }
 namespace colav::gui {
 namespace {
 
+// The same border in both, so the latch does not change the tool bar's height.
 const QString kStopStyle = QStringLiteral(
-    "QToolButton { background: #c62828; color: white; font-weight: bold; padding: 4px 10px; }");
+    "QToolButton { background: #c62828; color: white; font-weight: bold; padding: 4px 10px; "
+    "border: 2px solid #c62828; }");
 const QString kStopLatchedStyle = QStringLiteral(
     "QToolButton { background: #7f0000; color: #ffeb3b; font-weight: bold; padding: 4px 10px; "
     "border: 2px solid #ffeb3b; }");
@@ -92,14 +94,11 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   connect(layers_, &LayerList::layerToggled, this, &MainWindow::setLayerVisible);
 
   params_ = new ParamPanel;
-  auto* scroll = new QScrollArea;
-  scroll->setWidget(params_);
-  scroll->setWidgetResizable(true);
   auto* dock = new QDockWidget(tr("Parameters"), this);
   dock->setObjectName("parameters");
-  dock->setWidget(scroll);
+  dock->setWidget(params_);  // it scrolls its rows itself, under its filter
   // As narrow as its rows allow, without a horizontal scroll bar.
-  dock->setMinimumWidth(params_->minimumSizeHint().width() + scroll->verticalScrollBar()->sizeHint().width() + 4);
+  dock->setMinimumWidth(params_->rowsMinimumWidth());
   params_dock_ = dock;
   addDockWidget(Qt::LeftDockWidgetArea, dock);
 
@@ -108,7 +107,15 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   hover_ = new QLabel(this);
   hover_->setAccessibleName(tr("Map point"));
-  statusBar()->addWidget(status_, 1);
+  // Passing notes (a refusal, a gamepad, an undone goal) beside the status, never over it.
+  note_ = new QLabel(this);
+  note_->setAccessibleName(tr("Note"));
+  note_->setStyleSheet("color: #8a4b00;");
+  note_timer_ = new QTimer(this);
+  note_timer_->setSingleShot(true);
+  connect(note_timer_, &QTimer::timeout, note_, &QLabel::clear);
+  statusBar()->addPermanentWidget(status_, 3);
+  statusBar()->addPermanentWidget(note_, 2);
   statusBar()->addPermanentWidget(hover_);
 
   controller_ = new SimController;
@@ -118,12 +125,12 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   sim_thread_.start();
   connect(controller_, &SimController::snapshotReady, this, &MainWindow::showSnapshot);
   connect(controller_, &SimController::problem, this,
-          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+          [this](const QString& m) { showNote(m, 8000); });
   connect(params_, &ParamPanel::paramsChanged, this, [this](const core::Params& p) {
     onController([c = controller_, p] { c->setParams(p); });
   });
   connect(params_, &ParamPanel::problem, this,
-          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+          [this](const QString& m) { showNote(m, 8000); });
   connect(map_, &MapView::goalChosen, this,
           [this](QPointF w, std::optional<double> yaw) { setGoal(w.x(), w.y(), yaw); });
   map_->setAccessibleName(tr("Map"));
@@ -171,7 +178,7 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   connect(controller_, &SimController::robotConnected, this,
           [this](const LinkRobotPtr& robot, const QString& message) {
             connection_->setRobot(robot, message);
-            if (!robot && message != tr("simulator")) statusBar()->showMessage(message, 15000);
+            if (!robot && message != tr("simulator")) showNote(message, 15000);
           });
   if (remember_) {
     QSettings settings;
@@ -195,12 +202,12 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
     if (latest_ && latest_->mode != sim::DriveMode::kAutonomous && isActiveWindow()) sendTeleop(in);
   });
   connect(gamepad_, &Gamepad::connectedChanged, this, [this](bool on, const QString& name) {
-    statusBar()->showMessage(on ? tr("gamepad: %1 (hold the left shoulder button to drive)").arg(name)
+    showNote(on ? tr("gamepad: %1 (hold the left shoulder button to drive)").arg(name)
                                 : tr("gamepad disconnected"),
                              8000);
   });
   if (QString why; !gamepad_->start(&why)) {
-    statusBar()->showMessage(tr("no gamepad support: %1").arg(why), 8000);
+    showNote(tr("no gamepad support: %1").arg(why), 8000);
   }
   buildActions();
   // Drive keys anywhere in the window; losing focus stops the robot.
@@ -211,7 +218,15 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   if (remember_) restoreSettings();
 }
 
+void MainWindow::showNote(const QString& text, int ms) {
+  note_->setText(text);
+  note_->setToolTip(text);
+  note_->setAccessibleDescription(text);
+  note_timer_->start(ms);
+}
+
 void MainWindow::fitDocks() {
+  fitted_size_ = size();
   // The map keeps at least about half the window: the docks share the rest, within their sizes.
   const int w = width(), h = height();
   const int side = std::clamp(w * 27 / 100, params_dock_->minimumWidth(), 420);
@@ -219,12 +234,20 @@ void MainWindow::fitDocks() {
   const int plots = std::clamp(h * 27 / 100, 150, 280);
   resizeDocks({params_dock_, robot_dock_}, {side, right}, Qt::Horizontal);
   resizeDocks({plots_dock_}, {plots}, Qt::Vertical);
+  // The stick keeps to a small square; the Robot panel below it takes the rest.
+  const int pad = std::clamp((h - plots) * 25 / 100, 120, 200);
+  resizeDocks({pad_dock_, robot_dock_}, {pad, std::max(200, h - plots - pad)}, Qt::Vertical);
 }
 
 void MainWindow::resizeEvent(QResizeEvent* event) {
   QMainWindow::resizeEvent(event);
   // Only when the map is squeezed: a person's own dock sizes stand otherwise.
-  if (map_->width() < width() * 45 / 100 || map_->height() < height() * 45 / 100) fitDocks();
+  // After a large change (a small window maximised), the docks are sized afresh too.
+  const bool large = std::abs(width() - fitted_size_.width()) > fitted_size_.width() / 5 ||
+                     std::abs(height() - fitted_size_.height()) > fitted_size_.height() / 5;
+  if (large || map_->width() < width() * 45 / 100 || map_->height() < height() * 45 / 100) {
+    fitDocks();
+  }
   // Once the layout has settled: the layer list collapses when there is no room for it, and
   // opens again when there is.
   QTimer::singleShot(0, this, &MainWindow::fitLayerList);
@@ -348,7 +371,11 @@ void MainWindow::buildActions() {
   play_->setShortcut(Qt::Key_P);
   play_->setToolTip(tr("Play or pause the drive (P)"));
   // Its text says what a press does (Play, Pause); its name stays, for assistive tools.
-  if (QWidget* w = bar->widgetForAction(play_)) w->setAccessibleName(tr("Play"));
+  if (QWidget* w = bar->widgetForAction(play_)) {
+    w->setAccessibleName(tr("Play"));
+    // As wide for Pause as for Play: the buttons after it do not move under the pointer.
+    w->setMinimumWidth(w->fontMetrics().horizontalAdvance(tr("Pause")) + 24);
+  }
   connect(play_, &QAction::toggled, this, [this](bool on) {
     if (on) onController([c = controller_] { c->play(); });
     else onController([c = controller_] { c->pause(); });
@@ -370,8 +397,8 @@ void MainWindow::buildActions() {
           QMessageBox::Reset | QMessageBox::Cancel, QMessageBox::Cancel);
       if (answer != QMessageBox::Reset) return;
     }
-    clearGoalHistory();
     onController([c = controller_] { c->reset(); });
+    map_->setFocus();  // the keys drive again, not a tool bar box
   });
   reset->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
   reset->setToolTip(tr("The drive again from the scenario's start (Ctrl+R)"));
@@ -381,6 +408,7 @@ void MainWindow::buildActions() {
   speed_->addItem("5x", 5.0);
   speed_->addItem(tr("as fast as possible"), SimController::kAsFastAsPossible);
   speed_->setToolTip(tr("Simulated time per real time"));
+  speed_->setFocusPolicy(Qt::ClickFocus);  // never the arrow keys' after a dialog or a reset
   connect(speed_, &QComboBox::currentIndexChanged, this, [this](int i) {
     const double f = speed_->itemData(i).toDouble();
     onController([c = controller_, f] { c->setSpeed(f); });
@@ -401,6 +429,7 @@ void MainWindow::buildActions() {
   mode_->addItem(tr("autonomous"), static_cast<int>(sim::DriveMode::kAutonomous));
   mode_->addItem(tr("assisted"), static_cast<int>(sim::DriveMode::kAssisted));
   mode_->addItem(tr("direct"), static_cast<int>(sim::DriveMode::kDirect));
+  mode_->setFocusPolicy(Qt::ClickFocus);
   mode_->setToolTip(tr("Who drives: the planner to the goal; you give the direction and the "
                        "planner the way; or you drive. The planner's checks cap every mode. Drive "
                        "with the arrow keys or WASD (held keys are the deadman) or the stick."));
@@ -414,6 +443,8 @@ void MainWindow::buildActions() {
   stop->setObjectName("toolbar_emergency_stop");
   stop->setAccessibleName(tr("Emergency stop"));
   stop->setText(tr("EMERGENCY STOP (space)"));
+  stop->setMinimumWidth(std::max(stop->fontMetrics().horizontalAdvance(tr("EMERGENCY STOP latched")),
+                                 stop->fontMetrics().horizontalAdvance(tr("EMERGENCY STOP (space)"))) + 40);
   stop->setStyleSheet(kStopStyle);
   connect(stop, &QToolButton::clicked, this, &MainWindow::emergencyStop);
   bar->addWidget(stop);
@@ -577,7 +608,6 @@ void MainWindow::runFor(double seconds) {
 }
 
 void MainWindow::resetDrive() {
-  clearGoalHistory();
   onControllerAndWait([c = controller_] { c->reset(); });
   sync();
 }
@@ -598,7 +628,7 @@ void MainWindow::undoGoal() {
   goal_history_.pop_back();
   if (undo_goal_ != nullptr) undo_goal_->setEnabled(!goal_history_.empty());
   onController([c = controller_, goal] { c->setGoal(goal); });
-  statusBar()->showMessage(tr("goal undone: back to (%1, %2)")
+  showNote(tr("goal undone: back to (%1, %2)")
                                .arg(goal.position.x(), 0, 'f', 2)
                                .arg(goal.position.y(), 0, 'f', 2),
                            5000);
@@ -696,7 +726,7 @@ Status MainWindow::openRecording(const std::filesystem::path& file) {
   auto rec = sim::readDriveLog(file);
   if (!rec) return rec.error();
   if (rec->cycles.empty()) return Error{file.string() + ": no cycle to replay"};
-  if (!rec->complete) statusBar()->showMessage(QString::fromStdString(rec->problem), 15000);
+  if (!rec->complete) showNote(QString::fromStdString(rec->problem), 15000);
   auto recording = std::make_shared<const sim::Recording>(std::move(rec.value()));
   const sim::Scenario scenario = sim::replayScenario(*recording);
   const core::Params params = recording->params.empty() ? core::Params{} : recording->params.front();
@@ -747,7 +777,7 @@ void MainWindow::emergencyStop() {
   onController([c = controller_] { c->setEmergencyStop(true); });
   connection_->setEmergencyShown(true);
   showEmergency(true);
-  statusBar()->showMessage(tr("EMERGENCY STOP: release it on the tool bar or in the Robot panel"),
+  showNote(tr("EMERGENCY STOP: release it on the tool bar or in the Robot panel"),
                            10000);
 }
 

@@ -19,6 +19,7 @@
 class QComboBox;
 class QDockWidget;
 class QLabel;
+class QTimer;
 class QToolButton;
 
 namespace colav::gui {
@@ -126,6 +127,9 @@ class MainWindow : public QMainWindow {
   void resizeEvent(QResizeEvent* event) override;
   /// Sizes the docks so the map keeps about half the window.
   void fitDocks();
+  /// A passing note in the status bar, beside the drive's status (which stays).
+  void showNote(const QString& text, int ms);
+  QSize fitted_size_;
   /// Collapses the layer list when the map would get too little room beside it, and opens it
   /// again when there is room (unless the person collapsed it).
   void fitLayerList();
@@ -157,6 +161,8 @@ class MainWindow : public QMainWindow {
   bool fit_on_first_cycle_ = false;
   QLabel* status_ = nullptr;
   QLabel* hover_ = nullptr;
+  QLabel* note_ = nullptr;
+  QTimer* note_timer_ = nullptr;
   QComboBox* speed_ = nullptr;
   QAction* play_ = nullptr;
   QAction* follow_ = nullptr;

@@ -1,4 +1,5 @@
 #include "param_panel.hpp"
+#include "plots_panel.hpp"  // niceStep: the 1-2-5 steps the plots' ticks use too
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -8,6 +9,8 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QSpinBox>
@@ -18,6 +21,7 @@
 
 #include <cmath>
 #include <map>
+#include <utility>
 
 namespace colav::gui {
 namespace {
@@ -25,6 +29,56 @@ namespace {
 constexpr int kSliderSteps = 1000;
 
 QString qs(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
+
+/// A number box that lets a person type a value outside its range (which Qt would silently
+/// swallow keystroke by keystroke), so that on Enter it can be refused with the range named.
+class TypedDoubleSpinBox final : public QDoubleSpinBox {
+ public:
+  explicit TypedDoubleSpinBox(QWidget* parent) : QDoubleSpinBox(parent) {
+    connect(lineEdit(), &QLineEdit::textEdited, this, [this](const QString& t) { typed_ = t; });
+  }
+  /// What the person typed last, before Qt put the value back (empty once taken).
+  QString takeTyped() { return std::exchange(typed_, QString()); }
+  QValidator::State validate(QString& text, int& pos) const override {
+    const QValidator::State st = QDoubleSpinBox::validate(text, pos);
+    return st == QValidator::Invalid && outOfRange(text) ? QValidator::Intermediate : st;
+  }
+  /// The typed number when it parses but lies outside the range.
+  [[nodiscard]] bool outOfRange(const QString& text) const {
+    bool ok = false;
+    const double v = locale().toDouble(cleanText(text), &ok);
+    return ok && (v < minimum() || v > maximum());
+  }
+
+ private:
+  [[nodiscard]] QString cleanText(QString t) const {
+    if (!suffix().isEmpty() && t.endsWith(suffix())) t.chop(suffix().size());
+    return t.trimmed();
+  }
+  QString typed_;
+};
+
+class TypedSpinBox final : public QSpinBox {
+ public:
+  explicit TypedSpinBox(QWidget* parent) : QSpinBox(parent) {
+    connect(lineEdit(), &QLineEdit::textEdited, this, [this](const QString& t) { typed_ = t; });
+  }
+  QString takeTyped() { return std::exchange(typed_, QString()); }
+  QValidator::State validate(QString& text, int& pos) const override {
+    const QValidator::State st = QSpinBox::validate(text, pos);
+    return st == QValidator::Invalid && outOfRange(text) ? QValidator::Intermediate : st;
+  }
+  [[nodiscard]] bool outOfRange(const QString& text) const {
+    QString t = text;
+    if (!suffix().isEmpty() && t.endsWith(suffix())) t.chop(suffix().size());
+    bool ok = false;
+    const int v = locale().toInt(t.trimmed(), &ok);
+    return ok && (v < minimum() || v > maximum());
+  }
+
+ private:
+  QString typed_;
+};
 
 bool sameValue(const core::Params& a, const core::Params& b, const core::ParamSpec& spec) {
   return core::formatParam(a, spec) == core::formatParam(b, spec);
@@ -40,9 +94,14 @@ QString ParamPanel::typesetUnit(std::string_view unit) {
   return u;
 }
 
+double ParamPanel::stepFor(const core::ParamSpec& spec) {
+  if (spec.kind == core::ParamKind::kInt) return std::max(1.0, niceStep(spec.max - spec.min, kSliderSteps));
+  return niceStep(spec.max - spec.min, kSliderSteps);
+}
+
 int ParamPanel::decimalsFor(const core::ParamSpec& spec) {
   // Enough for one slider step, and for the default as written in the table's defaults.
-  const double step = (spec.max - spec.min) / kSliderSteps;
+  const double step = stepFor(spec);
   int d = std::clamp(static_cast<int>(std::ceil(-std::log10(step))), 0, 4);
   const double def = core::paramValue(core::Params{}, spec);
   while (d < 4 && std::abs(def * std::pow(10.0, d) - std::round(def * std::pow(10.0, d))) > 1e-6) ++d;
@@ -61,6 +120,17 @@ bool ParamPanel::eventFilter(QObject* watched, QEvent* event) {
   return QWidget::eventFilter(watched, event);
 }
 
+void ParamPanel::refuseOutOfRange(const core::ParamSpec& spec, const QString& typed) {
+  QString number = typed;
+  const QString unit = typesetUnit(spec.unit);
+  if (!unit.isEmpty() && number.endsWith(unit)) number.chop(unit.size());
+  showProblem(tr("%1 refused: %2 is outside its range %3 .. %4 (kept %5)")
+                  .arg(qs(spec.name), number.trimmed())
+                  .arg(spec.min)
+                  .arg(spec.max)
+                  .arg(QString::fromStdString(core::formatParam(params_, spec))));
+}
+
 void ParamPanel::showProblem(const QString& message) {
   problem_->setText(message);
   problem_->setVisible(!message.isEmpty());
@@ -69,8 +139,16 @@ void ParamPanel::showProblem(const QString& message) {
 }
 
 ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
-  auto* outer = new QVBoxLayout(this);
-  outer->setContentsMargins(4, 4, 4, 4);
+  // The filter, the notices and the refusals stay in view; the parameters scroll below them.
+  auto* head = new QVBoxLayout(this);
+  head->setContentsMargins(4, 4, 4, 0);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  rows_widget_ = new QWidget(scroll);
+  auto* outer = new QVBoxLayout(rows_widget_);
+  outer->setContentsMargins(0, 0, 0, 4);
   auto* buttons = new QHBoxLayout;
   filter_ = new QLineEdit(this);
   filter_->setPlaceholderText(tr("Filter: name, group or description"));
@@ -83,7 +161,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
   reset_all->setToolTip(tr("Every parameter back to the scenario's value"));
   connect(reset_all, &QPushButton::clicked, this, &ParamPanel::resetAll);
   buttons->addWidget(reset_all);
-  outer->addLayout(buttons);
+  head->addLayout(buttons);
 
   // Tuned values from an earlier session: announced, with the choice to keep or drop them.
   notice_ = new QWidget(this);
@@ -108,14 +186,21 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
     resetAll();
   });
   notice_->hide();
-  outer->addWidget(notice_);
+  head->addWidget(notice_);
 
   problem_ = new QLabel(this);
   problem_->setWordWrap(true);
   problem_->setStyleSheet("color: #b00000; font-weight: bold;");
   problem_->setAccessibleName(tr("Parameter problem"));
   problem_->hide();
-  outer->addWidget(problem_);
+  head->addWidget(problem_);
+  none_ = new QLabel(this);
+  none_->setStyleSheet("color: #666;");
+  none_->hide();
+  head->addWidget(none_);
+  scroll->setWidget(rows_widget_);
+  head->addWidget(scroll, 1);
+  scroll_ = scroll;
   problem_timer_ = new QTimer(this);
   problem_timer_->setSingleShot(true);
   problem_timer_->setInterval(10000);
@@ -125,7 +210,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
   for (const core::ParamSpec& spec : core::parameterTable()) {
     auto& [group_box, form] = groups[spec.group];
     if (form == nullptr) {
-      group_box = new QGroupBox(qs(spec.group), this);
+      group_box = new QGroupBox(qs(spec.group), rows_widget_);
       form = new QFormLayout(group_box);
       form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
       outer->addWidget(group_box);
@@ -140,9 +225,9 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
                                  qs(spec.description))
                             .arg(spec.min)
                             .arg(spec.max);
-    row.label = new QLabel(qs(spec.name), this);
+    row.label = new QLabel(qs(spec.name), rows_widget_);
     row.label->setToolTip(tip);
-    auto* line = new QWidget(this);
+    auto* line = new QWidget(rows_widget_);
     auto* h = new QHBoxLayout(line);
     h->setContentsMargins(0, 0, 0, 0);
     switch (spec.kind) {
@@ -152,25 +237,36 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         auto* slider = new QSlider(Qt::Horizontal, line);
         slider->setObjectName(qs(spec.name) + "_slider");
         slider->setAccessibleName(qs(spec.name) + " slider");
-        slider->setRange(0, kSliderSteps);
+        const double step = stepFor(spec);
+        const int positions = static_cast<int>(std::lround((spec.max - spec.min) / step));
+        slider->setRange(0, positions);
+        slider->setPageStep(std::max(1, positions / 10));
         slider->setToolTip(tip);
         slider->setFocusPolicy(Qt::StrongFocus);  // not the wheel's: it scrolls the panel
         slider->setMinimumWidth(36);
         slider->installEventFilter(this);
         QAbstractSpinBox* box = nullptr;
         if (real) {
-          auto* spin = new QDoubleSpinBox(line);
+          auto* spin = new TypedDoubleSpinBox(line);
           spin->setRange(spec.min, spec.max);
           spin->setDecimals(decimalsFor(spec));
-          spin->setSingleStep((spec.max - spec.min) / 100.0);
+          // Arrow keys step by a round amount: 0.05 -> 0.055, not -> 0.0549.
+          spin->setSingleStep(niceStep(spec.max - spec.min, 100));
+          connect(spin, &QDoubleSpinBox::editingFinished, this, [this, &spec, spin] {
+            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, t);
+          });
           spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;
           connect(spin, &QDoubleSpinBox::valueChanged, this, [this, &spec](double v) {
             apply(spec, [&spec, v](core::Params& p) { return core::setParamValue(p, spec, v); });
           });
         } else {
-          auto* spin = new QSpinBox(line);
+          auto* spin = new TypedSpinBox(line);
           spin->setRange(static_cast<int>(spec.min), static_cast<int>(spec.max));
+          spin->setSingleStep(static_cast<int>(std::max(1.0, niceStep(spec.max - spec.min, 100))));
+          connect(spin, &QSpinBox::editingFinished, this, [this, &spec, spin] {
+            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, t);
+          });
           spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;
           connect(spin, &QSpinBox::valueChanged, this, [this, &spec](int v) {
@@ -185,8 +281,8 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         box->setKeyboardTracking(false);
         box->setFocusPolicy(Qt::StrongFocus);
         box->installEventFilter(this);
-        connect(slider, &QSlider::valueChanged, this, [this, &spec, real](int pos) {
-          double v = spec.min + (spec.max - spec.min) * pos / kSliderSteps;
+        connect(slider, &QSlider::valueChanged, this, [this, &spec, real, step](int pos) {
+          double v = std::min(spec.max, spec.min + step * pos);
           if (!real) v = std::round(v);
           apply(spec, [&spec, v](core::Params& p) { return core::setParamValue(p, spec, v); });
         });
@@ -194,10 +290,10 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
         h->addWidget(box);
         row.slider = slider;
         row.editor = box;
-        row.refresh = [this, &spec, slider, box, real] {
+        row.refresh = [this, &spec, slider, box, real, step] {
           const double v = core::paramValue(params_, spec);
           const QSignalBlocker b1(slider), b2(box);
-          slider->setValue(static_cast<int>(std::lround((v - spec.min) / (spec.max - spec.min) * kSliderSteps)));
+          slider->setValue(static_cast<int>(std::lround((v - spec.min) / step)));
           if (real) static_cast<QDoubleSpinBox*>(box)->setValue(v);
           else static_cast<QSpinBox*>(box)->setValue(static_cast<int>(v));
         };
@@ -272,9 +368,10 @@ void ParamPanel::apply(const core::ParamSpec& spec,
   Status st = change(next);
   if (st) st = core::validate(next);
   if (!st) {
+    const std::string kept = core::formatParam(params_, spec);
     showProblem(tr("%1 refused: %2 (kept %3)")
                     .arg(qs(spec.name), QString::fromStdString(st.error().message),
-                         QString::fromStdString(core::formatParam(params_, spec))));
+                         kept.empty() ? tr("none") : QString::fromStdString(kept)));
     refreshAll();  // back to the value in force
     return;
   }
@@ -335,7 +432,17 @@ void ParamPanel::setFilter(const QString& text) {
     r.form->setRowVisible(r.line, show);
     any[r.group] = any[r.group] || show;
   }
-  for (const auto& [group, show] : any) group->setVisible(show);
+  bool some = false;
+  for (const auto& [group, show] : any) {
+    group->setVisible(show);
+    some = some || show;
+  }
+  none_->setText(tr("No parameter matches \u201c%1\u201d.").arg(t));
+  none_->setVisible(!some);
+}
+
+int ParamPanel::rowsMinimumWidth() const {
+  return rows_widget_->minimumSizeHint().width() + scroll_->verticalScrollBar()->sizeHint().width() + 8;
 }
 
 int ParamPanel::visibleCount() const {

@@ -12,6 +12,7 @@ class QFormLayout;
 class QGroupBox;
 class QLabel;
 class QLineEdit;
+class QScrollArea;
 class QTimer;
 
 namespace colav::gui {
@@ -56,6 +57,10 @@ class ParamPanel : public QWidget {
   [[nodiscard]] static QString typesetUnit(std::string_view unit);
   /// Decimals shown for a parameter: enough for its slider's step and its default.
   [[nodiscard]] static int decimalsFor(const core::ParamSpec& spec);
+  /// A slider step: a 1-2-5 step of about a thousandth of the range.
+  [[nodiscard]] static double stepFor(const core::ParamSpec& spec);
+  /// The least width that shows every row whole (the filter and notices above them wrap).
+  [[nodiscard]] int rowsMinimumWidth() const;
 
  public slots:
   void resetAll();
@@ -69,6 +74,7 @@ class ParamPanel : public QWidget {
  private:
   bool eventFilter(QObject* watched, QEvent* event) override;
   void showProblem(const QString& message);
+  void refuseOutOfRange(const core::ParamSpec& spec, const QString& typed);
 
   struct Row {
     const core::ParamSpec* spec = nullptr;
@@ -88,6 +94,9 @@ class ParamPanel : public QWidget {
   std::vector<Row> rows_;
   bool updating_ = false;
   QLineEdit* filter_ = nullptr;
+  QWidget* rows_widget_ = nullptr;
+  QScrollArea* scroll_ = nullptr;
+  QLabel* none_ = nullptr;
   QLabel* problem_ = nullptr;
   QTimer* problem_timer_ = nullptr;
   QWidget* notice_ = nullptr;

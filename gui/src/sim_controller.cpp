@@ -38,6 +38,20 @@ SimController::SimController(QObject* parent) : QObject(parent), timer_(this), l
 
 void SimController::serviceLink() {
   if (link_ && !playing_) link_->service();
+  adoptRobotLatch();
+}
+
+void SimController::adoptRobotLatch() {
+  if (!link_ || !session_ || emergency_) return;
+  // A release just sent is not contradicted by the robot's status from before it.
+  constexpr auto kReleaseGrace = std::chrono::milliseconds(1500);
+  if (std::chrono::steady_clock::now() - released_at_ < kReleaseGrace) return;
+  if (!link_->status().emergency_latched) return;
+  // The robot holds an emergency stop (from before a reconnection, its own button, another
+  // operator): the drive shows it, holds its clocks, and the release frees the robot.
+  emergency_ = true;
+  session_->setEmergencyStop(true);
+  publish();
 }
 
 SimController::~SimController() { finishRecording(); }
@@ -128,6 +142,13 @@ void SimController::restart() {
 }
 
 void SimController::play() {
+  if (session_ && session_->ended() &&
+      (mode_ != sim::DriveMode::kAutonomous ||
+       session_->report().outcome != sim::RunOutcome::kReached)) {
+    // Play after a stuck or timed-out drive (new parameters, say), or to teleoperate after the
+    // end, goes on from where the robot stands, as a new goal would.
+    if (session_->driveOn(session_->scenario().goal)) preview_.reset();
+  }
   if (!session_ || session_->ended()) {
     if (session_) {
       emit problem(tr("The drive has ended (%1): set a new goal to drive on, or reset (Ctrl+R)")
@@ -306,6 +327,10 @@ void SimController::disconnectRobot() {
 void SimController::setEmergencyStop(bool latched) {
   emergency_ = latched;
   if (session_) session_->setEmergencyStop(latched);
+  if (!latched && link_) {
+    link_->releaseEmergency();  // whoever latched it: the drive may not have known
+    released_at_ = std::chrono::steady_clock::now();
+  }
   publish();
 }
 
@@ -337,6 +362,7 @@ void SimController::tick() {
 void SimController::cycleOnce() {
   if (!session_) return;
   preview_.reset();
+  adoptRobotLatch();
   if (!session_->cycle()) return;
   const sim::SimState st = state();
   Sample sample;

@@ -3,6 +3,7 @@
 #include <QObject>
 #include <QTimer>
 
+#include <chrono>
 #include <deque>
 #include <filesystem>
 #include <functional>
@@ -95,6 +96,9 @@ class SimController : public QObject {
   void tick();
   /// While no cycle runs (paused, ended), the link to a UDP robot is kept alive.
   void serviceLink();
+  /// A robot that reports its emergency stop latched latches the drive's too.
+  void adoptRobotLatch();
+  std::chrono::steady_clock::time_point released_at_{};
   void cycleOnce();
   void publish();
   /// A new drive from t = 0 (reset() without telling the views: the caller publishes).

@@ -209,7 +209,8 @@ class StudioTest : public QObject {
     QCOMPARE(k_v->value(), 0.3);
     auto* slider = qobject_cast<QSlider*>(panel->sliderFor("k_v"));
     const auto* spec = colav::core::findParam("k_v");
-    QCOMPARE(slider->value(), static_cast<int>(std::lround((0.3 - spec->min) / (spec->max - spec->min) * 1000)));
+    QCOMPARE(slider->value(),
+             static_cast<int>(std::lround((0.3 - spec->min) / colav::gui::ParamPanel::stepFor(*spec))));
     w.runFor(0.2);
     QCOMPARE(w.latest()->params.k_v, 0.3);  // the planner runs with it
 
@@ -225,16 +226,27 @@ class StudioTest : public QObject {
     QCOMPARE(l_sec->value(), 0.15);
     QVERIFY2(panel->problemText().contains("l_sec"), qPrintable(panel->problemText()));
 
+    // Out of its range: typed in full (not swallowed key by key), refused with the range named.
+    typeInto(k_v, "999", Qt::Key_Return);
+    QCOMPARE(w.currentParams().k_v, 0.3);
+    QCOMPARE(k_v->value(), 0.3);
+    QVERIFY2(panel->problemText().contains("999 is outside its range"), qPrintable(panel->problemText()));
+    // The arrow keys step by round amounts.
+    k_v->setFocus();
+    QTest::keyClick(k_v, Qt::Key_Up);
+    QCOMPARE(w.currentParams().k_v, 0.3 + colav::gui::niceStep(spec->max - spec->min, 100));
+
     // The filter shows the parameters that match; the wheel over an unfocused box changes nothing.
     panel->setFilter("l_sec");
     QCOMPARE(panel->visibleCount(), 2);  // l_sec, l_sec_min
     panel->setFilter({});
     QVERIFY(panel->visibleCount() > 30);
     w.setFocus();
+    const double k_v_now = w.currentParams().k_v;
     QWheelEvent wheel(QPointF(5, 5), k_v->mapToGlobal(QPointF(5, 5)), {}, QPoint(0, 120),
                       Qt::NoButton, {}, Qt::NoScrollPhase, false);
     QApplication::sendEvent(k_v, &wheel);
-    QCOMPARE(w.currentParams().k_v, 0.3);
+    QCOMPARE(w.currentParams().k_v, k_v_now);
   }
 
   void aUdpRobotDrivesAfterAWaitBetweenConnectAndPlay() {
@@ -281,6 +293,42 @@ class StudioTest : public QObject {
              w.latest()->report.message.c_str());
     QVERIFY(!w.playAction()->isChecked());
     QVERIFY2(!panel->statusText().contains("in control"), qPrintable(panel->statusText()));
+    // Its numbers are old now, and the panel says so.
+    QTRY_VERIFY_WITH_TIMEOUT(panel->statusText().contains("nothing heard"), 3000);
+  }
+
+  void aRobotsOwnLatchedStopIsShownAndReleasedAfterAReconnection() {
+    colav::test::BackgroundProgram robot(
+        COLAV_ROBOT_EXE, {(kScenarios / "long_hallway.yaml").string(), "--port", "0"});
+    const auto first = robot.readLine(10.0);
+    QVERIFY(first && first->rfind("port ", 0) == 0);
+    colav::gui::RobotAddress a;
+    a.port = std::stoi(first->substr(5));
+    MainWindow w(nullptr, false);
+    w.resize(1400, 900);
+    w.show();
+    QApplication::setActiveWindow(&w);
+    QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+    QVERIFY(w.connectRobot(a).ok());
+    w.emergencyStop();
+    QTRY_VERIFY_WITH_TIMEOUT(w.connectionPanel()->robot()->status().emergency_latched, 3000);
+    w.disconnectRobot();
+    w.releaseEmergency();  // the simulator's: the robot, no longer connected, stays latched
+    w.sync();
+    QVERIFY(!w.latest()->emergency);
+    QVERIFY(w.connectRobot(a).ok());
+    // The robot's latch is the drive's: shown, on the tool bar's stop too.
+    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->emergency, 3000);
+    auto* release = w.findChild<QToolButton*>("toolbar_release_emergency");
+    QVERIFY(release->isEnabled());
+    QTest::mouseClick(playButton(w), Qt::LeftButton);
+    waitReal(1.0);
+    QVERIFY2(w.latest()->velocity.v < 0.05, "latched: the robot stands");
+    QTest::mouseClick(release, Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.connectionPanel()->robot()->status().emergency_latched, 3000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->velocity.v > 0.3, 8000);
+    QVERIFY2(!w.latest()->ended, w.latest()->report.message.c_str());
+    QVERIFY(!w.latest()->emergency);
   }
 
   void aLongEmergencyStopDoesNotEndTheDrive() {
