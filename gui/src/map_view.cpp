@@ -672,6 +672,7 @@ void MapView::wheelEvent(QWheelEvent* event) {
   fitted_ = true;
   user_view_ = true;
   update();
+  emit hovered(describe(toWorld(event->position())));  // the point under the cursor changed
   event->accept();
 }
 

@@ -158,12 +158,19 @@ class StudioTest : public QObject {
     again.runFor(0.1);
     QCOMPARE(again.latest()->params.k_v, 0.3);
     QCOMPARE(again.paramPanel()->changedNames(), std::vector<std::string>{"k_v"});
-    // The panel's reset brings back the scenario's value, and that is remembered too.
-    again.paramPanel()->resetAll();
+    // Said, not carried silently: which value differs, with keep or reset.
+    QVERIFY2(again.paramPanel()->announcement().contains("1 value") &&
+                 again.paramPanel()->announcement().contains("k_v"),
+             qPrintable(again.paramPanel()->announcement()));
+    // The announcement's Reset brings back the scenario's value, and that is remembered too.
+    QTest::mouseClick(byName<QPushButton>(again.paramPanel(), "Reset tuned values"), Qt::LeftButton);
+    QVERIFY(again.paramPanel()->announcement().isEmpty());
+    QCOMPARE(again.paramPanel()->params().k_v, 0.5);
     QVERIFY(again.close());
     MainWindow third;
     QVERIFY(third.open({kScenarios / "doorway.yaml", {}, {}}).ok());
     QCOMPARE(third.paramPanel()->params().k_v, 0.5);
+    QVERIFY(third.paramPanel()->announcement().isEmpty());  // nothing differs: nothing said
     // Parameter files: save and load back.
     const fs::path yaml = scratch("params.yaml");
     QVERIFY(third.setParam("l_sec", "0.07").ok());
@@ -289,8 +296,10 @@ class StudioTest : public QObject {
     // A drive that ends says the backend's own reason: the robot goes away.
     QVERIFY(robot.stop() == 0);
     QTRY_VERIFY_WITH_TIMEOUT(w.latest()->ended, 8000);
-    QVERIFY2(w.latest()->report.message.find("nothing from the robot") != std::string::npos,
-             w.latest()->report.message.c_str());
+    const std::string& why = w.latest()->report.message;  // whichever clock ran out first
+    QVERIFY2(why.find("nothing from the robot") != std::string::npos ||
+                 why.find("no fresh scan") != std::string::npos,
+             why.c_str());
     QVERIFY(!w.playAction()->isChecked());
     QVERIFY2(!panel->statusText().contains("in control"), qPrintable(panel->statusText()));
     // Its numbers are old now, and the panel says so.
@@ -384,6 +393,14 @@ class StudioTest : public QObject {
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
     w.sync();
     QVERIFY((w.latest()->goal.position - colav::core::Vec2(goal_world.x(), goal_world.y())).norm() > 0.5);
+    // Reset after an end, then one press of Play plays (it does not only pause).
+    w.runFor(30.0);
+    QVERIFY(w.latest()->ended);
+    w.resetDrive();
+    QVERIFY(!w.playAction()->isChecked() && !w.latest()->ended);
+    QTest::mouseClick(playButton(w), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->playing && w.latest()->t_s > 0.3, 3000);
+    QVERIFY(w.playAction()->isChecked());
   }
 
   void assistedModeDrivesTheWayAHeldKeyPoints() {
