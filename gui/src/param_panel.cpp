@@ -30,55 +30,35 @@ constexpr int kSliderSteps = 1000;
 
 QString qs(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
 
-/// A number box that lets a person type a value outside its range (which Qt would silently
-/// swallow keystroke by keystroke), so that on Enter it can be refused with the range named.
-class TypedDoubleSpinBox final : public QDoubleSpinBox {
+/// A number box (QDoubleSpinBox or QSpinBox) that lets a person type a value outside its range,
+/// which Qt would swallow keystroke by keystroke, so that on Enter it is refused with the range
+/// named.
+template <class Box>
+class Typed final : public Box {
  public:
-  explicit TypedDoubleSpinBox(QWidget* parent) : QDoubleSpinBox(parent) {
-    connect(lineEdit(), &QLineEdit::textEdited, this, [this](const QString& t) { typed_ = t; });
+  explicit Typed(QWidget* parent) : Box(parent) {
+    QObject::connect(this->lineEdit(), &QLineEdit::textEdited, this,
+                     [this](const QString& t) { typed_ = t; });
   }
   /// What the person typed last, before Qt put the value back (empty once taken).
   QString takeTyped() { return std::exchange(typed_, QString()); }
   QValidator::State validate(QString& text, int& pos) const override {
-    const QValidator::State st = QDoubleSpinBox::validate(text, pos);
+    const QValidator::State st = Box::validate(text, pos);
     return st == QValidator::Invalid && outOfRange(text) ? QValidator::Intermediate : st;
   }
-  /// The typed number when it parses but lies outside the range.
-  [[nodiscard]] bool outOfRange(const QString& text) const {
+  /// Whether `text` is a number outside the range.
+  [[nodiscard]] bool outOfRange(QString text) const {
+    if (!this->suffix().isEmpty() && text.endsWith(this->suffix())) text.chop(this->suffix().size());
     bool ok = false;
-    const double v = locale().toDouble(cleanText(text), &ok);
-    return ok && (v < minimum() || v > maximum());
-  }
-
- private:
-  [[nodiscard]] QString cleanText(QString t) const {
-    if (!suffix().isEmpty() && t.endsWith(suffix())) t.chop(suffix().size());
-    return t.trimmed();
-  }
-  QString typed_;
-};
-
-class TypedSpinBox final : public QSpinBox {
- public:
-  explicit TypedSpinBox(QWidget* parent) : QSpinBox(parent) {
-    connect(lineEdit(), &QLineEdit::textEdited, this, [this](const QString& t) { typed_ = t; });
-  }
-  QString takeTyped() { return std::exchange(typed_, QString()); }
-  QValidator::State validate(QString& text, int& pos) const override {
-    const QValidator::State st = QSpinBox::validate(text, pos);
-    return st == QValidator::Invalid && outOfRange(text) ? QValidator::Intermediate : st;
-  }
-  [[nodiscard]] bool outOfRange(const QString& text) const {
-    QString t = text;
-    if (!suffix().isEmpty() && t.endsWith(suffix())) t.chop(suffix().size());
-    bool ok = false;
-    const int v = locale().toInt(t.trimmed(), &ok);
-    return ok && (v < minimum() || v > maximum());
+    const double v = this->locale().toDouble(text.trimmed(), &ok);
+    return ok && (v < this->minimum() || v > this->maximum());
   }
 
  private:
   QString typed_;
 };
+using TypedDoubleSpinBox = Typed<QDoubleSpinBox>;
+using TypedSpinBox = Typed<QSpinBox>;
 
 bool sameValue(const core::Params& a, const core::Params& b, const core::ParamSpec& spec) {
   return core::formatParam(a, spec) == core::formatParam(b, spec);

@@ -135,13 +135,20 @@ void LinkRobot::service() {
   std::lock_guard lock(mutex_);
   const double now = transport_->now();
   serviceLocked(now);
-  if (auto scan = link_.takeScan()) {
-    const double age = link_.robotTime(now) - link::toSeconds(scan->stamp_ns);
-    if (age <= options_.max_scan_age_s) {
-      last_frame_age_s_ = std::max(0.0, age);
-      last_fresh_frame_s_ = now;
-    }
+  takeFreshScanLocked(now);  // heard, not planned on
+}
+
+std::optional<link::AssembledScan> LinkRobot::takeFreshScanLocked(double now_s) {
+  std::optional<link::AssembledScan> scan = link_.takeScan();
+  if (!scan) return scan;
+  const double age = link_.robotTime(now_s) - link::toSeconds(scan->stamp_ns);
+  if (age > options_.max_scan_age_s) {
+    ++stale_scans_;  // the world has moved on since: not planned on
+    return std::nullopt;
   }
+  last_frame_age_s_ = std::max(0.0, age);
+  last_fresh_frame_s_ = now_s;
+  return scan;
 }
 
 void LinkRobot::releaseControl() {
@@ -160,17 +167,7 @@ bool LinkRobot::nextFrame(SensorFrame& frame) {
     {
       std::lock_guard lock(mutex_);
       const double now = transport_->now();
-      scan = link_.takeScan();
-      if (scan) {
-        const double age = link_.robotTime(now) - link::toSeconds(scan->stamp_ns);
-        if (age > options_.max_scan_age_s) {
-          ++stale_scans_;  // the world has moved on since: not planned on
-          scan.reset();
-        } else {
-          last_frame_age_s_ = std::max(0.0, age);
-          last_fresh_frame_s_ = now;
-        }
-      }
+      scan = takeFreshScanLocked(now);
       if (link_.robotSession() != robot_session_) {
         // A new process of the robot: its odometry frame and state are not the drive's.
         error_ = name_ + ": the robot restarted (a new session) during the drive";

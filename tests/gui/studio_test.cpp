@@ -67,6 +67,24 @@ bool showDrivingDirect(MainWindow& w) {
   return true;
 }
 
+const fs::path kHallway = kScenarios / "long_hallway.yaml";
+
+/// The port colav-robot took (its first line, `port N`), into `a`.
+bool readPort(colav::test::BackgroundProgram& robot, colav::gui::RobotAddress& a) {
+  const auto first = robot.readLine(10.0);
+  if (!first || first->rfind("port ", 0) != 0) return false;
+  a.port = std::stoi(first->substr(5));
+  return true;
+}
+
+/// Shows `w` as the active window (as a person's, with the keyboard) on `scenario`.
+bool showActive(MainWindow& w, const fs::path& scenario, QSize size = {1200, 800}) {
+  w.resize(size);
+  w.show();
+  QApplication::setActiveWindow(&w);
+  return QTest::qWaitForWindowActive(&w) && w.open({scenario, {}, {}}).ok();
+}
+
 /// The widget under `root` a person's assistive tool finds by this accessible name.
 template <class T = QWidget>
 T* byName(QWidget* root, const QString& name) {
@@ -199,11 +217,7 @@ class StudioTest : public QObject {
 
   void aTypedValueAppliesOnEnterOrLeavingTheBoxAndARefusalSaysWhy() {
     MainWindow w(nullptr, false);
-    w.resize(1200, 800);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(QTest::qWaitForWindowActive(&w));
-    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    QVERIFY(showActive(w, kScenarios / "doorway.yaml"));
     colav::gui::ParamPanel* panel = w.paramPanel();
     auto* k_v = qobject_cast<QDoubleSpinBox*>(byName(panel, "k_v"));
     QVERIFY(k_v != nullptr);
@@ -257,21 +271,17 @@ class StudioTest : public QObject {
   }
 
   void aUdpRobotDrivesAfterAWaitBetweenConnectAndPlay() {
-    colav::test::BackgroundProgram robot(
-        COLAV_ROBOT_EXE, {(kScenarios / "long_hallway.yaml").string(), "--port", "0"});
-    const auto first = robot.readLine(10.0);
-    QVERIFY(first && first->rfind("port ", 0) == 0);
+    colav::test::BackgroundProgram robot(COLAV_ROBOT_EXE, {kHallway.string(), "--port", "0"});
+    colav::gui::RobotAddress robot_address;
+    QVERIFY(readPort(robot, robot_address));
     MainWindow w(nullptr, false);
-    w.resize(1400, 900);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+    QVERIFY(showActive(w, kHallway, {1400, 900}));
     colav::gui::ConnectionPanel* panel = w.connectionPanel();
     auto* backend = panel->findChild<QComboBox*>();
     backend->setCurrentIndex(1);  // UDP robot
     auto* port = qobject_cast<QSpinBox*>(byName(panel, "Robot port"));
     QVERIFY(port != nullptr && port->isEnabled());
-    typeInto(port, QString::fromStdString(first->substr(5)), Qt::Key_Return);
+    typeInto(port, QString::number(robot_address.port), Qt::Key_Return);
     QTest::mouseClick(byName<QPushButton>(panel, "Connect"), Qt::LeftButton);
     QTRY_VERIFY_WITH_TIMEOUT(panel->robot() != nullptr, 5000);
     // A person looks around before pressing Play: the link lives on meanwhile.
@@ -307,17 +317,11 @@ class StudioTest : public QObject {
   }
 
   void aRobotsOwnLatchedStopIsShownAndReleasedAfterAReconnection() {
-    colav::test::BackgroundProgram robot(
-        COLAV_ROBOT_EXE, {(kScenarios / "long_hallway.yaml").string(), "--port", "0"});
-    const auto first = robot.readLine(10.0);
-    QVERIFY(first && first->rfind("port ", 0) == 0);
+    colav::test::BackgroundProgram robot(COLAV_ROBOT_EXE, {kHallway.string(), "--port", "0"});
     colav::gui::RobotAddress a;
-    a.port = std::stoi(first->substr(5));
+    QVERIFY(readPort(robot, a));
     MainWindow w(nullptr, false);
-    w.resize(1400, 900);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+    QVERIFY(showActive(w, kHallway, {1400, 900}));
     QVERIFY(w.connectRobot(a).ok());
     w.emergencyStop();
     QTRY_VERIFY_WITH_TIMEOUT(w.connectionPanel()->robot()->status().emergency_latched, 3000);
@@ -342,11 +346,7 @@ class StudioTest : public QObject {
 
   void aLongEmergencyStopDoesNotEndTheDrive() {
     MainWindow w(nullptr, false);
-    w.resize(1200, 800);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(QTest::qWaitForWindowActive(&w));
-    QVERIFY(w.open({kScenarios / "office.yaml", {}, {}}).ok());
+    QVERIFY(showActive(w, kScenarios / "office.yaml"));
     w.runFor(3.0);
     QTest::keyClick(w.mapView(), Qt::Key_Space);
     w.runFor(30.0);  // longer than the scenario's stuck_after_s (20 s) and the dead-end clock (8 s)
@@ -365,10 +365,7 @@ class StudioTest : public QObject {
 
   void aGoalAfterTheEndDrivesOnFromWhereTheRobotStands() {
     MainWindow w(nullptr, false);
-    w.resize(1200, 800);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(w.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
+    QVERIFY(showActive(w, kScenarios / "empty_room.yaml"));
     w.runFor(30.0);
     QVERIFY(w.latest()->ended);
     QVERIFY2(w.latest()->report.outcome == colav::sim::RunOutcome::kReached, w.latest()->report.message.c_str());
@@ -405,11 +402,7 @@ class StudioTest : public QObject {
 
   void assistedModeDrivesTheWayAHeldKeyPoints() {
     MainWindow w(nullptr, false);
-    w.resize(1200, 800);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(QTest::qWaitForWindowActive(&w));
-    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    QVERIFY(showActive(w, kScenarios / "doorway.yaml"));
     w.setMode(colav::sim::DriveMode::kAssisted);
     w.sync();
     const colav::core::Pose2 start = w.latest()->pose;
@@ -679,17 +672,11 @@ class StudioTest : public QObject {
   }
 
   void theStudioDrivesAUdpRobotAndItsEmergencyStopHolds() {
-    colav::test::BackgroundProgram robot(
-        COLAV_ROBOT_EXE, {(kScenarios / "long_hallway.yaml").string(), "--port", "0"});
-    const auto first = robot.readLine(10.0);
-    QVERIFY(first && first->rfind("port ", 0) == 0);
+    colav::test::BackgroundProgram robot(COLAV_ROBOT_EXE, {kHallway.string(), "--port", "0"});
     colav::gui::RobotAddress a;
-    a.port = std::stoi(first->substr(5));
+    QVERIFY(readPort(robot, a));
     MainWindow w(nullptr, false);
-    w.resize(1400, 900);
-    w.show();
-    QApplication::setActiveWindow(&w);
-    QVERIFY(w.open({kScenarios / "long_hallway.yaml", {}, {}}).ok());
+    QVERIFY(showActive(w, kHallway, {1400, 900}));
     const colav::Status st = w.connectRobot(a);
     QVERIFY2(st.ok(), st.ok() ? "" : st.error().message.c_str());
     QVERIFY(QString::fromStdString(w.latest()->backend).startsWith("udp 127.0.0.1:"));

@@ -77,6 +77,9 @@ class LinkRobot final : public RobotBackend {
   void pump(double until_s);
   void sendLocked(const std::vector<std::uint8_t>& bytes);
   void serviceLocked(double now_s);
+  /// The robot's latest whole scan when it is fresh enough to plan on (counted as heard); an
+  /// older one is counted stale and dropped.
+  std::optional<link::AssembledScan> takeFreshScanLocked(double now_s);
 
   std::unique_ptr<Transport> transport_;
   LinkRobotOptions options_;
