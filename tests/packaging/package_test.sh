@@ -7,9 +7,10 @@
 #
 #   package_test.sh BUILD_DIR SOURCE_DIR
 #
-# It installs into /usr, so it needs root (CI runs as root). Without root, or when a colav
-# package is installed already (it would be replaced), it skips (exit 77), except under
-# CI=true, where that is a failure.
+# It installs into /usr, so it runs only when asked: under CI=true (CI runs as root on a machine
+# of its own) or with COLAV_TEST_INSTALL=1; otherwise it skips (exit 77), so a user's ctest never
+# installs packages into their system. Asked, it needs root, and a colav package installed
+# already (it would be replaced) skips it, except under CI=true, where both are failures.
 set -euo pipefail
 build=$(cd "$1" && pwd)
 source=$(cd "$2" && pwd)
@@ -22,6 +23,10 @@ skip() {
 }
 step() { echo "== $*"; }
 
+if [ "${CI:-}" != "true" ] && [ "${COLAV_TEST_INSTALL:-}" != "1" ]; then
+  echo "package test: skipped: it installs the package into /usr; set COLAV_TEST_INSTALL=1 (as root) to run it"
+  exit 77
+fi
 [ "$(id -u)" -eq 0 ] || skip "needs root to install the package with dpkg"
 if dpkg-query -W colav >/dev/null 2>&1; then
   skip "a colav package is installed on this machine already (dpkg-query -W colav); this test would replace it"
