@@ -424,15 +424,20 @@ class StudioTest : public QObject {
     QVERIFY2(least.width() <= 1024 && least.height() <= 640,
              qPrintable(QString("minimum %1 x %2").arg(least.width()).arg(least.height())));
     w.resize(1024, 640);
-    QTest::qWait(50);
+    // A window manager resizes when it will, and the layer list collapses once the layout
+    // settled: the map's room, within a second.
+    const auto roomy = [&w] {
+      const QSize map = w.mapView()->size();
+      return w.size() == QSize(1024, 640) && map.width() >= 360 && map.height() >= 280;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(roomy(), 2000);
     const QSize map = w.mapView()->size();
     qInfo("map at 1024 x 640: %d x %d", map.width(), map.height());
     QVERIFY(w.screenshot(scratch("studio_1024.png")).ok());
-    QVERIFY2(map.width() >= 360 && map.height() >= 280,
-             qPrintable(QString("map %1 x %2").arg(map.width()).arg(map.height())));
     // Maximised, the stick keeps to its size and the Robot panel shows its release.
     w.resize(1400, 860);
-    QTest::qWait(50);
+    QTRY_VERIFY_WITH_TIMEOUT(w.size() == QSize(1400, 860), 2000);
+    QTest::qWait(100);
     auto* release = w.connectionPanel()->findChild<QPushButton*>("release_emergency");
     const QPoint bottom = release->mapTo(&w, QPoint(0, release->height()));
     QVERIFY2(release->isVisible() && bottom.y() <= w.height(),
