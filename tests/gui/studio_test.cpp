@@ -4,6 +4,9 @@
 #include <QApplication>
 #include <QAction>
 #include <QFile>
+#include <QFileDialog>
+#include <QTimer>
+#include <QTreeView>
 #include <QImage>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -442,6 +445,54 @@ class StudioTest : public QObject {
     const QPoint bottom = release->mapTo(&w, QPoint(0, release->height()));
     QVERIFY2(release->isVisible() && bottom.y() <= w.height(),
              qPrintable(QString("release button ends at y %1 of %2").arg(bottom.y()).arg(w.height())));
+  }
+
+  void theFileDialogsOpenWhereTheFilesAre() {
+    const fs::path dir = scratch("dialog_recordings");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (int i = 0; i < 3; ++i) {  // the newest is the one written last
+      const fs::path f = dir / ("2026010" + std::to_string(i) + "-000000-r.mcap");
+      std::ofstream(f) << "x";
+      fs::last_write_time(f, fs::file_time_type::clock::now() - std::chrono::hours(10 - i));
+    }
+    qputenv("COLAV_RECORD_DIR", QByteArray::fromStdString(dir.string()));
+    MainWindow w(nullptr, false);
+    w.setRecording({});  // the dialog's folder is the default one; this drive adds nothing to it
+    QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
+    w.show();
+    const auto action = [&w](const QString& text) {
+      for (QAction* a : w.findChildren<QAction*>()) {
+        if (a->text() == text) return a;
+      }
+      return static_cast<QAction*>(nullptr);
+    };
+    QString folder, first;
+    const auto inspect = [&folder, &first] {
+      auto* d = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      if (d == nullptr) return;
+      folder = d->directory().absolutePath();
+      first.clear();
+      if (auto* tree = d->findChild<QTreeView*>()) {
+        // The file model reads the folder on a thread of its own: wait for it (bounded).
+        for (int i = 0; i < 300 && tree->model()->rowCount(tree->rootIndex()) == 0; ++i) {
+          QTest::qWait(10);
+        }
+        QTest::qWait(50);  // sorted once loaded
+        first = tree->model()->index(0, 0, tree->rootIndex()).data().toString();
+      }
+      d->reject();  // always: a modal dialog left open would hang the test
+    };
+    // The scenario dialog: in the folder of the scenario open now, the scenarios.
+    QTimer::singleShot(300, inspect);
+    action("Open…")->trigger();
+    QCOMPARE(folder, QString::fromStdString(kScenarios.lexically_normal().string()));
+    // The recordings: newest first.
+    QTimer::singleShot(300, inspect);
+    action("Open recording…")->trigger();
+    QCOMPARE(folder, QString::fromStdString(dir.string()));
+    QCOMPARE(first, QString("20260102-000000-r.mcap"));
+    qputenv("COLAV_RECORD_DIR", QByteArray::fromStdString(scratch("recordings").string()));
   }
 
   void aClickSetsTheGoalAtThatWorldPointAndADragGivesItAHeading() {
