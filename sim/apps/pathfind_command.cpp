@@ -34,7 +34,9 @@ CLI::App* addPathfindCommand(CLI::App& app, PathfindOptions& options) {
       "pathfind",
       "Run the grid A* on every problem of a MovingAI scenario and compare the path lengths "
       "with the optimal ones. Prints one JSON line {problems, mismatches, max_abs_error, "
-      "median_us}; exits 1 on a mismatch (> 1e-4), 2 on bad input.");
+      "median_us}; exits 1 on a mismatch (beyond 1e-4, or beyond the precision the .scen prints "
+      "its length with), 2 on bad input. A length of 0 between different cells (GPPC's files) is "
+      "a problem with no path.");
   cmd->add_option("--map", options.map, "MovingAI .map file")->required();
   cmd->add_option("--scen", options.scen, "MovingAI .scen file of problems on that map")
       ->required();
@@ -92,9 +94,20 @@ Result<PathfindSummary> runPathfind(const io::MovingAiMap& map,
     const auto t1 = std::chrono::steady_clock::now();
     times_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
 
+    if (p.no_path) {
+      // A match when A* finds no way either.
+      if (r.reached_goal && ++summary.mismatches <= kMaxReported) {
+        diagnostics << scen << ":" << p.line << ": bucket " << p.bucket << ", (" << p.start_x
+                    << ", " << p.start_y << ") -> (" << p.goal_x << ", " << p.goal_y
+                    << "): no path (optimal length 0), A* found " << r.cost << "\n";
+      }
+      continue;
+    }
     const double error = std::abs(r.cost - p.optimal_length);
+    // Within what the file's digits can say, and never tighter than our own tolerance.
+    const double tolerance = std::max(kPathfindTolerance, p.length_precision * (1.0 + 1e-9));
     if (r.reached_goal) summary.max_abs_error = std::max(summary.max_abs_error, error);
-    if (!r.reached_goal || error > kPathfindTolerance) {
+    if (!r.reached_goal || error > tolerance) {
       if (++summary.mismatches <= kMaxReported) {
         diagnostics << scen << ":" << p.line << ": bucket " << p.bucket << ", (" << p.start_x
                     << ", " << p.start_y << ") -> (" << p.goal_x << ", " << p.goal_y

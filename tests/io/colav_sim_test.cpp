@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "colav/io/params_file.hpp"
@@ -88,6 +89,48 @@ TEST(ColavSim, PathfindExitCodeFollowsMismatches) {
   ASSERT_FALSE(json.is_discarded()) << run.out;
   EXPECT_EQ(json.at("problems").get<int>(), 160);
   EXPECT_EQ(run.exit_code, json.at("mismatches").get<int>() > 0 ? 1 : 0);
+#endif
+}
+
+TEST(ColavSim, PathfindComparesWithThePrecisionTheScenPrints) {
+  COLAV_REQUIRE_SIM();
+#ifdef COLAV_SIM_EXE
+  // A GPPC-style problem: an open 700 x 700 field beside a walled-off pocket; the diagonal's
+  // length, 699 * sqrt(2) = 988.5353..., printed with six significant digits as GPPC does
+  // (off by 3e-4, beyond 1e-4 but within the digits), and a problem with no path (length 0).
+  const fs::path map = fs::path(testing::TempDir()) / "colav_gppc.map";
+  const fs::path scen = fs::path(testing::TempDir()) / "colav_gppc.scen";
+  {
+    std::ofstream m(map);
+    m << "type octile\nheight 700\nwidth 703\nmap\n";
+    for (int y = 0; y < 700; ++y) m << std::string(700, '.') << "@.@\n";  // column 701: the pocket
+  }
+  const auto write_scen = [&scen](const std::string& problems) {
+    std::ofstream(scen) << "version 1\n" << problems;
+  };
+  write_scen("0\tm.map\t703\t700\t0\t0\t699\t699\t988.535\n"
+             "0\tm.map\t703\t700\t0\t0\t701\t5\t0\n");
+  const SimRun ok = runSim("pathfind --map " + test::shellQuoted(map.string()) + " --scen " +
+                               test::shellQuoted(scen.string()),
+                           true);
+  EXPECT_EQ(ok.exit_code, 0) << ok.out;
+  const auto json = nlohmann::json::parse(ok.out, nullptr, false);
+  ASSERT_FALSE(json.is_discarded()) << ok.out;
+  EXPECT_EQ(json.at("problems").get<int>(), 2);
+  EXPECT_EQ(json.at("mismatches").get<int>(), 0);
+  EXPECT_GT(json.at("max_abs_error").get<double>(), 1e-4);  // the printed digits, not our A*
+  EXPECT_LT(json.at("max_abs_error").get<double>(), 5e-4);
+  // Wrong beyond the printed digits, and a "no path" that has one: both mismatches.
+  write_scen("0\tm.map\t703\t700\t0\t0\t699\t699\t988.6\n"
+             "0\tm.map\t703\t700\t0\t0\t5\t5\t0\n");
+  const SimRun bad = runSim("pathfind --map " + test::shellQuoted(map.string()) + " --scen " +
+                                test::shellQuoted(scen.string()),
+                            true);
+  EXPECT_EQ(bad.exit_code, 1) << bad.out;
+  EXPECT_NE(bad.out.find("\"mismatches\":2"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("no path (optimal length 0), A* found"), std::string::npos) << bad.out;
+  fs::remove(map);
+  fs::remove(scen);
 #endif
 }
 

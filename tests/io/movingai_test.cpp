@@ -111,6 +111,27 @@ TEST(MovingAi, ParsesAScenario) {
   fs::remove(path);
 }
 
+TEST(MovingAi, AScenariosLengthsCarryThePrecisionTheyArePrintedWith) {
+  // MovingAI's files print eight decimals; GPPC's six significant digits, and 0 for no path.
+  const fs::path path = writeFile("colav_gppc.scen",
+                                  "version 1\n"
+                                  "0\tm.map\t800\t800\t0\t0\t699\t699\t988.535\n"
+                                  "0\tm.map\t800\t800\t0\t0\t3\t2\t3.82842712\n"
+                                  "0\tm.map\t800\t800\t0\t0\t5\t0\t0\n"
+                                  "0\tm.map\t800\t800\t4\t4\t4\t4\t0\n"
+                                  "0\tm.map\t800\t800\t0\t0\t1\t0\t1.5e+03\n");
+  const auto scen = readMovingAiScen(path);
+  ASSERT_TRUE(scen.ok()) << scen.error().message;
+  ASSERT_EQ(scen->size(), 5u);
+  EXPECT_DOUBLE_EQ(scen.value()[0].length_precision, 0.0005);
+  EXPECT_DOUBLE_EQ(scen.value()[1].length_precision, 0.5e-8);
+  EXPECT_TRUE(scen.value()[2].no_path);   // 0 between different cells
+  EXPECT_FALSE(scen.value()[3].no_path);  // 0 from a cell to itself: a path of no length
+  EXPECT_FALSE(scen.value()[0].no_path);
+  EXPECT_DOUBLE_EQ(scen.value()[4].length_precision, 50.0);
+  fs::remove(path);
+}
+
 TEST(MovingAi, ScenarioErrorsNameFileAndLine) {
   struct Case {
     const char* text;

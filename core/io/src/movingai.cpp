@@ -41,6 +41,22 @@ std::optional<double> toDouble(std::string_view t) {
   return v;
 }
 
+/// Half a unit in the last digit `t` (a number as written) prints: "988.535" 0.0005, "8" 0.5,
+/// "1.5e+03" 50. What a length printed that way may be off by.
+double halfLastDigit(std::string_view t) {
+  t = trim(t);
+  int exponent = 0;
+  if (const size_t e = t.find_first_of("eE"); e != std::string_view::npos) {
+    std::string_view ex = t.substr(e + 1);
+    if (!ex.empty() && ex.front() == '+') ex.remove_prefix(1);
+    std::from_chars(ex.data(), ex.data() + ex.size(), exponent);
+    t = t.substr(0, e);
+  }
+  const size_t dot = t.find('.');
+  const int decimals = dot == std::string_view::npos ? 0 : static_cast<int>(t.size() - dot - 1);
+  return 0.5 * std::pow(10.0, exponent - decimals);
+}
+
 std::vector<std::string_view> split(std::string_view s, char sep) {
   std::vector<std::string_view> out;
   size_t start = 0;
@@ -237,6 +253,9 @@ Result<std::vector<MovingAiProblem>> readMovingAiScen(const std::filesystem::pat
     p.goal_x = ints[6];
     p.goal_y = ints[7];
     p.optimal_length = *length;
+    p.length_precision = halfLastDigit(fields[8]);
+    // GPPC's files write 0 for a problem with no path between different cells.
+    p.no_path = *length == 0.0 && (p.start_x != p.goal_x || p.start_y != p.goal_y);
     p.line = src.line();
     if (p.map_width < 1 || p.map_height < 1) {
       return src.error("the map size " + std::to_string(p.map_width) + "x" +

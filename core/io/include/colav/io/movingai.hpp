@@ -31,6 +31,11 @@ struct MovingAiProblem {
   int goal_x = 0;
   int goal_y = 0;
   double optimal_length = 0.0;
+  /// What optimal_length may be off by as the file writes it: half a unit in its last digit
+  /// (GPPC's files print six significant digits: 988.535 for 988.5353...).
+  double length_precision = 0.0;
+  /// No path joins start and goal: GPPC's files write the length 0 between different cells.
+  bool no_path = false;
   std::string map_name;  ///< the map field, as written
   int map_width = 0;     ///< the map size the scenario states
   int map_height = 0;
