@@ -58,6 +58,8 @@ const QString kStopStyle = QStringLiteral(
 const QString kStopLatchedStyle = QStringLiteral(
     "QToolButton { background: #7f0000; color: #ffeb3b; font-weight: bold; padding: 4px 10px; "
     "border: 2px solid #ffeb3b; }");
+// The layer list's width beside the map, open and collapsed to its title.
+constexpr int kLayerListWidth = 230, kLayerListCollapsed = 76;
 
 }  // namespace
 
@@ -81,14 +83,15 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   layers_scroll->setWidgetResizable(true);
   layers_scroll->setFrameShape(QFrame::NoFrame);
   layers_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  layers_scroll->setMinimumWidth(76);
-  layers_scroll->setMaximumWidth(230);
+  layers_scroll->setMinimumWidth(kLayerListCollapsed);
+  layers_scroll->setMaximumWidth(kLayerListWidth);
+  layers_scroll_ = layers_scroll;
   layers_scroll->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Expanding);
   centre_row->addWidget(map_, 1);
   centre_row->addWidget(layers_scroll, 0);
   // Collapsed, the list gives its width back to the map.
   connect(layers_, &LayerList::collapsedChanged, layers_scroll, [layers_scroll](bool collapsed) {
-    layers_scroll->setMaximumWidth(collapsed ? 76 : 230);
+    layers_scroll->setMaximumWidth(collapsed ? kLayerListCollapsed : kLayerListWidth);
   });
   setCentralWidget(centre);
   connect(layers_, &LayerList::layerToggled, this, &MainWindow::setLayerVisible);
@@ -160,8 +163,6 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   robot_dock->setWidget(robot_scroll);
   robot_dock_ = robot_dock;
   addDockWidget(Qt::RightDockWidgetArea, robot_dock);
-  // The robot panel gets the height; the stick keeps to its own size.
-  resizeDocks({pad_dock, robot_dock}, {180, 520}, Qt::Vertical);
   connect(connection_, &ConnectionPanel::connectRequested, this, [this](const RobotAddress& a) {
     if (remember_) {
       QSettings settings;
@@ -254,12 +255,12 @@ void MainWindow::resizeEvent(QResizeEvent* event) {
 }
 
 void MainWindow::fitLayerList() {
-  constexpr int kListWidth = 230, kLeastMap = 470;
-  const int room = map_->width() + layers_->parentWidget()->parentWidget()->width();
-  if (!layers_->collapsed() && room < kLeastMap + kListWidth) {
+  constexpr int kLeastMap = 470;
+  const int room = map_->width() + layers_scroll_->width();
+  if (!layers_->collapsed() && room < kLeastMap + kLayerListWidth) {
     layers_->setCollapsed(true);
     layers_auto_collapsed_ = true;
-  } else if (layers_auto_collapsed_ && layers_->collapsed() && room >= kLeastMap + kListWidth + 40) {
+  } else if (layers_auto_collapsed_ && layers_->collapsed() && room >= kLeastMap + kLayerListWidth + 40) {
     layers_->setCollapsed(false);  // its collapsedChanged clears layers_auto_collapsed_
   }
 }
@@ -629,9 +630,9 @@ void MainWindow::undoGoal() {
   if (undo_goal_ != nullptr) undo_goal_->setEnabled(!goal_history_.empty());
   onController([c = controller_, goal] { c->setGoal(goal); });
   showNote(tr("goal undone: back to (%1, %2)")
-                               .arg(goal.position.x(), 0, 'f', 2)
-                               .arg(goal.position.y(), 0, 'f', 2),
-                           5000);
+               .arg(goal.position.x(), 0, 'f', 2)
+               .arg(goal.position.y(), 0, 'f', 2),
+           5000);
 }
 
 void MainWindow::clearGoalHistory() {
@@ -777,8 +778,7 @@ void MainWindow::emergencyStop() {
   onController([c = controller_] { c->setEmergencyStop(true); });
   connection_->setEmergencyShown(true);
   showEmergency(true);
-  showNote(tr("EMERGENCY STOP: release it on the tool bar or in the Robot panel"),
-                           10000);
+  showNote(tr("EMERGENCY STOP: release it on the tool bar or in the Robot panel"), 10000);
 }
 
 void MainWindow::releaseEmergency() {

@@ -174,6 +174,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* pad_dock_ = nullptr;
   QDockWidget* robot_dock_ = nullptr;
   LayerList* layers_ = nullptr;
+  QWidget* layers_scroll_ = nullptr;  ///< the list's scroll area beside the map
   bool layers_auto_collapsed_ = false;  ///< collapsed for lack of room, not by the person
   std::vector<sim::GoalSpec> goal_history_;
   QThread sim_thread_;

@@ -46,11 +46,15 @@ class Typed final : public Box {
     const QValidator::State st = Box::validate(text, pos);
     return st == QValidator::Invalid && outOfRange(text) ? QValidator::Intermediate : st;
   }
-  /// Whether `text` is a number outside the range.
-  [[nodiscard]] bool outOfRange(QString text) const {
+  /// The number in a box's text, without its unit.
+  [[nodiscard]] QString number(QString text) const {
     if (!this->suffix().isEmpty() && text.endsWith(this->suffix())) text.chop(this->suffix().size());
+    return text.trimmed();
+  }
+  /// Whether `text` is a number outside the range.
+  [[nodiscard]] bool outOfRange(const QString& text) const {
     bool ok = false;
-    const double v = this->locale().toDouble(text.trimmed(), &ok);
+    const double v = this->locale().toDouble(number(text), &ok);
     return ok && (v < this->minimum() || v > this->maximum());
   }
 
@@ -75,8 +79,8 @@ QString ParamPanel::typesetUnit(std::string_view unit) {
 }
 
 double ParamPanel::stepFor(const core::ParamSpec& spec) {
-  if (spec.kind == core::ParamKind::kInt) return std::max(1.0, niceStep(spec.max - spec.min, kSliderSteps));
-  return niceStep(spec.max - spec.min, kSliderSteps);
+  const double step = niceStep(spec.max - spec.min, kSliderSteps);
+  return spec.kind == core::ParamKind::kInt ? std::max(1.0, step) : step;
 }
 
 int ParamPanel::decimalsFor(const core::ParamSpec& spec) {
@@ -100,12 +104,9 @@ bool ParamPanel::eventFilter(QObject* watched, QEvent* event) {
   return QWidget::eventFilter(watched, event);
 }
 
-void ParamPanel::refuseOutOfRange(const core::ParamSpec& spec, const QString& typed) {
-  QString number = typed;
-  const QString unit = typesetUnit(spec.unit);
-  if (!unit.isEmpty() && number.endsWith(unit)) number.chop(unit.size());
+void ParamPanel::refuseOutOfRange(const core::ParamSpec& spec, const QString& number) {
   showProblem(tr("%1 refused: %2 is outside its range %3 .. %4 (kept %5)")
-                  .arg(qs(spec.name), number.trimmed())
+                  .arg(qs(spec.name), number)
                   .arg(spec.min)
                   .arg(spec.max)
                   .arg(QString::fromStdString(core::formatParam(params_, spec))));
@@ -233,7 +234,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
           // Arrow keys step by a round amount: 0.05 -> 0.055, not -> 0.0549.
           spin->setSingleStep(niceStep(spec.max - spec.min, 100));
           connect(spin, &QDoubleSpinBox::editingFinished, this, [this, &spec, spin] {
-            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, t);
+            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, spin->number(t));
           });
           spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;
@@ -245,7 +246,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
           spin->setRange(static_cast<int>(spec.min), static_cast<int>(spec.max));
           spin->setSingleStep(static_cast<int>(std::max(1.0, niceStep(spec.max - spec.min, 100))));
           connect(spin, &QSpinBox::editingFinished, this, [this, &spec, spin] {
-            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, t);
+            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, spin->number(t));
           });
           spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;

@@ -74,7 +74,7 @@ class ParamPanel : public QWidget {
  private:
   bool eventFilter(QObject* watched, QEvent* event) override;
   void showProblem(const QString& message);
-  void refuseOutOfRange(const core::ParamSpec& spec, const QString& typed);
+  void refuseOutOfRange(const core::ParamSpec& spec, const QString& number);
 
   struct Row {
     const core::ParamSpec* spec = nullptr;

@@ -104,7 +104,7 @@ void SimController::dropLink() {
 }
 
 void SimController::restart() {
-  pause();
+  halt();
   std::unique_ptr<sim::RobotBackend> backend;
   if (backend_factory_) backend = backend_factory_(scenario_);
   finishRecording();
@@ -169,18 +169,23 @@ void SimController::play() {
 }
 
 void SimController::pause() {
+  const bool was_playing = playing_;
+  halt();
+  if (was_playing) publish();  // the views say paused
+}
+
+void SimController::halt() {
   timer_.stop();
   if (playing_) {
     playing_ = false;
     // A paused robot stands; the link goes on being serviced.
     if (link_) link_->stop();
     emit playingChanged(false);
-    publish();  // the views say paused
   }
 }
 
 void SimController::step() {
-  pause();
+  halt();
   if (session_) session_->resume();
   cycleOnce();
   publish();
@@ -262,7 +267,7 @@ class SharedLinkRobot final : public sim::RobotBackend {
 }  // namespace
 
 void SimController::connectRobot(const RobotAddress& address) {
-  pause();
+  halt();
   auto robot = sim::LinkRobot::connectUdp(address.host, address.port, address.robot_id,
                                           address.key_file);
   if (!robot) {
@@ -282,7 +287,7 @@ void SimController::connectRobot(const RobotAddress& address) {
 
 void SimController::openRecording(const RecordingPtr& recording, const std::string& name,
                                   const core::Params& params) {
-  pause();
+  halt();
   if (link_) {
     dropLink();
     emit robotConnected(nullptr, tr("simulator"));
@@ -317,7 +322,7 @@ void SimController::seek(int index) {
 }
 
 void SimController::disconnectRobot() {
-  pause();
+  halt();
   backend_factory_ = {};
   dropLink();
   reset();
@@ -335,7 +340,7 @@ void SimController::setEmergencyStop(bool latched) {
 }
 
 void SimController::runFor(double seconds) {
-  pause();
+  halt();
   if (!session_) return;
   session_->resume();
   const double until = session_->now() + seconds - 1e-9;
@@ -351,12 +356,12 @@ void SimController::tick() {
     const auto start = std::chrono::steady_clock::now();
     while (!session_->ended() && std::chrono::steady_clock::now() - start < kFastFrame) cycleOnce();
   }
-  publish();
   if (session_->ended()) {
-    pause();
+    halt();
     // The drive is over: the robot stands and another operator may take it; the link lives on.
     if (link_) link_->releaseControl();
   }
+  publish();
 }
 
 void SimController::cycleOnce() {
@@ -371,16 +376,18 @@ void SimController::cycleOnce() {
   sample.velocity = st.velocity;
   sample.clearance_m = st.clearance_m;
   if (const core::StepResult* r = session_->lastResult()) sample.times = r->diagnostics.times;
-  if (replay_) {
-    const auto* replay = dynamic_cast<const sim::ReplayRobot*>(&session_->backend());
-    if (const sim::RecordedCycle* c = replay != nullptr ? replay->current() : nullptr) {
-      sample.recorded_command = c->planner_command;
-    }
+  if (const sim::ReplayRobot* replay = replayRobot(); replay != nullptr && replay->current()) {
+    sample.recorded_command = replay->current()->planner_command;
   }
   history_.push_back(sample);
   while (!history_.empty() && history_.front().t_s < st.t_s - kHistoryS) history_.pop_front();
   const core::Vec2 p = st.pose.position();
   if (trail_.empty() || (p - trail_.back()).norm() >= kTrailStepM) trail_.push_back(p);
+}
+
+const sim::ReplayRobot* SimController::replayRobot() const {
+  if (!replay_ || !session_) return nullptr;
+  return dynamic_cast<const sim::ReplayRobot*>(&session_->backend());
 }
 
 sim::SimState SimController::state() const {
@@ -415,7 +422,7 @@ void SimController::publish() {
   s->emergency = session_->emergencyStopped();
   s->recording = recording_file_.string();
   if (replay_) {
-    const auto* replay = dynamic_cast<const sim::ReplayRobot*>(&session_->backend());
+    const sim::ReplayRobot* replay = replayRobot();
     const sim::RecordedCycle* c = replay != nullptr ? replay->current() : nullptr;
     RecordedView v;
     v.cycles = static_cast<int>(replay_->cycles.size());

@@ -17,6 +17,10 @@
 #include "meta_types.hpp"
 #include "snapshot.hpp"
 
+namespace colav::sim {
+class ReplayRobot;
+}  // namespace colav::sim
+
 namespace colav::gui {
 
 /// Runs a scenario's drive, cycle by cycle, on the thread it lives on, and hands a Snapshot to
@@ -94,6 +98,10 @@ class SimController : public QObject {
 
  private:
   void tick();
+  /// Stops the drive's clock (pause() without publishing: the caller publishes what follows).
+  void halt();
+  /// In a replay, the drive's robot as the replay it is (null otherwise).
+  [[nodiscard]] const sim::ReplayRobot* replayRobot() const;
   /// While no cycle runs (paused, ended), the link to a UDP robot is kept alive.
   void serviceLink();
   /// A robot that reports its emergency stop latched latches the drive's too.

@@ -1,18 +1,12 @@
 #include "colav/sim/link_robot.hpp"
 
+#include "message_text.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace colav::sim {
 namespace {
-
-/// A duration for a message: "2.0", not "2.000000".
-std::string seconds(double s) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f", s);
-  return text;
-}
 
 constexpr double kCommandPeriodS = 0.05;  // 20 Hz while driving
 constexpr double kHeartbeatPeriodS = 1.0;
@@ -64,7 +58,7 @@ Result<std::unique_ptr<LinkRobot>> LinkRobot::connect(std::unique_ptr<Transport>
     if (c.bad_tag > 0) heard += ": the robot's key and ours differ, or only one of us has one";
   }
   return Error{robot->name_ + ": no heartbeat from robot " + std::to_string(options.robot_id) +
-               " within " + seconds(options.connect_timeout_s) + " s: " + heard};
+               " within " + secondsText(options.connect_timeout_s) + " s: " + heard};
 }
 
 LinkRobot::~LinkRobot() {
@@ -176,11 +170,11 @@ bool LinkRobot::nextFrame(SensorFrame& frame) {
       if (!scan) {
         const link::LinkStatus st = link_.status(now);
         if (st.quiet_s > options_.link_timeout_s) {
-          error_ = name_ + ": nothing from the robot for " + seconds(st.quiet_s) + " s";
+          error_ = name_ + ": nothing from the robot for " + secondsText(st.quiet_s) + " s";
           return false;
         }
         if (now - last_fresh_frame_s_ > options_.link_timeout_s) {
-          error_ = name_ + ": no fresh scan for " + seconds(now - last_fresh_frame_s_) +
+          error_ = name_ + ": no fresh scan for " + secondsText(now - last_fresh_frame_s_) +
                    " s (" + std::to_string(stale_scans_) + " too old to plan on)";
           return false;
         }

@@ -1,20 +1,14 @@
 #include "colav/sim/runner.hpp"
 
+#include "message_text.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 namespace colav::sim {
 namespace {
-
-/// A duration for a message: "2.0", not "2.000000".
-std::string seconds(double s) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f", s);
-  return text;
-}
 
 // Getting this much nearer to the goal counts as progress (less is noise and dithering).
 constexpr double kProgressM = 0.1;
@@ -255,7 +249,7 @@ bool DriveSession::judge(const SimState& s) {
   if (mode_ != DriveMode::kAutonomous || held) last_progress_s_ = s.t_s;
   if (s.t_s - last_progress_s_ >= scenario_.stuck_after_s) {
     end(RunOutcome::kStuck, s.t_s,
-        "no progress towards the goal for " + seconds(scenario_.stuck_after_s) + " s");
+        "no progress towards the goal for " + secondsText(scenario_.stuck_after_s) + " s");
     return false;
   }
   if (s.t_s - time_base_s_ - held_s_ >= scenario_.duration_s - 1e-9) {
@@ -377,12 +371,11 @@ bool DriveSession::cycle() {
   }
   planner_relocated_ = d.target_in_grid && d.target_relocated;
   // No path for as long as no progress would take is stuck too.
-  if (res.outcome == core::Outcome::kNoPath && mode_ == DriveMode::kAutonomous &&
-      !heldByPerson()) {
+  if (res.outcome == core::Outcome::kNoPath && mode_ == DriveMode::kAutonomous) {
     if (no_path_since_ < 0) no_path_since_ = frame_.stamp_s;
     if (frame_.stamp_s - no_path_since_ >= scenario_.stuck_after_s) {
       end(RunOutcome::kStuck, now(),
-          "no path for " + seconds(scenario_.stuck_after_s) + " s: " + res.message);
+          "no path for " + secondsText(scenario_.stuck_after_s) + " s: " + res.message);
     }
   } else {
     no_path_since_ = -1.0;

@@ -94,8 +94,8 @@ class LinkRobot final : public RobotBackend {
   std::uint64_t stale_scans_ = 0;
   double last_frame_age_s_ = 0.0;
   double last_fresh_frame_s_ = -1.0;
-  bool estop_unconfirmed_ = false;
-  bool released_ = false;  ///< control handed back: no commands until a new one  ///< repeated until the robot reports it latched
+  bool estop_unconfirmed_ = false;  ///< repeated until the robot reports it latched
+  bool released_ = false;           ///< control handed back: no commands until a new one
   std::uint64_t robot_session_ = 0;
   std::string error_;
 };

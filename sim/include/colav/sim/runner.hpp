@@ -128,7 +128,7 @@ class DriveSession {
   void resume();
   /// The planner's plan for the last frame with `params`, as the next cycle would make it, on a
   /// copy of the planner (the drive itself is untouched): what a change of parameters while
-  /// paused does, shown at once. Null before the first cycle or when `params` are refused.
+  /// paused does, shown at once. Empty before the first cycle or when `params` are refused.
   [[nodiscard]] std::optional<core::StepResult> previewPlan(const core::Params& params) const;
   /// Whether a person holds the robot still now (the emergency stop latched, or a teleop mode
   /// with the deadman released): that time is no lack of progress.
