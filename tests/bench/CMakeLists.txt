@@ -31,8 +31,13 @@ endif()
 # of each kind runs to completion (timings are for colav-bench runs, not for tests).
 add_test(NAME colav_bench.version COMMAND colav-bench --version)
 set_tests_properties(colav_bench.version PROPERTIES PASS_REGULAR_EXPRESSION "colav-bench ${PROJECT_VERSION}")
+# The BARN scan needs the shared benchmark data; a clone alone, without it, smokes the rest
+# (the bench's data test says what is missing, and fails under CI=true).
+set(COLAV_BENCH_SMOKE "BM_Stage/.*/hallway_door|BM_AStar/.*/hallway_door|BM_Link/decode")
+if(EXISTS "${COLAV_SHARED_DIR}/benchmarks/barn/barn_000.yaml")
+  string(APPEND COLAV_BENCH_SMOKE "|BM_Sim/scan/barn_000")
+endif()
 add_test(NAME colav_bench.smoke
-         COMMAND colav-bench "--benchmark_filter=BM_Stage/.*/hallway_door|BM_AStar/.*/hallway_door|BM_Sim/scan/barn_000|BM_Link/decode"
-                 --benchmark_min_time=0.01)
+         COMMAND colav-bench "--benchmark_filter=${COLAV_BENCH_SMOKE}" --benchmark_min_time=0.01)
 # A benchmark that finds our A* and Boost's disagreeing, or a stage failing, reports an error.
 set_tests_properties(colav_bench.smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
