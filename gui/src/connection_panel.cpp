@@ -179,12 +179,23 @@ void ConnectionPanel::refresh() {
     if (drive_over_ && st.quiet_s > kQuietWarningS) {
       parts << tr("nothing heard for %1 s").arg(st.quiet_s, 0, 'f', 0);
     }
+    // What the robot would not take of ours, as it told us: a key mismatch, or someone else
+    // sending as us (then our commands are refused as stale).
+    if (st.refused_by_robot > 0) {
+      parts << tr("%1 refused by the robot").arg(static_cast<qulonglong>(st.refused_by_robot));
+    }
     status_->setText(parts.join(QStringLiteral(" · ")));
     if (st.quiet_s > kQuietWarningS && !drive_over_) {
       warnings << tr("link quiet for %1 s: the robot brakes by itself").arg(st.quiet_s, 0, 'f', 1);
     }
-    if (!st.keyed) warnings << tr("not authenticated: anyone on the network can drive this robot");
+    if (!st.keyed) {
+      warnings << tr("not authenticated: whoever reaches the robot can read its data, drive it "
+                     "by copying our session, and lock us out");
+    }
     if (!st.notice.empty()) warnings << tr("robot: %1").arg(QString::fromStdString(st.notice));
+    if (robot_->heldAfterStop() && !latched) {
+      warnings << tr("the robot's stop was released elsewhere: release here to drive on");
+    }
     if (st.collided) warnings << tr("the robot reports a collision");
   }
   if (latched) warnings.prepend(tr("EMERGENCY STOP latched"));

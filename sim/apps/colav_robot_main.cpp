@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  auto bound = colav::sim::bindUdp(o.port);
+  const std::string address = !o.bind.empty() ? o.bind : options.key ? "any" : "loopback";
+  auto bound = colav::sim::bindUdp(address, o.port);
   if (!bound) {
     std::fprintf(stderr, "colav-robot: %s\n", bound.error().message.c_str());
     return 2;
@@ -56,7 +57,12 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   if (!options.key) {
     std::fprintf(stderr,
-                 "colav-robot: warning: no --key: anyone on the network can drive this robot\n");
+                 "colav-robot: warning: no --key: the link is not authenticated. Whoever can "
+                 "reach %s port %d can read the robot's scans and odometry (eavesdropping), drive "
+                 "it as the operator in control by copying its session (hijack), and make the "
+                 "robot refuse the real operator's commands (lockout). Use --key on a network you "
+                 "do not own alone.\n",
+                 address.c_str(), bound->port);
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -11,6 +11,7 @@ namespace colav::sim {
 struct RobotCliOptions {
   std::string scenario_file;
   std::string key_file;
+  std::string bind;  ///< empty: "any" with a key, else "loopback"
   int port = 0;
   std::uint32_t robot_id = 1;
   double watchdog_s = 0.3;

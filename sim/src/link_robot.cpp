@@ -43,6 +43,9 @@ Result<std::unique_ptr<LinkRobot>> LinkRobot::connect(std::unique_ptr<Transport>
     std::lock_guard lock(robot->mutex_);
     if (robot->link_.connected()) {
       robot->robot_session_ = robot->link_.robotSession();
+      // Stops latched before we came are not ours to have seen: a latched robot stays latched,
+      // and our planner is not held for them.
+      robot->seen_latch_ = robot->link_.status(robot->transport_->now()).latch;
       robot->last_fresh_frame_s_ = robot->transport_->now();
       return robot;
     }
@@ -56,6 +59,14 @@ Result<std::unique_ptr<LinkRobot>> LinkRobot::connect(std::unique_ptr<Transport>
             std::to_string(c.wrong_robot) + " for another robot id, " +
             std::to_string(c.malformed + c.too_short + c.bad_checksum) + " malformed)";
     if (c.bad_tag > 0) heard += ": the robot's key and ours differ, or only one of us has one";
+  }
+  const link::LinkStatus st = robot->link_.status(robot->transport_->now());
+  if (st.refused_by_robot > 0) {
+    heard = "the robot refused " + std::to_string(st.refused_by_robot) + " of our datagrams (" +
+            st.notice + ")";
+    if (st.notice == link::toString(link::NoticeCode::kUnsignedRefused)) {
+      heard += ": the robot's key and ours differ, or only one of us has one";
+    }
   }
   return Error{robot->name_ + ": no heartbeat from robot " + std::to_string(options.robot_id) +
                " within " + secondsText(options.connect_timeout_s) + " s: " + heard};
@@ -74,7 +85,7 @@ void LinkRobot::sendLocked(const std::vector<std::uint8_t>& bytes) {
 
 void LinkRobot::serviceLocked(double now_s) {
   constexpr double kEps = 1e-9;  // a due time reached is due, whatever the rounding
-  if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS - kEps) {
+  if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS - kEps || link_.heartbeatDue()) {
     last_heartbeat_s_ = now_s;
     sendLocked(link_.heartbeat(now_s));
   }
@@ -87,10 +98,12 @@ void LinkRobot::serviceLocked(double now_s) {
       return;
     }
   }
+  noteLatchLocked(now_s);
   if (!released_ && command_set_s_ > -1e299 &&
       now_s - last_command_sent_s_ >= kCommandPeriodS - kEps) {
-    // A command the planner has not renewed for a while is stale: stand instead.
-    const bool fresh = now_s - command_set_s_ <= options_.command_hold_s;
+    // A command the planner has not renewed for a while is stale: stand instead. So does one
+    // after an emergency stop our person has not released.
+    const bool fresh = now_s - command_set_s_ <= options_.command_hold_s && !held_after_stop_;
     const link::Twist t = fresh ? link::Twist{command_.v, command_.vy, command_.omega} : link::Twist{};
     sendLocked(link_.command(t, fresh && deadman_, now_s));
     last_command_sent_s_ = now_s;
@@ -113,6 +126,7 @@ void LinkRobot::pump(double until_s) {
   if (auto d = transport_->receive(wake)) {
     std::lock_guard lock(mutex_);
     link_.receive(d->bytes, transport_->now());
+    if (link_.heartbeatDue()) serviceLocked(transport_->now());  // the handshake, at once
   }
 }
 
@@ -167,6 +181,13 @@ bool LinkRobot::nextFrame(SensorFrame& frame) {
         error_ = name_ + ": the robot restarted (a new session) during the drive";
         return false;
       }
+      if (scan && !poseInBounds(scan->first.x, scan->first.y)) {
+        // Nonsense from the robot (or a broken odometry) must not pass for progress.
+        error_ = name_ + ": the robot reports a pose (" + std::to_string(scan->first.x) + ", " +
+                 std::to_string(scan->first.y) + ") beyond " +
+                 secondsText(options_.max_pose_m) + " m of its origin";
+        return false;
+      }
       if (!scan) {
         const link::LinkStatus st = link_.status(now);
         if (st.quiet_s > options_.link_timeout_s) {
@@ -205,11 +226,16 @@ bool LinkRobot::nextFrame(SensorFrame& frame) {
 void LinkRobot::sendCommand(const core::Command& command) {
   std::lock_guard lock(mutex_);
   const double now = transport_->now();
+  noteLatchLocked(now);
   command_ = command.finite() ? command : core::Command{};
   deadman_ = command.finite();
   released_ = false;
   command_set_s_ = now;
-  sendLocked(link_.command({command_.v, command_.vy, command_.omega}, deadman_, now));
+  if (held_after_stop_) {
+    sendLocked(link_.command({}, false, now));  // the person resumes, not the planner
+  } else {
+    sendLocked(link_.command({command_.v, command_.vy, command_.omega}, deadman_, now));
+  }
   last_command_sent_s_ = now;
 }
 
@@ -264,7 +290,32 @@ void LinkRobot::emergencyStop() {
 void LinkRobot::releaseEmergency() {
   std::lock_guard lock(mutex_);
   estop_unconfirmed_ = false;
-  sendLocked(link_.releaseEmergency(transport_->now()));
+  // Our person's act: the drive may go on once the robot is released (by us, or by whoever
+  // latched it).
+  const double now = transport_->now();
+  noteLatchLocked(now);
+  held_after_stop_ = false;
+  sendLocked(link_.releaseEmergency(now));
+}
+
+void LinkRobot::noteLatchLocked(double now_s) {
+  const link::LinkStatus st = link_.status(now_s);
+  if (st.latch != seen_latch_) {
+    // A stop latched on the robot, by us or anyone: whoever releases it, our planner stands
+    // until our person releases (or resumes) here.
+    seen_latch_ = st.latch;
+    if (st.latch != 0) held_after_stop_ = true;
+  }
+}
+
+bool LinkRobot::heldAfterStop() const {
+  std::lock_guard lock(mutex_);
+  return held_after_stop_;
+}
+
+bool LinkRobot::poseInBounds(double x, double y) const {
+  return std::isfinite(x) && std::isfinite(y) && std::abs(x) <= options_.max_pose_m &&
+         std::abs(y) <= options_.max_pose_m;
 }
 
 link::LinkStatus LinkRobot::status() const {

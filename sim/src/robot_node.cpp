@@ -1,5 +1,6 @@
 #include "colav/sim/robot_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace colav::sim {
@@ -50,7 +51,7 @@ void RobotNode::setLog(std::function<void(const std::string&)> log) {
 }
 
 void RobotNode::receive(const Datagram& datagram, double now_s) {
-  link_.receive(datagram.bytes, datagram.peer, now_s);
+  if (link_.receive(datagram.bytes, datagram.peer, now_s)) transport_.verified(datagram.peer);
 }
 
 double RobotNode::nextStepTime() const { return robot_.state().t_s; }
@@ -98,7 +99,11 @@ void RobotNode::serve(const std::atomic<bool>& stop) {
       step();
       continue;
     }
-    if (auto d = transport_.receive(next)) receive(*d, transport_.now() - origin_s_);
+    // One clock for everything the robot stamps and times: the simulator's. A datagram is timed
+    // no later than the step it is taken at.
+    if (auto d = transport_.receive(next)) {
+      receive(*d, std::min(transport_.now() - origin_s_, nextStepTime()));
+    }
   }
 }
 

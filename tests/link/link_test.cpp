@@ -371,83 +371,298 @@ TEST(RobotGuard, OneOperatorAtATime) {
   EXPECT_EQ(g.command(1, {1, 0, 0}, true, false, 1.35), RobotGuard::Verdict::kAccepted);
 }
 
-TEST(RobotLink, RefusesASecondOperatorAndTellsItSo) {
+/// A robot link and its operators on an in-memory network: what the robot sends to a peer id
+/// waits for that peer until the test delivers it (or drops it, or hands it to someone else).
+struct Bench {
+  explicit Bench(const RobotLinkConfig& cfg)
+      : robot(cfg, [this](std::uint64_t peer, std::span<const std::uint8_t> b) {
+          to[peer].emplace_back(b.begin(), b.end());
+        }) {}
+  RobotLink robot;
+  std::map<std::uint64_t, std::vector<std::vector<std::uint8_t>>> to;
+
+  void deliver(std::uint64_t peer, OperatorLink& op, double now) {
+    auto queued = std::move(to[peer]);
+    to[peer].clear();
+    for (const auto& d : queued) op.receive(d, now);
+  }
+  /// Hello, the robot's challenge, the answer that echoes it, the robot's whole heartbeat.
+  void handshake(OperatorLink& op, std::uint64_t peer, double now) {
+    robot.receive(op.heartbeat(now), peer, now);
+    deliver(peer, op, now);
+    ASSERT_TRUE(op.heartbeatDue());
+    robot.receive(op.heartbeat(now), peer, now);
+    deliver(peer, op, now);
+  }
+  /// The types of what the robot sent to `peer` so far (decoded with `key`).
+  std::map<MessageType, int> sentTo(std::uint64_t peer, const std::optional<Key>& key) {
+    std::map<MessageType, int> n;
+    for (const auto& d : to[peer]) {
+      const Decoded m = decode(d, key ? &*key : nullptr);
+      if (m.error == DecodeError::kNone) ++n[m.message.header.type];
+    }
+    return n;
+  }
+};
+
+RobotLinkConfig robotConfig(std::optional<Key> k = std::nullopt) {
   RobotLinkConfig cfg;
   cfg.robot_id = 7;
+  cfg.key = std::move(k);
   cfg.guard = guardConfig();
-  std::vector<std::pair<std::uint64_t, std::vector<std::uint8_t>>> sent;
-  RobotLink robot(cfg, [&](std::uint64_t peer, std::span<const std::uint8_t> b) {
-    sent.emplace_back(peer, std::vector<std::uint8_t>(b.begin(), b.end()));
-  });
-  OperatorLink a(7, std::nullopt), b(7, std::nullopt);
-  const auto deliver = [&](double now) {
-    for (auto& [peer, bytes] : sent) (peer == 1 ? a : b).receive(bytes, now);
-    sent.clear();
-  };
-  robot.receive(a.heartbeat(0.0), 1, 0.0);
-  robot.receive(b.heartbeat(0.0), 2, 0.0);
-  robot.control({}, 0.0, 0.01);  // the robot's heartbeat goes out to both
-  deliver(0.0);
+  return cfg;
+}
+
+TEST(Handshake, AnOperatorIsHeardOnlyAfterItsHeartbeatEchoesTheRobotsSessionAndStamp) {
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink op(7, k);
+  b.robot.receive(op.heartbeat(0.0), 1, 0.0);
+  // The answer is a challenge: the robot's session and our echo, none of its data.
+  ASSERT_EQ(b.to[1].size(), 1u);
+  const Decoded c = decode(b.to[1].front(), &k);
+  ASSERT_EQ(c.error, DecodeError::kNone);
+  const auto& challenge = std::get<Heartbeat>(c.message.payload);
+  EXPECT_EQ(challenge.flags, kBeatChallenge);
+  EXPECT_EQ(challenge.echo_session, op.session());
+  EXPECT_EQ(challenge.limits.max_v_mps, 0.0);
+  EXPECT_EQ(b.robot.establishedOperators(0.0), 0u);
+  // Commands before the handshake are refused, and said so.
+  b.deliver(1, op, 0.0);
+  EXPECT_FALSE(op.connected());  // a challenge is not the robot's heartbeat
+  ASSERT_TRUE(op.heartbeatDue());
+  b.robot.receive(op.heartbeat(0.01), 1, 0.01);
+  EXPECT_EQ(b.robot.establishedOperators(0.01), 1u);
+  b.deliver(1, op, 0.01);
+  EXPECT_TRUE(op.connected());
+  EXPECT_EQ(op.robotHeartbeat().limits.max_v_mps, 1.5);  // the whole heartbeat came at once
+  b.robot.receive(op.command({1, 0, 0}, true, 0.02), 1, 0.02);
+  EXPECT_EQ(b.robot.guard().state(), RobotState::kDriven);
+  for (double t = 0.02; t < 1.0; t += 0.01) b.robot.control({}, t, 0.01);
+  EXPECT_GE(b.sentTo(1, k)[MessageType::kOdometry], 15);
+}
+
+TEST(Handshake, AHeartbeatEchoingAStaleStampOrAnotherSessionOpensNothing) {
+  Bench b(robotConfig());
+  Endpoint forger(7, std::nullopt);
+  Heartbeat hb;
+  hb.echo_session = b.robot.session();
+  hb.echo_stamp_ns = toNanoseconds(1.0);  // our heartbeat of 1 s, echoed at 3 s: held up
+  b.robot.receive(forger.make(hb, toNanoseconds(3.0)), 1, 3.0);
+  hb.echo_session = b.robot.session() + 1;  // another robot's (or process's) session
+  hb.echo_stamp_ns = toNanoseconds(3.0);
+  b.robot.receive(forger.make(hb, toNanoseconds(3.05)), 1, 3.05);
+  EXPECT_EQ(b.robot.establishedOperators(3.1), 0u);
+  EXPECT_EQ(b.robot.receive(forger.make(VelocityCommand{1, 0, 0, kCmdDeadman, b.robot.session()},
+                                        toNanoseconds(3.1)),
+                            1, 3.1),
+            true);  // verified (an open link), kept, but not obeyed:
+  EXPECT_EQ(b.robot.guard().state(), RobotState::kIdle);
+  EXPECT_EQ(b.robot.unestablished(), 1u);
+}
+
+TEST(RobotLink, RefusesASecondOperatorAndTellsItSo) {
+  Bench b(robotConfig());
+  OperatorLink a(7, std::nullopt), c(7, std::nullopt);
+  b.handshake(a, 1, 0.0);
+  b.handshake(c, 2, 0.0);
   ASSERT_TRUE(a.connected());
-  ASSERT_TRUE(b.connected());
-  robot.receive(a.command({1, 0, 0}, true, 0.1), 1, 0.1);
-  robot.receive(b.command({-1, 0, 0}, true, 0.1), 2, 0.1);
-  deliver(0.11);
+  ASSERT_TRUE(c.connected());
+  b.robot.receive(a.command({1, 0, 0}, true, 0.1), 1, 0.1);
+  b.robot.receive(c.command({-1, 0, 0}, true, 0.1), 2, 0.1);
+  b.deliver(1, a, 0.11);
+  b.deliver(2, c, 0.11);
   EXPECT_TRUE(a.status(0.11).in_control);
-  EXPECT_FALSE(b.status(0.11).in_control);
-  EXPECT_EQ(b.status(0.11).notice, toString(NoticeCode::kControlHeld));
+  EXPECT_FALSE(c.status(0.11).in_control);
+  EXPECT_EQ(c.status(0.11).notice, toString(NoticeCode::kControlHeld));
+  EXPECT_GT(c.status(0.11).refused_by_robot, 0u);
   EXPECT_GT(a.status(0.11).rtt_s, -1.0);  // the odometry echoed a's command at once
 }
 
 TEST(RobotLink, RefusesCommandsThatArriveLaterThanTheWatchdogTime) {
-  RobotLinkConfig cfg;
-  cfg.robot_id = 7;
-  cfg.guard = guardConfig();
-  std::vector<std::vector<std::uint8_t>> out;
-  RobotLink robot(cfg, [&](std::uint64_t, std::span<const std::uint8_t> b) {
-    out.emplace_back(b.begin(), b.end());
-  });
+  Bench b(robotConfig());
   OperatorLink op(7, std::nullopt);
-  robot.receive(op.heartbeat(10.0), 1, 10.0);  // the operator's clock and the robot's agree
-  robot.control({}, 10.0, 0.01);
-  for (const auto& d : out) op.receive(d, 10.0);
+  b.handshake(op, 1, 10.0);  // the operator's clock and the robot's agree
   ASSERT_TRUE(op.connected());
   const auto fresh = op.command({1, 0, 0}, true, 10.5);
   const auto stalled = op.command({1, 0, 0}, true, 11.0);  // sent at 11.0, held up in the network
-  robot.receive(fresh, 1, 10.51);
-  EXPECT_EQ(robot.guard().state(), RobotState::kDriven);
-  robot.receive(stalled, 1, 12.0);  // a second late: the watchdog (0.3 s) has long fired
-  EXPECT_EQ(robot.lateCommands(), 1u);
+  b.robot.receive(fresh, 1, 10.51);
+  EXPECT_EQ(b.robot.guard().state(), RobotState::kDriven);
+  b.robot.receive(stalled, 1, 12.0);  // a second late: the watchdog (0.3 s) has long fired
+  EXPECT_EQ(b.robot.lateCommands(), 1u);
+}
+
+TEST(RobotLink, ABacklogDeliveredFromANewAddressIsAsLateAsItWas) {
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink op(7, k);
+  b.handshake(op, 1, 0.0);
+  std::vector<std::vector<std::uint8_t>> held;
+  for (double t = 0.05; t < 1.0; t += 0.05) held.push_back(op.command({1.4, 0, 0}, true, t));
+  b.robot.receive(op.heartbeat(0.5), 1, 0.5);  // the operator goes on being heard
+  // Ten seconds later, from a fresh socket (a NAT rebinding, or a relay): none is obeyed.
+  for (const auto& d : held) b.robot.receive(d, 9, 10.0);
+  EXPECT_EQ(b.robot.lateCommands(), held.size());
+  EXPECT_EQ(b.robot.guard().state(), RobotState::kIdle);
+  EXPECT_TRUE(b.robot.guard().applied().isZero());
+  // Stamps of nonsense from the same session: 1 ns, and 2^63 ns (far in the future).
+  b.robot.receive(op.command({1.4, 0, 0}, true, 1e-9), 9, 10.1);
+  b.robot.receive(op.command({1.4, 0, 0}, true, toSeconds(std::uint64_t{1} << 63)), 9, 10.2);
+  EXPECT_EQ(b.robot.lateCommands(), held.size() + 2);
+  EXPECT_EQ(b.robot.guard().state(), RobotState::kIdle);
+  // The future stamp taught the clock nothing: the operator's timely command still drives, and
+  // the robot still answers at the operator's own address.
+  b.to.clear();
+  b.robot.receive(op.command({0.5, 0, 0}, true, 10.3), 1, 10.3);
+  EXPECT_EQ(b.robot.guard().state(), RobotState::kDriven);
+  EXPECT_EQ(b.sentTo(1, k)[MessageType::kOdometry], 1);
+  EXPECT_TRUE(b.to[9].empty() || b.sentTo(9, k)[MessageType::kOdometry] == 0);
+}
+
+TEST(RobotLink, AReleaseHeldBackOrForAnEarlierStopReleasesNothing) {
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink op(7, k);
+  b.handshake(op, 1, 0.0);
+  b.robot.receive(op.emergencyStop(0.1), 1, 0.1);
+  b.deliver(1, op, 0.1);
+  ASSERT_TRUE(b.robot.guard().emergencyLatched());
+  EXPECT_EQ(op.status(0.1).latch, 1u);
+  EXPECT_TRUE(op.status(0.1).latched_by_us);
+  const auto held = op.releaseEmergency(0.2);
+  for (double t = 0.3; t < 10.5; t += 0.5) b.robot.receive(op.heartbeat(t), 1, t);
+  b.robot.receive(held, 1, 10.5);  // 10.3 s late
+  EXPECT_TRUE(b.robot.guard().emergencyLatched());
+  // Released in time, then a second stop: the first stop's release, replayed or held, fails.
+  const auto first = op.releaseEmergency(10.6);
+  b.robot.receive(first, 1, 10.6);
+  EXPECT_FALSE(b.robot.guard().emergencyLatched());
+  b.robot.receive(op.emergencyStop(10.7), 1, 10.7);
+  EXPECT_EQ(b.robot.latch(), 2u);
+  Endpoint twin(7, k, op.session());
+  for (int i = 0; i < 200; ++i) (void)twin.make(EmergencyRelease{}, 1);
+  b.robot.receive(twin.make(EmergencyRelease{b.robot.session(), 1}, toNanoseconds(10.8)), 1, 10.8);
+  EXPECT_TRUE(b.robot.guard().emergencyLatched());
+}
+
+TEST(RobotLink, OnlyTheOperatorThatLatchedAStopReleasesItUnlessItCameUnsignedOrItsOperatorIsGone) {
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink a(7, k), c(7, k);
+  b.handshake(a, 1, 0.0);
+  b.handshake(c, 2, 0.0);
+  b.robot.receive(a.command({1, 0, 0}, true, 0.05), 1, 0.05);
+  b.robot.receive(c.emergencyStop(0.1), 2, 0.1);  // a person at another operator stops it
+  b.deliver(1, a, 0.1);
+  b.deliver(2, c, 0.1);
+  EXPECT_EQ(b.robot.latchedBy(), c.session());
+  EXPECT_FALSE(a.status(0.1).latched_by_us);
+  b.robot.receive(a.releaseEmergency(0.2), 1, 0.2);  // not a's to release
+  EXPECT_TRUE(b.robot.guard().emergencyLatched());
+  b.deliver(1, a, 0.2);
+  EXPECT_EQ(a.status(0.2).notice, toString(NoticeCode::kNotYours));
+  b.robot.receive(c.releaseEmergency(0.3), 2, 0.3);
+  EXPECT_FALSE(b.robot.guard().emergencyLatched());
+  // An unsigned stop (a person without the key) is anyone's to release.
+  Endpoint keyless(7, std::nullopt);
+  b.robot.receive(keyless.make(EmergencyStop{0}, 1), 5, 0.4);
+  ASSERT_TRUE(b.robot.guard().emergencyLatched());
+  EXPECT_EQ(b.robot.latchedBy(), 0u);
+  b.robot.receive(a.heartbeat(0.45), 1, 0.45);
+  b.deliver(1, a, 0.45);
+  b.robot.receive(a.command({}, false, 0.45), 1, 0.45);
+  b.deliver(1, a, 0.46);
+  b.robot.receive(a.releaseEmergency(0.5), 1, 0.5);
+  EXPECT_FALSE(b.robot.guard().emergencyLatched());
+  // c stops, then goes quiet for longer than the peer timeout: a may release.
+  b.robot.receive(c.emergencyStop(0.6), 2, 0.6);
+  for (double t = 0.7; t < 5.0; t += 0.5) b.robot.receive(a.heartbeat(t), 1, t);
+  b.deliver(1, a, 5.0);
+  b.robot.receive(a.releaseEmergency(5.0), 1, 5.0);
+  EXPECT_FALSE(b.robot.guard().emergencyLatched());
 }
 
 TEST(RobotLink, AKeyedRobotSendsItsDataOnlyToAuthenticatedOperators) {
-  RobotLinkConfig cfg;
-  cfg.robot_id = 7;
-  cfg.key = key("the robot's pre-shared key");
-  cfg.guard = guardConfig();
-  std::map<std::uint64_t, int> sent;
-  RobotLink robot(cfg, [&](std::uint64_t peer, std::span<const std::uint8_t>) { ++sent[peer]; });
-  OperatorLink real(7, cfg.key), stranger(7, std::nullopt);
-  robot.receive(real.heartbeat(0.0), 1, 0.0);
-  robot.receive(stranger.emergencyStop(0.0), 2, 0.0);  // obeyed, but earns no data
-  EXPECT_TRUE(robot.guard().emergencyLatched());
-  const int to_stranger = sent[2];
-  for (double t = 0.0; t < 2.0; t += 0.01) robot.control({}, t, 0.01);
-  EXPECT_GT(sent[1], 30);  // heartbeats and 20 Hz odometry
-  EXPECT_EQ(sent[2], to_stranger);
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink real(7, k), stranger(7, std::nullopt);
+  b.handshake(real, 1, 0.0);
+  b.robot.receive(stranger.emergencyStop(0.0), 2, 0.0);  // obeyed, but earns no data
+  EXPECT_TRUE(b.robot.guard().emergencyLatched());
+  b.robot.receive(stranger.heartbeat(0.0), 2, 0.0);  // refused anonymously
+  for (double t = 0.0; t < 2.0; t += 0.01) b.robot.control({}, t, 0.01);
+  EXPECT_GT(b.sentTo(1, k)[MessageType::kOdometry], 30);
+  ASSERT_EQ(b.to[2].size(), 1u);
+  // The refusal says that, and nothing about the robot: no session, no clock, its own id back.
+  const Decoded d = decode(b.to[2].front(), nullptr);
+  ASSERT_EQ(d.error, DecodeError::kNone);
+  EXPECT_EQ(d.message.header.session, 0u);
+  EXPECT_EQ(d.message.header.stamp_ns, 0u);
+  EXPECT_EQ(std::get<Notice>(d.message.payload).code, NoticeCode::kUnsignedRefused);
+  EXPECT_EQ(std::get<Notice>(d.message.payload).holder_session, 0u);
+  stranger.receive(b.to[2].front(), 0.1);
+  EXPECT_EQ(stranger.status(0.1).refused_by_robot, 1u);
+  EXPECT_FALSE(stranger.connected());
 }
 
-TEST(OperatorLink, ARobotsNewSessionCountsAsARestart) {
+TEST(RobotLink, UnverifiedTrafficEarnsAFixedTrickleOfRefusalsAndNoPlace) {
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  Endpoint wrong(9, key("not the robot's key at all"));
+  std::size_t replies = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const double t = i * 1e-4;  // 10,000 datagrams a second from 10,000 addresses
+    EXPECT_FALSE(b.robot.receive(wrong.make(Heartbeat{}, 1), 100 + static_cast<std::uint64_t>(i), t));
+  }
+  for (const auto& [peer, out] : b.to) {
+    replies += out.size();
+    for (const auto& d : out) {
+      const Decoded m = decode(d, nullptr);
+      EXPECT_EQ(m.message.header.robot_id, 9u);  // the id it was sent with, never ours
+    }
+  }
+  EXPECT_LE(replies, 1 + static_cast<std::size_t>(RobotLink::kRefusalsPerS) * 2);
+  EXPECT_EQ(b.robot.establishedOperators(1.0), 0u);
+}
+
+TEST(RobotLink, TheWatchdogTimeTravelsWithoutWrapping) {
+  RobotLinkConfig cfg = robotConfig();
+  cfg.guard.watchdog_s = 70.0;  // beyond 16 bits of milliseconds
+  Bench b(cfg);
   OperatorLink op(7, std::nullopt);
-  Endpoint first(7, std::nullopt), second(7, std::nullopt);
+  b.handshake(op, 1, 0.0);
+  EXPECT_EQ(op.robotHeartbeat().watchdog_ms, 70000u);
+}
+
+TEST(OperatorLink, ARobotsNewSessionCountsAsARestartOnlyWhenItAnswersUs) {
+  OperatorLink op(7, std::nullopt);
+  Endpoint first(7, std::nullopt), second(7, std::nullopt), before(7, std::nullopt);
   Heartbeat hb;
   hb.role = Role::kRobot;
-  op.receive(first.make(hb, 1), 0.0);
-  op.receive(first.make(hb, 2), 0.5);
+  hb.echo_session = op.session();
+  const auto answer = [&](Endpoint& robot, double t) {
+    hb.echo_stamp_ns = toNanoseconds(t - 0.01);
+    op.receive(robot.make(hb, toNanoseconds(t)), t);
+  };
+  // A robot heartbeat from before we started answers another operator session: nothing opens.
+  Heartbeat old = hb;
+  old.echo_session = op.session() ^ 1;
+  old.echo_stamp_ns = 1;
+  op.receive(before.make(old, 5), 0.5);
+  EXPECT_EQ(op.robotSession(), 0u);
+  answer(first, 1.0);
+  const auto recorded = first.make(hb, toNanoseconds(1.1));
+  answer(first, 1.5);
+  EXPECT_TRUE(op.connected());
   EXPECT_EQ(op.robotRestarts(), 0);
-  op.receive(second.make(hb, 1), 1.0);
+  answer(second, 2.0);
   EXPECT_EQ(op.robotRestarts(), 1);
   EXPECT_EQ(op.robotSession(), second.session());
+  // The first session's heartbeats, replayed, never take us back to it.
+  op.receive(recorded, 2.5);
+  answer(first, 3.0);
+  EXPECT_EQ(op.robotSession(), second.session());
+  EXPECT_EQ(op.robotRestarts(), 1);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <deque>
 
 #include "colav/sim/link_robot.hpp"
 #include "colav/sim/robot_node.hpp"
@@ -113,7 +114,9 @@ TEST(LinkDrive, WithAKeyOnBothSidesItDrivesAndWithAnotherKeyItCannotConnect) {
     EXPECT_FALSE(d.session);
     // The robot heard nothing it could act on; the operator says what it heard.
     EXPECT_NE(d.error.find("no heartbeat from robot 1"), std::string::npos) << d.error;
-    EXPECT_NE(d.error.find("bad tag"), std::string::npos) << d.error;  // the robot's refusals
+    // The robot's anonymous refusals came back: the person is pointed at the key.
+    EXPECT_NE(d.error.find("the robot refused"), std::string::npos) << d.error;
+    EXPECT_NE(d.error.find("key"), std::string::npos) << d.error;
     EXPECT_EQ(net.robot().link().guard().controller(), 0u);
     EXPECT_GT(net.robot().link().counters().refused(), 0u);
   }
@@ -215,9 +218,9 @@ class FloodTransport final : public Transport {
   void send(std::span<const std::uint8_t>, std::uint64_t) override {}
   std::optional<Datagram> receive(double until_s) override {
     if (t_ >= end_s_) stop_ = true;
-    if (pending_) {
-      Datagram d{std::move(*pending_), 1};
-      pending_.reset();
+    if (!pending_.empty()) {
+      Datagram d{std::move(pending_.front()), 1};
+      pending_.pop_front();
       return d;
     }
     if (t_ < flood_from_s_) {
@@ -228,13 +231,13 @@ class FloodTransport final : public Transport {
     return Datagram{std::vector<std::uint8_t>(64, 0xAB), 1};
   }
   [[nodiscard]] std::string describe() const override { return "flood"; }
-  void inject(std::vector<std::uint8_t> d) { pending_ = std::move(d); }
+  void inject(std::vector<std::uint8_t> d) { pending_.push_back(std::move(d)); }
 
  private:
   double t_ = 0.0;
   double flood_from_s_, end_s_;
   std::atomic<bool>& stop_;
-  std::optional<std::vector<std::uint8_t>> pending_;
+  std::deque<std::vector<std::uint8_t>> pending_;
 };
 
 TEST(RobotNode, AFloodOfDatagramsDoesNotStarveTheWatchdog) {
@@ -243,7 +246,11 @@ TEST(RobotNode, AFloodOfDatagramsDoesNotStarveTheWatchdog) {
   FloodTransport net(0.1, 3.0, stop);
   RobotNode node(s, {}, net);
   link::Endpoint op(1, std::nullopt);
-  // One command at t = 0, then nothing but garbage from 0.1 s on.
+  // The handshake's answer (the robot's challenge goes at time 0), one command at t = 0, then
+  // nothing but garbage from 0.1 s on.
+  link::Heartbeat answer;
+  answer.echo_session = node.link().session();
+  net.inject(op.make(answer, 1));
   net.inject(op.make(link::VelocityCommand{1.0, 0, 0, link::kCmdDeadman, node.link().session()}, 1));
   node.serve(stop);
   // The steps went on under the flood: the watchdog fired 0.3 s after the command and the robot

@@ -33,33 +33,57 @@ std::vector<std::uint8_t> Endpoint::make(const Payload& payload, std::uint64_t s
   return encode(m, key_ ? &*key_ : nullptr);
 }
 
+std::vector<std::uint8_t> Endpoint::refusal(NoticeCode code, std::uint32_t robot_id) {
+  Message m;
+  m.header.type = MessageType::kNotice;
+  m.header.robot_id = robot_id;
+  m.payload = Notice{code, 0};
+  return encode(m, nullptr);
+}
+
+std::optional<Accepted> Endpoint::refuse(Refused::Why why, const Header& h) {
+  refused_ = {why, h.robot_id, h.type};
+  return std::nullopt;
+}
+
 std::optional<Accepted> Endpoint::accept(std::span<const std::uint8_t> datagram) {
   const Decoded d = decode(datagram, key_ ? &*key_ : nullptr);
+  const Header& h = d.message.header;
   switch (d.error) {
     case DecodeError::kNone:
       break;
     case DecodeError::kTooShort:
       ++counters_.too_short;
-      return std::nullopt;
+      return refuse(Refused::Why::kUndecodable, {});
     case DecodeError::kBadChecksum:
       ++counters_.bad_checksum;
-      return std::nullopt;
+      return refuse(Refused::Why::kUndecodable, {});
     case DecodeError::kBadTag:
+      // The header was read (its tag covers it, so it may be forged): enough to answer.
       ++counters_.bad_tag;
-      return std::nullopt;
+      return refuse(Refused::Why::kUnauthenticated, h);
     default:
       ++counters_.malformed;
-      return std::nullopt;
+      return refuse(Refused::Why::kUndecodable, {});
   }
-  const Header& h = d.message.header;
+  if (h.session == 0) {
+    // Session 0 is no sender's: only an anonymous refusal goes out with it. It changes nothing
+    // but the count (a forged one can only make the person look at the key).
+    if (h.type == MessageType::kNotice && !d.authenticated) {
+      ++counters_.refusals_heard;
+      return Accepted{d.message, false};
+    }
+    ++counters_.malformed;
+    return refuse(Refused::Why::kUndecodable, {});
+  }
   if (h.robot_id != robot_id_) {
     ++counters_.wrong_robot;
-    return std::nullopt;
+    return refuse(Refused::Why::kWrongRobot, h);
   }
   // On a keyed link only an emergency stop may come unsigned: stopping is always safe.
   if (key_ && !d.authenticated && h.type != MessageType::kEmergencyStop) {
     ++counters_.unsigned_refused;
-    return std::nullopt;
+    return refuse(Refused::Why::kUnauthenticated, h);
   }
   // What counts as trusted: everything on an open link, only what verified on a keyed one. An
   // unsigned stop is obeyed but leaves no trace here: it must not push a real operator's
@@ -85,7 +109,7 @@ std::optional<Accepted> Endpoint::accept(std::span<const std::uint8_t> datagram)
   std::uint32_t& last = it->second.last[static_cast<std::size_t>(h.type)];
   if (h.sequence <= last) {
     ++counters_.stale;
-    return std::nullopt;
+    return refuse(Refused::Why::kStale, h);
   }
   if (trusted) {
     last = h.sequence;

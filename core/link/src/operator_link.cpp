@@ -22,22 +22,53 @@ void OperatorLink::countSequence(const Header& h) {
   got_ += 1;
 }
 
+bool OperatorLink::adopt(const Header& h, const Heartbeat& hb, double now_s) {
+  if (hb.role != Role::kRobot || hb.echo_session != endpoint_.session()) return false;
+  const double echo_age = now_s - toSeconds(hb.echo_stamp_ns);
+  if (echo_age < -1e-6 || echo_age > kEchoMaxAgeS) return false;
+  if (std::find(retired_.begin(), retired_.end(), h.session) != retired_.end()) return false;
+  if (robot_session_ != 0) {
+    ++robot_restarts_;
+    retired_.push_back(robot_session_);
+    if (retired_.size() > kRetiredSessions) retired_.pop_front();
+  }
+  robot_session_ = h.session;
+  established_ = false;
+  robot_beat_stamp_ns_ = 0;
+  clock_ = ClockOffset();
+  last_seq_.fill(0);
+  assembler_ = ScanAssembler();
+  scan_.reset();
+  odometry_.reset();
+  last_echo_ = 0;
+  return true;
+}
+
 void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s) {
   const auto got = endpoint_.accept(datagram);
   if (!got) return;
   const Header& h = got->message.header;
+  if (h.session == 0) {
+    // An anonymous refusal: the robot could not take something of ours as ours.
+    if (const auto* n = std::get_if<Notice>(&got->message.payload)) {
+      notice_ = toString(n->code);
+      notice_s_ = now_s;
+    }
+    return;
+  }
   const auto* hb = std::get_if<Heartbeat>(&got->message.payload);
   if (h.session != robot_session_) {
-    // Only a robot's heartbeat opens a session: a new process of the robot starts afresh.
-    if (hb == nullptr || hb->role != Role::kRobot) return;
-    if (robot_session_ != 0) ++robot_restarts_;
-    robot_session_ = h.session;
-    clock_ = ClockOffset();
-    last_seq_.fill(0);
-    assembler_ = ScanAssembler();
-    scan_.reset();
-    odometry_.reset();
-    last_echo_ = 0;
+    // Only a robot heartbeat that answers our session opens one: a recording of the robot from
+    // before we started, or of a session we left, answers nobody here.
+    if (hb == nullptr || !adopt(h, *hb, now_s)) return;
+  }
+  if (hb != nullptr) {
+    robot_beat_stamp_ns_ = std::max(robot_beat_stamp_ns_, h.stamp_ns);
+    if ((hb->flags & kBeatChallenge) != 0 || hb->echo_session != endpoint_.session()) {
+      heartbeat_due_ = true;  // the robot does not know us (yet): answer at once
+    } else {
+      established_ = true;
+    }
   }
   last_heard_s_ = now_s;
   countSequence(h);
@@ -48,7 +79,7 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
   }
   clock_.add(now_s, toSeconds(h.stamp_ns));
   if (hb != nullptr) {
-    robot_heartbeat_ = *hb;
+    if ((hb->flags & kBeatChallenge) == 0) robot_heartbeat_ = *hb;
   } else if (const auto* o = std::get_if<Odometry>(&got->message.payload)) {
     odometry_ = *o;
     if (o->clearance_mm != kRangeNoReturn) {
@@ -73,6 +104,7 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
       scan_ = std::move(whole);
     }
   } else if (const auto* n = std::get_if<Notice>(&got->message.payload)) {
+    ++notices_;
     notice_ = toString(n->code);
     notice_s_ = now_s;
   }
@@ -82,19 +114,21 @@ std::vector<std::uint8_t> OperatorLink::heartbeat(double now_s) {
   Heartbeat hb;
   hb.role = Role::kOperator;
   hb.capabilities = endpoint_.keyed() ? kCapKeyed : 0;
-  hb.peer_session = robot_session_;
+  hb.echo_session = robot_session_;
+  hb.echo_stamp_ns = robot_beat_stamp_ns_;
+  heartbeat_due_ = false;
   return endpoint_.make(hb, toNanoseconds(now_s));
 }
 
 std::vector<std::uint8_t> OperatorLink::command(const Twist& t, bool deadman, double now_s) {
-  if (robot_session_ == 0) return {};
+  if (!connected()) return {};
   VelocityCommand c{t.v, t.vy, t.omega, static_cast<std::uint8_t>(deadman ? kCmdDeadman : 0),
                     robot_session_};
   return endpoint_.make(c, toNanoseconds(now_s));
 }
 
 std::vector<std::uint8_t> OperatorLink::releaseControl(double now_s) {
-  if (robot_session_ == 0) return {};
+  if (!connected()) return {};
   return endpoint_.make(VelocityCommand{0, 0, 0, kCmdReleaseControl, robot_session_},
                         toNanoseconds(now_s));
 }
@@ -104,8 +138,10 @@ std::vector<std::uint8_t> OperatorLink::emergencyStop(double now_s) {
 }
 
 std::vector<std::uint8_t> OperatorLink::releaseEmergency(double now_s) {
-  if (robot_session_ == 0) return {};
-  return endpoint_.make(EmergencyRelease{robot_session_}, toNanoseconds(now_s));
+  if (!connected()) return {};
+  // It names the latch it releases: a release held back past a newer stop releases nothing.
+  const std::uint32_t latch = odometry_ ? odometry_->latch : 0;
+  return endpoint_.make(EmergencyRelease{robot_session_, latch}, toNanoseconds(now_s));
 }
 
 std::optional<AssembledScan> OperatorLink::takeScan() {
@@ -120,7 +156,7 @@ double OperatorLink::robotTime(double now_s) const {
 
 LinkStatus OperatorLink::status(double now_s) const {
   LinkStatus s;
-  s.connected = robot_session_ != 0;
+  s.connected = connected();
   s.keyed = endpoint_.keyed();
   s.rtt_s = rtt_s_;
   s.rtt_max_s = rtts_.empty() ? -1.0 : *std::max_element(rtts_.begin(), rtts_.end());
@@ -132,12 +168,15 @@ LinkStatus OperatorLink::status(double now_s) const {
     s.emergency_latched = (odometry_->flags & kOdoEmergencyLatched) != 0;
     s.collided = (odometry_->flags & kOdoCollided) != 0;
     s.in_control = odometry_->controller_session == endpoint_.session();
+    s.latch = odometry_->latch;
+    s.latched_by_us = s.emergency_latched && odometry_->latched_by == endpoint_.session();
   } else {
     s.state = robot_heartbeat_.state;
   }
   if (scan_stamp_s_ >= 0) s.scan_age_s = std::max(0.0, robotTime(now_s) - scan_stamp_s_);
   if (now_s - notice_s_ < kNoticeShownS) s.notice = notice_;
   s.counters = endpoint_.counters();
+  s.refused_by_robot = notices_ + s.counters.refusals_heard;
   return s;
 }
 

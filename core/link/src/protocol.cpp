@@ -16,10 +16,11 @@ namespace colav::link {
 namespace {
 
 // Payload sizes (PROTOCOL.md).
-constexpr std::size_t kHeartbeatBytes = 36;
+constexpr std::size_t kHeartbeatBytes = 56;
 constexpr std::size_t kCommandBytes = 24;
 constexpr std::size_t kStopBytes = 8;
-constexpr std::size_t kOdometryBytes = 72;
+constexpr std::size_t kReleaseBytes = 16;
+constexpr std::size_t kOdometryBytes = 88;
 constexpr std::size_t kSegmentFixedBytes = 84;
 constexpr std::size_t kNoticeBytes = 16;
 
@@ -110,9 +111,12 @@ bool put(Writer& w, const Heartbeat& m) {
   w.f32(l.max_omega_radps);
   w.f32(l.max_acc_mps2);
   w.f32(l.max_acc_rot_radps2);
-  w.u16(m.watchdog_ms);
-  w.zeros(2);
-  w.u64(m.peer_session);
+  w.u32(m.watchdog_ms);
+  w.u64(m.controller_session);
+  w.u64(m.echo_session);
+  w.u64(m.echo_stamp_ns);
+  w.u8(m.flags);
+  w.zeros(3);
   return true;
 }
 bool put(Writer& w, const VelocityCommand& m) {
@@ -130,6 +134,8 @@ bool put(Writer& w, const EmergencyStop& m) {
 }
 bool put(Writer& w, const EmergencyRelease& m) {
   w.u64(m.robot_session);
+  w.u32(m.latch);
+  w.zeros(4);
   return true;
 }
 bool put(Writer& w, const Odometry& m) {
@@ -148,6 +154,9 @@ bool put(Writer& w, const Odometry& m) {
   w.u32(m.echo_sequence);
   w.u64(m.echo_stamp_ns);
   w.u64(m.controller_session);
+  w.u32(m.latch);
+  w.zeros(4);
+  w.u64(m.latched_by);
   return true;
 }
 bool put(Writer& w, const ScanSegment& m) {
@@ -200,9 +209,13 @@ Heartbeat getHeartbeat(Reader& r) {
   m.limits.max_omega_radps = r.f32();
   m.limits.max_acc_mps2 = r.f32();
   m.limits.max_acc_rot_radps2 = r.f32();
-  m.watchdog_ms = r.u16();
-  r.reserved(2);
-  m.peer_session = r.u64();
+  m.watchdog_ms = r.u32();
+  m.controller_session = r.u64();
+  m.echo_session = r.u64();
+  m.echo_stamp_ns = r.u64();
+  m.flags = r.u8();
+  if ((m.flags & ~kBeatChallenge) != 0) r.fail();
+  r.reserved(3);
   return m;
 }
 VelocityCommand getCommand(Reader& r) {
@@ -236,6 +249,9 @@ Odometry getOdometry(Reader& r) {
   m.echo_sequence = r.u32();
   m.echo_stamp_ns = r.u64();
   m.controller_session = r.u64();
+  m.latch = r.u32();
+  r.reserved(4);
+  m.latched_by = r.u64();
   return m;
 }
 ScanSegment getSegment(Reader& r, std::size_t beams) {
@@ -272,7 +288,7 @@ ScanSegment getSegment(Reader& r, std::size_t beams) {
 Notice getNotice(Reader& r) {
   Notice m;
   const std::uint8_t code = r.u8();
-  if (code < 1 || code > 4) r.fail();
+  if (code < 1 || code > 8) r.fail();
   m.code = static_cast<NoticeCode>(code);
   r.reserved(7);
   m.holder_session = r.u64();
@@ -287,8 +303,9 @@ std::size_t payloadBytes(MessageType type, std::size_t beams) {
     case MessageType::kVelocityCommand:
       return kCommandBytes;
     case MessageType::kEmergencyStop:
-    case MessageType::kEmergencyRelease:
       return kStopBytes;
+    case MessageType::kEmergencyRelease:
+      return kReleaseBytes;
     case MessageType::kOdometry:
       return kOdometryBytes;
     case MessageType::kScanSegment:
@@ -347,6 +364,14 @@ const char* toString(NoticeCode code) {
       return "the robot is keyed: unauthenticated datagram refused";
     case NoticeCode::kWrongSession:
       return "a command for another session of the robot";
+    case NoticeCode::kStale:
+      return "refused as stale: its sequence was not newer (a replay, or another sender using this session)";
+    case NoticeCode::kLate:
+      return "refused as late: older than the robot's watchdog time when it arrived";
+    case NoticeCode::kNotEstablished:
+      return "refused before the handshake: the robot waits for a heartbeat echoing its session";
+    case NoticeCode::kNotYours:
+      return "release refused: another operator latched this stop, or it names an earlier one";
   }
   return "unknown";
 }
@@ -524,9 +549,14 @@ Decoded decode(std::span<const std::uint8_t> datagram, const Key* key) {
     case MessageType::kEmergencyStop:
       d.message.payload = EmergencyStop{p.u64()};
       break;
-    case MessageType::kEmergencyRelease:
-      d.message.payload = EmergencyRelease{p.u64()};
+    case MessageType::kEmergencyRelease: {
+      EmergencyRelease release;
+      release.robot_session = p.u64();
+      release.latch = p.u32();
+      p.reserved(4);
+      d.message.payload = release;
       break;
+    }
     case MessageType::kOdometry:
       d.message.payload = getOdometry(p);
       break;

@@ -21,6 +21,8 @@ struct LinkRobotOptions {
   double max_scan_age_s = 0.3;     ///< an older scan is not planned on
   double link_timeout_s = 2.0;     ///< nothing valid from the robot for this long ends the drive
   double command_hold_s = 0.15;    ///< a command is repeated (20 Hz) this long, then zero is sent
+  /// A pose the robot reports farther than this from its origin ends the drive as an error.
+  double max_pose_m = 1.0e5;
 };
 
 /// A robot at the other end of a link (UDP, or an in-process network in tests), as a robot
@@ -61,7 +63,12 @@ class LinkRobot final : public RobotBackend {
   void releaseControl();
 
   void emergencyStop() override;
+  /// Our person's release: asks the robot to release its stop (refused if another operator
+  /// latched it and is still there), and lets our planner drive again. After any stop, by
+  /// anyone, the planner's commands are sent as stand until this is called.
   void releaseEmergency() override;
+  /// Whether our planner stands because a stop was latched since our person last released.
+  [[nodiscard]] bool heldAfterStop() const;
   [[nodiscard]] link::LinkStatus status() const;
   /// The robot's advertised limits and watchdog.
   [[nodiscard]] link::Limits robotLimits() const;
@@ -80,6 +87,9 @@ class LinkRobot final : public RobotBackend {
   /// The robot's latest whole scan when it is fresh enough to plan on (counted as heard); an
   /// older one is counted stale and dropped.
   std::optional<link::AssembledScan> takeFreshScanLocked(double now_s);
+  /// Holds our planner when the robot's latch counter moved.
+  void noteLatchLocked(double now_s);
+  [[nodiscard]] bool poseInBounds(double x, double y) const;
 
   std::unique_ptr<Transport> transport_;
   LinkRobotOptions options_;
@@ -96,6 +106,8 @@ class LinkRobot final : public RobotBackend {
   double last_fresh_frame_s_ = -1.0;
   bool estop_unconfirmed_ = false;  ///< repeated until the robot reports it latched
   bool released_ = false;           ///< control handed back: no commands until a new one
+  std::uint32_t seen_latch_ = 0;    ///< the robot's latch counter when we last looked
+  bool held_after_stop_ = false;    ///< a stop latched since our person's last release
   std::uint64_t robot_session_ = 0;
   std::string error_;
 };

@@ -29,19 +29,24 @@ class Transport {
   virtual void send(std::span<const std::uint8_t> bytes, std::uint64_t peer = 0) = 0;
   /// The next datagram, waiting until it comes or the clock reaches `until_s`.
   virtual std::optional<Datagram> receive(double until_s) = 0;
+  /// A datagram from `peer` verified: keep its address for replies. Until then a sender holds
+  /// only a place in a small ring that unverified senders overwrite, never a kept address.
+  virtual void verified(std::uint64_t peer) { (void)peer; }
   /// "udp 127.0.0.1:5600", for status lines.
   [[nodiscard]] virtual std::string describe() const = 0;
 };
 
 /// A UDP socket connected to `host:port` (the operator's side).
 [[nodiscard]] Result<std::unique_ptr<Transport>> connectUdp(const std::string& host, int port);
-/// A UDP socket bound to `port` on every address (the robot's side; 0 takes a free port), with
-/// the port it got.
+/// UDP sockets bound to `port` (the robot's side; 0 takes a free port), with the port it got.
+/// `address`: "loopback" (127.0.0.1 and ::1), "any" (every interface), or a host name or
+/// numeric address of this machine.
 struct BoundUdp {
   std::unique_ptr<Transport> transport;
   int port = 0;
+  std::string address;  ///< what it is bound to, for the start-up line
 };
-[[nodiscard]] Result<BoundUdp> bindUdp(int port);
+[[nodiscard]] Result<BoundUdp> bindUdp(const std::string& address, int port);
 
 /// Parses "udp://HOST:PORT" (HOST may be a name, an IPv4 address or [IPv6]).
 struct UdpAddress {

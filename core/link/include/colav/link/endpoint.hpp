@@ -30,9 +30,20 @@ struct LinkCounters {
   std::uint64_t wrong_robot = 0;
   std::uint64_t stale = 0;  ///< a sequence not newer than the last of its session and type: old,
                             ///< duplicated or replayed
+  /// Refusals the peer told us of in an anonymous notice (PROTOCOL.md, *Refusals*): what it did
+  /// not take of ours, which our own counters cannot see.
+  std::uint64_t refusals_heard = 0;
   [[nodiscard]] std::uint64_t refused() const {
     return too_short + malformed + bad_checksum + bad_tag + unsigned_refused + wrong_robot + stale;
   }
+};
+
+/// Why the filter refused the last datagram it refused, and what of its header could be read:
+/// enough to answer it anonymously.
+struct Refused {
+  enum class Why { kUndecodable, kWrongRobot, kUnauthenticated, kStale } why = Why::kUndecodable;
+  std::uint32_t robot_id = 0;  ///< as the datagram said (0 when undecodable)
+  MessageType type = MessageType::kHeartbeat;
 };
 
 /// A datagram the filter let through.
@@ -59,6 +70,12 @@ class Endpoint {
   [[nodiscard]] std::optional<Accepted> accept(std::span<const std::uint8_t> datagram);
 
   [[nodiscard]] const LinkCounters& counters() const { return counters_; }
+  /// The last refusal (valid after accept() returned empty).
+  [[nodiscard]] const Refused& lastRefused() const { return refused_; }
+  /// An anonymous refusal to answer a datagram we did not take: session, sequence and stamp 0,
+  /// the refused datagram's own robot id, unsigned; it tells nothing about us but that we
+  /// refused (PROTOCOL.md, *Refusals*).
+  [[nodiscard]] static std::vector<std::uint8_t> refusal(NoticeCode code, std::uint32_t robot_id);
 
   /// Sender sessions remembered (for replay protection across a peer's restarts).
   static constexpr std::size_t kRememberedSessions = 1024;
@@ -77,6 +94,8 @@ class Endpoint {
   std::map<std::uint64_t, Seen> seen_;
   std::uint64_t use_clock_ = 0;
   LinkCounters counters_;
+  Refused refused_;
+  std::optional<Accepted> refuse(Refused::Why why, const Header& h);
 };
 
 /// The offset of a peer's clock from ours without synchronised clocks: the smallest

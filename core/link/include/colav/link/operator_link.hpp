@@ -30,7 +30,13 @@ struct LinkStatus {
   bool emergency_latched = false;
   bool collided = false;      ///< a simulated robot reports a collision
   bool in_control = false;    ///< the robot names us as its operator
+  std::uint32_t latch = 0;    ///< the robot's emergency stops so far (the current one's number)
+  bool latched_by_us = false; ///< the latched stop is ours (ours to release)
   std::string notice;         ///< the robot's last refusal, if recent
+  /// The robot's refusals of what we sent, as it told us: signed notices, and anonymous ones
+  /// for datagrams it could not take as ours (a key mismatch, or a replayer or a second sender
+  /// using our session: then our commands are refused as stale).
+  std::uint64_t refused_by_robot = 0;
   LinkCounters counters;
 };
 
@@ -39,11 +45,18 @@ class OperatorLink {
   OperatorLink(std::uint32_t robot_id, std::optional<Key> key,
                std::uint64_t session = randomSession());
 
+  /// A heartbeat's echo of our stamp older than this opens no robot session.
+  static constexpr double kEchoMaxAgeS = 1.0;
+  /// Robot sessions we have left, remembered so that none is ever taken up again.
+  static constexpr std::size_t kRetiredSessions = 64;
+
   /// A datagram from the robot, at our monotonic time `now_s`.
   void receive(std::span<const std::uint8_t> datagram, double now_s);
+  /// The robot asked for our heartbeat (a challenge, or a new session to confirm): send one now.
+  [[nodiscard]] bool heartbeatDue() const { return heartbeat_due_; }
 
   [[nodiscard]] std::vector<std::uint8_t> heartbeat(double now_s);
-  /// A velocity command for the robot's current session (empty before a heartbeat was heard).
+  /// A velocity command for the robot's current session (empty before the handshake).
   [[nodiscard]] std::vector<std::uint8_t> command(const Twist& t, bool deadman, double now_s);
   /// Hands control back (a zero command with the release flag).
   [[nodiscard]] std::vector<std::uint8_t> releaseControl(double now_s);
@@ -57,20 +70,31 @@ class OperatorLink {
   [[nodiscard]] double robotTime(double now_s) const;
 
   [[nodiscard]] LinkStatus status(double now_s) const;
-  [[nodiscard]] bool connected() const { return robot_session_ != 0; }
+  /// The handshake is done: the robot answered our session with its whole heartbeat.
+  [[nodiscard]] bool connected() const { return robot_session_ != 0 && established_; }
   [[nodiscard]] const Heartbeat& robotHeartbeat() const { return robot_heartbeat_; }
   [[nodiscard]] const std::optional<Odometry>& odometry() const { return odometry_; }
   [[nodiscard]] double minClearance() const { return min_clearance_m_; }
   [[nodiscard]] bool keyed() const { return endpoint_.keyed(); }
+  /// Our own session (new with every process).
+  [[nodiscard]] std::uint64_t session() const { return endpoint_.session(); }
   /// The robot's session (0: none yet), and how many times it changed (a robot restarted).
   [[nodiscard]] std::uint64_t robotSession() const { return robot_session_; }
   [[nodiscard]] int robotRestarts() const { return robot_restarts_; }
 
  private:
   void countSequence(const Header& h);
+  /// A robot heartbeat from another session than ours: taken up when it echoes our session and
+  /// a fresh stamp of ours, and was never left before. True when it was.
+  bool adopt(const Header& h, const Heartbeat& hb, double now_s);
 
   Endpoint endpoint_;
   std::uint64_t robot_session_ = 0;
+  bool established_ = false;
+  bool heartbeat_due_ = false;
+  std::uint64_t robot_beat_stamp_ns_ = 0;  ///< the robot's newest heartbeat's stamp, echoed
+  std::deque<std::uint64_t> retired_;
+  std::uint64_t notices_ = 0;
   int robot_restarts_ = 0;
   Heartbeat robot_heartbeat_;
   std::optional<Odometry> odometry_;

@@ -16,7 +16,7 @@
 namespace colav::link {
 
 inline constexpr std::uint32_t kMagic = 0x564C4F43;  ///< "COLV" on the wire
-inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::uint8_t kVersion = 2;
 inline constexpr std::size_t kHeaderBytes = 36;
 inline constexpr std::size_t kCrcBytes = 4;
 inline constexpr std::size_t kTagBytes = 16;  ///< HMAC-SHA256, truncated
@@ -80,13 +80,22 @@ struct Limits {
   double max_acc_rot_radps2 = 0.0;
 };
 
+/// Heartbeat flags.
+inline constexpr std::uint8_t kBeatChallenge = 1u << 0;  ///< robot: "echo my session to be heard"
+
+/// The handshake rides on heartbeats (PROTOCOL.md, *Handshake*): each side echoes the other's
+/// session and newest stamp, so a heartbeat recorded before either side's process started
+/// echoes nothing current and opens nothing.
 struct Heartbeat {
   Role role = Role::kOperator;
   RobotState state = RobotState::kIdle;
   std::uint16_t capabilities = 0;
-  Limits limits;                  ///< a robot's; zero from an operator
-  std::uint16_t watchdog_ms = 0;  ///< a robot's watchdog time
-  std::uint64_t peer_session = 0; ///< the session of the peer last heard (0: none)
+  Limits limits;                  ///< a robot's; zero from an operator (and in a challenge)
+  std::uint32_t watchdog_ms = 0;  ///< a robot's watchdog time
+  std::uint64_t controller_session = 0;  ///< robot: the operator in control (0: none)
+  std::uint64_t echo_session = 0;  ///< the session of the peer this answers (0: none known)
+  std::uint64_t echo_stamp_ns = 0; ///< the stamp of the newest heartbeat heard from that peer
+  std::uint8_t flags = 0;
 };
 
 /// Command flags.
@@ -104,6 +113,7 @@ struct EmergencyStop {
 };
 struct EmergencyRelease {
   std::uint64_t robot_session = 0;  ///< must be the robot's current session
+  std::uint32_t latch = 0;          ///< the latch it releases (odometry's latch counter)
 };
 
 /// Odometry flags.
@@ -121,6 +131,8 @@ struct Odometry {
   std::uint64_t echo_stamp_ns = 0;  ///< and its sender's stamp, for the round-trip time
   std::uint64_t controller_session = 0;  ///< the operator in control (0: none)
   std::uint16_t clearance_mm = kRangeNoReturn;  ///< a simulator's true clearance (0xFFFF: none)
+  std::uint32_t latch = 0;  ///< emergency stops latched since the robot started (the current one)
+  std::uint64_t latched_by = 0;  ///< the operator session that latched it (0: unsigned or none)
 };
 
 /// One segment of a laser scan: beams [first_beam, first_beam + ranges.size()) of beam_count.
@@ -144,12 +156,18 @@ enum class NoticeCode : std::uint8_t {
   kEmergencyLatched = 2,     ///< commands wait for the emergency stop's release
   kUnsignedRefused = 3,      ///< the robot is keyed; an unauthenticated datagram was refused
   kWrongSession = 4,         ///< a command for an earlier session of the robot
+  kStale = 5,                ///< its sequence was not newer than one already taken (a replay,
+                             ///< or someone else sending as this session)
+  kLate = 6,                 ///< older than the robot's watchdog time when it came
+  kNotEstablished = 7,       ///< a command or release before the handshake (echo the session)
+  kNotYours = 8,             ///< a release of a stop another operator latched, or a past latch
 };
 [[nodiscard]] const char* toString(NoticeCode code);
 
 struct Notice {
   NoticeCode code = NoticeCode::kControlHeld;
-  std::uint64_t holder_session = 0;  ///< for kControlHeld: who holds control
+  std::uint64_t holder_session = 0;  ///< for kControlHeld: who holds control (established
+                                     ///< operators only; a refusal says nothing more)
 };
 
 using Payload = std::variant<Heartbeat, VelocityCommand, EmergencyStop, EmergencyRelease, Odometry,

@@ -50,11 +50,21 @@ class RobotLink {
   static constexpr double kHeartbeatPeriodS = 1.0;
   static constexpr double kOdometryPeriodS = 0.05;
   static constexpr double kPeerTimeoutS = 3.0;  ///< operators heard within this get the data
+  /// A handshake's echo of our heartbeat's stamp older than this opens nothing: it was held up,
+  /// or recorded.
+  static constexpr double kEchoMaxAgeS = 1.0;
+  /// A stamp this far ahead of an operator's clock as we know it is refused (and teaches the
+  /// clock nothing): a monotonic clock does not jump ahead.
+  static constexpr double kFutureToleranceS = 1.0;
+  static constexpr std::size_t kMaxOperators = 64;  ///< operator sessions kept (verified only)
+  /// Anonymous refusals, for all senders together: unverified traffic earns no more replies.
+  static constexpr double kRefusalsPerS = 4.0;
 
   RobotLink(RobotLinkConfig config, Send send, std::uint64_t session = randomSession());
 
-  /// A datagram from `peer`, at the robot's monotonic time `now_s`.
-  void receive(std::span<const std::uint8_t> datagram, std::uint64_t peer, double now_s);
+  /// A datagram from `peer`, at the robot's monotonic time `now_s`. True when it verified and
+  /// its sender is an operator we keep: only then may the transport keep `peer`'s address.
+  bool receive(std::span<const std::uint8_t> datagram, std::uint64_t peer, double now_s);
   /// Every control step: the set-point to apply for `dt_s` (the guard's), and heartbeats and
   /// odometry when they are due, from `report`.
   Twist control(const RobotReport& report, double now_s, double dt_s);
@@ -64,25 +74,52 @@ class RobotLink {
   [[nodiscard]] const RobotGuard& guard() const { return guard_; }
   [[nodiscard]] const LinkCounters& counters() const { return endpoint_.counters(); }
   [[nodiscard]] std::uint64_t session() const { return endpoint_.session(); }
-  /// Commands refused as older than the watchdog time when they came (a stalled network's
-  /// backlog): a command that late describes a world that has moved on.
+  /// Messages that would change the robot's state (commands, releases, hand-overs) refused as
+  /// older than the watchdog time when they came (a stalled network's backlog), or stamped
+  /// ahead of their sender's clock: a command that late describes a world that has moved on.
   [[nodiscard]] std::uint64_t lateCommands() const { return late_commands_; }
+  /// Commands and releases refused because their operator has not finished the handshake.
+  [[nodiscard]] std::uint64_t unestablished() const { return unestablished_; }
+  /// Anonymous refusals sent, and those the rate limit held back.
+  [[nodiscard]] std::uint64_t refusalsSent() const { return refusals_sent_; }
+  [[nodiscard]] std::uint64_t refusalsHeldBack() const { return refusals_held_back_; }
+  /// Emergency stops latched since start (the current one's number while latched), and the
+  /// operator session that latched it (0: an unsigned stop).
+  [[nodiscard]] std::uint32_t latch() const { return latch_; }
+  [[nodiscard]] std::uint64_t latchedBy() const { return latched_by_; }
+  /// Operator sessions that finished the handshake and were heard within kPeerTimeoutS.
+  [[nodiscard]] std::size_t establishedOperators(double now_s) const;
   /// Told every change of state, and every refused operator, as a line of text.
   std::function<void(const std::string&)> log;
 
  private:
-  struct Peer {
-    double last_heard_s = -1e300;
-    std::uint64_t session = 0;
+  /// An operator session, known only from datagrams that verified.
+  struct Operator {
+    std::uint64_t peer = 0;        ///< where its last timely datagram came from
+    double last_heard_s = -1e300;  ///< its last timely datagram
+    bool established = false;      ///< its heartbeat echoed our session and a fresh stamp
+    ClockOffset clock;             ///< its clock's offset, for the age of what it sends
+    std::uint64_t beat_stamp_ns = 0;  ///< its newest heartbeat's stamp, echoed in ours
+    double last_challenge_s = -1e300;
     double last_notice_s = -1e300;
-    bool trusted = false;  ///< authenticated (or the link has no key): it may have our data
-    ClockOffset clock;     ///< its clock's offset, for the age of its commands
   };
+  [[nodiscard]] bool alive(const Operator& op, double now_s) const {
+    return now_s - op.last_heard_s <= kPeerTimeoutS;
+  }
+  Operator* operatorFor(std::uint64_t session, double now_s);
+  void heartbeat(std::uint64_t session, const Operator& op, double now_s);
+  void challenge(std::uint64_t session, Operator& op, std::uint64_t stamp_ns, double now_s);
+  void onHeartbeat(std::uint64_t session, Operator& op, const Header& h, const Heartbeat& hb,
+                   double now_s);
+  void onCommand(std::uint64_t session, Operator& op, const Header& h, const VelocityCommand& c,
+                 bool late, double now_s);
+  void onStop(std::uint64_t session, const EmergencyStop& s, bool authenticated, double now_s);
+  void onRelease(std::uint64_t session, Operator& op, const EmergencyRelease& r, bool late,
+                 double now_s);
   void toPeers(const Payload& payload, double now_s);
   void sendOdometry(double now_s);
-  void notice(std::uint64_t peer, NoticeCode code, double now_s);
-  void forgetQuietPeers(double now_s);
-  static constexpr std::size_t kMaxPeers = 256;
+  void notice(std::uint64_t session, Operator& op, NoticeCode code, double now_s);
+  void refuseAnonymously(std::uint64_t peer, double now_s);
   void note(const std::string& line) const {
     if (log) log(line);
   }
@@ -91,7 +128,7 @@ class RobotLink {
   Send send_;
   Endpoint endpoint_;
   RobotGuard guard_;
-  std::map<std::uint64_t, Peer> peers_;
+  std::map<std::uint64_t, Operator> operators_;  ///< by operator session
   RobotReport report_;
   double last_heartbeat_s_ = -1e300;
   double last_odometry_s_ = -1e300;
@@ -99,7 +136,14 @@ class RobotLink {
   std::uint32_t echo_sequence_ = 0;
   std::uint64_t echo_stamp_ns_ = 0;
   RobotState last_state_ = RobotState::kIdle;
+  std::uint32_t latch_ = 0;
+  std::uint64_t latched_by_ = 0;
   std::uint64_t late_commands_ = 0;
+  std::uint64_t unestablished_ = 0;
+  double refusal_tokens_ = kRefusalsPerS;
+  double refusal_clock_s_ = -1e300;
+  std::uint64_t refusals_sent_ = 0;
+  std::uint64_t refusals_held_back_ = 0;
 };
 
 }  // namespace colav::link
