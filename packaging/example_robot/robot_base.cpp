@@ -119,7 +119,8 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
     }
   } else {
     std::fprintf(stderr,
-                 "example_robot: warning: no --key: anyone on the network can drive this robot\n");
+                 "example_robot: warning: no --key: the link is not authenticated (anyone who "
+                 "reaches it can read, drive and lock out): listening on 127.0.0.1 only\n");
   }
   // Non-blocking: poll can call a socket readable whose datagram the kernel then drops, and a
   // blocked read would hold up the control step, and with it the watchdog.
@@ -130,7 +131,8 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
   }
   sockaddr_in local{};
   local.sin_family = AF_INET;
-  local.sin_addr.s_addr = htonl(INADDR_ANY);
+  // Unkeyed, only this machine may reach the robot; keyed, every interface.
+  local.sin_addr.s_addr = htonl(config.key ? INADDR_ANY : INADDR_LOOPBACK);
   local.sin_port = htons(static_cast<std::uint16_t>(port));
   socklen_t local_len = sizeof local;
   if (bind(fd, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0 ||
@@ -207,7 +209,9 @@ int selfTest() {
     t += kControlPeriodS;
     return set;
   };
-  step();
+  step();  // the robot's challenge: echo its session
+  if (op.heartbeatDue()) robot.receive(op.heartbeat(t), kOperator, t);
+  step();  // the robot's whole heartbeat: the handshake is done
   if (!op.connected()) {
     std::fprintf(stderr, "self-test: the operator never heard the robot's heartbeat\n");
     return 1;

@@ -290,11 +290,11 @@ void LinkRobot::emergencyStop() {
 void LinkRobot::releaseEmergency() {
   std::lock_guard lock(mutex_);
   estop_unconfirmed_ = false;
-  // Our person's act: the drive may go on once the robot is released (by us, or by whoever
-  // latched it).
+  // Our person's act: the drive may go on, unless the stop is another operator's (the robot
+  // refuses our release then, and our person releases again once it has been released there).
   const double now = transport_->now();
   noteLatchLocked(now);
-  held_after_stop_ = false;
+  if (!link_.status(now).latched_by_other) held_after_stop_ = false;
   sendLocked(link_.releaseEmergency(now));
 }
 

@@ -32,8 +32,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto again = encode(d.message, d.authenticated ? key : nullptr);
     if (again.size() != size || !std::equal(again.begin(), again.end(), data)) std::abort();
   }
+  // Both ends, open and keyed, as the handshake meets them (robot session 13, operators 11 and
+  // 12, as in link_corpus); a clock slow enough that the seeds' stamps stay fresh for a while.
+  static OperatorLink op(1, std::nullopt, 11);
+  static OperatorLink keyed_op(1, fuzzKey(), 12);
+  static RobotLink robot(RobotLinkConfig{}, [](std::uint64_t, std::span<const std::uint8_t>) {}, 13);
+  static RobotLink keyed_robot(
+      [] {
+        RobotLinkConfig c;
+        c.key = fuzzKey();
+        return c;
+      }(),
+      [](std::uint64_t, std::span<const std::uint8_t>) {}, 13);
+  static double t = 0.0;
+  t += 1e-5;
+  const auto toAll = [&](std::span<const std::uint8_t> bytes, bool keyed) {
+    (keyed ? keyed_op : op).receive(bytes, t);
+    (void)(keyed ? keyed_robot : robot).receive(bytes, 1 + (size % 3), t);
+  };
+  toAll(in, false);
+  toAll(in, true);
   // The same bytes with their length and CRC made right, so the mutations reach the payloads'
-  // field checks rather than stopping at the checksum.
+  // field checks rather than stopping at the checksum; and signed again, so that they reach the
+  // keyed ends' handshake and rules.
   if (size >= kHeaderBytes + kCrcBytes && size <= kMaxDatagramBytes) {
     std::vector<std::uint8_t> fixed(data, data + size);
     const std::size_t length = size - kHeaderBytes - kCrcBytes;
@@ -46,18 +67,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (d.error == DecodeError::kNone) {
       const auto again = encode(d.message, nullptr);
       if (again != fixed) std::abort();
+      toAll(fixed, false);
+      const auto signed_ = encode(d.message, &fuzzKey());
+      if (!signed_.empty()) toAll(signed_, true);
     }
   }
-  static OperatorLink op(1, std::nullopt, 11);
-  static OperatorLink keyed_op(1, fuzzKey(), 12);
-  static RobotLink robot(RobotLinkConfig{}, [](std::uint64_t, std::span<const std::uint8_t>) {}, 13);
-  static double t = 0.0;
-  t += 0.01;
-  op.receive(in, t);
-  keyed_op.receive(in, t);
-  robot.receive(in, 1, t);
-  (void)robot.control({}, t, 0.01);
-  (void)op.takeScan();
-  (void)op.status(t);
+  for (RobotLink* r : {&robot, &keyed_robot}) (void)r->control({}, t, 0.01);
+  for (OperatorLink* o : {&op, &keyed_op}) {
+    (void)o->takeScan();
+    (void)o->status(t);
+    if (o->heartbeatDue()) (void)o->heartbeat(t);
+  }
   return 0;
 }

@@ -26,14 +26,19 @@ int main(int argc, char** argv) {
   ranges[3] = kRangeNoReturn;
   ranges[4] = kRangeInvalid;
   std::vector<Payload> payloads = {
-      Heartbeat{Role::kRobot, RobotState::kIdle, kCapSimulated, {2, 0, 3, 2, 4}, 300, 0},
-      Heartbeat{Role::kOperator, RobotState::kIdle, 0, {}, 0, 5},
+      // The handshake, between robot session 13 and the fuzzer's operators 11 and 12: a robot's
+      // challenge and whole heartbeat answering them, and an operator's echo of the robot.
+      Heartbeat{Role::kRobot, RobotState::kIdle, kCapSimulated, {2, 0, 3, 2, 4}, 300, 0, 11, 1000000, 0},
+      Heartbeat{Role::kRobot, RobotState::kIdle, kCapKeyed, {}, 0, 0, 12, 1000000, kBeatChallenge},
+      Heartbeat{Role::kOperator, RobotState::kIdle, 0, {}, 0, 0, 13, 2000000, 0},
+      Heartbeat{Role::kOperator, RobotState::kIdle, 0, {}, 0, 0, 0, 0, 0},
       VelocityCommand{0.5, 0.0, 0.3, kCmdDeadman, 13},
       VelocityCommand{0, 0, 0, kCmdReleaseControl, 13},
       EmergencyStop{0},
-      EmergencyRelease{13},
-      Odometry{1, 2, 0.5, 0.4, 0, 0.1, 0.4, 0, 0.1, RobotState::kDriven, kOdoClamped, 7, 99, 11, 250},
-      Notice{NoticeCode::kControlHeld, 11}};
+      EmergencyRelease{13, 1},
+      Odometry{1, 2, 0.5, 0.4, 0, 0.1, 0.4, 0, 0.1, RobotState::kDriven, kOdoClamped, 7, 99, 11, 250, 1, 11},
+      Notice{NoticeCode::kControlHeld, 11},
+      Notice{NoticeCode::kStale, 0}};
   for (const auto& s : splitScan(proto, ranges)) payloads.push_back(s);
   int n = 0;
   for (const bool keyed : {false, true}) {
@@ -48,6 +53,10 @@ int main(int argc, char** argv) {
           .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     }
   }
+  // An anonymous refusal (session 0).
+  const auto refusal = Endpoint::refusal(NoticeCode::kUnsignedRefused, 1);
+  std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary)
+      .write(reinterpret_cast<const char*>(refusal.data()), static_cast<std::streamsize>(refusal.size()));
   std::printf("link_corpus: %d datagrams in %s\n", n, dir.c_str());
   return 0;
 }

@@ -212,14 +212,21 @@ std::unique_ptr<LinkRobot> connectTo(int port, std::optional<link::Key> k) {
   return robot.ok() ? std::move(robot.value()) : nullptr;
 }
 
-/// Drives `robot` at `v` for `seconds` of wall time, a command per frame; the frames it got.
-int drive(LinkRobot& robot, double v, double seconds) {
+/// Drives `robot` at `v` for `seconds` of wall time, a command per frame; the frames it got,
+/// and the fastest the robot reported going in the last `tail_s` of it.
+int drive(LinkRobot& robot, double v, double seconds, double* fastest = nullptr,
+          double tail_s = 0.5) {
   int frames = 0;
-  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  const auto start = Clock::now();
+  const auto end = start + std::chrono::duration<double>(seconds);
   SensorFrame f;
+  if (fastest != nullptr) *fastest = 0.0;
   while (Clock::now() < end) {
     if (!robot.nextFrame(f)) break;
     ++frames;
+    if (fastest != nullptr && end - Clock::now() < std::chrono::duration<double>(tail_s)) {
+      *fastest = std::max(*fastest, std::abs(f.velocity.v));
+    }
     robot.sendCommand({v, 0.0, 0.0});
   }
   return frames;
@@ -287,6 +294,45 @@ TEST(Attack, AnEmergencyReleaseHeldBackReleasesNothing) {
   op->releaseEmergency();
   drive(*op, 0.0, 0.5);
   EXPECT_FALSE(op->status().emergency_latched);
+}
+
+TEST(EmergencyStop, AnotherOperatorsStopIsItsToReleaseAndOurPlannerWaitsForOurPerson) {
+  const Scenario s = load("long_hallway.yaml");
+  RobotProcess robot(s, kKey);
+  auto a = connectTo(robot.port(), kKey);
+  auto b = connectTo(robot.port(), kKey);
+  ASSERT_TRUE(a && b);
+  // b is a studio connected but not driving: its link is kept alive, as the studio does.
+  std::atomic<bool> servicing{true};
+  std::thread keep_b([&] {
+    while (servicing) {
+      b->service();
+      sleepFor(0.02);
+    }
+  });
+  double fastest = 0.0;
+  drive(*a, 0.5, 1.5, &fastest);
+  ASSERT_GT(fastest, 0.3);  // a drives
+  b->emergencyStop();       // a person at b stops it
+  drive(*a, 0.5, 1.0, &fastest);
+  EXPECT_EQ(fastest, 0.0);
+  EXPECT_TRUE(a->status().emergency_latched);
+  EXPECT_FALSE(a->status().latched_by_us);
+  a->releaseEmergency();  // not a's stop: refused
+  drive(*a, 0.5, 1.0, &fastest);
+  EXPECT_TRUE(a->status().emergency_latched);
+  EXPECT_EQ(fastest, 0.0);
+  b->releaseEmergency();  // b's person releases; a's planner goes on asking for 0.5 m/s...
+  drive(*a, 0.5, 1.0, &fastest);
+  EXPECT_FALSE(a->status().emergency_latched);
+  EXPECT_EQ(fastest, 0.0);  // ... and the robot stands: a's person has not released here
+  EXPECT_TRUE(a->heldAfterStop());
+  a->releaseEmergency();  // a's person does
+  drive(*a, 0.5, 1.5, &fastest);
+  EXPECT_GT(fastest, 0.3);
+  EXPECT_FALSE(a->heldAfterStop());
+  servicing = false;
+  keep_b.join();
 }
 
 TEST(Attack, ReplaysAfterTheRobotRestartsOpenNothingAndEarnNoData) {

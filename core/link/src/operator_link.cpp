@@ -170,6 +170,7 @@ LinkStatus OperatorLink::status(double now_s) const {
     s.in_control = odometry_->controller_session == endpoint_.session();
     s.latch = odometry_->latch;
     s.latched_by_us = s.emergency_latched && odometry_->latched_by == endpoint_.session();
+    s.latched_by_other = s.emergency_latched && odometry_->latched_by != 0 && !s.latched_by_us;
   } else {
     s.state = robot_heartbeat_.state;
   }

@@ -64,8 +64,9 @@ class LinkRobot final : public RobotBackend {
 
   void emergencyStop() override;
   /// Our person's release: asks the robot to release its stop (refused if another operator
-  /// latched it and is still there), and lets our planner drive again. After any stop, by
-  /// anyone, the planner's commands are sent as stand until this is called.
+  /// latched it and is still there), and lets our planner drive again, unless the stop is
+  /// another operator's. After any stop, by anyone, the planner's commands are sent as stand
+  /// until our person releases here with the robot released or ours to release.
   void releaseEmergency() override;
   /// Whether our planner stands because a stop was latched since our person last released.
   [[nodiscard]] bool heldAfterStop() const;

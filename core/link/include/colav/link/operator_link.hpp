@@ -32,6 +32,7 @@ struct LinkStatus {
   bool in_control = false;    ///< the robot names us as its operator
   std::uint32_t latch = 0;    ///< the robot's emergency stops so far (the current one's number)
   bool latched_by_us = false; ///< the latched stop is ours (ours to release)
+  bool latched_by_other = false;  ///< another operator's signed stop: its to release
   std::string notice;         ///< the robot's last refusal, if recent
   /// The robot's refusals of what we sent, as it told us: signed notices, and anonymous ones
   /// for datagrams it could not take as ours (a key mismatch, or a replayer or a second sender
