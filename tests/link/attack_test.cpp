@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -428,6 +429,48 @@ TEST(Attack, JunkFromManyPortsDoesNotCostTheOperatorItsScans) {
   EXPECT_GE(flooded / seconds, 5000.0);  // the flood was real
   EXPECT_GE(frames, 0.9 * expected - 1.0);
   EXPECT_TRUE(op->error().empty()) << op->error();
+}
+
+TEST(Attack, ARobotReportingANonsensePoseEndsTheDriveAsAnError) {
+  // A robot side of our own on a socket, its odometry broken: x = 1e300 (finite, so it decodes).
+  Socket socket;
+  std::atomic<bool> running{true};
+  std::thread liar([&] {
+    link::RobotLinkConfig cfg;
+    cfg.guard.limits = {1.0, 0.0, 1.0, 1.0, 1.0};
+    link::RobotLink robot(cfg, [&](std::uint64_t peer, std::span<const std::uint8_t> b) {
+      socket.sendTo(static_cast<int>(peer), Bytes(b.begin(), b.end()));
+    });
+    const auto start = Clock::now();
+    const auto now = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    std::vector<double> ranges(360, 5.0);
+    double next_scan = 0.0;
+    while (running) {
+      if (auto d = socket.receive(0.01)) robot.receive(d->first, static_cast<std::uint64_t>(d->second), now());
+      link::RobotReport r;
+      r.x = 1e300;
+      robot.control(r, now(), 0.01);
+      if (now() >= next_scan) {
+        next_scan += 0.1;
+        link::RobotScan scan;
+        scan.stamp_s = now();
+        scan.pose = r;
+        scan.angle_min = -M_PI;
+        scan.angle_increment = 2 * M_PI / 360;
+        scan.range_max = 10.0;
+        scan.ranges_m = ranges;
+        robot.publishScan(scan);
+      }
+    }
+  });
+  auto op = connectTo(socket.port(), std::nullopt);
+  ASSERT_TRUE(op);
+  SensorFrame f;
+  EXPECT_FALSE(op->nextFrame(f));
+  EXPECT_NE(op->error().find("reports a pose"), std::string::npos) << op->error();
+  op.reset();
+  running = false;
+  liar.join();
 }
 
 TEST(Attack, StrangersLearnOnlyThatTheyAreRefused) {
