@@ -17,6 +17,7 @@ add_library(colav_sim
   src/simulated_robot.cpp
   src/runner.cpp
   src/report.cpp
+  src/output_file.cpp
   src/resources.cpp
   src/udp_transport.cpp
   src/robot_node.cpp
@@ -49,11 +50,11 @@ add_library(colav_sim_apps STATIC
   apps/replan_command.cpp
   apps/export_command.cpp
   apps/robot_cli.cpp
-  apps/output_file.cpp
+  apps/cli_checks.cpp
 )
 target_include_directories(colav_sim_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_link_libraries(colav_sim_apps PUBLIC colav_sim colav_core colav_io CLI11::CLI11
-                      PRIVATE nlohmann_json::nlohmann_json Threads::Threads colav_warnings)
+                      PRIVATE nlohmann_json::nlohmann_json yaml-cpp Threads::Threads colav_warnings)
 add_executable(colav-sim apps/colav_sim_main.cpp)
 target_link_libraries(colav-sim PRIVATE colav_sim_apps colav_warnings)
 

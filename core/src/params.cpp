@@ -212,6 +212,11 @@ Status setParamValue(Params& params, const ParamSpec& spec, double value) {
   return {};
 }
 
+/// What a sector's bounds must be, in the words of a scenario's blind_sectors_deg.
+constexpr const char* kSectorOrder =
+    "expected from < to (a sector runs counter-clockwise from 'from' to 'to'; one across the back "
+    "is 170:190)";
+
 Status setParamFromString(Params& params, std::string_view name, std::string_view text) {
   const ParamSpec* spec = findParam(name);
   if (spec == nullptr) return Error{"unknown parameter '" + std::string(name) + "'"};
@@ -237,6 +242,9 @@ Status setParamFromString(Params& params, std::string_view name, std::string_vie
       if (!from || !to || !std::isfinite(*from) || !std::isfinite(*to)) {
         return Error{"parameter 'blind_sectors': '" + std::string(item) +
                      "' is not a from:to pair of degrees"};
+      }
+      if (!(*from < *to)) {  // as a scenario's blind_sectors_deg: both say the same of [2, 1]
+        return Error{"parameter 'blind_sectors': '" + std::string(item) + "': " + kSectorOrder};
       }
       sectors.push_back({*from * kRadPerDeg, *to * kRadPerDeg});
     }
@@ -285,6 +293,10 @@ Status validate(const Params& params) {
   for (const auto& s : params.blind_sectors) {
     if (!std::isfinite(s.from_rad) || !std::isfinite(s.to_rad)) {
       return Error{"parameter 'blind_sectors': a sector bound is not finite"};
+    }
+    if (!(s.from_rad < s.to_rad)) {
+      return Error{"parameter 'blind_sectors': [" + number(s.from_rad / kRadPerDeg) + ", " +
+                   number(s.to_rad / kRadPerDeg) + "]: " + kSectorOrder};
     }
   }
   return {};

@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
+#include "cli_checks.hpp"
 #include "colav/core/version.hpp"
 #include "colav/sim/resources.hpp"
 #include "main_window.hpp"
@@ -93,7 +95,7 @@ int main(int argc, char** argv) {
   cli.add_option("--script", script, "Run a script of studio commands (listed below)")
       ->check(CLI::ExistingFile);
   cli.add_option("--run-for", run_for, "Simulated seconds to run after the script")
-      ->check(CLI::Range(0.0, 3600.0));
+      ->check(colav::sim::finiteIn(0.0, 3600.0, "seconds"));
   cli.add_option("--screenshot", screenshot, "Save the window as PNG at the end");
   cli.add_option("--report", report, "Write the run report (JSON) at the end");
   cli.add_flag("--quit", quit, "Quit when done instead of staying open");
@@ -106,16 +108,19 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-record", no_record, "Record nothing");
   cli.add_option("--record-cap", record_cap_gb,
                  "Keep the recordings folder within this many GB (the oldest go first)")
-      ->check(CLI::Range(0.001, 10000.0))
+      ->check(colav::sim::finiteIn(0.001, 10000.0, "GB"))
       ->capture_default_str();
   std::string robot_url;
   colav::gui::RobotAddress robot;
   cli.add_option("--robot", robot_url,
                  "Drive the robot at udp://HOST:PORT (colav-robot, or a real one) instead of the "
-                 "simulator");
+                 "simulator")
+      ->check(colav::sim::udpAddress());
   cli.add_option("--key", robot.key_file, "The link's pre-shared key file")
       ->check(CLI::ExistingFile);
-  cli.add_option("--robot-id", robot.robot_id, "The robot's id on the link")->capture_default_str();
+  cli.add_option("--robot-id", robot.robot_id, "The robot's id on the link")
+      ->check(colav::sim::wholeIn(0, colav::sim::kMaxRobotId))
+      ->capture_default_str();
   const std::string doorway = colav::sim::resourceFile("scenarios/doorway.yaml").string();
   cli.footer(
       std::string("Without a display: QT_QPA_PLATFORM=offscreen colav-studio --scenario F.yaml "
@@ -132,6 +137,7 @@ int main(int argc, char** argv) {
       "  QT_QPA_PLATFORM=offscreen colav-studio --scenario " + doorway +
       " --run-for 10 --screenshot doorway.png --report r.json --quit\n"
       "  colav-studio --robot udp://127.0.0.1:5600 --key robot.key");
+  colav::sim::checkEveryOption(cli);  // last: NaN, infinity and empty values refused everywhere
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -145,8 +151,16 @@ int main(int argc, char** argv) {
   if (no_record) {
     window.setRecording({});
   } else {
-    window.setRecording(record_dir.empty() ? colav::sim::defaultRecordingFolder() : record_dir,
-                        static_cast<std::uintmax_t>(record_cap_gb * 1e9));
+    const std::filesystem::path folder =
+        record_dir.empty() ? colav::sim::defaultRecordingFolder() : record_dir;
+    // A file there would record nothing and say nothing; a folder not there yet is made.
+    std::error_code ec;
+    if (std::filesystem::exists(folder, ec) && !std::filesystem::is_directory(folder, ec)) {
+      std::fprintf(stderr, "colav-studio: the recordings folder %s is not a folder\n",
+                   folder.c_str());
+      return 2;
+    }
+    window.setRecording(folder, static_cast<std::uintmax_t>(record_cap_gb * 1e9));
   }
   if (colav::Status st = window.open(request); !st) {
     std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());

@@ -28,9 +28,9 @@
 #include <QSvgGenerator>
 
 #include <algorithm>
-#include <fstream>
 
 #include "colav/io/params_file.hpp"
+#include "colav/sim/output_file.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/replay_robot.hpp"
 #include "colav/sim/resources.hpp"
@@ -843,10 +843,13 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
 Status MainWindow::screenshot(const std::filesystem::path& png) {
   sync();
   const QPixmap shot = grab();
-  if (!shot.save(QString::fromStdString(png.string()), "PNG")) {
+  // Beside the target first, then renamed: a failed save leaves an older screenshot as it was.
+  auto target = sim::OutputTarget::prepare(png, "the screenshot");
+  if (!target) return target.error();
+  if (!shot.save(QString::fromStdString(target->writePath().string()), "PNG")) {
     return Error{png.string() + ": cannot write the screenshot"};
   }
-  return {};
+  return target->commit();
 }
 
 Status MainWindow::loadParamsFile(const std::filesystem::path& yaml) {
@@ -859,11 +862,7 @@ Status MainWindow::loadParamsFile(const std::filesystem::path& yaml) {
 }
 
 Status MainWindow::saveParamsFile(const std::filesystem::path& yaml) const {
-  std::ofstream out(yaml);
-  if (!out) return Error{yaml.string() + ": cannot write the parameter file"};
-  out << io::dumpParams(params_->params());
-  if (!out) return Error{yaml.string() + ": cannot write the parameter file"};
-  return {};
+  return sim::writeOutput(yaml, io::dumpParams(params_->params()), "the parameter file");
 }
 
 void MainWindow::setLayerVisible(Layer layer, bool visible) {
@@ -903,10 +902,8 @@ Status MainWindow::exportMap(const std::filesystem::path& file, std::optional<QS
 
 Status MainWindow::writeReport(const std::filesystem::path& json) const {
   if (!latest_) return Error{"no drive to report: open a scenario first"};
-  std::ofstream out(json);
-  if (!out) return Error{json.string() + ": cannot write the report"};
-  out << sim::toJson(latest_->report) << '\n';
-  return {};
+  // Checked to the last byte (report /dev/full is an error) and put in place whole.
+  return sim::writeOutput(json, sim::toJson(latest_->report) + "\n", "the report");
 }
 
 }  // namespace colav::gui

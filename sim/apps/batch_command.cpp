@@ -11,16 +11,25 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "colav/core/params.hpp"
+#include "colav/sim/output_file.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
+#include "cli_checks.hpp"
 #include "help_examples.hpp"
 #include "scenario_setup.hpp"
 
 namespace colav::sim {
 namespace {
+
+/// The most parameter sets a sweep may make (the product of the --set value counts).
+constexpr size_t kMaxParamSets = 10000;
+/// The most runs (parameter sets times scenarios) a batch reads in before running: each holds
+/// its scenario's world in memory.
+constexpr size_t kMaxRuns = 100000;
 
 /// One combination of the swept values: the --set texts it adds.
 using ParamSet = std::vector<std::string>;
@@ -127,7 +136,7 @@ CLI::App* addBatchCommand(CLI::App& app, BatchOptions& o) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-j,--jobs", o.jobs, "Runs at once (default: one per core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(wholeIn(0, kMaxJobs));
   cmd->add_option("--shard", o.shard,
                   "Run only share I of N (0 <= I < N), for splitting a batch across machines: "
                   "run i goes to shard i mod N");
@@ -163,6 +172,21 @@ int runBatchCommand(const BatchOptions& o) {
     if (!values) return fail(values.error().message);
     axes.push_back(std::move(values.value()));
   }
+  // Counted before they are made: six sweeps of 30 values are 729 million parameter sets.
+  size_t combination_count = 1;
+  for (const auto& axis : axes) {
+    if (axis.size() > kMaxParamSets / combination_count) {
+      return fail("the --set sweeps make more than " + std::to_string(kMaxParamSets) +
+                  " parameter sets (the most a batch runs; their values multiply)");
+    }
+    combination_count *= axis.size();
+  }
+  if (combination_count * o.scenarios.size() > kMaxRuns) {
+    return fail(std::to_string(combination_count) + " parameter sets of " +
+                std::to_string(o.scenarios.size()) + " scenarios make more than " +
+                std::to_string(kMaxRuns) + " runs (the most a batch holds; split it with --shard "
+                "or into several batches)");
+  }
   const std::vector<ParamSet> sets = combinations(axes);
   std::pair<int, int> shard{0, 1};
   if (!o.shard.empty()) {
@@ -196,10 +220,13 @@ int runBatchCommand(const BatchOptions& o) {
     for (const auto& p : problems) std::fprintf(stderr, "colav-sim batch: %s\n", p.c_str());
     return fail(std::to_string(problems.size()) + " bad input(s); nothing was run");
   }
-  std::ofstream report;
+  // The report goes to a temporary file beside its target, put in place when every run is
+  // done: an interrupted or failed batch leaves the report of the last one as it was.
+  std::optional<OutputFile> report;
   if (!o.report.empty()) {
-    report.open(o.report);
-    if (!report) return fail("cannot write the report " + o.report.string());
+    auto out = OutputFile::open(o.report, "the report");
+    if (!out) return fail(out.error().message);
+    report = std::move(out.value());
   }
 
   const int threads =
@@ -220,7 +247,7 @@ int runBatchCommand(const BatchOptions& o) {
       std::lock_guard lock(out_mutex);
       ++done;
       failed += r.metExpectation() ? 0 : 1;
-      if (report.is_open()) report << json << std::endl;  // each line lands as it finishes
+      if (report) report->stream() << json << std::endl;  // each line lands as it finishes
       if (progress) {
         std::fputs("\r\033[K", stderr);
       }
@@ -262,6 +289,9 @@ int runBatchCommand(const BatchOptions& o) {
   }
   std::printf("%d runs in %.1f s on %d thread(s)%s\n", done, wall, threads,
               shard.second > 1 ? (", shard " + o.shard).c_str() : "");
+  if (report) {
+    if (Status st = report->commit(); !st) return fail(st.error().message);
+  }
   return failed == 0 ? 0 : 1;
 }
 

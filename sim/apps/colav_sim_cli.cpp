@@ -1,5 +1,6 @@
 #include "colav_sim_cli.hpp"
 
+#include "cli_checks.hpp"
 #include "colav/core/version.hpp"
 #include "help_examples.hpp"
 
@@ -33,6 +34,7 @@ std::unique_ptr<ColavSimCli> makeColavSimCli() {
       exampleResource("scenarios/doorway.yaml") +
       " --set l_sec=0.08\n"
       "  colav-sim params --reference");
+  checkEveryOption(app);  // last: every option above, NaN, infinity and empty values refused
   return cli;
 }
 

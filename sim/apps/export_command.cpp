@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "colav/sim/output_file.hpp"
 #include "colav/sim/recording.hpp"
 #include "help_examples.hpp"
-#include "output_file.hpp"
 
 namespace colav::sim {
 
@@ -39,7 +39,7 @@ int runExportCommand(const ExportOptions& o) {
     std::fprintf(stderr, "colav-sim export: warning: %s; exporting the %zu whole cycles before it\n",
                  rec->problem.c_str(), rec->cycles.size());
   }
-  auto file = OutputFile::open(o.csv);
+  auto file = OutputFile::open(o.csv, "the CSV");
   if (!file) {
     std::fprintf(stderr, "colav-sim export: %s\n", file.error().message.c_str());
     return 2;
@@ -60,7 +60,7 @@ int runExportCommand(const ExportOptions& o) {
         << c.times.command_us << ',' << c.times.total_us << ',' << f.scan.ranges.size() << ','
         << invalid << ',' << c.params_index << '\n';
   }
-  if (Status st = file->close(); !st) {
+  if (Status st = file->commit(); !st) {
     std::fprintf(stderr, "colav-sim export: %s\n", st.error().message.c_str());
     return 2;
   }

@@ -7,7 +7,7 @@
 
 #include "colav/io/param_reference.hpp"
 #include "colav/io/params_file.hpp"
-#include "output_file.hpp"
+#include "colav/sim/output_file.hpp"
 
 namespace colav::sim {
 
@@ -57,7 +57,7 @@ int runParamsCommand(const ParamsCommandOptions& o) {
     }
     text = io::dumpParams(params.value());
   }
-  if (Status st = writeOutput(o.output.empty() ? "-" : o.output, text); !st) {
+  if (Status st = writeOutput(o.output.empty() ? "-" : o.output, text, "the output"); !st) {
     std::fprintf(stderr, "colav-sim params: %s\n", st.error().message.c_str());
     return 2;
   }

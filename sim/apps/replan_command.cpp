@@ -6,10 +6,11 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
+#include "colav/sim/output_file.hpp"
 #include "colav/sim/replan.hpp"
 #include "help_examples.hpp"
-#include "output_file.hpp"
 
 namespace colav::sim {
 
@@ -43,6 +44,10 @@ CLI::App* addReplanCommand(CLI::App& app, ReplanOptions& o) {
 }
 
 int runReplanCommand(const ReplanOptions& o) {
+  const auto fail = [](const std::string& message) {
+    std::fprintf(stderr, "colav-sim replan: %s\n", message.c_str());
+    return 2;
+  };
   auto rec = readDriveLog(o.log);
   if (!rec) {
     std::fprintf(stderr, "colav-sim replan: %s\n", rec.error().message.c_str());
@@ -61,15 +66,23 @@ int runReplanCommand(const ReplanOptions& o) {
     }
     params = p.value();
   }
+  // Both outputs are opened (as temporary files beside their targets) before the work and put
+  // in place together at the end: a bad --report path leaves an existing --csv as it was.
+  std::optional<OutputFile> csv_file, report_file;
+  if (!o.csv.empty()) {
+    auto file = OutputFile::open(o.csv, "the CSV");
+    if (!file) return fail(file.error().message);
+    csv_file = std::move(file.value());
+  }
+  if (!o.report.empty()) {
+    auto file = OutputFile::open(o.report, "the report");
+    if (!file) return fail(file.error().message);
+    report_file = std::move(file.value());
+  }
   const ReplanResult r = replan(rec.value(), params);
   const ReplanSummary& s = r.summary;
-  if (!o.csv.empty()) {
-    auto file = OutputFile::open(o.csv);
-    if (!file) {
-      std::fprintf(stderr, "colav-sim replan: %s\n", file.error().message.c_str());
-      return 2;
-    }
-    std::ostream& csv = file->stream();
+  if (csv_file) {
+    std::ostream& csv = csv_file->stream();
     csv.precision(17);
     csv << "t,v_recorded,omega_recorded,v_new,omega_new,dv,domega,outcome_recorded,outcome_new\n";
     for (const ReplanCycle& k : r.cycles) {
@@ -77,12 +90,8 @@ int runReplanCommand(const ReplanOptions& o) {
           << k.replanned.omega << ',' << k.dv() << ',' << k.domega() << ','
           << core::toString(k.recorded_outcome) << ',' << core::toString(k.replanned_outcome) << '\n';
     }
-    if (Status st = file->close(); !st) {
-      std::fprintf(stderr, "colav-sim replan: %s\n", st.error().message.c_str());
-      return 2;
-    }
   }
-  if (!o.report.empty()) {
+  if (report_file) {
     nlohmann::ordered_json j;
     j["log"] = o.log.string();
     j["source"] = rec->backend;
@@ -106,10 +115,16 @@ int runReplanCommand(const ReplanOptions& o) {
                      {"outcome_new", core::toString(k.replanned_outcome)}});
     }
     j["per_cycle"] = per;
-    if (Status st = writeOutput(o.report, j.dump() + "\n"); !st) {
-      std::fprintf(stderr, "colav-sim replan: %s\n", st.error().message.c_str());
-      return 2;
-    }
+    report_file->stream() << j.dump() << '\n';
+  }
+  // Both checked to their last byte before either replaces its target.
+  for (std::optional<OutputFile>* file : {&csv_file, &report_file}) {
+    if (!*file) continue;
+    if (Status st = (*file)->finish(); !st) return fail(st.error().message);
+  }
+  for (std::optional<OutputFile>* file : {&csv_file, &report_file}) {
+    if (!*file) continue;
+    if (Status st = (*file)->commit(); !st) return fail(st.error().message);
   }
   if (!o.quiet && o.report != "-") {
     std::printf("%s: %d cycles re-planned, %d identical, %d with another outcome, %d bad input; "

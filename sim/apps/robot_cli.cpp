@@ -1,5 +1,6 @@
 #include "robot_cli.hpp"
 
+#include "cli_checks.hpp"
 #include "colav/core/version.hpp"
 #include "help_examples.hpp"
 
@@ -13,17 +14,19 @@ void addRobotOptions(CLI::App& app, RobotCliOptions& o) {
       ->check(CLI::ExistingFile);
   app.add_option("--port", o.port, "UDP port to serve on (0: a free one; printed first)")
       ->required()
-      ->check(CLI::Range(0, 65535));
+      ->check(wholeIn(0, 65535));
   app.add_option("--key", o.key_file, "Pre-shared key file: accept only authenticated commands")
       ->check(CLI::ExistingFile);
-  app.add_option("--robot-id", o.robot_id, "This robot's id on the link")->capture_default_str();
+  app.add_option("--robot-id", o.robot_id, "This robot's id on the link")
+      ->check(wholeIn(0, kMaxRobotId))
+      ->capture_default_str();
   app.add_option("--watchdog", o.watchdog_s,
                  "Seconds without a valid command before braking to a stop")
-      ->check(CLI::Range(0.02, 5.0))
+      ->check(finiteIn(0.02, 5.0, "seconds"))
       ->capture_default_str();
   app.add_option("--control-timeout", o.control_timeout_s,
                  "Seconds an operator may be quiet before another may take control")
-      ->check(CLI::Range(0.1, 60.0))
+      ->check(finiteIn(0.1, 60.0, "seconds"))
       ->capture_default_str();
   app.add_flag("--log", o.log, "Print changes of state (stops, refusals) as they happen");
   app.set_version_flag("--version", std::string("colav-robot ") + colav::kVersion);
@@ -43,6 +46,7 @@ void addRobotOptions(CLI::App& app, RobotCliOptions& o) {
       " --robot udp://127.0.0.1:5600\n"
       "  head -c 32 /dev/urandom > robot.key; colav-robot " +
       doorway + " --port 0 --key robot.key --watchdog 0.5");
+  checkEveryOption(app);  // last: every option above, NaN, infinity and empty values refused
 }
 
 }  // namespace colav::sim

@@ -11,12 +11,13 @@
 #include <optional>
 
 #include "colav/sim/link_robot.hpp"
+#include "colav/sim/output_file.hpp"
 #include "colav/sim/recording.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
+#include "cli_checks.hpp"
 #include "help_examples.hpp"
-#include "output_file.hpp"
 #include "scenario_setup.hpp"
 
 namespace colav::sim {
@@ -41,10 +42,13 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& o) {
                   "parameters as they change; Foxglove and PlotJuggler open it)");
   cmd->add_option("--robot", o.robot,
                   "Drive the robot at udp://HOST:PORT (colav-robot, or a real one) instead of the "
-                  "simulator: the scenario gives the goal, parameters and limits");
+                  "simulator: the scenario gives the goal, parameters and limits")
+      ->check(udpAddress());
   cmd->add_option("--key", o.key, "Pre-shared key file: authenticate the link (HMAC-SHA256)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--robot-id", o.robot_id, "The robot's id on the link")->capture_default_str();
+  cmd->add_option("--robot-id", o.robot_id, "The robot's id on the link")
+      ->check(wholeIn(0, kMaxRobotId))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", o.quiet, "Print nothing but errors");
   cmd->add_flag("-v,--verbose", o.verbose,
                 "Print every cycle: pose, command, outcome, path and what the searches did");
@@ -73,46 +77,49 @@ Result<std::unique_ptr<LinkRobot>> connectRobot(const RunOptions& o) {
 }  // namespace
 
 int runRunCommand(const RunOptions& o) {
-  auto setup = loadRunSetup(o.scenario, o.params, o.path_lengths);
-  if (!setup) {
-    std::fprintf(stderr, "colav-sim run: %s\n", setup.error().message.c_str());
+  const auto fail = [](const std::string& message) {
+    std::fprintf(stderr, "colav-sim run: %s\n", message.c_str());
     return 2;
+  };
+  auto setup = loadRunSetup(o.scenario, o.params, o.path_lengths);
+  if (!setup) return fail(setup.error().message);
+  if (!o.robot.empty()) {
+    if (auto address = parseUdpUrl(o.robot); !address) return fail(address.error().message);
   }
-  std::ofstream trace;
+  // Every output goes to a temporary file beside its target, put in place only once the drive
+  // is done and written whole: a run that fails (a bad path for one output, a drive that cannot
+  // start, a full disk) leaves every existing output as it was.
   RunHooks hooks;
+  std::optional<OutputFile> trace;
   if (!o.trace.empty()) {
-    trace.open(o.trace);
-    if (!trace) {
-      std::fprintf(stderr, "colav-sim run: cannot write the trace %s\n", o.trace.c_str());
-      return 2;
-    }
-    trace << traceHeader() << '\n';
-    hooks.on_step = [&trace](const SimState& s) { trace << traceRow(s) << '\n'; };
+    auto out = OutputFile::open(o.trace, "the trace");
+    if (!out) return fail(out.error().message);
+    trace = std::move(out.value());
+    trace->stream() << traceHeader() << '\n';
+    hooks.on_step = [&trace](const SimState& s) { trace->stream() << traceRow(s) << '\n'; };
   }
   if (o.verbose) {
     printCycleHeader();
     hooks.on_cycle = [](const SensorFrame& f, const core::StepResult& r) { printCycle(f, r, true); };
   }
+  std::optional<OutputTarget> record_target;
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) {
+    auto target = OutputTarget::prepare(o.record, "the recording");
+    if (!target) return fail(target.error().message);
+    record_target = std::move(target.value());
     std::ifstream text_in(o.scenario);
     const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
-    auto r = Recorder::create(o.record, setup->scenario.name, text,
+    auto r = Recorder::create(record_target->writePath(), setup->scenario.name, text,
                               o.robot.empty() ? "simulator" : o.robot);
-    if (!r) {
-      std::fprintf(stderr, "colav-sim run: %s\n", r.error().message.c_str());
-      return 2;
-    }
+    if (!r) return fail(record_target->naming(r.error().message));
     recorder = std::move(r.value());
     hooks.on_command = [rec = recorder.get()](const CycleRecord& c) { rec->cycle(c); };
   }
   std::optional<OutputFile> report_file;  // opened before the drive: a bad path fails at once
   if (!o.report.empty()) {
-    auto out = OutputFile::open(o.report);
-    if (!out) {
-      std::fprintf(stderr, "colav-sim run: cannot write the report %s\n", o.report.c_str());
-      return 2;
-    }
+    auto out = OutputFile::open(o.report, "the report");
+    if (!out) return fail(out.error().message);
     report_file = std::move(out.value());
   }
 
@@ -121,10 +128,7 @@ int runRunCommand(const RunOptions& o) {
     report = runScenario(setup->scenario, setup->params, hooks);
   } else {
     auto robot = connectRobot(o);
-    if (!robot) {
-      std::fprintf(stderr, "colav-sim run: %s\n", robot.error().message.c_str());
-      return 2;
-    }
+    if (!robot) return fail(robot.error().message);
     if (o.key.empty()) {
       std::fprintf(stderr,
                    "colav-sim run: warning: the link to %s is not authenticated: anyone on the "
@@ -151,23 +155,29 @@ int runRunCommand(const RunOptions& o) {
     }
   }
   if (report.outcome == RunOutcome::kError) {
-    std::fprintf(stderr, "colav-sim run: %s: %s\n", o.scenario.c_str(), report.message.c_str());
-    return 2;
+    return fail(o.scenario.string() + ": " + report.message);
   }
   if (recorder) {
     if (Status st = recorder->close(&report); !st) {
-      std::fprintf(stderr, "colav-sim run: %s\n", st.error().message.c_str());
-      return 2;
+      return fail(record_target->naming(st.error().message));
     }
+  }
+  if (report_file) report_file->stream() << toJson(report) << '\n';
+  // Every output checked to its last byte before any replaces its target: a full disk or a
+  // /dev/full for one leaves the others as they were too.
+  for (std::optional<OutputFile>* file : {&trace, &report_file}) {
+    if (!*file) continue;
+    if (Status st = (*file)->finish(); !st) return fail(st.error().message);
+  }
+  if (trace) {
+    if (Status st = trace->commit(); !st) return fail(st.error().message);
+  }
+  if (record_target) {
+    if (Status st = record_target->commit(); !st) return fail(st.error().message);
   }
   if (report_file) {
-    report_file->stream() << toJson(report) << '\n';
-    if (Status st = report_file->close(); !st) {
-      std::fprintf(stderr, "colav-sim run: %s\n", st.error().message.c_str());
-      return 2;
-    }
+    if (Status st = report_file->commit(); !st) return fail(st.error().message);
   }
-  if (trace.is_open()) trace.flush();
   if (!o.quiet && o.report != "-") std::cout << summaryLine(report) << '\n';
   return report.metExpectation() ? 0 : 1;
 }

@@ -4,9 +4,48 @@
 #include <cmath>
 #include <cstdio>
 
+#include <yaml-cpp/yaml.h>
+
 #include "colav/sim/report.hpp"
 
 namespace colav::sim {
+namespace {
+
+/// The line (from 1) of the key `name` in the parameter file, or 0 when it has none.
+int keyLine(const std::filesystem::path& file, const std::string& name) {
+  try {
+    const YAML::Node root = YAML::LoadFile(file.string());
+    if (!root.IsMap()) return 0;
+    for (const auto& kv : root) {
+      if (kv.first.IsScalar() && kv.first.Scalar() == name) return kv.first.Mark().line + 1;
+    }
+  } catch (const YAML::Exception&) {  // read once already; a second reading that fails blames none
+  }
+  return 0;
+}
+
+/// `problem` (a parameter that loosens one of the robot's limits: "parameter 'max_v' (2 m/s)
+/// must not exceed ...") said of whatever set it last: a --set, a line of the parameter file,
+/// or else the scenario.
+std::string blameRobotLimit(const std::string& problem, const std::filesystem::path& scenario_file,
+                            const ParamOptions& options) {
+  const size_t open = problem.find('\'');
+  const size_t close = open == std::string::npos ? open : problem.find('\'', open + 1);
+  const std::string name =
+      close == std::string::npos ? std::string() : problem.substr(open + 1, close - open - 1);
+  for (auto set = options.sets.rbegin(); !name.empty() && set != options.sets.rend(); ++set) {
+    if (set->starts_with(name + "=")) return "--set " + *set + ": " + problem;
+  }
+  if (!name.empty() && !options.file.empty()) {
+    if (const int line = keyLine(options.file, name); line > 0) {
+      return options.file.string() + ":" + std::to_string(line) + ": " + problem + " (the robot of " +
+             scenario_file.string() + ")";
+    }
+  }
+  return scenario_file.string() + ": " + problem;
+}
+
+}  // namespace
 
 Result<RunSetup> loadRunSetup(const std::filesystem::path& scenario_file,
                               const ParamOptions& param_options,
@@ -17,7 +56,7 @@ Result<RunSetup> loadRunSetup(const std::filesystem::path& scenario_file,
   auto params = resolveParams(param_options, setup.scenario.params);
   if (!params) return params.error();
   if (Status st = checkParamsAgainstRobot(params.value(), setup.scenario.robot); !st) {
-    return Error{scenario_file.string() + ": " + st.error().message};
+    return Error{blameRobotLimit(st.error().message, scenario_file, param_options)};
   }
   setup.params = std::move(params.value());
   if (!setup.scenario.reference_path_length_m) {

@@ -3,7 +3,9 @@
 // to Google Benchmark (--benchmark_filter=..., --benchmark_format=json, ...).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -68,7 +70,7 @@ Google Benchmark's options, passed through (each as --benchmark_NAME=VALUE):
 
 A benchmark that cannot run (its data missing, our A* and Boost's disagreeing) reports ERROR OCCURRED with the reason in its row; the others still run.
 
-Exit status: 0 the selected benchmarks ran (some may report an error), 1 no benchmark matches --benchmark_filter, 2 an option neither colav-bench nor Google Benchmark knows, a --data folder without benchmarks/, or a --benchmark_format or --benchmark_out_format other than console, json, csv.
+Exit status: 0 the selected benchmarks ran (some may report an error), 1 no benchmark matches --benchmark_filter, 2 an option neither colav-bench nor Google Benchmark knows, a --data folder without benchmarks/, a --benchmark_format or --benchmark_out_format other than console, json, csv, or a number flag's value that is no finite number in its range (--benchmark_min_time=nan).
 
 Examples:
   colav-bench --benchmark_filter=BM_Cycle
@@ -82,6 +84,41 @@ bool validFormat(std::string_view arg, std::string_view flag) {
   if (!arg.starts_with(flag)) return true;
   const std::string_view value = arg.substr(flag.size());
   return value == "console" || value == "json" || value == "csv";
+}
+
+/// Google Benchmark's flags that take a number, as its help above lists them: it reads
+/// --benchmark_min_time=nan and runs with it. Each is checked here first, like the other
+/// programs' numbers (sim/apps/cli_checks.hpp): finite, in range, or exit 2 naming the flag.
+struct NumberFlag {
+  std::string_view flag;  ///< with its '='
+  bool whole;
+  double min, max;
+};
+constexpr NumberFlag kNumberFlags[] = {
+    {"--benchmark_min_time=", false, 0.0, 86400.0},
+    {"--benchmark_min_warmup_time=", false, 0.0, 86400.0},
+    {"--benchmark_repetitions=", true, 1.0, 1e6},
+    {"--v=", true, 0.0, 100.0},
+};
+
+/// Why `arg` is a number flag with a bad value; empty when it is none or its value is good.
+std::string badNumber(std::string_view arg) {
+  for (const NumberFlag& f : kNumberFlags) {
+    if (!arg.starts_with(f.flag)) continue;
+    const std::string value(arg.substr(f.flag.size()));
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    const bool read = !value.empty() && end == value.c_str() + value.size();
+    const std::string name(f.flag.substr(0, f.flag.size() - 1));
+    char range[64];
+    std::snprintf(range, sizeof range, "%s in [%g, %g]", f.whole ? "a whole number" : "a number",
+                  f.min, f.max);
+    if (!read || !std::isfinite(v) || (f.whole && v != std::floor(v)) || v < f.min ||
+        v > f.max) {
+      return name + ": " + value + " is not " + range;
+    }
+  }
+  return {};
 }
 
 }  // namespace
@@ -114,6 +151,10 @@ int main(int argc, char** argv) {
       }
       has_data = true;
       continue;
+    }
+    if (const std::string why = badNumber(arg); !why.empty()) {
+      std::fprintf(stderr, "colav-bench: %s\n", why.c_str());
+      return 2;
     }
     if (!validFormat(arg, "--benchmark_format=") || !validFormat(arg, "--benchmark_out_format=")) {
       std::fprintf(stderr, "colav-bench: %s: the format is console, json or csv\n", argv[i]);

@@ -53,7 +53,7 @@ Params unusualParams() {
   p.blind_sectors = {{0.1, 0.2},
                      {-1.2345678901234, 3.0},
                      {-100 * M_PI / 180, -80 * M_PI / 180},
-                     {M_PI / 3, 2.0 / 3.0}};
+                     {2.0 / 3.0, M_PI / 3}};  // from < to, as every sector
   return p;
 }
 

@@ -35,3 +35,23 @@ if(COLAV_BUILD_BENCHMARKS)  # tests/bench comes after this folder: the target is
   add_dependencies(colav_help_tests colav-bench)
 endif()
 gtest_discover_tests(colav_help_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)
+
+# colav_cli_tests: every program's numbers (NaN and infinity refused by every numeric option,
+# walked in CLI11 itself where the command line is a library, read from --help elsewhere) and
+# its outputs (nothing written until the end, a failed run leaves the old ones as they were,
+# every write checked).
+add_executable(colav_cli_tests cli_numbers_test.cpp outputs_test.cpp)
+target_link_libraries(colav_cli_tests PRIVATE colav_sim_apps colav_test_fixtures GTest::gtest_main
+                      colav_warnings)
+target_compile_definitions(colav_cli_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>"
+                           COLAV_ROBOT_EXE="$<TARGET_FILE:colav-robot>")
+add_dependencies(colav_cli_tests colav-sim colav-robot)
+if(TARGET colav-studio)
+  target_compile_definitions(colav_cli_tests PRIVATE COLAV_STUDIO_EXE="$<TARGET_FILE:colav-studio>")
+  add_dependencies(colav_cli_tests colav-studio)
+endif()
+if(COLAV_BUILD_BENCHMARKS)  # tests/bench comes after this folder: the target is not there yet
+  target_compile_definitions(colav_cli_tests PRIVATE COLAV_BENCH_EXE="$<TARGET_FILE:colav-bench>")
+  add_dependencies(colav_cli_tests colav-bench)
+endif()
+gtest_discover_tests(colav_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 600)

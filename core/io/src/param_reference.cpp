@@ -126,7 +126,8 @@ std::string paramReferenceMarkdown() {
         "- Sectors (`blind_sectors`) are parts of the laser's field whose beams the planner "
         "skips, in degrees in the robot's frame: 0 is straight ahead, angles grow "
         "counter-clockwise (to the left), and a sector runs counter-clockwise from its first "
-        "bound to its second, wrapping past 180 when it must. In a parameter file they are a "
+        "bound to its second, the first smaller (one across the back is 170:190, never 170:-170; "
+        "as in a scenario's `blind_sectors_deg`). In a parameter file they are a "
         "list of [from, to] pairs, `blind_sectors: [[-100, -80], [80, 100]]`; on a command line "
         "from:to pairs separated by commas, `--set blind_sectors=-100:-80,80:100`; an empty "
         "list (`[]`, or `--set blind_sectors=`) skips no beam.\n";
