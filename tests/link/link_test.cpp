@@ -574,6 +574,13 @@ TEST(RobotLink, OnlyTheOperatorThatLatchedAStopReleasesItUnlessItCameUnsignedOrI
   b.deliver(1, a, 0.46);
   b.robot.receive(a.releaseEmergency(0.5), 1, 0.5);
   EXPECT_FALSE(b.robot.guard().emergencyLatched());
+  // c stops and hands back control (it leaves): a may release.
+  b.robot.receive(c.emergencyStop(0.55), 2, 0.55);
+  b.robot.receive(c.releaseControl(0.56), 2, 0.56);
+  EXPECT_EQ(b.robot.latchedBy(), 0u);
+  b.deliver(1, a, 0.57);
+  b.robot.receive(a.releaseEmergency(0.58), 1, 0.58);
+  EXPECT_FALSE(b.robot.guard().emergencyLatched());
   // c stops, then goes quiet for longer than the peer timeout: a may release.
   b.robot.receive(c.emergencyStop(0.6), 2, 0.6);
   for (double t = 0.7; t < 5.0; t += 0.5) b.robot.receive(a.heartbeat(t), 1, t);

@@ -149,6 +149,11 @@ void RobotLink::onCommand(std::uint64_t session, Operator& op, const Header& h,
     notice(session, op, NoticeCode::kLate, now_s);
     return;
   }
+  if ((c.flags & kCmdReleaseControl) != 0 && guard_.emergencyLatched() && latched_by_ == session) {
+    // An operator that leaves hands back its stop too: from now on anyone's to release.
+    latched_by_ = 0;
+    note("operator " + std::to_string(session) + " left; its emergency stop is anyone's to release");
+  }
   const auto verdict = guard_.command(session, {c.v, c.vy, c.omega}, (c.flags & kCmdDeadman) != 0,
                                       (c.flags & kCmdReleaseControl) != 0, now_s);
   if (verdict == RobotGuard::Verdict::kControlHeld) {
@@ -191,8 +196,8 @@ void RobotLink::onRelease(std::uint64_t session, Operator& op, const EmergencyRe
     return;
   }
   // Whose stop: the operator that latched it releases it. A stop that came unsigned (a person
-  // without the key, a button), or whose operator is gone, any operator in the handshake may
-  // release: its person decides.
+  // without the key, a button), or whose operator handed back control or is gone, any operator
+  // in the handshake may release: its person decides.
   const auto latcher = operators_.find(latched_by_);
   const bool latcher_gone = latcher == operators_.end() || !alive(latcher->second, now_s);
   if (r.latch != latch_ || (latched_by_ != 0 && latched_by_ != session && !latcher_gone)) {
