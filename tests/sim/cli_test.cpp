@@ -362,6 +362,29 @@ TEST(ColavRobot, ARunnerKilledMidDriveLeavesARecordingThatStillReads) {
   robot.stop();
 }
 
+TEST(ColavRobot, WithoutAKeyItListensOnLoopbackAndSaysWhatAnOpenLinkMeans) {
+  const fs::path scenario = kSuite / "empty_room.yaml";
+  // An address that is not this machine's cannot be bound: a clear error, exit 2.
+  auto run = test::runProgram(COLAV_ROBOT_EXE, shellQuoted(scenario.string()) +
+                                                   " --port 0 --bind 203.0.113.7", true);
+  EXPECT_EQ(run.exit_code, 2) << run.out;
+  EXPECT_NE(run.out.find("cannot bind UDP 203.0.113.7"), std::string::npos) << run.out;
+  // Unkeyed: loopback only, and the warning names what an open link lets anyone do.
+  run = test::runProgram("timeout", "-s TERM 1 " + shellQuoted(COLAV_ROBOT_EXE) + " " +
+                                        shellQuoted(scenario.string()) + " --port 0", true);
+  for (const char* word : {"eavesdropping", "hijack", "lockout", "loopback"}) {
+    EXPECT_NE(run.out.find(word), std::string::npos) << word << " in: " << run.out;
+  }
+  // --bind takes an address of the machine: IPv6's loopback, reached as [::1].
+  test::BackgroundProgram robot(COLAV_ROBOT_EXE, {scenario.string(), "--port", "0", "--bind", "::1"});
+  const int port = startRobot(robot);
+  ASSERT_GT(port, 0);
+  run = sim("run " + shellQuoted(scenario.string()) + " --robot udp://[::1]:" +
+            std::to_string(port) + " -q");
+  EXPECT_EQ(run.exit_code, 0) << run.out;  // it connected and drove to the goal
+  EXPECT_EQ(robot.stop(), 0);
+}
+
 TEST(ColavRobot, AWrongKeyOrAnAbsentRobotIsAClearError) {
   const fs::path dir = tempDir();
   const fs::path scenario = kSuite / "empty_room.yaml";
