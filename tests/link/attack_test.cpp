@@ -354,6 +354,16 @@ TEST(Attack, ReplaysAfterTheRobotRestartsOpenNothingAndEarnNoData) {
     EXPECT_GT(distance(first.stop().simulator().state().pose, s.robot.start), 0.3);
   }
   ASSERT_GE(byType(to_robot)[link::MessageType::kVelocityCommand], 20);
+  // One clock for everything the robot stamps: heartbeats, odometry (also that sent at once on
+  // a command) and scans never go back in time, in the order they left.
+  std::uint64_t last_stamp = 0, backwards = 0;
+  for (const Bytes& d : to_operator) {
+    const link::Decoded m = link::decode(d, &kKey);
+    if (m.error != link::DecodeError::kNone || m.message.header.session == 0) continue;
+    if (m.message.header.stamp_ns < last_stamp) ++backwards;
+    last_stamp = std::max(last_stamp, m.message.header.stamp_ns);
+  }
+  EXPECT_EQ(backwards, 0u);
   // The robot restarts on the same port; an attacker replays all it recorded, twice.
   RobotProcess second(s, kKey, port);
   Socket attacker;
