@@ -519,6 +519,29 @@ TEST(RobotLink, ABacklogDeliveredFromANewAddressIsAsLateAsItWas) {
   EXPECT_TRUE(b.to[9].empty() || b.sentTo(9, k)[MessageType::kOdometry] == 0);
 }
 
+TEST(RobotLink, ASessionWhoseFirstDatagramCameLateIsPutRightByTheHandshake) {
+  Bench b(robotConfig());
+  OperatorLink op(7, std::nullopt);
+  // The hello was held up 2 s (a network waking up): the clock learnt an offset 2 s too high,
+  // and everything timely after it looks 2 s ahead.
+  b.robot.receive(op.heartbeat(0.0), 1, 2.0);
+  b.deliver(1, op, 2.0);  // its challenge echoes a stamp 2 s old: the operator takes nothing up
+  EXPECT_FALSE(op.heartbeatDue());
+  b.robot.receive(op.heartbeat(3.0), 1, 3.0);  // the next hello, on time, looks 2 s ahead...
+  b.deliver(1, op, 3.0);                        // ... and is challenged all the same
+  ASSERT_TRUE(op.heartbeatDue());
+  b.robot.receive(op.heartbeat(3.0), 1, 3.0);  // echoes it: proven fresh, and learnt from
+  EXPECT_EQ(b.robot.establishedOperators(3.0), 1u);
+  b.deliver(1, op, 3.0);
+  ASSERT_TRUE(op.connected());
+  b.robot.receive(op.command({0.5, 0, 0}, true, 3.05), 1, 3.05);
+  EXPECT_EQ(b.robot.guard().state(), RobotState::kDriven);
+  // And a command held up as long as that hello is late by the corrected clock.
+  b.robot.receive(op.heartbeat(3.2), 1, 3.2);
+  b.robot.receive(op.command({0.5, 0, 0}, true, 3.3), 1, 5.3);
+  EXPECT_EQ(b.robot.lateCommands(), 1u);
+}
+
 TEST(RobotLink, AReleaseHeldBackOrForAnEarlierStopReleasesNothing) {
   const Key k = key("the robot's pre-shared key");
   Bench b(robotConfig(k));

@@ -108,16 +108,20 @@ void RobotLink::challenge(std::uint64_t session, Operator& op, std::uint64_t sta
   if (!bytes.empty()) send_(op.peer, bytes);
 }
 
+bool RobotLink::echoesUs(const Heartbeat& hb, double now_s) const {
+  const double echo_age = now_s - toSeconds(hb.echo_stamp_ns);
+  return hb.role == Role::kOperator && hb.echo_session == endpoint_.session() &&
+         echo_age >= -1e-6 && echo_age <= kEchoMaxAgeS;
+}
+
 void RobotLink::onHeartbeat(std::uint64_t session, Operator& op, const Header& h,
                             const Heartbeat& hb, double now_s) {
   if (hb.role != Role::kOperator) return;
   op.beat_stamp_ns = std::max(op.beat_stamp_ns, h.stamp_ns);
   // The echo proves the heartbeat was made after this process's heartbeat reached the
   // operator: a recording from before cannot hold our session, a held-back one a fresh stamp.
-  const double echo_age = now_s - toSeconds(hb.echo_stamp_ns);
   const bool echoes_us = hb.echo_session == endpoint_.session();
-  const bool fresh_echo = echo_age >= -1e-6 && echo_age <= kEchoMaxAgeS;
-  if (echoes_us && (op.established || fresh_echo)) {
+  if (echoes_us && (op.established || echoesUs(hb, now_s))) {
     if (!op.established) {
       op.established = true;
       note("operator " + std::to_string(session) + " connected" +
@@ -237,8 +241,14 @@ bool RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
   const double stamp_s = toSeconds(h.stamp_ns);
   const double age = op->clock.age(now_s, stamp_s);
   const bool future = op->clock.known() && age < -kFutureToleranceS;
-  const bool late = future || (op->clock.known() && age > config_.guard.watchdog_s);
-  if (!future) op->clock.add(now_s, stamp_s);
+  // A heartbeat that echoes a fresh stamp of ours was made within kEchoMaxAgeS, whatever the
+  // clock says: when the session's first datagram came late (and so set its offset too high),
+  // this one shows it, and the clock learns from it.
+  const auto* beat = std::get_if<Heartbeat>(&got->message.payload);
+  const bool proven_fresh = beat != nullptr && echoesUs(*beat, now_s);
+  const bool late =
+      !proven_fresh && (future || (op->clock.known() && age > config_.guard.watchdog_s));
+  if (!future || proven_fresh) op->clock.add(now_s, stamp_s);
   if (!late) {
     op->peer = peer;  // a roaming operator moves; a backlog does not move it
     op->last_heard_s = now_s;
@@ -250,7 +260,13 @@ bool RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
       [&](const auto& m) {
         using T = std::decay_t<decltype(m)>;
         if constexpr (std::is_same_v<T, Heartbeat>) {
-          if (!late) onHeartbeat(session, *op, h, m, now_s);
+          if (!late) {
+            onHeartbeat(session, *op, h, m, now_s);
+          } else if (!op->established) {
+            // Late, or ahead of a clock a late first datagram set: a challenge costs nothing
+            // and its echo puts the clock right.
+            challenge(session, *op, h.stamp_ns, now_s);
+          }
         } else if constexpr (std::is_same_v<T, VelocityCommand>) {
           onCommand(session, *op, h, m, late, now_s);
         } else if constexpr (std::is_same_v<T, EmergencyStop>) {

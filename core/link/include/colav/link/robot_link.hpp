@@ -109,6 +109,8 @@ class RobotLink {
   Operator* operatorFor(std::uint64_t session, double now_s);
   void heartbeat(std::uint64_t session, const Operator& op, double now_s);
   void challenge(std::uint64_t session, Operator& op, std::uint64_t stamp_ns, double now_s);
+  /// An operator heartbeat that echoes our session and a stamp of ours under kEchoMaxAgeS old.
+  [[nodiscard]] bool echoesUs(const Heartbeat& hb, double now_s) const;
   void onHeartbeat(std::uint64_t session, Operator& op, const Header& h, const Heartbeat& hb,
                    double now_s);
   void onCommand(std::uint64_t session, Operator& op, const Header& h, const VelocityCommand& c,
