@@ -27,7 +27,8 @@ std::string errnoText(int error) { return std::strerror(error); }
 
 }  // namespace
 
-Result<OutputTarget> OutputTarget::prepare(const fs::path& target, std::string_view what) {
+Result<OutputTarget> OutputTarget::prepare(const fs::path& target, std::string_view what,
+                                           WhenKilled killed) {
   OutputTarget out;
   out.target_ = target;
   out.what_ = std::string(what);
@@ -46,6 +47,18 @@ Result<OutputTarget> OutputTarget::prepare(const fs::path& target, std::string_v
   if (systemFile(target) || (fs::exists(status) && !fs::is_regular_file(status))) {
     out.write_path_ = target;  // a device or a pipe: written directly, its writes checked
     return out;
+  }
+  if (killed == WhenKilled::kWhatWasWritten) {
+    // Created here only when not there: an existing file is never cut, and the check and the
+    // creation are one step.
+    const int fd = ::open(final_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      out.write_path_ = final_path;
+      out.created_ = true;
+      return out;
+    }
+    if (errno != EEXIST) return Error{"cannot write " + named + ": " + errnoText(errno)};
   }
   // A new name in the target's folder, so that the rename stays on one file system.
   static std::atomic<unsigned> counter{0};
@@ -77,7 +90,8 @@ OutputTarget::OutputTarget(OutputTarget&& other) noexcept
       final_path_(std::move(other.final_path_)),
       write_path_(std::move(other.write_path_)),
       what_(std::move(other.what_)),
-      temporary_(std::exchange(other.temporary_, false)) {}
+      temporary_(std::exchange(other.temporary_, false)),
+      created_(std::exchange(other.created_, false)) {}
 
 OutputTarget& OutputTarget::operator=(OutputTarget&& other) noexcept {
   if (this != &other) {
@@ -87,6 +101,7 @@ OutputTarget& OutputTarget::operator=(OutputTarget&& other) noexcept {
     write_path_ = std::move(other.write_path_);
     what_ = std::move(other.what_);
     temporary_ = std::exchange(other.temporary_, false);
+    created_ = std::exchange(other.created_, false);
   }
   return *this;
 }
@@ -94,6 +109,7 @@ OutputTarget& OutputTarget::operator=(OutputTarget&& other) noexcept {
 OutputTarget::~OutputTarget() { discard(); }
 
 Status OutputTarget::commit() {
+  created_ = false;  // in place and complete: kept
   if (!temporary_) return {};
   std::error_code ec;
   fs::rename(write_path_, final_path_, ec);
@@ -106,10 +122,10 @@ Status OutputTarget::commit() {
 }
 
 void OutputTarget::discard() {
-  if (!temporary_) return;
+  if (!temporary_ && !created_) return;
   std::error_code ec;
   fs::remove(write_path_, ec);
-  temporary_ = false;
+  temporary_ = created_ = false;
 }
 
 std::string OutputTarget::naming(std::string message) const {

@@ -92,6 +92,30 @@ TEST(OutputTarget, WritesBesideTheTargetAndReplacesItOnlyOnCommit) {
   EXPECT_EQ(snapshot(dir).size(), 1u);
 }
 
+TEST(OutputTarget, ANewRecordingIsWrittenInPlaceAndAnOldOneReplacedAtTheEnd) {
+  // A runner killed mid-drive leaves a new recording that reads (ColavRobot's test of it), and
+  // never cuts an old one.
+  const fs::path dir = freshFolder("in_place");
+  const auto killed = OutputTarget::WhenKilled::kWhatWasWritten;
+  {
+    auto target = OutputTarget::prepare(dir / "new.mcap", "the recording", killed);
+    ASSERT_TRUE(target.ok()) << target.error().message;
+    EXPECT_EQ(target->writePath(), dir / "new.mcap");
+  }  // dropped, as by a run that failed: what it wrote goes
+  EXPECT_FALSE(fs::exists(dir / "new.mcap"));
+  write(dir / "old.mcap", "old");
+  {
+    auto target = OutputTarget::prepare(dir / "old.mcap", "the recording", killed);
+    ASSERT_TRUE(target.ok());
+    EXPECT_NE(target->writePath(), dir / "old.mcap");
+    write(target->writePath(), "new");
+    EXPECT_EQ(contents(dir / "old.mcap"), "old");
+    ASSERT_TRUE(target->commit().ok());
+  }
+  EXPECT_EQ(contents(dir / "old.mcap"), "new");
+  EXPECT_EQ(snapshot(dir).size(), 1u);
+}
+
 TEST(OutputTarget, RefusesAnEmptyNameAFolderAndAMissingFolder) {
   const fs::path dir = freshFolder("refusals");
   auto empty = OutputTarget::prepare("", "the trace");
@@ -159,6 +183,15 @@ TEST(Outputs, AFailedRunLeavesEveryOutputAsItWas) {
     EXPECT_EQ(run.exit_code, 2) << run.out;
     EXPECT_EQ(snapshot(dir), before) << run.out;
   }
+}
+
+TEST(Outputs, AFailedRunLeavesNoNewOutputBehind) {
+  const fs::path dir = freshFolder("failed_new");
+  const test::ProgramRun run =
+      sim("run " + shellQuoted(doorway()) + " -q --record " + shellQuoted((dir / "x.mcap").string()) +
+          " --trace " + shellQuoted((dir / "t.csv").string()) + " --report /dev/full");
+  EXPECT_EQ(run.exit_code, 2) << run.out;
+  EXPECT_TRUE(snapshot(dir).empty()) << "left behind: " << snapshot(dir).begin()->first;
 }
 
 TEST(Outputs, ASuccessfulRunReplacesItsOutputsWholeAndLeavesNoTemporaryFile) {

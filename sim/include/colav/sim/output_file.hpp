@@ -18,10 +18,20 @@ namespace colav::sim {
 /// the file it names is replaced, not the link.
 class OutputTarget {
  public:
+  /// What a program killed mid-run (SIGKILL: no chance to clean up) leaves of this output.
+  enum class WhenKilled {
+    kNothing,  ///< a temporary file beside the target; the target as it was
+    /// A new target (none there yet) is written in place, so that a recording of a drive cut
+    /// short still reads under the name asked for; an existing one is replaced only at the
+    /// end, as with kNothing. A run that fails removes what it wrote.
+    kWhatWasWritten,
+  };
+
   /// Prepares writing `target`: an empty path, a folder, or a folder it cannot create a file in
   /// is an error naming `what` ("the trace") and the path.
   [[nodiscard]] static Result<OutputTarget> prepare(const std::filesystem::path& target,
-                                                    std::string_view what);
+                                                    std::string_view what,
+                                                    WhenKilled killed = WhenKilled::kNothing);
 
   OutputTarget() = default;
   OutputTarget(OutputTarget&& other) noexcept;
@@ -31,12 +41,13 @@ class OutputTarget {
   /// Removes the temporary file unless commit() renamed it.
   ~OutputTarget();
 
-  /// The file to write: the temporary one, or the target itself when written directly.
+  /// The file to write: the temporary one, or the target itself when written in place.
   [[nodiscard]] const std::filesystem::path& writePath() const { return write_path_; }
   [[nodiscard]] const std::filesystem::path& target() const { return target_; }
-  /// Renames the temporary file over the target (nothing to do for a direct target).
+  /// Renames the temporary file over the target (nothing to do for a target written in place).
   [[nodiscard]] Status commit();
-  /// Removes the temporary file: the target stays as it was.
+  /// Removes the temporary file (or the new target written in place): the target stays as it
+  /// was.
   void discard();
   /// `message` (a writer's error) with the temporary file's name replaced by the target's: a
   /// person asked for the target and never saw the other.
@@ -48,6 +59,7 @@ class OutputTarget {
   std::filesystem::path write_path_;
   std::string what_;
   bool temporary_ = false;  ///< write_path_ is a temporary file still to be renamed or removed
+  bool created_ = false;    ///< write_path_ is a new target written in place, removed on discard
 };
 
 /// A text output (--report, --csv, --output, --trace), or the standard output when the name is
