@@ -105,7 +105,10 @@ int runRunCommand(const RunOptions& o) {
   std::optional<OutputTarget> record_target;
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) {
-    auto target = OutputTarget::prepare(o.record, "the recording");
+    // A recording is the drive's black box: a new one is written in place, so that a runner
+    // killed mid-drive leaves what it recorded (each message flushed) under the name asked for.
+    auto target =
+        OutputTarget::prepare(o.record, "the recording", OutputTarget::WhenKilled::kWhatWasWritten);
     if (!target) return fail(target.error().message);
     record_target = std::move(target.value());
     std::ifstream text_in(o.scenario);
