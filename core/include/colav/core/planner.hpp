@@ -84,7 +84,7 @@ struct StepResult {
 /// narrow passage; a differential drive's wheel limit also caps the turn rate.
 [[nodiscard]] MotionLimits motionLimits(const Params& params, bool narrow = false);
 
-/// The laser-based collision avoidance of ALGORITHM.md, one cycle per scan. Deterministic:
+/// The laser-based collision avoidance of docs/algorithm.md, one cycle per scan. Deterministic:
 /// the same inputs in the same order give the same commands (searches are bounded by node
 /// counts, never by the clock). Once warm, a cycle allocates nothing.
 class Planner {

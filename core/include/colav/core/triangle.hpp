@@ -6,7 +6,7 @@
 
 namespace colav::core {
 
-/// The collision-free triangle of the seed and its measures (ALGORITHM.md §5).
+/// The collision-free triangle of the seed and its measures (docs/algorithm.md §10).
 struct CollisionTriangle {
   Vec2 robot = Vec2::Zero();      ///< p_r
   Vec2 hit = Vec2::Zero();        ///< p_hit: first occupied cell straight ahead (or the border)
