@@ -139,7 +139,10 @@ std::string number(double v) {
 // Messages are built by appending: GCC 12 warns falsely (-Wrestrict) on long chains of +.
 Error rangeError(const ParamSpec& spec, std::string_view got) {
   std::string m = "parameter '";
-  m.append(spec.name).append("': ").append(got).append(" is outside its range [");
+  // NaN and infinity are no numbers to a person, not numbers out of range.
+  const bool finite = got != "nan" && got != "-nan" && got != "inf" && got != "-inf";
+  m.append(spec.name).append("': ").append(got);
+  m.append(finite ? " is outside its range [" : " is not a finite number; its range is [");
   m.append(number(spec.min)).append(", ").append(number(spec.max)).append("]");
   if (!spec.unit.empty()) m.append(" ").append(spec.unit);
   return Error{std::move(m)};

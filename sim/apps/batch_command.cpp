@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -74,9 +75,13 @@ std::vector<ParamSet> combinations(const std::vector<std::vector<std::string>>& 
 }
 
 Result<std::pair<int, int>> parseShard(const std::string& text) {
+  // from_chars, not sscanf: a number too large for an int is an error, not undefined.
   int i = -1, n = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 0 || i >= n) {
+  const char* end = text.data() + text.size();
+  const auto first = std::from_chars(text.data(), end, i);
+  const bool slash = first.ec == std::errc{} && first.ptr != end && *first.ptr == '/';
+  const auto second = slash ? std::from_chars(first.ptr + 1, end, n) : first;
+  if (!slash || second.ec != std::errc{} || second.ptr != end || n < 1 || i < 0 || i >= n) {
     return Error{"--shard '" + text + "': expected I/N with 0 <= I < N (e.g. 0/4 ... 3/4)"};
   }
   return std::pair{i, n};
@@ -150,7 +155,9 @@ CLI::App* addBatchCommand(CLI::App& app, BatchOptions& o) {
   cmd->add_flag("-q,--quiet", o.quiet, "Print only the summary table");
   cmd->footer(
       "A --set with several values (--set l_sec=0.03,0.05,0.08) sweeps them; several such "
-      "--set sweep all combinations, with one summary row per parameter set.\n"
+      "--set sweep all combinations, with one summary row per parameter set: at most " +
+      std::to_string(kMaxParamSets) + " sets and " + std::to_string(kMaxRuns) +
+      " runs (sets times scenarios), counted before anything is read.\n"
       "Exit status: 0 when every run met its scenario's expectation, 1 when one did not, 2 for "
       "bad input (nothing is run then).\n"
       "Examples:\n"

@@ -209,7 +209,7 @@ TEST(CliNumbers, EveryParameterRefusesNanAndInfinityFromSet) {
       const test::ProgramRun r = run(COLAV_SIM_EXE, "params --set " + shellQuoted(set));
       EXPECT_EQ(r.exit_code, 2) << r.out;
       EXPECT_TRUE(has(r.out, "'" + std::string(spec.name) + "'")) << r.out;
-      EXPECT_TRUE(has(r.out, value)) << r.out;
+      EXPECT_TRUE(has(r.out, value + " is not a finite number")) << r.out;
       ++tried;
     }
   }
