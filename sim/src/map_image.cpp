@@ -6,26 +6,30 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
-#include <iterator>
+#include <exception>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "colav/io/read_file.hpp"
+
 namespace colav::sim {
 namespace {
 
-// Larger images are surely a mistake (and would need gigabytes of boxes).
-constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 28;
+Error imageError(const std::string& image, const std::string& what) {
+  return Error{image + ": " + what};
+}
 
-Error imageError(const std::filesystem::path& image, const std::string& what) {
-  return Error{image.string() + ": " + what};
+std::string tooLarge(std::uint64_t width, std::uint64_t height) {
+  return "the image is " + std::to_string(width) + " x " + std::to_string(height) +
+         " pixels, more than the " + std::to_string(kMaxImagePixels) +
+         " (4096 x 4096) a map image may have";
 }
 
 /// The header and pixel tokens of a PGM: numbers separated by whitespace and '#' comments.
 class PgmReader {
  public:
-  explicit PgmReader(const std::string& data) : data_(data) {}
+  explicit PgmReader(std::string_view data) : data_(data) {}
 
   /// Skips whitespace and comments; false at the end of the data.
   bool skipSpace() {
@@ -42,7 +46,8 @@ class PgmReader {
     return false;
   }
 
-  /// The next decimal number, or -1 when there is none (the end, or some other character).
+  /// The next decimal number, or -1 when there is none (the end, some other character, digits
+  /// not followed by whitespace, a comment or the end: "1.5", or one over a billion).
   long long number() {
     if (!skipSpace()) return -1;
     long long v = -1;
@@ -50,6 +55,10 @@ class PgmReader {
       v = (v < 0 ? 0 : v) * 10 + (data_[pos_] - '0');
       ++pos_;
       if (v > 1'000'000'000) return -1;
+    }
+    if (pos_ < data_.size() && data_[pos_] != '#' &&
+        std::isspace(static_cast<unsigned char>(data_[pos_])) == 0) {
+      return -1;
     }
     return v;
   }
@@ -63,7 +72,7 @@ class PgmReader {
       ++end;
     }
     std::string quoted(1, '\'');  // built by append: GCC 12 warns wrongly on "'" + s + "'"
-    quoted.append(data_, pos_, end - pos_);
+    quoted.append(data_.substr(pos_, end - pos_));
     quoted += '\'';
     return quoted;
   }
@@ -71,11 +80,11 @@ class PgmReader {
   size_t& pos() { return pos_; }
 
  private:
-  const std::string& data_;
+  std::string_view data_;
   size_t pos_ = 0;
 };
 
-Result<OccupancyImage> readPgm(const std::filesystem::path& image, const std::string& data) {
+Result<OccupancyImage> readPgm(const std::string& image, std::string_view data) {
   const bool binary = data[1] == '5';
   PgmReader in(data);
   in.pos() = 2;
@@ -86,8 +95,9 @@ Result<OccupancyImage> readPgm(const std::filesystem::path& image, const std::st
     header[i] = in.number();
     if (header[i] < 0) {
       in.pos() = at;
-      return imageError(image, std::string("PGM header: expected the ") + names[i] +
-                                   " (a whole number), got " + in.token());
+      in.skipSpace();
+      return imageError(image, "at byte " + std::to_string(in.pos()) + ": PGM header: expected the " +
+                                   names[i] + " (a whole number), got " + in.token());
     }
   }
   const long long width = header[0];
@@ -102,9 +112,47 @@ Result<OccupancyImage> readPgm(const std::filesystem::path& image, const std::st
                       "PGM header: maxval " + std::to_string(maxval) + " is outside [1, 65535]");
   }
   const auto count = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
-  if (count > kMaxPixels) {
-    return imageError(image, "the image is too large (" + std::to_string(width) + " x " +
-                                 std::to_string(height) + " pixels)");
+  if (count > kMaxImagePixels) {
+    return imageError(image, "PGM header: " + tooLarge(static_cast<std::uint64_t>(width),
+                                                       static_cast<std::uint64_t>(height)));
+  }
+
+  // The pixels the data can hold, before anything is allocated for them: P5 one or two bytes
+  // each, P2 at least a digit and a separator each.
+  size_t raster = in.pos();
+  if (binary) {
+    // Exactly one whitespace character separates maxval from the raster.
+    if (raster >= data.size() || std::isspace(static_cast<unsigned char>(data[raster])) == 0) {
+      return imageError(image, "at byte " + std::to_string(raster) +
+                                   ": PGM header: expected one whitespace character after maxval");
+    }
+    ++raster;
+  }
+  const size_t bytes_per_pixel = maxval < 256 ? 1 : 2;
+  const std::uint64_t room = binary ? (data.size() - raster) / bytes_per_pixel
+                                    : (data.size() - raster) / 2;
+  if (room < count) {
+    if (binary) {
+      return imageError(image, "the pixel data ends after " + std::to_string(room) + " of " +
+                                   std::to_string(count) + " pixels (at byte " +
+                                   std::to_string(data.size()) + ")");
+    }
+    // P2: count the pixels there are for the message, without storing them.
+    std::uint64_t n = 0;
+    size_t at = in.pos();
+    while (in.number() >= 0) {
+      ++n;
+      at = in.pos();
+    }
+    in.pos() = at;
+    in.skipSpace();
+    at = in.pos();
+    if (at < data.size()) {
+      return imageError(image, "at byte " + std::to_string(at) + ": pixel " + std::to_string(n) +
+                                   ": expected a whole number, got " + in.token());
+    }
+    return imageError(image, "the pixel data ends after " + std::to_string(n) + " of " +
+                                 std::to_string(count) + " pixels");
   }
 
   OccupancyImage out;
@@ -112,36 +160,30 @@ Result<OccupancyImage> readPgm(const std::filesystem::path& image, const std::st
   out.height = static_cast<int>(height);
   out.occupancy.resize(count);
   const auto scale = static_cast<double>(maxval);
-  auto put = [&](size_t i, long long v) -> Status {
+  auto put = [&](size_t i, long long v, size_t at) -> Status {
     if (v > maxval) {
-      return imageError(image, "pixel " + std::to_string(i) + " has the value " +
-                                   std::to_string(v) + ", above maxval " + std::to_string(maxval));
+      return imageError(image, "at byte " + std::to_string(at) + ": pixel " + std::to_string(i) +
+                                   " has the value " + std::to_string(v) + ", above maxval " +
+                                   std::to_string(maxval));
     }
     out.occupancy[i] = (scale - static_cast<double>(v)) / scale;
     return {};
   };
 
+  size_t end = 0;  // where the data after the pixels starts
   if (binary) {
-    // Exactly one whitespace character separates maxval from the raster.
-    size_t pos = in.pos();
-    if (pos >= data.size() || std::isspace(static_cast<unsigned char>(data[pos])) == 0) {
-      return imageError(image, "PGM header: expected one whitespace character after maxval");
-    }
-    ++pos;
-    const size_t bytes_per_pixel = maxval < 256 ? 1 : 2;
-    const size_t available = (data.size() - pos) / bytes_per_pixel;
-    if (available < count) {
-      return imageError(image, "the pixel data ends after " + std::to_string(available) + " of " +
-                                   std::to_string(count) + " pixels");
-    }
     for (size_t i = 0; i < count; ++i) {
-      const auto* p =
-          reinterpret_cast<const unsigned char*>(data.data() + pos + i * bytes_per_pixel);
+      const size_t at = raster + i * bytes_per_pixel;
+      const auto* p = reinterpret_cast<const unsigned char*>(data.data() + at);
       const long long v = bytes_per_pixel == 1 ? p[0] : (p[0] << 8) | p[1];  // big-endian
-      if (Status st = put(i, v); !st) return st.error();
+      if (Status st = put(i, v, at); !st) return st.error();
     }
+    end = raster + count * bytes_per_pixel;
+    // Whitespace may follow a raster (some writers end in a newline), nothing else.
+    while (end < data.size() && std::isspace(static_cast<unsigned char>(data[end])) != 0) ++end;
   } else {
     for (size_t i = 0; i < count; ++i) {
+      in.skipSpace();
       const size_t at = in.pos();
       const long long v = in.number();
       if (v < 0) {
@@ -151,28 +193,37 @@ Result<OccupancyImage> readPgm(const std::filesystem::path& image, const std::st
           return imageError(image, "the pixel data ends after " + std::to_string(i) + " of " +
                                        std::to_string(count) + " pixels");
         }
-        return imageError(image,
-                          "pixel " + std::to_string(i) + ": expected a whole number, got " + got);
+        return imageError(image, "at byte " + std::to_string(at) + ": pixel " + std::to_string(i) +
+                                     ": expected a whole number, got " + got);
       }
-      if (Status st = put(i, v); !st) return st.error();
+      if (Status st = put(i, v, at); !st) return st.error();
     }
+    in.skipSpace();  // whitespace and comments may follow the pixels, nothing else
+    end = in.pos();
+  }
+  if (end < data.size()) {
+    return imageError(image, "at byte " + std::to_string(end) + ": " +
+                                 std::to_string(data.size() - end) + " bytes after the " +
+                                 std::to_string(count) +
+                                 " pixels (a map image holds one image and nothing after it)");
   }
   return out;
 }
 
-Result<OccupancyImage> readPng(const std::filesystem::path& image) {
+Result<OccupancyImage> readPng(const std::string& image, std::string_view data) {
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
-  if (png_image_begin_read_from_file(&png, image.c_str()) == 0) {
+  if (png_image_begin_read_from_memory(&png, data.data(), data.size()) == 0) {
     std::string why = png.message;
     png_image_free(&png);
     return imageError(image, "cannot read the PNG: " + why);
   }
+  // The header's size, before a pixel is decompressed.
   const std::uint64_t count = std::uint64_t{png.width} * std::uint64_t{png.height};
-  if (png.width < 1 || png.height < 1 || count > kMaxPixels) {
+  if (png.width < 1 || png.height < 1 || count > kMaxImagePixels) {
     png_image_free(&png);
-    return imageError(image, "the PNG is " + std::to_string(png.width) + " x " +
-                                 std::to_string(png.height) + " pixels (too large or empty)");
+    return imageError(image, "PNG header: " + (count == 0 ? std::string("an empty image")
+                                                          : tooLarge(png.width, png.height)));
   }
   OccupancyImage out;
   out.width = static_cast<int>(png.width);
@@ -210,52 +261,79 @@ Result<OccupancyImage> readPng(const std::filesystem::path& image) {
 
 }  // namespace
 
-Result<OccupancyImage> readOccupancyImage(const std::filesystem::path& image) {
-  std::ifstream in(image, std::ios::binary);
-  if (!in) return imageError(image, "cannot open the image file");
-  if (std::filesystem::is_directory(image)) return imageError(image, "is a folder, not an image");
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return imageError(image, "read error");
-  static constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (data.size() >= 8 && std::equal(kPngSignature, kPngSignature + 8,
-                                     reinterpret_cast<const unsigned char*>(data.data()))) {
-    data.clear();
-    return readPng(image);
+Result<OccupancyImage> decodeOccupancyImage(std::string_view data, const std::string& name) {
+  try {
+    static constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (data.size() >= 8 && std::equal(kPngSignature, kPngSignature + 8,
+                                       reinterpret_cast<const unsigned char*>(data.data()))) {
+      return readPng(name, data);
+    }
+    if (data.size() >= 2 && data[0] == 'P' && (data[1] == '2' || data[1] == '5')) {
+      return readPgm(name, data);
+    }
+    if (data.size() >= 2 && data[0] == 'P' && data[1] >= '1' && data[1] <= '7') {
+      return imageError(name, std::string("a P") + data[1] +
+                                  " Netpbm image; expected a greyscale PGM (P2 or P5) or a PNG");
+    }
+    return imageError(name, data.empty() ? "an empty file, expected a PGM (P2 or P5) or PNG image"
+                                         : "not a PGM (P2 or P5) or PNG image");
+  } catch (const std::exception& e) {  // bad_alloc and the like: an error, never an abort
+    return imageError(name, std::string("cannot read the image: ") + e.what());
   }
-  if (data.size() >= 2 && data[0] == 'P' && (data[1] == '2' || data[1] == '5')) {
-    return readPgm(image, data);
-  }
-  if (data.size() >= 2 && data[0] == 'P' && data[1] >= '1' && data[1] <= '7') {
-    return imageError(image, std::string("a P") + data[1] +
-                                 " Netpbm image; expected a greyscale PGM (P2 or P5) or a PNG");
-  }
-  return imageError(image, "not a PGM (P2 or P5) or PNG image");
 }
 
-std::vector<Shape> occupiedBoxes(const OccupancyImage& image, const MapPlacement& placement) {
-  std::vector<Shape> boxes;
+Result<OccupancyImage> readOccupancyImage(const std::filesystem::path& image) {
+  Result<std::string> data = io::readRegularFile(image, "map image", io::kMaxImageBytes);
+  if (!data) return data.error();
+  return decodeOccupancyImage(data.value(), image.string());
+}
+
+Result<std::vector<Shape>> occupiedBoxes(const OccupancyImage& image,
+                                         const MapPlacement& placement, std::size_t max_boxes) {
   const double res = placement.resolution_m;
   const double c = std::cos(placement.origin.theta);
   const double s = std::sin(placement.origin.theta);
   const Vec2 origin = placement.origin.position();
-  for (int row = 0; row < image.height; ++row) {
-    const double y = (image.height - 1 - row + 0.5) * res;
+  // A run of occupied pixels, columns [first, end), from row `top` down to the current row.
+  struct Run {
+    int first, end, top;
+  };
+  std::vector<Shape> boxes;
+  const auto close = [&](const Run& r, int bottom) {  // rows r.top .. bottom
+    const double x = 0.5 * (r.first + r.end) * res;
+    const double y = (image.height - 0.5 * (r.top + bottom + 1)) * res;
+    Shape box;
+    box.kind = Shape::Kind::kBox;
+    box.center = origin + Vec2(c * x - s * y, s * x + c * y);
+    box.yaw = placement.origin.theta;
+    box.half = Vec2(0.5 * (r.end - r.first) * res, 0.5 * (bottom - r.top + 1) * res);
+    boxes.push_back(box);
+  };
+  std::vector<Run> open, next;  // each sorted by column
+  for (int row = 0; row <= image.height; ++row) {
+    next.clear();
+    size_t k = 0;  // the open runs before `col` that did not go on are closed as we pass them
     int col = 0;
-    while (col < image.width) {
+    while (row < image.height && col < image.width) {
       if (!(image.at(col, row) > placement.occupied_thresh)) {
         ++col;
         continue;
       }
       const int first = col;
       while (col < image.width && image.at(col, row) > placement.occupied_thresh) ++col;
-      const int run = col - first;  // pixels first .. col-1
-      const double x = (first + 0.5 * run) * res;
-      Shape box;
-      box.kind = Shape::Kind::kBox;
-      box.center = origin + Vec2(c * x - s * y, s * x + c * y);
-      box.yaw = placement.origin.theta;
-      box.half = Vec2(0.5 * run * res, 0.5 * res);
-      boxes.push_back(box);
+      while (k < open.size() && open[k].first < first) close(open[k++], row - 1);
+      if (k < open.size() && open[k].first == first && open[k].end == col) {
+        next.push_back(open[k++]);  // the same columns as the run above: it grows down
+      } else {
+        next.push_back({first, col, row});
+      }
+    }
+    while (k < open.size()) close(open[k++], row - 1);
+    std::swap(open, next);
+    if (boxes.size() + open.size() > max_boxes) {
+      return Error{"the occupied pixels make more than " + std::to_string(max_boxes) +
+                   " boxes (by row " + std::to_string(row) + " of " +
+                   std::to_string(image.height) + ")"};
     }
   }
   return boxes;

@@ -1,5 +1,6 @@
 #include "colav/sim/recording.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -7,11 +8,15 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "colav/core/version.hpp"
 #include "colav/io/carmen_log.hpp"
+#include "colav/io/mcap.hpp"
 #include "colav/io/params_file.hpp"
+#include "colav/io/read_file.hpp"
 #include "colav/link/protocol.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/resources.hpp"
@@ -79,15 +84,6 @@ json path(const std::vector<core::Vec2>& p) {
   return a;
 }
 json twist(const core::Command& c) { return {{"v", c.v}, {"vy", c.vy}, {"omega", c.omega}}; }
-core::Command twistFrom(const json& j) {
-  return {j.at("v").get<double>(), j.at("vy").get<double>(), j.at("omega").get<double>()};
-}
-core::Vec2 vec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
-std::vector<core::Vec2> pathFrom(const json& j) {
-  std::vector<core::Vec2> p;
-  for (const auto& v : j) p.push_back(vec(v));
-  return p;
-}
 core::Outcome outcomeFrom(const std::string& s) {
   for (const auto o : {core::Outcome::kDriving, core::Outcome::kReached, core::Outcome::kNarrowPassage,
                        core::Outcome::kEscaping, core::Outcome::kNoPath, core::Outcome::kBadInput}) {
@@ -255,104 +251,245 @@ Status Recorder::close(const RunReport* report) {
   return writer_->close();
 }
 
+namespace {
+
+/// A value that is not what a colav recording holds: where in the message, and what.
+struct BadField : std::runtime_error {
+  BadField(std::string where, const std::string& what)
+      : std::runtime_error(what), key(std::move(where)) {}
+  std::string key;
+};
+
+/// A JSON value of a message with its key ("pose.x", "ranges[3]"), so that an error names it.
+class Field {
+ public:
+  Field(const json& j, std::string key) : j_(j), key_(std::move(key)) {}
+
+  Field operator[](const char* name) const {
+    const std::string key = key_.empty() ? std::string(name) : key_ + "." + name;
+    if (!j_.is_object()) throw BadField(key_, "expected an object, got " + kind());
+    const auto it = j_.find(name);
+    if (it == j_.end()) throw BadField(key, "missing");
+    return {*it, key};
+  }
+  Field operator[](size_t i) const {
+    return {array().at(i), key_ + "[" + std::to_string(i) + "]"};
+  }
+  [[nodiscard]] bool has(const char* name) const { return j_.is_object() && j_.contains(name); }
+  [[nodiscard]] size_t size() const { return array().size(); }
+
+  [[nodiscard]] double number() const {
+    if (!j_.is_number()) throw BadField(key_, "expected a number, got " + kind());
+    return j_.get<double>();
+  }
+  /// A whole number in [0, `end`).
+  [[nodiscard]] std::uint64_t index(std::uint64_t end) const {
+    if (!j_.is_number_unsigned() || j_.get<std::uint64_t>() >= end) {
+      throw BadField(key_, "expected a whole number in [0, " + std::to_string(end) + "), got " +
+                               j_.dump());
+    }
+    return j_.get<std::uint64_t>();
+  }
+  [[nodiscard]] std::string text() const {
+    if (!j_.is_string()) throw BadField(key_, "expected a text, got " + kind());
+    return j_.get<std::string>();
+  }
+  [[nodiscard]] bool boolean() const {
+    if (!j_.is_boolean()) throw BadField(key_, "expected true or false, got " + kind());
+    return j_.get<bool>();
+  }
+  /// A list of numbers; with `null_as`, a null item is that number.
+  [[nodiscard]] std::vector<double> numbers(std::optional<double> null_as = std::nullopt) const {
+    const json::array_t& a = array();
+    std::vector<double> out(a.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (a[i].is_number()) {
+        out[i] = a[i].get<double>();
+      } else if (null_as && a[i].is_null()) {
+        out[i] = *null_as;
+      } else {
+        (void)(*this)[i].number();  // throws, naming the item
+      }
+    }
+    return out;
+  }
+  [[nodiscard]] core::Vec2 vec() const { return {(*this)[size_t{0}].number(), (*this)[1].number()}; }
+  [[nodiscard]] std::vector<core::Vec2> path() const {
+    std::vector<core::Vec2> p(size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = (*this)[i].vec();
+    return p;
+  }
+  [[nodiscard]] core::Command twist() const {
+    return {(*this)["v"].number(), (*this)["vy"].number(), (*this)["omega"].number()};
+  }
+
+ private:
+  const json::array_t& array() const {
+    if (!j_.is_array()) throw BadField(key_, "expected a list, got " + kind());
+    return j_.get_ref<const json::array_t&>();
+  }
+  [[nodiscard]] std::string kind() const { return j_.type_name(); }
+
+  const json& j_;
+  std::string key_;
+};
+
+/// Reads the recording's messages in order; the first bad one is the error.
+class RecordingReader {
+ public:
+  RecordingReader(const io::McapFile& m, std::string file) : m_(m), file_(std::move(file)) {
+    for (const auto& [id, ch] : m.channels) topic_[id] = ch.topic;
+  }
+
+  Result<Recording> read() {
+    rec_.complete = m_.complete;
+    rec_.problem = m_.problem;
+    for (const io::McapMessage& msg : m_.messages) {
+      const std::string& t = topic_[msg.channel_id];
+      const auto where = [&] { return file_ + ": at byte " + std::to_string(msg.offset) + ": " + t; };
+      try {
+        if (Status st = message(t, msg); !st) return Error{where() + ": " + st.error().message};
+      } catch (const BadField& e) {
+        return Error{where() + ": key " + e.key + ": " + e.what()};
+      } catch (const json::exception& e) {
+        return Error{where() + ": " + e.what()};
+      }
+    }
+    if (!scenario_seen_) {
+      return Error{file_ + ": an MCAP file, but not a colav recording (no /colav/scenario)"};
+    }
+    return std::move(rec_);
+  }
+
+ private:
+  Status message(const std::string& t, const io::McapMessage& msg) {
+    if (t != "/colav/scenario" && t != "/colav/params" && t != "/colav/laser_geometry" &&
+        t != "/scan" && t != "/colav/cycle") {
+      return {};  // /pose, /grid, /colav/scene, /colav/report: for other tools
+    }
+    const json parsed = json::parse(msg.data);
+    const Field j(parsed, "");
+    if (t == "/colav/scenario") {
+      rec_.scenario_name = j["name"].text();
+      rec_.scenario_text = j["text"].text();
+      rec_.backend = j.has("backend") ? j["backend"].text() : "";
+      scenario_seen_ = true;
+    } else if (t == "/colav/params") {
+      auto p = io::parseParams(j["yaml"].text(), file_ + ": /colav/params");
+      if (!p) return Error{"key yaml: " + p.error().message};
+      rec_.params.push_back(p.value());
+    } else if (t == "/colav/laser_geometry") {
+      geometry_.angles = j["angles"].numbers();
+      geometry_.max_range_m = j["max_range"].number();
+      const Field mo = j["mount"];
+      geometry_.mount = {mo["x"].number(), mo["y"].number(), mo["theta"].number()};
+      have_geometry_ = true;
+    } else if (t == "/scan") {
+      if (!have_geometry_) return Error{"a scan before its laser geometry"};
+      SensorFrame f;
+      f.scan = geometry_;
+      const Field r = j["ranges"];
+      if (r.size() != geometry_.angles.size()) {
+        return Error{"key ranges: a scan of " + std::to_string(r.size()) +
+                     " beams, its geometry has " + std::to_string(geometry_.angles.size())};
+      }
+      f.scan.ranges = r.numbers(0.0);  // a null is non-finite: colav_nonfinite says which
+      const Field nf = j["colav_nonfinite"];
+      const auto mark = [&](const char* key, double value) {
+        const Field list = nf[key];
+        for (size_t i = 0; i < list.size(); ++i) f.scan.ranges[list[i].index(r.size())] = value;
+      };
+      mark("nan", std::numeric_limits<double>::quiet_NaN());
+      mark("inf", std::numeric_limits<double>::infinity());
+      mark("neg_inf", -std::numeric_limits<double>::infinity());
+      frame_ = std::move(f);
+    } else if (t == "/colav/cycle") {
+      if (!frame_) return Error{"a cycle without its scan"};
+      RecordedCycle c;
+      c.frame = std::move(*frame_);
+      frame_.reset();
+      c.frame.stamp_s = j["stamp"].number();
+      const Field p = j["pose"];
+      c.frame.pose = {p["x"].number(), p["y"].number(), p["theta"].number()};
+      c.frame.velocity = j["velocity"].twist();
+      const Field tg = j["target"];
+      c.target.pose = {tg["x"].number(), tg["y"].number(), tg["theta"].number()};
+      c.target.has_heading = tg["has_heading"].boolean();
+      c.command = j["command"].twist();
+      c.planner_command = j["planner_command"].twist();
+      c.outcome = outcomeFrom(j["outcome"].text());
+      c.message = j["message"].text();
+      const Field tm = j["times_us"];
+      c.times = {tm["grid"].number(), tm["search"].number(), tm["smooth"].number(),
+                 tm["command"].number(), tm["total"].number()};
+      c.raw_path = j["raw_path"].path();
+      c.smoothed_path = j["smoothed_path"].path();
+      if (j.has("triangle")) {
+        c.has_triangle = true;
+        const Field tr = j["triangle"];
+        c.triangle.robot = tr["robot"].vec();
+        c.triangle.hit = tr["hit"].vec();
+        c.triangle.collision = tr["collision"].vec();
+        c.triangle.visible = tr["visible"].vec();
+      }
+      if (j.has("teleop_wanted")) c.teleop_wanted = j["teleop_wanted"].twist();
+      if (rec_.params.empty()) return Error{"a cycle before the parameters (/colav/params)"};
+      c.params_index = static_cast<int>(j["params_index"].index(rec_.params.size()));
+      rec_.cycles.push_back(std::move(c));
+    }
+    return {};
+  }
+
+  const io::McapFile& m_;
+  std::string file_;
+  std::map<std::uint16_t, std::string> topic_;
+  Recording rec_;
+  bool scenario_seen_ = false;
+  core::LaserScan geometry_;
+  bool have_geometry_ = false;
+  std::optional<SensorFrame> frame_;  // the cycle's scan and pose wait for its /colav/cycle
+};
+
+/// For each scan time (sorted or not), the index of the ODOM line nearest in time, the first
+/// in file order among equally near ones: one sort and a binary search per scan.
+class NearestOdometry {
+ public:
+  explicit NearestOdometry(const std::vector<io::CarmenOdom>& odom) {
+    order_.resize(odom.size());
+    for (size_t i = 0; i < odom.size(); ++i) order_[i] = {odom[i].timestamp, i};
+    std::sort(order_.begin(), order_.end());  // by time, then file order
+  }
+  [[nodiscard]] std::optional<size_t> at(double t) const {
+    if (order_.empty()) return std::nullopt;
+    // The first line at or after t, and the first of the lines at the time just before t.
+    const auto after = std::lower_bound(order_.begin(), order_.end(), Key{t, 0});
+    std::optional<Key> best;
+    if (after != order_.end()) best = *after;
+    if (after != order_.begin()) {
+      const Key before =
+          *std::lower_bound(order_.begin(), order_.end(), Key{std::prev(after)->first, 0});
+      const double db = std::abs(before.first - t);
+      const double da = best ? std::abs(best->first - t) : db + 1.0;
+      if (db < da || (db == da && before.second < best->second)) best = before;
+    }
+    return best->second;
+  }
+
+ private:
+  using Key = std::pair<double, size_t>;
+  std::vector<Key> order_;
+};
+
+}  // namespace
+
 Result<Recording> readRecording(const std::filesystem::path& file) {
   auto mcap = io::readMcap(file);
   if (!mcap) return mcap.error();
-  const io::McapFile& m = mcap.value();
-  std::map<std::uint16_t, std::string> topic;
-  for (const auto& [id, ch] : m.channels) topic[id] = ch.topic;
-  Recording rec;
-  rec.complete = m.complete;
-  rec.problem = m.problem;
-  bool scenario_seen = false;
-  core::LaserScan geometry;
-  bool have_geometry = false;
-  std::optional<SensorFrame> frame;  // the cycle's scan and pose wait for its /colav/cycle
   try {
-    for (const io::McapMessage& msg : m.messages) {
-      const std::string& t = topic[msg.channel_id];
-      if (t == "/colav/scenario") {
-        const json j = json::parse(msg.data);
-        rec.scenario_name = j.at("name").get<std::string>();
-        rec.scenario_text = j.at("text").get<std::string>();
-        rec.backend = j.value("backend", "");
-        scenario_seen = true;
-      } else if (t == "/colav/params") {
-        const json j = json::parse(msg.data);
-        auto p = io::parseParams(j.at("yaml").get<std::string>(), file.string() + ": /colav/params");
-        if (!p) return p.error();
-        rec.params.push_back(p.value());
-      } else if (t == "/colav/laser_geometry") {
-        const json j = json::parse(msg.data);
-        geometry.angles = j.at("angles").get<std::vector<double>>();
-        geometry.max_range_m = j.at("max_range").get<double>();
-        const json& mo = j.at("mount");
-        geometry.mount = {mo.at("x").get<double>(), mo.at("y").get<double>(), mo.at("theta").get<double>()};
-        have_geometry = true;
-      } else if (t == "/scan") {
-        if (!have_geometry) return Error{file.string() + ": a scan before its laser geometry"};
-        const json j = json::parse(msg.data);
-        SensorFrame f;
-        f.scan = geometry;
-        const json& r = j.at("ranges");
-        if (r.size() != geometry.angles.size()) {
-          return Error{file.string() + ": a scan of " + std::to_string(r.size()) + " beams, its geometry has " +
-                       std::to_string(geometry.angles.size())};
-        }
-        f.scan.ranges.resize(r.size());
-        for (size_t i = 0; i < r.size(); ++i) f.scan.ranges[i] = r[i].is_null() ? 0.0 : r[i].get<double>();
-        const json& nf = j.at("colav_nonfinite");
-        const auto mark = [&](const char* key, double value) {
-          for (const auto& i : nf.at(key)) f.scan.ranges.at(i.get<size_t>()) = value;
-        };
-        mark("nan", std::numeric_limits<double>::quiet_NaN());
-        mark("inf", std::numeric_limits<double>::infinity());
-        mark("neg_inf", -std::numeric_limits<double>::infinity());
-        frame = std::move(f);
-      } else if (t == "/colav/cycle") {
-        if (!frame) return Error{file.string() + ": a cycle without its scan"};
-        const json j = json::parse(msg.data);
-        RecordedCycle c;
-        c.frame = std::move(*frame);
-        frame.reset();
-        c.frame.stamp_s = j.at("stamp").get<double>();
-        const json& p = j.at("pose");
-        c.frame.pose = {p.at("x").get<double>(), p.at("y").get<double>(), p.at("theta").get<double>()};
-        c.frame.velocity = twistFrom(j.at("velocity"));
-        const json& tg = j.at("target");
-        c.target.pose = {tg.at("x").get<double>(), tg.at("y").get<double>(), tg.at("theta").get<double>()};
-        c.target.has_heading = tg.at("has_heading").get<bool>();
-        c.command = twistFrom(j.at("command"));
-        c.planner_command = twistFrom(j.at("planner_command"));
-        c.outcome = outcomeFrom(j.at("outcome").get<std::string>());
-        c.message = j.at("message").get<std::string>();
-        const json& tm = j.at("times_us");
-        c.times = {tm.at("grid").get<double>(), tm.at("search").get<double>(), tm.at("smooth").get<double>(),
-                   tm.at("command").get<double>(), tm.at("total").get<double>()};
-        c.raw_path = pathFrom(j.at("raw_path"));
-        c.smoothed_path = pathFrom(j.at("smoothed_path"));
-        if (j.contains("triangle")) {
-          c.has_triangle = true;
-          const json& tr = j.at("triangle");
-          c.triangle.robot = vec(tr.at("robot"));
-          c.triangle.hit = vec(tr.at("hit"));
-          c.triangle.collision = vec(tr.at("collision"));
-          c.triangle.visible = vec(tr.at("visible"));
-        }
-        c.params_index = j.at("params_index").get<int>();
-        if (j.contains("teleop_wanted")) c.teleop_wanted = twistFrom(j.at("teleop_wanted"));
-        if (c.params_index < 0 || c.params_index >= static_cast<int>(rec.params.size())) {
-          return Error{file.string() + ": a cycle names parameter set " + std::to_string(c.params_index) +
-                       ", the recording has " + std::to_string(rec.params.size())};
-        }
-        rec.cycles.push_back(std::move(c));
-      }
-    }
-  } catch (const json::exception& e) {
-    return Error{file.string() + ": a message is not what a colav recording holds: " + e.what()};
+    return RecordingReader(mcap.value(), file.string()).read();
+  } catch (const std::exception& e) {  // bad_alloc and the like: an error, never an abort
+    return Error{file.string() + ": cannot read the recording: " + e.what()};
   }
-  if (!scenario_seen) return Error{file.string() + ": an MCAP file, but not a colav recording (no /colav/scenario)"};
-  return rec;
 }
 
 Result<Recording> importCarmen(const std::filesystem::path& log) {
@@ -363,19 +500,17 @@ Result<Recording> importCarmen(const std::filesystem::path& log) {
   rec.backend = "CARMEN log";
   rec.params.push_back(core::Params{});
   const auto& odom = carmen->odometry;
+  const NearestOdometry nearest(odom);
+  rec.cycles.reserve(carmen->lasers.size());
   for (const io::CarmenLaser& laser : carmen->lasers) {
     RecordedCycle c;
     c.frame.stamp_s = laser.ipc_timestamp;
     c.frame.scan = io::toScan(laser);
     c.frame.pose = laser.pose;
     // The velocity of the ODOM line nearest in time.
-    const io::CarmenOdom* near = nullptr;
-    for (const auto& o : odom) {
-      if (near == nullptr || std::abs(o.timestamp - laser.ipc_timestamp) < std::abs(near->timestamp - laser.ipc_timestamp)) {
-        near = &o;
-      }
+    if (const auto near = nearest.at(laser.ipc_timestamp)) {
+      c.frame.velocity = {odom[*near].tv, 0.0, odom[*near].rv};
     }
-    if (near != nullptr) c.frame.velocity = {near->tv, 0.0, near->rv};
     c.target.pose = {laser.pose.x + 3.0 * std::cos(laser.pose.theta),
                      laser.pose.y + 3.0 * std::sin(laser.pose.theta), 0.0};
     rec.cycles.push_back(std::move(c));
@@ -448,12 +583,17 @@ int enforceRecordingCap(const std::filesystem::path& folder, std::uintmax_t cap_
 }
 
 Result<Recording> readDriveLog(const std::filesystem::path& file) {
+  if (Status st = io::checkRegularFile(file, "recording or CARMEN log"); !st) return st.error();
   std::ifstream in(file, std::ios::binary);
   if (!in) return Error{file.string() + ": cannot read"};
   char head[8] = {};
   in.read(head, sizeof head);
   if (in.gcount() == 0) return Error{file.string() + ": empty file"};
-  if (in.gcount() >= 5 && head[0] == '\x89' && std::string(head + 1, 4) == "MCAP") return readRecording(file);
+  // An MCAP magic with a byte or two damaged is a damaged recording, not a CARMEN log.
+  int damaged = -1;
+  if (io::looksLikeMcap(std::string_view(head, static_cast<size_t>(in.gcount())), damaged)) {
+    return readRecording(file);
+  }
   return importCarmen(file);
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "colav/io/params_yaml.hpp"
+#include "colav/io/read_file.hpp"
 #include "map_image.hpp"
 
 namespace colav::sim {
@@ -120,6 +121,16 @@ struct Fields {
 
 enum class Sign { kAny, kPositive, kNonNegative };
 
+/// The largest magnitude a number may have, and what the limit is, for messages.
+struct Bound {
+  double max;
+  std::string_view why;
+};
+constexpr Bound kExtent{kMaxScenarioMagnitude, "the limit of a scenario's coordinates and sizes"};
+constexpr Bound kDuration{kMaxDuration_s, "the longest drive a scenario may ask for (a day)"};
+constexpr Bound kPathLength{100 * kMaxScenarioMagnitude, "the longest path a scenario may name"};
+constexpr Bound kRate{kMaxLaserRate_hz, "a laser's highest rate (the simulator's 10 ms step)"};
+
 std::string expectedNumber(Sign sign) {
   switch (sign) {
     case Sign::kPositive:
@@ -204,19 +215,25 @@ class Reader {
 
   // --- values -----------------------------------------------------------------------------
   Result<double> toNumber(const YAML::Node& v, const YAML::Mark& mark, const std::string& path,
-                          Sign sign) const {
+                          Sign sign, Bound bound = kExtent) const {
     const auto d = v.IsScalar() ? io::parseNumber(v.Scalar()) : std::nullopt;
     const bool ok = d && std::isfinite(*d) && (sign != Sign::kPositive || *d > 0.0) &&
                     (sign != Sign::kNonNegative || *d >= 0.0);
     if (!ok) return fail(mark, path, "expected " + expectedNumber(sign) + ", got " + describe(v));
+    if (std::abs(*d) > bound.max) {
+      return fail(mark, path,
+                  describe(v) + " is beyond " + (sign == Sign::kAny ? "+-" : "") +
+                      num(bound.max) + ", " + std::string(bound.why));
+    }
     return *d;
   }
 
   /// Reads `key` into `out` when present (else `out` keeps its default).
-  Status number(const Fields& f, std::string_view key, Sign sign, double& out) const {
+  Status number(const Fields& f, std::string_view key, Sign sign, double& out,
+                Bound bound = kExtent) const {
     const Entry* e = f.find(key);
     if (e == nullptr) return {};
-    Result<double> d = toNumber(e->value, e->mark(), f.pathOf(key), sign);
+    Result<double> d = toNumber(e->value, e->mark(), f.pathOf(key), sign, bound);
     if (!d) return d.error();
     out = d.value();
     return {};
@@ -228,12 +245,21 @@ class Reader {
   }
 
   Status optionalNumber(const Fields& f, std::string_view key, Sign sign,
-                        std::optional<double>& out) const {
+                        std::optional<double>& out, Bound bound = kExtent) const {
     if (f.find(key) == nullptr) return {};
     double v = 0.0;
-    if (Status st = number(f, key, sign, v); !st) return st;
+    if (Status st = number(f, key, sign, v, bound); !st) return st;
     out = v;
     return {};
+  }
+
+  /// At most `max` items in the list `v` (checked before any is read).
+  Status atMost(const YAML::Node& v, const YAML::Mark& mark, const std::string& path,
+                std::size_t max, const std::string& items) const {
+    if (!v.IsSequence() || v.size() <= max) return {};
+    return fail(mark, path,
+                "a list of " + std::to_string(v.size()) + " " + items + ", more than the " +
+                    std::to_string(max) + " a scenario may have");
   }
 
   /// A whole number in [min, max], written as digits.
@@ -247,8 +273,12 @@ class Reader {
       std::string_view text = e->value.Scalar();
       if (!text.empty() && text.front() == '+') text.remove_prefix(1);
       const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-      ok = !text.empty() && ec == std::errc{} && ptr == text.data() + text.size() && v >= min &&
-           v <= max;
+      ok = !text.empty() && ec == std::errc{} && ptr == text.data() + text.size() && v >= min;
+    }
+    if (ok && v > max) {
+      return fail(e->mark(), f.pathOf(key),
+                  describe(e->value) + " is more than the " + std::to_string(max) +
+                      " a scenario may have");
     }
     if (!ok) {
       return fail(e->mark(), f.pathOf(key), "expected " + expected + ", got " + describe(e->value));
@@ -335,7 +365,8 @@ class Reader {
   }
 
   /// A list of at least `min` [x, y] points.
-  Result<std::vector<Vec2>> points(const Fields& f, std::string_view key, size_t min) const {
+  Result<std::vector<Vec2>> points(const Fields& f, std::string_view key, size_t min,
+                                   size_t max) const {
     const Entry* e = f.find(key);
     const std::string what = min == 1
                                  ? std::string("a list of one or more [x, y] points")
@@ -345,6 +376,7 @@ class Reader {
     if (!e->value.IsSequence() || e->value.size() < min) {
       return fail(e->mark(), path, "expected " + what + ", got " + describe(e->value));
     }
+    if (Status st = atMost(e->value, e->mark(), path, max, "points"); !st) return st.error();
     std::vector<Vec2> out;
     for (size_t i = 0; i < e->value.size(); ++i) {
       const YAML::Node item = e->value[i];
@@ -368,7 +400,7 @@ class Reader {
   Status readWorld(const Fields& top, Scenario& s) const;
   Status readObstacle(const YAML::Node& node, const std::string& path, Obstacle& out) const;
   Status readMotion(const Fields& obstacle, Obstacle& out) const;
-  Status readMap(const Fields& world, Scenario& s) const;
+  Status readMap(const Fields& world, Scenario& s, std::size_t shapes) const;
   Status readRobot(const Fields& top, RobotSpec& robot, Fields& robot_fields) const;
   Status readLaser(const Fields& top, LaserSpec& laser) const;
   Status readGoal(const Fields& top, GoalSpec& goal, Fields& goal_fields) const;
@@ -419,7 +451,7 @@ Status Reader::readObstacle(const YAML::Node& node, const std::string& path, Obs
     out.shapes.push_back(shape);
     out.anchor = shape.center;
   } else {
-    Result<std::vector<Vec2>> pts = points(f, "points", 2);
+    Result<std::vector<Vec2>> pts = points(f, "points", 2, kMaxWallPoints);
     if (!pts) return pts.error();
     double thickness = 0.1;
     if (Status st = number(f, "thickness", Sign::kPositive, thickness); !st) return st;
@@ -461,7 +493,7 @@ Status Reader::readMotion(const Fields& obstacle, Obstacle& out) const {
                 "expected a map {waypoints, speed, start_s, loop}, got " + describe(e->value));
   }
   Motion m;
-  Result<std::vector<Vec2>> wps = points(f, "waypoints", 1);
+  Result<std::vector<Vec2>> wps = points(f, "waypoints", 1, kMaxWaypoints);
   if (!wps) return wps.error();
   m.waypoints = std::move(wps.value());
   if (Status st = requiredNumber(f, "speed", Sign::kPositive, m.speed_mps); !st) return st;
@@ -471,7 +503,7 @@ Status Reader::readMotion(const Fields& obstacle, Obstacle& out) const {
   return {};
 }
 
-Status Reader::readMap(const Fields& world, Scenario& s) const {
+Status Reader::readMap(const Fields& world, Scenario& s, std::size_t shapes) const {
   const Entry* e = world.find("map");
   if (e == nullptr) return {};
   Result<Fields> fr = section(world, "map", kMapKeys, "in world.map");
@@ -502,10 +534,26 @@ Status Reader::readMap(const Fields& world, Scenario& s) const {
   }
   std::filesystem::path path(image);
   if (path.is_relative() && !base_dir_.empty()) path = base_dir_ / path;
+  const YAML::Mark image_mark = f.find("image")->mark();
   Result<OccupancyImage> img = readOccupancyImage(path);
-  if (!img) return fail(f.find("image")->mark(), f.pathOf("image"), img.error().message);
+  if (!img) return fail(image_mark, f.pathOf("image"), img.error().message);
+  const OccupancyImage& pixels = img.value();
+  const double reach = std::hypot(placement.origin.x, placement.origin.y) +
+                       placement.resolution_m * std::hypot(pixels.width, pixels.height);
+  if (!(reach <= kMaxScenarioMagnitude)) {
+    return fail(image_mark, f.pathOf("image"),
+                "the map reaches " + num(reach) + " m from (0, 0), beyond " +
+                    num(kMaxScenarioMagnitude) + " m, " + std::string(kExtent.why));
+  }
   Obstacle map;
-  map.shapes = occupiedBoxes(img.value(), placement);
+  Result<std::vector<Shape>> boxes = occupiedBoxes(pixels, placement, kMaxShapes - shapes);
+  if (!boxes) {
+    return fail(image_mark, f.pathOf("image"),
+                path.string() + ": " + boxes.error().message + " (the world may hold " +
+                    std::to_string(kMaxShapes) + " shapes, " + std::to_string(shapes) +
+                    " are obstacles)");
+  }
+  map.shapes = std::move(boxes).value();
   map.anchor = placement.origin.position();
   map.where = where(e->key.Mark());
   if (!map.shapes.empty()) s.obstacles.push_back(std::move(map));
@@ -516,21 +564,31 @@ Status Reader::readWorld(const Fields& top, Scenario& s) const {
   Result<Fields> fr = section(top, "world", kWorldKeys, "in world");
   if (!fr) return fr.error();
   const Fields& world = fr.value();
+  std::size_t shapes = 0;  // circles and boxes so far
   if (const Entry* e = world.find("obstacles"); e != nullptr && !e->value.IsNull()) {
     if (!e->value.IsSequence()) {
       return fail(e->mark(), "world.obstacles",
                   "expected a list of obstacles, got " + describe(e->value));
     }
+    if (Status st = atMost(e->value, e->mark(), "world.obstacles", kMaxObstacles, "obstacles");
+        !st) {
+      return st;
+    }
     for (size_t i = 0; i < e->value.size(); ++i) {
       Obstacle o;
-      if (Status st = readObstacle(e->value[i], "world.obstacles[" + std::to_string(i) + "]", o);
-          !st) {
-        return st;
+      const std::string path = "world.obstacles[" + std::to_string(i) + "]";
+      if (Status st = readObstacle(e->value[i], path, o); !st) return st;
+      shapes += o.shapes.size();
+      if (shapes > kMaxShapes) {
+        return fail(e->value[i].Mark(), path,
+                    "the world's obstacles have " + std::to_string(shapes) +
+                        " shapes so far, more than the " + std::to_string(kMaxShapes) +
+                        " a scenario may have");
       }
       s.obstacles.push_back(std::move(o));
     }
   }
-  return readMap(world, s);
+  return readMap(world, s, shapes);
 }
 
 Status Reader::readRobot(const Fields& top, RobotSpec& robot, Fields& robot_fields) const {
@@ -578,7 +636,8 @@ Status Reader::readLaser(const Fields& top, LaserSpec& laser) const {
   if (!fr) return fr.error();
   const Fields& f = fr.value();
   std::uint64_t beams = static_cast<std::uint64_t>(laser.beams);
-  if (Status st = integer(f, "beams", 1, 1'000'000, "a whole number of beams >= 1", beams); !st) {
+  if (Status st = integer(f, "beams", 1, kMaxLaserBeams, "a whole number of beams >= 1", beams);
+      !st) {
     return st;
   }
   laser.beams = static_cast<int>(beams);
@@ -591,7 +650,7 @@ Status Reader::readLaser(const Fields& top, LaserSpec& laser) const {
   }
   laser.fov_rad = f.find("fov_deg") == nullptr ? laser.fov_rad : fov_deg * kRadPerDeg;
   if (Status st = number(f, "max_range", Sign::kPositive, laser.max_range_m); !st) return st;
-  if (Status st = number(f, "rate_hz", Sign::kPositive, laser.rate_hz); !st) return st;
+  if (Status st = number(f, "rate_hz", Sign::kPositive, laser.rate_hz, kRate); !st) return st;
   if (Status st = number(f, "noise_std", Sign::kNonNegative, laser.noise_std_m); !st) return st;
   Result<core::Pose2> offset = pose(f, "offset", laser.offset);
   if (!offset) return offset.error();
@@ -602,6 +661,9 @@ Status Reader::readLaser(const Fields& top, LaserSpec& laser) const {
     if (!e->value.IsSequence()) {
       return fail(e->mark(), path,
                   "expected a list of [from, to] pairs of degrees, got " + describe(e->value));
+    }
+    if (Status st = atMost(e->value, e->mark(), path, kMaxBlindSectors, "sectors"); !st) {
+      return st;
     }
     laser.blind_sectors.clear();
     for (size_t i = 0; i < e->value.size(); ++i) {
@@ -764,12 +826,9 @@ Status Reader::readParams(const Fields& top, const Fields& robot_fields, const F
 }
 
 Result<Scenario> Reader::read(std::string_view yaml_text) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    return fail(e.mark, "", "malformed YAML: " + e.msg);
-  }
+  Result<YAML::Node> doc = io::parseYamlDocument(yaml_text, source_);
+  if (!doc) return doc.error();
+  const YAML::Node& root = doc.value();
   try {
     if (!root.IsDefined() || root.IsNull()) {
       return fail(YAML::Mark::null_mark(), "",
@@ -799,7 +858,7 @@ Result<Scenario> Reader::read(std::string_view yaml_text) {
     Scenario s;
     s.name = std::filesystem::path(source_).stem().string();
     if (Status st = text(top, "name", "a name (text)", s.name); !st) return st.error();
-    if (Status st = number(top, "duration_s", Sign::kPositive, s.duration_s); !st) {
+    if (Status st = number(top, "duration_s", Sign::kPositive, s.duration_s, kDuration); !st) {
       return st.error();
     }
     if (Status st = integer(top, "seed", 0, UINT64_MAX, "a whole number >= 0", s.seed); !st) {
@@ -810,11 +869,12 @@ Result<Scenario> Reader::read(std::string_view yaml_text) {
     if (Status st = choice(top, "expect", kExpectations, expect); !st) return st.error();
     s.expect = static_cast<Expectation>(expect);
     if (Status st = optionalNumber(top, "reference_path_length_m", Sign::kPositive,
-                                   s.reference_path_length_m);
+                                   s.reference_path_length_m, kPathLength);
         !st) {
       return st.error();
     }
-    if (Status st = number(top, "stuck_after_s", Sign::kPositive, s.stuck_after_s); !st) {
+    if (Status st = number(top, "stuck_after_s", Sign::kPositive, s.stuck_after_s, kDuration);
+        !st) {
       return st.error();
     }
 
@@ -828,6 +888,8 @@ Result<Scenario> Reader::read(std::string_view yaml_text) {
     return s;
   } catch (const YAML::Exception& e) {  // not expected: every access above is checked
     return fail(e.mark, "", std::string("YAML error: ") + e.what());
+  } catch (const std::exception& e) {  // bad_alloc and the like: an error, never an abort
+    return Error{source_ + ": cannot read the scenario: " + e.what()};
   }
 }
 
@@ -839,14 +901,9 @@ Result<Scenario> parseScenario(std::string_view yaml_text, std::string_view sour
 }
 
 Result<Scenario> loadScenario(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path)) {
-    return Error{path.string() + ": cannot open the scenario file"};
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Error{path.string() + ": read error"};
-  Result<Scenario> s = parseScenario(text.str(), path.string(), path.parent_path());
+  Result<std::string> text = io::readRegularFile(path, "scenario file", io::kMaxScenarioBytes);
+  if (!text) return text.error();
+  Result<Scenario> s = parseScenario(text.value(), path.string(), path.parent_path());
   if (s) s->file = path;
   return s;
 }

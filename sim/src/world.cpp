@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 #include <utility>
 
 namespace colav::sim {
@@ -152,6 +154,7 @@ struct World::Impl {
 
   void place(double t) {
     time = t;
+    std::vector<size_t> appearing;
     for (size_t i = 0; i < items.size(); ++i) {
       Item& it = items[i];
       const Obstacle& ob = obstacles[it.obstacle];
@@ -160,7 +163,7 @@ struct World::Impl {
       const bool moves = ob.motion.has_value();
       if (moves) it.placed.center = rest.center + (anchorAt(ob, t) - ob.anchor);
       if (present && it.leaf == nullptr) {
-        it.leaf = tree.insert(volumeOf(it.placed), reinterpret_cast<void*>(i));
+        appearing.push_back(i);
       } else if (!present && it.leaf != nullptr) {
         tree.remove(it.leaf);
         it.leaf = nullptr;
@@ -168,6 +171,15 @@ struct World::Impl {
         btDbvtVolume v = volumeOf(it.placed);
         tree.update(it.leaf, v);
       }
+    }
+    // Bullet inserts a leaf beside the nearest one: in file order, the boxes of a long wall or a
+    // map's rows make a chain as deep as they are many, and building it quadratic (a wall of
+    // 50,000 points took 92 s). In a shuffled order the tree stays about log n deep; the order
+    // (a fixed seed) changes only the tree's shape, never what a ray or footprint finds.
+    std::mt19937 shuffle_rng(12345);
+    std::shuffle(appearing.begin(), appearing.end(), shuffle_rng);
+    for (const size_t i : appearing) {
+      items[i].leaf = tree.insert(volumeOf(items[i].placed), reinterpret_cast<void*>(i));
     }
   }
 
@@ -200,7 +212,9 @@ World::World(std::vector<Obstacle> obstacles) : impl_(std::make_unique<Impl>()) 
   impl_->place(0.0);
   // Built one insertion at a time the tree is lopsided; rebuilt top-down it is balanced, which
   // halves the boxes a ray opens. Obstacles that move or appear later join it incrementally.
-  impl_->tree.optimizeTopDown();
+  // Top-down down to groups of 8 leaves: Bullet joins a group bottom-up in cubic time (groups
+  // of its default 128 took seconds for a map of a million boxes).
+  impl_->tree.optimizeTopDown(8);
 }
 
 World::~World() = default;

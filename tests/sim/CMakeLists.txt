@@ -9,9 +9,13 @@ add_executable(colav_sim_tests
   cli_test.cpp
   link_drive_test.cpp
   recording_test.cpp
+  bad_input_test.cpp
 )
+find_package(ZLIB REQUIRED)
+# bad_input_test.cpp tests the map image reader, private to colav_sim (sim/src/map_image.hpp).
+target_include_directories(colav_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 target_link_libraries(colav_sim_tests PRIVATE colav_sim colav_io colav_test_fixtures
-                      nlohmann_json::nlohmann_json GTest::gtest_main colav_warnings)
+                      nlohmann_json::nlohmann_json ZLIB::ZLIB GTest::gtest_main colav_warnings)
 target_compile_definitions(colav_sim_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>"
                            COLAV_ROBOT_EXE="$<TARGET_FILE:colav-robot>")
 add_dependencies(colav_sim_tests colav-sim colav-robot)

@@ -2,7 +2,10 @@
 
 #include <zlib.h>
 
+#include "colav/io/read_file.hpp"
+
 #include <charconv>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,35 +15,61 @@
 namespace colav::io {
 namespace {
 
-constexpr int kMaxBeams = 100000;  // a sanity bound on FLASER's n
 
 struct GzCloser {
   void operator()(gzFile_s* f) const { gzclose(f); }
 };
 using GzFile = std::unique_ptr<gzFile_s, GzCloser>;
 
-/// Reads whole lines of any length from a gzip or plain file.
+/// Reads whole lines of at most kMaxCarmenLineBytes from a gzip or plain file, and at most
+/// kMaxCarmenBytes in all.
 class LineReader {
  public:
   explicit LineReader(gzFile file) : file_(file) {}
 
   /// The next line without its end-of-line characters, or nullopt at the end of the file or on
-  /// a read error (see error()).
+  /// a read error or a limit (see error()).
   std::optional<std::string_view> next() {
     line_.clear();
-    bool any = false;
-    while (gzgets(file_, buf_, sizeof buf_) != nullptr) {
-      any = true;
-      line_ += buf_;
-      if (!line_.empty() && line_.back() == '\n') break;
+    while (true) {
+      if (pos_ == len_) {
+        if (end_) break;
+        const int n = gzread(file_, buf_, sizeof buf_);
+        int err = Z_OK;
+        const char* msg = gzerror(file_, &err);
+        if (n < 0 || (err != Z_OK && err != Z_STREAM_END)) {  // Z_BUF_ERROR: cut short
+          error_ = std::string("corrupt or truncated gzip data? ") +
+                   (msg != nullptr ? msg : "read error");
+          return std::nullopt;
+        }
+        pos_ = 0;
+        len_ = static_cast<size_t>(n);
+        end_ = n == 0;
+        total_ += len_;
+        if (total_ > kMaxCarmenBytes) {
+          error_ = "the log is longer than " + bytesText(kMaxCarmenBytes) +
+                   " (decompressed), the limit of a CARMEN log";
+          return std::nullopt;
+        }
+        continue;
+      }
+      const char* start = buf_ + pos_;
+      const auto* newline = static_cast<const char*>(std::memchr(start, '\n', len_ - pos_));
+      const size_t take = newline != nullptr ? static_cast<size_t>(newline - start) + 1 : len_ - pos_;
+      if (std::memchr(start, '\0', take) != nullptr) {
+        error_ = "a NUL byte (binary data, not a text log)";
+        return std::nullopt;
+      }
+      line_.append(start, take);
+      pos_ += take;
+      if (line_.size() > kMaxCarmenLineBytes) {
+        error_ = "the line is longer than " + bytesText(kMaxCarmenLineBytes) +
+                 ", the limit of a CARMEN log's lines";
+        return std::nullopt;
+      }
+      if (newline != nullptr) break;
     }
-    int err = Z_OK;
-    const char* msg = gzerror(file_, &err);
-    if (err != Z_OK && err != Z_STREAM_END) {
-      error_ = msg != nullptr ? msg : "read error";
-      return std::nullopt;
-    }
-    if (!any) return std::nullopt;
+    if (line_.empty()) return std::nullopt;  // the end (a blank line still holds its '\n')
     std::string_view view(line_);
     while (!view.empty() && (view.back() == '\n' || view.back() == '\r')) view.remove_suffix(1);
     return view;
@@ -50,9 +79,12 @@ class LineReader {
 
  private:
   gzFile file_;
-  char buf_[16384];
+  char buf_[1 << 16];
+  size_t pos_ = 0, len_ = 0;
+  bool end_ = false;
   std::string line_;
   std::string error_;
+  std::uintmax_t total_ = 0;
 };
 
 /// Splits on blanks (spaces, tabs) into `out`.
@@ -125,9 +157,9 @@ class LineParser {
         "logger_timestamp";
     if (tokens_.size() < 2) return error("expected " + layout + ", found no beam count");
     const auto n = toInt(tokens_[1]);
-    if (!n || *n < 0 || *n > kMaxBeams) {
+    if (!n || *n < 0 || *n > kMaxCarmenBeams) {
       return error("the beam count is '" + std::string(tokens_[1]) +
-                   "', expected a whole number in [0, " + std::to_string(kMaxBeams) + "]");
+                   "', expected a whole number in [0, " + std::to_string(kMaxCarmenBeams) + "]");
     }
     const size_t beams = static_cast<size_t>(*n);
     if (Status st = fieldCount(beams + 11, layout); !st) return st.error();
@@ -177,13 +209,26 @@ class LineParser {
   const std::vector<std::string_view>& tokens_;
 };
 
+Result<CarmenLog> readLog(const std::filesystem::path& path);
+
 }  // namespace
 
 Result<CarmenLog> readCarmenLog(const std::filesystem::path& path) {
+  try {
+    return readLog(path);
+  } catch (const std::exception& e) {  // bad_alloc and the like: an error, never an abort
+    return Error{path.string() + ": cannot read the CARMEN log: " + e.what()};
+  }
+}
+
+namespace {
+
+Result<CarmenLog> readLog(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return Error{name + ": is a directory, expected a CARMEN log file"};
+  if (Status st = checkRegularFile(path, "CARMEN log"); !st) return st.error();
+  if (std::error_code ec; std::filesystem::file_size(path, ec) > kMaxCarmenBytes && !ec) {
+    return Error{name + ": is larger than " + bytesText(kMaxCarmenBytes) +
+                 ", the limit of a CARMEN log"};
   }
   GzFile file(gzopen(name.c_str(), "rb"));
   if (!file) return Error{name + ": cannot open the CARMEN log"};
@@ -192,9 +237,13 @@ Result<CarmenLog> readCarmenLog(const std::filesystem::path& path) {
   CarmenLog log;
   LineReader reader(file.get());
   std::vector<std::string_view> tokens;
-  int line_no = 0;
+  long long line_no = 0;
+  std::size_t ranges = 0;
   while (const auto line = reader.next()) {
-    ++line_no;
+    if (++line_no > kMaxCarmenLines) {
+      return Error{name + ":" + std::to_string(line_no) + ": more than " +
+                   std::to_string(kMaxCarmenLines) + " lines, the limit of a CARMEN log"};
+    }
     tokenize(*line, tokens);
     if (tokens.empty() || tokens[0].front() == '#') {
       ++log.skipped_lines;
@@ -205,10 +254,15 @@ Result<CarmenLog> readCarmenLog(const std::filesystem::path& path) {
                    "ODOM, PARAM, NEFF, ...) or a '#' comment, found '" + std::string(tokens[0]) +
                    "'"};
     }
-    const LineParser parser(name, line_no, tokens);
+    const LineParser parser(name, static_cast<int>(line_no), tokens);
     if (tokens[0] == "FLASER") {
       auto laser = parser.laser();
       if (!laser) return laser.error();
+      ranges += laser->ranges.size();
+      if (ranges > kMaxCarmenRanges) {
+        return parser.error("the log's scans hold more than " + std::to_string(kMaxCarmenRanges) +
+                            " beams, the limit of a CARMEN log");
+      }
       log.lasers.push_back(std::move(laser).value());
     } else if (tokens[0] == "ODOM") {
       auto odom = parser.odom();
@@ -219,11 +273,17 @@ Result<CarmenLog> readCarmenLog(const std::filesystem::path& path) {
     }
   }
   if (!reader.error().empty()) {
-    return Error{name + ":" + std::to_string(line_no + 1) +
-                 ": cannot read the log (corrupt or truncated gzip data?): " + reader.error()};
+    return Error{name + ":" + std::to_string(line_no + 1) + ": cannot read the log: " +
+                 reader.error()};
+  }
+  if (log.lasers.empty()) {
+    return Error{name + ": no FLASER line in " + std::to_string(line_no) +
+                 " lines: not a CARMEN log of laser scans"};
   }
   return log;
 }
+
+}  // namespace
 
 core::LaserScan toScan(const CarmenLaser& laser, double fov_rad, double max_range) {
   core::LaserScan scan;

@@ -2,6 +2,8 @@
 
 #include <iterator>
 
+#include "colav/io/read_file.hpp"
+
 namespace colav::io {
 namespace {
 
@@ -180,18 +182,39 @@ Status McapWriter::close() {
   return {};
 }
 
+bool looksLikeMcap(std::string_view head, int& damaged) {
+  damaged = -1;
+  if (head.size() < sizeof kMagic) return false;
+  int wrong = 0;
+  for (size_t i = 0; i < sizeof kMagic; ++i) {
+    if (head[i] != kMagic[i]) {
+      if (damaged < 0) damaged = static_cast<int>(i);
+      ++wrong;
+    }
+  }
+  return wrong <= 2;
+}
+
 Result<McapFile> readMcap(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot read"};
-  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (all.size() < sizeof kMagic || all.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0) {
-    return Error{path.string() + (all.empty() ? ": empty file" : ": not an MCAP file (no magic)")};
+  Result<std::string> all = readRegularFile(path, "recording", kMaxRecordingBytes);
+  if (!all) return all.error();
+  return parseMcap(all.value(), path.string());
+}
+
+Result<McapFile> parseMcap(std::string_view all, const std::string& name) {
+  int damaged = -1;
+  if (!looksLikeMcap(all, damaged)) {
+    return Error{name + (all.empty() ? ": empty file" : ": not an MCAP file (no magic)")};
+  }
+  if (damaged >= 0) {
+    return Error{name + ": at byte " + std::to_string(damaged) +
+                 ": the MCAP magic is damaged (a damaged recording)"};
   }
   McapFile f;
   size_t pos = sizeof kMagic;
   bool in_summary = false;
   const auto stop = [&](const std::string& why) {
-    f.problem = path.string() + ": at byte " + std::to_string(pos) + ": " + why;
+    f.problem = name + ": at byte " + std::to_string(pos) + ": " + why;
   };
   while (pos < all.size()) {
     if (all.size() - pos < 9) {
@@ -244,6 +267,7 @@ Result<McapFile> readMcap(const std::filesystem::path& path) {
       m.log_time_ns = r.uint(8);
       m.publish_time_ns = r.uint(8);
       m.data = r.rest();
+      m.offset = at;
       if (r.bad() || f.channels.count(m.channel_id) == 0) {
         pos = at;
         stop("malformed message record (or one on an unknown channel)");

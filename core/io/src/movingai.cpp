@@ -1,11 +1,14 @@
 #include "colav/io/movingai.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
 #include <optional>
 #include <string_view>
 #include <system_error>
+
+#include "colav/io/read_file.hpp"
 
 namespace colav::io {
 namespace {
@@ -82,19 +85,33 @@ std::vector<std::string_view> splitBlanks(std::string_view s) {
   return out;
 }
 
+/// The lines of a file read whole (at most kMaxMovingAiBytes, a regular file).
 class Source {
  public:
-  explicit Source(const std::filesystem::path& path) : name_(path.string()), in_(path) {}
+  Source(const std::filesystem::path& path, std::string_view what) : name_(path.string()) {
+    Result<std::string> text = readRegularFile(path, what, kMaxMovingAiBytes);
+    if (text) {
+      text_ = std::move(text).value();
+    } else {
+      error_ = text.error();
+    }
+  }
 
-  [[nodiscard]] bool open() const { return in_.is_open(); }
+  /// Why the file cannot be read, if it cannot.
+  [[nodiscard]] const std::optional<Error>& openError() const { return error_; }
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] int line() const { return line_; }
+  /// The bytes after the current line.
+  [[nodiscard]] size_t left() const { return text_.size() - pos_; }
 
   /// The next line without its end-of-line characters, or nullopt at the end.
   std::optional<std::string_view> next() {
-    if (!std::getline(in_, text_)) return std::nullopt;
+    if (pos_ >= text_.size()) return std::nullopt;
+    size_t end = text_.find('\n', pos_);
+    if (end == std::string::npos) end = text_.size();
+    std::string_view v(text_.data() + pos_, end - pos_);
+    pos_ = end + 1 > text_.size() ? text_.size() : end + 1;
     ++line_;
-    std::string_view v(text_);
     while (!v.empty() && v.back() == '\r') v.remove_suffix(1);
     return v;
   }
@@ -105,16 +122,38 @@ class Source {
 
  private:
   std::string name_;
-  std::ifstream in_;
   std::string text_;
+  std::optional<Error> error_;
+  size_t pos_ = 0;
   int line_ = 0;
 };
+
+Result<MovingAiMap> readMap(const std::filesystem::path& path);
+Result<std::vector<MovingAiProblem>> readScen(const std::filesystem::path& path);
 
 }  // namespace
 
 Result<MovingAiMap> readMovingAiMap(const std::filesystem::path& path) {
-  Source src(path);
-  if (!src.open()) return Error{src.name() + ": cannot open the map file"};
+  try {
+    return readMap(path);
+  } catch (const std::exception& e) {  // bad_alloc and the like: an error, never an abort
+    return Error{path.string() + ": cannot read the map: " + e.what()};
+  }
+}
+
+Result<std::vector<MovingAiProblem>> readMovingAiScen(const std::filesystem::path& path) {
+  try {
+    return readScen(path);
+  } catch (const std::exception& e) {
+    return Error{path.string() + ": cannot read the scenario: " + e.what()};
+  }
+}
+
+namespace {
+
+Result<MovingAiMap> readMap(const std::filesystem::path& path) {
+  Source src(path, "MovingAI map (.map)");
+  if (src.openError()) return *src.openError();
 
   MovingAiMap map;
   bool have_type = false;
@@ -161,7 +200,10 @@ Result<MovingAiMap> readMovingAiMap(const std::filesystem::path& path) {
 
   map.width = *width;
   map.height = *height;
-  map.blocked.assign(static_cast<size_t>(map.width) * static_cast<size_t>(map.height), 0);
+  // Rows are stored as they are read, so a header larger than its file allocates no more than
+  // the file holds.
+  const auto cells = static_cast<std::uint64_t>(map.width) * static_cast<std::uint64_t>(map.height);
+  map.blocked.reserve(static_cast<size_t>(std::min<std::uint64_t>(cells, src.left())));
   for (int r = 0; r < map.height; ++r) {
     const auto line = src.next();
     if (!line) {
@@ -172,6 +214,7 @@ Result<MovingAiMap> readMovingAiMap(const std::filesystem::path& path) {
       return src.error("map row " + std::to_string(r) + " has " + std::to_string(line->size()) +
                        " characters, expected " + std::to_string(map.width));
     }
+    map.blocked.resize(map.blocked.size() + static_cast<size_t>(map.width));
     std::uint8_t* row = &map.blocked[static_cast<size_t>(r) * static_cast<size_t>(map.width)];
     for (int x = 0; x < map.width; ++x) {
       switch ((*line)[static_cast<size_t>(x)]) {
@@ -201,9 +244,9 @@ Result<MovingAiMap> readMovingAiMap(const std::filesystem::path& path) {
   return map;
 }
 
-Result<std::vector<MovingAiProblem>> readMovingAiScen(const std::filesystem::path& path) {
-  Source src(path);
-  if (!src.open()) return Error{src.name() + ": cannot open the scenario file"};
+Result<std::vector<MovingAiProblem>> readScen(const std::filesystem::path& path) {
+  Source src(path, "MovingAI scenario (.scen)");
+  if (src.openError()) return *src.openError();
 
   std::vector<MovingAiProblem> problems;
   bool have_version = false;
@@ -275,6 +318,8 @@ Result<std::vector<MovingAiProblem>> readMovingAiScen(const std::filesystem::pat
   if (!have_version) return Error{src.name() + ": empty scenario file, expected 'version 1'"};
   return problems;
 }
+
+}  // namespace
 
 core::OccupancyGrid toGrid(const MovingAiMap& map) {
   core::OccupancyGrid grid(map.width, map.height, 1.0);

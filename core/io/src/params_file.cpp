@@ -1,6 +1,7 @@
 #include "colav/io/params_file.hpp"
 
 #include "colav/io/params_yaml.hpp"
+#include "colav/io/read_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -170,14 +171,9 @@ class Parser {
   }
 
   Result<Params> parse(std::string_view text, Params params) const {
-    YAML::Node root;
-    try {
-      root = YAML::Load(std::string(text));
-    } catch (const YAML::ParserException& e) {
-      return at(e.mark, "malformed YAML: " + e.msg);
-    } catch (const YAML::Exception& e) {
-      return at(e.mark, "malformed YAML: " + e.msg);
-    }
+    Result<YAML::Node> doc = parseYamlDocument(text, source_);
+    if (!doc) return doc.error();
+    const YAML::Node& root = doc.value();
     if (root.IsDefined() && !root.IsNull() && !root.IsMap()) {
       return at(root.Mark(),
                 "expected a map of 'name: value' lines at the top level, got " + kindOf(root));
@@ -257,12 +253,9 @@ Result<core::Params> parseParams(std::string_view yaml_text, std::string_view so
 }
 
 Result<core::Params> loadParams(const std::filesystem::path& path, core::Params base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open the parameter file"};
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Error{path.string() + ": read error"};
-  return parseParams(text.str(), path.string(), std::move(base));
+  Result<std::string> text = readRegularFile(path, "parameter file", kMaxParamsBytes);
+  if (!text) return text.error();
+  return parseParams(text.value(), path.string(), std::move(base));
 }
 
 std::string dumpParams(const core::Params& params) {

@@ -95,6 +95,19 @@ struct Scenario {
   double stuck_after_s = 30.0;
 };
 
+/// The limits of a scenario (resources/guide/formats.md): a file beyond one is refused with the
+/// limit named, before anything is allocated for it.
+inline constexpr double kMaxScenarioMagnitude = 1e5;  ///< |value| of a coordinate, length, speed
+inline constexpr double kMaxDuration_s = 86400.0;     ///< duration_s and stuck_after_s: a day
+inline constexpr double kMaxLaserRate_hz = 100.0;     ///< the simulator's 10 ms step
+inline constexpr int kMaxLaserBeams = 100000;
+inline constexpr std::size_t kMaxObstacles = 100000;
+inline constexpr std::size_t kMaxWallPoints = 100000;  ///< points of one wall
+inline constexpr std::size_t kMaxWaypoints = 10000;    ///< way-points of one motion
+inline constexpr std::size_t kMaxBlindSectors = 64;
+/// Circles and boxes of the whole world, a map image's boxes (merged runs of pixels) included.
+inline constexpr std::size_t kMaxShapes = 1000000;
+
 /// Reads and checks a scenario file. Errors name the file, the line, the key and what was
 /// expected ("barn_000.yaml:12: world.obstacles[3].radius: expected a positive number, got -1");
 /// an unknown key is an error. Required: `version: 1`, robot.start {x, y} and goal {x, y}, an

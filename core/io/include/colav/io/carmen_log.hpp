@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <vector>
 
@@ -39,7 +40,15 @@ struct CarmenLog {
 /// Readings at or above this are a SICK laser's "no return" codes (81.83 m in the Intel log).
 inline constexpr double kCarmenMaxRange = 80.0;
 
-/// Reads a CARMEN log, plain or gzip-compressed. FLASER and ODOM lines are parsed; blank lines,
+/// The limits of a CARMEN log (resources/guide/formats.md): beyond them the log is refused with
+/// the limit, the file and the line named, before the rest is read.
+inline constexpr std::size_t kMaxCarmenLineBytes = std::size_t{1} << 20;  ///< one line, 1 MiB
+inline constexpr long long kMaxCarmenLines = 20'000'000;
+inline constexpr std::size_t kMaxCarmenRanges = 50'000'000;  ///< beams of all FLASER lines
+inline constexpr int kMaxCarmenBeams = 100000;               ///< beams of one FLASER line
+
+/// Reads a CARMEN log, plain or gzip-compressed (at most io::kMaxCarmenBytes, compressed and
+/// decompressed), a regular file only. A log without a single FLASER line is an error. FLASER and ODOM lines are parsed; blank lines,
 /// `#` comments and lines of any other message (PARAM, NEFF, SYNC, RLASER, ...) are skipped.
 /// A malformed FLASER or ODOM line, or a line that does not start with a message name, is an
 /// error naming the file and the line.

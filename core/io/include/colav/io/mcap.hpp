@@ -73,6 +73,7 @@ struct McapMessage {
   std::uint32_t sequence = 0;
   std::uint64_t log_time_ns = 0, publish_time_ns = 0;
   std::string data;
+  std::uint64_t offset = 0;  ///< where its record starts in the file, for messages
 };
 
 /// What a file held: its records up to the first one that is not whole or not valid.
@@ -84,8 +85,18 @@ struct McapFile {
   std::string problem;    ///< why reading stopped early (a truncated or corrupted file)
 };
 
-/// Reads `path`. Not an MCAP file at all (no magic, empty) is an error; a truncated or corrupted
-/// one gives what came before the damage, with `problem` saying where and what.
+/// Reads `path` (a regular file of at most io::kMaxRecordingBytes). Not an MCAP file at all (no
+/// magic, empty) is an error, and so is a magic with a damaged byte (named with its offset); a
+/// truncated or corrupted one gives what came before the damage, with `problem` saying where
+/// and what.
 [[nodiscard]] Result<McapFile> readMcap(const std::filesystem::path& path);
+
+/// The same for a file's bytes; `name` stands for the file in messages.
+[[nodiscard]] Result<McapFile> parseMcap(std::string_view data, const std::string& name);
+
+/// Whether `head` (a file's first bytes) is the MCAP magic with at most two bytes damaged, so
+/// that a damaged recording is not taken for another kind of file. Sets `damaged` to the first
+/// damaged byte's offset, or -1 when the magic is whole.
+[[nodiscard]] bool looksLikeMcap(std::string_view head, int& damaged);
 
 }  // namespace colav::io

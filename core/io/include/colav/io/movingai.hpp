@@ -44,7 +44,9 @@ struct MovingAiProblem {
 
 /// Reads a `.map`: `type octile`, `height H`, `width W`, `map`, then H rows of W characters.
 /// `.` and `G` are free; `@`, `O`, `T` and `W` are blocked; any other character (the swamp
-/// `S`, say) is rejected with an error naming its line and column.
+/// `S`, say) is rejected with an error naming its line and column. The file must be a regular
+/// file of at most io::kMaxMovingAiBytes, and hold the header's H x W cells (checked before
+/// they are allocated); W and H are at most 100000.
 [[nodiscard]] Result<MovingAiMap> readMovingAiMap(const std::filesystem::path& path);
 
 /// Reads a `.scen`: `version 1`, then tab-separated lines `bucket map width height start_x

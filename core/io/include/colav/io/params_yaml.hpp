@@ -24,6 +24,16 @@ namespace colav::io {
                                                    core::Params base = {},
                                                    std::string_view key_path = {});
 
+/// Parses `text` as exactly one YAML document, the reader every YAML file of colav goes through.
+/// Errors are "source:LINE: malformed YAML: what": yaml-cpp's own, and what it lets pass: a
+/// second document (`---`), a quoted text the file ends inside, nesting deeper than
+/// kMaxYamlDepth levels (yaml-cpp stops at some thousands with "bad file").
+[[nodiscard]] Result<YAML::Node> parseYamlDocument(std::string_view text,
+                                                   std::string_view source_name);
+
+/// How deeply lists and maps may nest in colav's YAML files (a scenario needs 5).
+inline constexpr int kMaxYamlDepth = 64;
+
 /// A YAML scalar's text as a number, strictly: the whole text as std::from_chars reads it (an
 /// optional leading '+'; no spaces, no hex). "inf" and "nan" are read, so check isfinite.
 [[nodiscard]] std::optional<double> parseNumber(std::string_view text);

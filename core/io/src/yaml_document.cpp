@@ -1,0 +1,107 @@
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "colav/io/params_yaml.hpp"
+
+namespace colav::io {
+namespace {
+
+Error malformed(std::string_view source, const YAML::Mark& mark, const std::string& what) {
+  std::string msg(source);
+  if (!mark.is_null()) {
+    msg += ':';
+    msg += std::to_string(mark.line + 1);
+  }
+  msg += ": malformed YAML: ";
+  msg += what;
+  return Error{msg};
+}
+
+/// Whether the quoted scalar whose opening quote is at `pos` closes before the end of `text`
+/// (yaml-cpp takes a double- or single-quoted text that the file ends inside as whole).
+bool quoteCloses(std::string_view text, size_t pos) {
+  const char quote = text[pos];
+  for (size_t i = pos + 1; i < text.size(); ++i) {
+    if (quote == '"' && text[i] == '\\') {
+      ++i;  // an escape: the next character is never the closing quote
+    } else if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;  // '' inside single quotes is one quote
+      } else {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// Checks what yaml-cpp does not: every quoted scalar is closed, and nesting stays within
+/// kMaxYamlDepth levels. Recursion is bounded by yaml-cpp's own depth guard.
+Status check(const YAML::Node& node, std::string_view text, std::string_view source, int depth) {
+  const YAML::Mark mark = node.Mark();
+  if (depth > kMaxYamlDepth) {
+    return malformed(source, mark,
+                     "lists and maps nest more than " + std::to_string(kMaxYamlDepth) +
+                         " levels deep here");
+  }
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar: {
+      const auto pos = static_cast<size_t>(mark.pos);
+      if (node.Tag() == "!" && mark.pos >= 0 && pos < text.size() &&
+          (text[pos] == '"' || text[pos] == '\'') && !quoteCloses(text, pos)) {
+        std::string what = "the text quoted with ";  // appended: GCC 12 warns wrongly on +
+        what += text[pos];
+        what += " here is not closed before the end of the file";
+        return malformed(source, mark, what);
+      }
+      return {};
+    }
+    case YAML::NodeType::Sequence:
+      for (const auto& item : node) {
+        if (Status st = check(item, text, source, depth + 1); !st) return st;
+      }
+      return {};
+    case YAML::NodeType::Map:
+      for (const auto& kv : node) {
+        if (Status st = check(kv.first, text, source, depth + 1); !st) return st;
+        if (Status st = check(kv.second, text, source, depth + 1); !st) return st;
+      }
+      return {};
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      break;
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<YAML::Node> parseYamlDocument(std::string_view text, std::string_view source_name) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {
+    return malformed(source_name, e.mark,
+                     "lists and maps nest too deeply (more than the " +
+                         std::to_string(kMaxYamlDepth) + " levels colav reads)");
+  } catch (const YAML::Exception& e) {
+    return malformed(source_name, e.mark, e.msg);
+  } catch (const std::exception& e) {  // yaml-cpp's own bugs (bad_alloc, ...): never an abort
+    return malformed(source_name, YAML::Mark::null_mark(), e.what());
+  }
+  if (docs.empty()) return YAML::Node();
+  if (docs.size() > 1) {
+    return malformed(source_name, docs[1].Mark(),
+                     "a second YAML document (after '---'); a file holds one");
+  }
+  try {
+    if (Status st = check(docs[0], text, source_name, 0); !st) return st.error();
+  } catch (const YAML::Exception& e) {
+    return malformed(source_name, e.mark, e.msg);
+  }
+  return docs[0];
+}
+
+}  // namespace colav::io
