@@ -10,10 +10,12 @@
 #include <optional>
 #include <string>
 #include <system_error>
+#include <tuple>
 #include <vector>
 
 #include "cli_checks.hpp"
 #include "colav/core/version.hpp"
+#include "colav/sim/output_file.hpp"
 #include "colav/sim/resources.hpp"
 #include "main_window.hpp"
 #include "script.hpp"
@@ -162,6 +164,21 @@ int main(int argc, char** argv) {
     }
     window.setRecording(folder, static_cast<std::uintmax_t>(record_cap_gb * 1e9));
   }
+  // The outputs the command line asks for, prepared beside their targets before any work and
+  // put in place together at the end: a run that fails (a script line, a report it cannot
+  // write) leaves an earlier screenshot and report as they were.
+  std::optional<colav::sim::OutputTarget> screenshot_target, report_target;
+  for (auto [path, what, target] :
+       {std::tuple{&screenshot, "the screenshot", &screenshot_target},
+        std::tuple{&report, "the report", &report_target}}) {
+    if (path->empty()) continue;
+    auto prepared = colav::sim::OutputTarget::prepare(*path, what);
+    if (!prepared) {
+      std::fprintf(stderr, "colav-studio: %s\n", prepared.error().message.c_str());
+      return 2;
+    }
+    *target = std::move(prepared.value());
+  }
   if (colav::Status st = window.open(request); !st) {
     std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
     return 2;
@@ -192,14 +209,22 @@ int main(int argc, char** argv) {
     }
   }
   if (run_for > 0.0) window.runFor(run_for);
-  if (!screenshot.empty()) {
-    if (colav::Status st = window.screenshot(screenshot); !st) {
-      std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+  if (screenshot_target) {
+    if (colav::Status st = window.screenshot(screenshot_target->writePath()); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n",
+                   screenshot_target->naming(st.error().message).c_str());
       return 2;
     }
   }
-  if (!report.empty()) {
-    if (colav::Status st = window.writeReport(report); !st) {
+  if (report_target) {
+    if (colav::Status st = window.writeReport(report_target->writePath()); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n", report_target->naming(st.error().message).c_str());
+      return 2;
+    }
+  }
+  for (std::optional<colav::sim::OutputTarget>* target : {&screenshot_target, &report_target}) {
+    if (!*target) continue;
+    if (colav::Status st = (*target)->commit(); !st) {
       std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
       return 2;
     }

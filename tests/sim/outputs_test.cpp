@@ -278,6 +278,15 @@ TEST(Outputs, TheStudiosReportChecksEveryWrite) {
   const test::ProgramRun option =
       test::runProgram(COLAV_STUDIO_EXE, "--no-record --quit --run-for 0.3 --report /dev/full", true);
   EXPECT_EQ(option.exit_code, 2) << option.out;
+  // A report it cannot write leaves an earlier screenshot as it was (it was replaced first).
+  write(dir / "shot.png", "the old screenshot");
+  const test::ProgramRun shot = test::runProgram(
+      COLAV_STUDIO_EXE,
+      "--no-record --quit --screenshot " + shellQuoted((dir / "shot.png").string()) +
+          " --report /dev/full",
+      true);
+  EXPECT_EQ(shot.exit_code, 2) << shot.out;
+  EXPECT_EQ(contents(dir / "shot.png"), "the old screenshot");
   // And a good one is put in place whole.
   write(dir / "good.txt", "run 0.3\nreport " + (dir / "r.json").string() + "\n");
   const test::ProgramRun good = test::runProgram(
