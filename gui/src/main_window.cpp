@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QBuffer>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -840,16 +841,25 @@ void MainWindow::showSnapshot(SnapshotPtr snapshot) {
   emit snapshotShown(snapshot);
 }
 
+namespace {
+
+/// Encodes in memory, then writes through sim::writeOutput: every byte checked (a full disk is
+/// an error) and the file put in place whole, so a failed write leaves an older one as it was.
+template <typename Paint>
+Status writeEncoded(const std::filesystem::path& file, std::string_view what, Paint paint) {
+  QBuffer buffer;
+  buffer.open(QIODevice::WriteOnly);
+  if (!paint(buffer)) return Error{file.string() + ": cannot encode " + std::string(what)};
+  return sim::writeOutput(file, buffer.data().toStdString(), what);
+}
+
+}  // namespace
+
 Status MainWindow::screenshot(const std::filesystem::path& png) {
   sync();
   const QPixmap shot = grab();
-  // Beside the target first, then renamed: a failed save leaves an older screenshot as it was.
-  auto target = sim::OutputTarget::prepare(png, "the screenshot");
-  if (!target) return target.error();
-  if (!shot.save(QString::fromStdString(target->writePath().string()), "PNG")) {
-    return Error{png.string() + ": cannot write the screenshot"};
-  }
-  return target->commit();
+  return writeEncoded(png, "the screenshot",
+                      [&shot](QBuffer& buffer) { return shot.save(&buffer, "PNG"); });
 }
 
 Status MainWindow::loadParamsFile(const std::filesystem::path& yaml) {
@@ -875,29 +885,31 @@ void MainWindow::setLayerVisible(Layer layer, bool visible) {
 
 Status MainWindow::exportMap(const std::filesystem::path& file, std::optional<QSize> wanted) {
   sync();
-  const QString name = QString::fromStdString(file.string());
   const QSize size = wanted ? *wanted : map_->size();
   const std::string ext = file.extension().string();
   if (ext == ".svg") {
-    QSvgGenerator svg;
-    svg.setFileName(name);
-    svg.setSize(size);
-    svg.setViewBox(QRect(QPoint(0, 0), size));
-    svg.setTitle(tr("colav map view"));
-    QPainter painter;
-    if (!painter.begin(&svg)) return Error{file.string() + ": cannot write the SVG"};
-    map_->render(painter, size);
-    painter.end();
-  } else if (ext == ".png") {
-    QImage image(size, QImage::Format_ARGB32_Premultiplied);
-    QPainter painter(&image);
-    map_->render(painter, size);
-    painter.end();
-    if (!image.save(name, "PNG")) return Error{file.string() + ": cannot write the PNG"};
-  } else {
-    return Error{file.string() + ": export as .png or .svg"};
+    return writeEncoded(file, "the SVG", [&](QBuffer& buffer) {
+      QSvgGenerator svg;
+      svg.setOutputDevice(&buffer);
+      svg.setSize(size);
+      svg.setViewBox(QRect(QPoint(0, 0), size));
+      svg.setTitle(tr("colav map view"));
+      QPainter painter;
+      if (!painter.begin(&svg)) return false;
+      map_->render(painter, size);
+      return painter.end();
+    });
   }
-  return {};
+  if (ext == ".png") {
+    return writeEncoded(file, "the PNG", [&](QBuffer& buffer) {
+      QImage image(size, QImage::Format_ARGB32_Premultiplied);
+      QPainter painter(&image);
+      map_->render(painter, size);
+      painter.end();
+      return image.save(&buffer, "PNG");
+    });
+  }
+  return Error{file.string() + ": export as .png or .svg"};
 }
 
 Status MainWindow::writeReport(const std::filesystem::path& json) const {
