@@ -146,7 +146,9 @@ CLI::App* addBatchCommand(CLI::App& app, BatchOptions& o) {
                   "Run only share I of N (0 <= I < N), for splitting a batch across machines: "
                   "run i goes to shard i mod N");
   addParamOptions(*cmd, o.params);
-  cmd->add_option("--report", o.report, "Write one JSON report line per run as it finishes");
+  cmd->add_option("--report", o.report,
+                  "Write one JSON report line per run as it finishes (to a temporary file beside "
+                  "this one, put in place when the batch is done)");
   cmd->add_option("--path-lengths", o.path_lengths,
                   "Reference path lengths for the BARN score (default: path_lengths.txt beside "
                   "each barn_NNN scenario)")
