@@ -299,6 +299,16 @@ TEST(CliNumbers, EveryOptionThatTakesAValueRefusesAnEmptyOne) {
 #endif
 }
 
+TEST(CliNumbers, AShardIsTwoWholeNumbersThatFitAnInt) {
+  const std::string batch = "batch " + shellQuoted(doorway()) + " --shard ";
+  for (const char* shard : {"99999999999/4", "1/99999999999", "0/nan", "nan/2", "0.5/2", "1/2x",
+                            "2/2", "-1/2"}) {
+    const test::ProgramRun r = run(COLAV_SIM_EXE, batch + shard);
+    EXPECT_EQ(r.exit_code, 2) << shard << ": " << r.out;
+    EXPECT_TRUE(has(r.out, std::string("--shard '") + shard + "'")) << r.out;
+  }
+}
+
 TEST(CliNumbers, SweepsAreCountedBeforeTheyAreMade) {
   // Six sweeps of 30 values: 729 million parameter sets, 3.7 GB before the first run.
   std::string values;
