@@ -147,8 +147,8 @@ CLI::App* addBatchCommand(CLI::App& app, BatchOptions& o) {
                   "run i goes to shard i mod N");
   addParamOptions(*cmd, o.params);
   cmd->add_option("--report", o.report,
-                  "Write one JSON report line per run as it finishes (to a temporary file beside "
-                  "this one, put in place when the batch is done)");
+                  "Write one JSON report line per run as it finishes (an existing file is "
+                  "replaced only when the batch is done)");
   cmd->add_option("--path-lengths", o.path_lengths,
                   "Reference path lengths for the BARN score (default: path_lengths.txt beside "
                   "each barn_NNN scenario)")
@@ -229,11 +229,12 @@ int runBatchCommand(const BatchOptions& o) {
     for (const auto& p : problems) std::fprintf(stderr, "colav-sim batch: %s\n", p.c_str());
     return fail(std::to_string(problems.size()) + " bad input(s); nothing was run");
   }
-  // The report goes to a temporary file beside its target, put in place when every run is
-  // done: an interrupted or failed batch leaves the report of the last one as it was.
+  // The report of a long batch is its log: a new one is written in place, a line as each run
+  // finishes, so a batch stopped with Ctrl+C keeps the lines of the runs it did; an existing
+  // one is replaced only when the batch is done, so an interrupted batch leaves it as it was.
   std::optional<OutputFile> report;
   if (!o.report.empty()) {
-    auto out = OutputFile::open(o.report, "the report");
+    auto out = OutputFile::open(o.report, "the report", OutputTarget::WhenKilled::kWhatWasWritten);
     if (!out) return fail(out.error().message);
     report = std::move(out.value());
   }

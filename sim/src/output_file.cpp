@@ -139,13 +139,14 @@ std::string OutputTarget::naming(std::string message) const {
   return message;
 }
 
-Result<OutputFile> OutputFile::open(const fs::path& path, std::string_view what) {
+Result<OutputFile> OutputFile::open(const fs::path& path, std::string_view what,
+                                    OutputTarget::WhenKilled killed) {
   OutputFile out;
   out.what_ = std::string(what);
   out.path_ = path;
   out.to_stdout_ = path == "-";
   if (out.to_stdout_) return out;
-  auto target = OutputTarget::prepare(path, what);
+  auto target = OutputTarget::prepare(path, what, killed);
   if (!target) return target.error();
   out.target_ = std::move(target.value());
   out.file_.open(out.target_.writePath(), std::ios::binary | std::ios::trunc);

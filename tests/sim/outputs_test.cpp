@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -236,6 +237,23 @@ TEST(Outputs, ADeviceIsWrittenDirectly) {
       COLAV_SIM_EXE, "run " + shellQuoted(doorway()) + " -q --report /dev/stdout", false);
   EXPECT_EQ(run.exit_code, 0) << run.out;
   EXPECT_TRUE(has(run.out, "\"scenario\":\"doorway\"")) << run.out;
+}
+
+TEST(Outputs, ABatchWritesANewReportAsItGoesAndReplacesAnOldOneAtTheEnd) {
+  const fs::path dir = freshFolder("batch_report");
+  const std::string s = shellQuoted(doorway());
+  const fs::path report = dir / "runs.jsonl";
+  const test::ProgramRun first =
+      sim("batch " + s + " " + s + " -q --no-progress --report " + shellQuoted(report.string()));
+  EXPECT_EQ(first.exit_code, 0) << first.out;
+  const std::string lines = contents(report);
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 2) << lines;
+  const test::ProgramRun second =
+      sim("batch " + s + " -q --no-progress --report " + shellQuoted(report.string()));
+  EXPECT_EQ(second.exit_code, 0) << second.out;
+  const std::string text = contents(report);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  EXPECT_EQ(snapshot(dir).size(), 1u);
 }
 
 TEST(Outputs, FailedReplanAndBatchLeaveTheirOutputsAsTheyWere) {

@@ -68,8 +68,9 @@ class OutputTarget {
 class OutputFile {
  public:
   /// Opens `path` for writing ("-": standard output); the error names `what` and the file.
-  [[nodiscard]] static Result<OutputFile> open(const std::filesystem::path& path,
-                                               std::string_view what = "the output");
+  [[nodiscard]] static Result<OutputFile> open(
+      const std::filesystem::path& path, std::string_view what = "the output",
+      OutputTarget::WhenKilled killed = OutputTarget::WhenKilled::kNothing);
   [[nodiscard]] std::ostream& stream();
   [[nodiscard]] bool toStdout() const { return to_stdout_; }
   /// Flushes and checks that everything written reached the file (a full disk shows here),
