@@ -190,7 +190,7 @@ void ConnectionPanel::refresh() {
     }
     if (!st.keyed) {
       warnings << tr("not authenticated: whoever reaches the robot can read its data, drive it "
-                     "by copying our session, and lock us out");
+                     "by copying our session, lock us out, and send us false scans");
     }
     if (!st.notice.empty()) warnings << tr("robot: %1").arg(QString::fromStdString(st.notice));
     if (robot_->heldAfterStop() && !latched) {

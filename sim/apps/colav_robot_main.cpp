@@ -59,9 +59,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "colav-robot: warning: no --key: the link is not authenticated. Whoever can "
                  "reach %s port %d can read the robot's scans and odometry (eavesdropping), drive "
-                 "it as the operator in control by copying its session (hijack), and make the "
-                 "robot refuse the real operator's commands (lockout). Use --key on a network you "
-                 "do not own alone.\n",
+                 "it as the operator in control by copying its session (hijack), make the robot "
+                 "refuse the real operator's commands (lockout), and send the operator false "
+                 "scans. Use --key on a network you do not own alone.\n",
                  address.c_str(), bound->port);
   }
   std::signal(SIGINT, onSignal);

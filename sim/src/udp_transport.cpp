@@ -47,10 +47,7 @@ class UdpTransport final : public Transport {
 
   void send(std::span<const std::uint8_t> bytes, std::uint64_t peer) override {
     if (peer == 0) {
-      if (remote_) {
-        ::sendto(fds_.front(), bytes.data(), bytes.size(), 0,
-                 reinterpret_cast<const sockaddr*>(&*remote_), remote_len_);
-      }
+      if (remote_) ::send(fds_.front(), bytes.data(), bytes.size(), 0);  // connected: to it only
       return;
     }
     const Address* to = find(peer);
@@ -213,6 +210,13 @@ Result<std::unique_ptr<Transport>> connectUdp(const std::string& host, int port)
   std::memcpy(&remote, found->ai_addr, found->ai_addrlen);
   const auto len = static_cast<socklen_t>(found->ai_addrlen);
   freeaddrinfo(found);
+  // Connected: the kernel then delivers only the robot's datagrams to us, so a stranger cannot
+  // put another robot (sharing the key and id) in its place.
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&remote), len) != 0) {
+    const std::string why = errnoText();
+    ::close(fd);
+    return Error{"udp://" + host + ":" + std::to_string(port) + ": " + why};
+  }
   return std::unique_ptr<Transport>(
       std::make_unique<UdpTransport>(std::vector<int>{fd}, remote, len));
 }

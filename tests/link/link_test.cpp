@@ -394,6 +394,14 @@ struct Bench {
     robot.receive(op.heartbeat(now), peer, now);
     deliver(peer, op, now);
   }
+  /// A control step of the robot at `t`, what it sent to `peer` delivered to `op`, and `op`'s
+  /// heartbeat back: an operator that hears the robot and is heard.
+  void tick(OperatorLink& op, std::uint64_t peer, double t) {
+    robot.control({}, t, 0.01);
+    deliver(peer, op, t);
+    robot.receive(op.heartbeat(t), peer, t);
+    deliver(peer, op, t);
+  }
   /// The types of what the robot sent to `peer` so far (decoded with `key`).
   std::map<MessageType, int> sentTo(std::uint64_t peer, const std::optional<Key>& key) {
     std::map<MessageType, int> n;
@@ -453,10 +461,11 @@ TEST(Handshake, AHeartbeatEchoingAStaleStampOrAnotherSessionOpensNothing) {
   hb.echo_stamp_ns = toNanoseconds(3.0);
   b.robot.receive(forger.make(hb, toNanoseconds(3.05)), 1, 3.05);
   EXPECT_EQ(b.robot.establishedOperators(3.1), 0u);
-  EXPECT_EQ(b.robot.receive(forger.make(VelocityCommand{1, 0, 0, kCmdDeadman, b.robot.session()},
-                                        toNanoseconds(3.1)),
-                            1, 3.1),
-            true);  // verified (an open link), kept, but not obeyed:
+  // A command from that session: verified (an open link), but nothing is kept for it.
+  EXPECT_FALSE(b.robot.receive(
+      forger.make(VelocityCommand{1, 0, 0, kCmdDeadman, b.robot.session(), toNanoseconds(3.0)},
+                  toNanoseconds(3.1)),
+      1, 3.1));
   EXPECT_EQ(b.robot.guard().state(), RobotState::kIdle);
   EXPECT_EQ(b.robot.unestablished(), 1u);
 }
@@ -482,14 +491,71 @@ TEST(RobotLink, RefusesASecondOperatorAndTellsItSo) {
 TEST(RobotLink, RefusesCommandsThatArriveLaterThanTheWatchdogTime) {
   Bench b(robotConfig());
   OperatorLink op(7, std::nullopt);
-  b.handshake(op, 1, 10.0);  // the operator's clock and the robot's agree
+  b.handshake(op, 1, 10.0);
   ASSERT_TRUE(op.connected());
+  b.tick(op, 1, 10.45);
   const auto fresh = op.command({1, 0, 0}, true, 10.5);
+  b.tick(op, 1, 10.95);
   const auto stalled = op.command({1, 0, 0}, true, 11.0);  // sent at 11.0, held up in the network
   b.robot.receive(fresh, 1, 10.51);
   EXPECT_EQ(b.robot.guard().state(), RobotState::kDriven);
   b.robot.receive(stalled, 1, 12.0);  // a second late: the watchdog (0.3 s) has long fired
   EXPECT_EQ(b.robot.lateCommands(), 1u);
+}
+
+TEST(RobotLink, NoDelayHeldLongerThanTheWatchdogIsEverTakenForTheNetwork) {
+  // Everything the operator sends is held 12 s, for 40 s, while it hears the robot at once:
+  // beyond any window a clock estimate could have followed.
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink op(7, k);
+  b.handshake(op, 1, 0.0);
+  std::vector<std::pair<double, std::vector<std::uint8_t>>> in_flight;
+  for (double t = 0.05; t < 40.0; t += 0.05) {
+    b.robot.control({}, t, 0.05);
+    b.deliver(1, op, t);
+    in_flight.emplace_back(t + 12.0, op.command({1.0, 0, 0}, true, t));
+    if (std::fmod(t, 1.0) < 0.05) in_flight.emplace_back(t + 12.0, op.heartbeat(t));
+    while (!in_flight.empty() && in_flight.front().first <= t) {
+      b.robot.receive(in_flight.front().second, 1, t);
+      in_flight.erase(in_flight.begin());
+    }
+    ASSERT_TRUE(b.robot.guard().applied().isZero()) << t;
+  }
+  EXPECT_GT(b.robot.lateCommands(), 500u);
+}
+
+TEST(RobotLink, ADelayThatGrowsSlowlyIsRefusedOnceItPassesTheWatchdog) {
+  // A relay adds 12 ms of delay every second (the operator's side hears the robot at once).
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink op(7, k);
+  b.handshake(op, 1, 0.0);
+  std::vector<std::pair<double, std::vector<std::uint8_t>>> in_flight;
+  double oldest_taken = 0.0;
+  std::uint32_t last_echo = 0;
+  for (double t = 0.05; t < 60.0; t += 0.01) {
+    b.robot.control({}, t, 0.01);
+    for (const auto& d : b.to[1]) {
+      const Decoded m = decode(d, &k);
+      if (const auto* o = std::get_if<Odometry>(&m.message.payload); o && o->echo_sequence != last_echo) {
+        last_echo = o->echo_sequence;  // sent at once on a command taken: how old it was
+        oldest_taken = std::max(oldest_taken, t - toSeconds(o->echo_stamp_ns));
+      }
+    }
+    b.deliver(1, op, t);
+    if (std::fmod(t, 0.05) < 0.01) {
+      in_flight.emplace_back(t + 0.012 * t, op.command({0.5, 0, 0}, true, t));
+      if (std::fmod(t, 1.0) < 0.01) in_flight.emplace_back(t + 0.012 * t, op.heartbeat(t));
+    }
+    while (!in_flight.empty() && in_flight.front().first <= t) {
+      b.robot.receive(in_flight.front().second, 1, t);
+      in_flight.erase(in_flight.begin());
+    }
+  }
+  EXPECT_GT(b.robot.lateCommands(), 100u);  // after about 30 s, all of them
+  // No command taken was older than the watchdog time, one odometry period and a step.
+  EXPECT_LE(oldest_taken, 0.3 + 0.05 + 0.011);
 }
 
 TEST(RobotLink, ABacklogDeliveredFromANewAddressIsAsLateAsItWas) {
@@ -499,7 +565,7 @@ TEST(RobotLink, ABacklogDeliveredFromANewAddressIsAsLateAsItWas) {
   b.handshake(op, 1, 0.0);
   std::vector<std::vector<std::uint8_t>> held;
   for (double t = 0.05; t < 1.0; t += 0.05) held.push_back(op.command({1.4, 0, 0}, true, t));
-  b.robot.receive(op.heartbeat(0.5), 1, 0.5);  // the operator goes on being heard
+  for (double t = 0.5; t < 10.0; t += 0.5) b.tick(op, 1, t);  // the operator goes on being heard
   // Ten seconds later, from a fresh socket (a NAT rebinding, or a relay): none is obeyed.
   for (const auto& d : held) b.robot.receive(d, 9, 10.0);
   EXPECT_EQ(b.robot.lateCommands(), held.size());
@@ -512,6 +578,7 @@ TEST(RobotLink, ABacklogDeliveredFromANewAddressIsAsLateAsItWas) {
   EXPECT_EQ(b.robot.guard().state(), RobotState::kIdle);
   // The future stamp taught the clock nothing: the operator's timely command still drives, and
   // the robot still answers at the operator's own address.
+  b.tick(op, 1, 10.25);
   b.to.clear();
   b.robot.receive(op.command({0.5, 0, 0}, true, 10.3), 1, 10.3);
   EXPECT_EQ(b.robot.guard().state(), RobotState::kDriven);
@@ -553,10 +620,11 @@ TEST(RobotLink, AReleaseHeldBackOrForAnEarlierStopReleasesNothing) {
   EXPECT_EQ(op.status(0.1).latch, 1u);
   EXPECT_TRUE(op.status(0.1).latched_by_us);
   const auto held = op.releaseEmergency(0.2);
-  for (double t = 0.3; t < 10.5; t += 0.5) b.robot.receive(op.heartbeat(t), 1, t);
+  for (double t = 0.3; t < 10.5; t += 0.5) b.tick(op, 1, t);
   b.robot.receive(held, 1, 10.5);  // 10.3 s late
   EXPECT_TRUE(b.robot.guard().emergencyLatched());
   // Released in time, then a second stop: the first stop's release, replayed or held, fails.
+  b.tick(op, 1, 10.55);
   const auto first = op.releaseEmergency(10.6);
   b.robot.receive(first, 1, 10.6);
   EXPECT_FALSE(b.robot.guard().emergencyLatched());
@@ -564,7 +632,9 @@ TEST(RobotLink, AReleaseHeldBackOrForAnEarlierStopReleasesNothing) {
   EXPECT_EQ(b.robot.latch(), 2u);
   Endpoint twin(7, k, op.session());
   for (int i = 0; i < 200; ++i) (void)twin.make(EmergencyRelease{}, 1);
-  b.robot.receive(twin.make(EmergencyRelease{b.robot.session(), 1}, toNanoseconds(10.8)), 1, 10.8);
+  b.robot.receive(twin.make(EmergencyRelease{b.robot.session(), 1, toNanoseconds(10.7)},
+                            toNanoseconds(10.8)),
+                  1, 10.8);
   EXPECT_TRUE(b.robot.guard().emergencyLatched());
 }
 
@@ -591,14 +661,14 @@ TEST(RobotLink, OnlyTheOperatorThatLatchedAStopReleasesItUnlessItCameUnsignedOrI
   b.robot.receive(keyless.make(EmergencyStop{0}, 1), 5, 0.4);
   ASSERT_TRUE(b.robot.guard().emergencyLatched());
   EXPECT_EQ(b.robot.latchedBy(), 0u);
-  b.robot.receive(a.heartbeat(0.45), 1, 0.45);
-  b.deliver(1, a, 0.45);
+  b.tick(a, 1, 0.45);
   b.robot.receive(a.command({}, false, 0.45), 1, 0.45);
   b.deliver(1, a, 0.46);
   b.robot.receive(a.releaseEmergency(0.5), 1, 0.5);
   EXPECT_FALSE(b.robot.guard().emergencyLatched());
   // c stops and hands back control (it leaves): a may release.
   b.robot.receive(c.emergencyStop(0.55), 2, 0.55);
+  b.deliver(2, c, 0.55);
   b.robot.receive(c.releaseControl(0.56), 2, 0.56);
   EXPECT_EQ(b.robot.latchedBy(), 0u);
   b.deliver(1, a, 0.57);
@@ -606,10 +676,81 @@ TEST(RobotLink, OnlyTheOperatorThatLatchedAStopReleasesItUnlessItCameUnsignedOrI
   EXPECT_FALSE(b.robot.guard().emergencyLatched());
   // c stops, then goes quiet for longer than the peer timeout: a may release.
   b.robot.receive(c.emergencyStop(0.6), 2, 0.6);
-  for (double t = 0.7; t < 5.0; t += 0.5) b.robot.receive(a.heartbeat(t), 1, t);
-  b.deliver(1, a, 5.0);
-  b.robot.receive(a.releaseEmergency(5.0), 1, 5.0);
+  for (double t = 0.7; t < 5.0; t += 0.5) b.tick(a, 1, t);
+  b.robot.receive(a.releaseEmergency(4.7), 1, 4.7);
   EXPECT_FALSE(b.robot.guard().emergencyLatched());
+}
+
+TEST(RobotLink, EveryStopLatchesAndASignedOneOwnsAnUnsignedLatch) {
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  OperatorLink a(7, k), c(7, k);
+  b.handshake(a, 1, 0.0);
+  b.handshake(c, 2, 0.0);
+  // A stop naming another session of the robot (an operator talking to a substitute) latches.
+  Endpoint other(7, k);
+  b.robot.receive(other.make(EmergencyStop{b.robot.session() + 1}, 1), 3, 0.1);
+  EXPECT_TRUE(b.robot.guard().emergencyLatched());
+  b.tick(a, 1, 0.15);
+  b.robot.receive(a.releaseEmergency(0.2), 1, 0.2);  // other has gone: anyone's
+  EXPECT_FALSE(b.robot.guard().emergencyLatched());
+  // A stranger's unsigned stop comes just before a's: the latch is a's, not anyone's.
+  Endpoint keyless(7, std::nullopt);
+  b.robot.receive(keyless.make(EmergencyStop{0}, 1), 5, 0.3);
+  b.robot.receive(a.emergencyStop(0.31), 1, 0.31);
+  EXPECT_EQ(b.robot.latchedBy(), a.session());
+  b.tick(c, 2, 0.35);
+  b.robot.receive(c.releaseEmergency(0.4), 2, 0.4);
+  EXPECT_TRUE(b.robot.guard().emergencyLatched());
+}
+
+TEST(RobotLink, ReplaysAfterARestartKeepNothingAndARealOperatorStillConnects) {
+  const Key k = key("the robot's pre-shared key");
+  std::vector<std::vector<std::uint8_t>> recorded;
+  {
+    Bench first(robotConfig(k));
+    for (int i = 0; i < 100; ++i) {  // 100 operator sessions, recorded with their handshakes
+      const double t = 0.1 * i;
+      OperatorLink op(7, k);
+      recorded.push_back(op.heartbeat(t));
+      first.handshake(op, 1, t);
+      recorded.push_back(op.heartbeat(t));
+      recorded.push_back(op.command({1, 0, 0}, true, t + 0.01));
+    }
+  }
+  Bench second(robotConfig(k));  // the robot restarted
+  for (const auto& d : recorded) EXPECT_FALSE(second.robot.receive(d, 9, 0.5));
+  EXPECT_EQ(second.robot.establishedOperators(0.5), 0u);
+  EXPECT_LE(second.to[9].size(), recorded.size());  // at most an answer a datagram
+  EXPECT_EQ(second.robot.guard().state(), RobotState::kIdle);
+  EXPECT_EQ(second.sentTo(9, k).count(MessageType::kOdometry), 0u);
+  OperatorLink real(7, k);
+  second.handshake(real, 1, 1.0);
+  EXPECT_TRUE(real.connected());
+}
+
+TEST(RobotLink, AKeyedRobotAnswersEveryRobotIdAlike) {
+  const Key k = key("the robot's pre-shared key");
+  Bench b(robotConfig(k));
+  for (std::uint32_t id = 1; id <= 12; ++id) {
+    Endpoint prober(id, std::nullopt);
+    b.robot.receive(prober.make(Heartbeat{}, 1), 100 + id, id * 1.0);  // a second apart
+  }
+  for (std::uint32_t id = 1; id <= 12; ++id) EXPECT_EQ(b.to[100 + id].size(), 1u) << id;
+}
+
+TEST(OperatorLink, RefusalsForAnotherRobotIdCountForNothingAndNoLossIsSeenBesideAnotherOperator) {
+  Bench b(robotConfig());
+  OperatorLink a(7, std::nullopt), c(7, std::nullopt);
+  b.handshake(a, 1, 0.0);
+  b.handshake(c, 2, 0.0);
+  for (int i = 0; i < 50; ++i) a.receive(Endpoint::refusal(NoticeCode::kUnsignedRefused, 999), 0.1);
+  EXPECT_EQ(a.status(0.1).refused_by_robot, 0u);
+  for (double t = 0.0; t < 12.0; t += 0.05) {  // heartbeats to both: each sees its own only
+    b.tick(a, 1, t);
+    b.tick(c, 2, t);
+  }
+  EXPECT_EQ(a.status(12.0).loss, 0.0);
 }
 
 TEST(RobotLink, AKeyedRobotSendsItsDataOnlyToAuthenticatedOperators) {

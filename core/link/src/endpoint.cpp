@@ -66,6 +66,10 @@ std::optional<Accepted> Endpoint::accept(std::span<const std::uint8_t> datagram)
       ++counters_.malformed;
       return refuse(Refused::Why::kUndecodable, {});
   }
+  if (h.robot_id != robot_id_) {
+    ++counters_.wrong_robot;
+    return refuse(Refused::Why::kWrongRobot, h);
+  }
   if (h.session == 0) {
     // Session 0 is no sender's: only an anonymous refusal goes out with it. It changes nothing
     // but the count (a forged one can only make the person look at the key).
@@ -75,10 +79,6 @@ std::optional<Accepted> Endpoint::accept(std::span<const std::uint8_t> datagram)
     }
     ++counters_.malformed;
     return refuse(Refused::Why::kUndecodable, {});
-  }
-  if (h.robot_id != robot_id_) {
-    ++counters_.wrong_robot;
-    return refuse(Refused::Why::kWrongRobot, h);
   }
   // On a keyed link only an emergency stop may come unsigned: stopping is always safe.
   if (key_ && !d.authenticated && h.type != MessageType::kEmergencyStop) {
@@ -120,12 +120,9 @@ std::optional<Accepted> Endpoint::accept(std::span<const std::uint8_t> datagram)
 }
 
 void ClockOffset::add(double now_s, double stamp_s) {
-  if (!known_ || now_s - window_start_s_ >= kWindowS) {
-    previous_ = known_ ? current_ : 1e300;
-    current_ = 1e300;
-    window_start_s_ = now_s;
-  }
-  current_ = std::min(current_, now_s - stamp_s);
+  const double sample = now_s - stamp_s;
+  offset_ = known_ ? std::min(value(now_s), sample) : sample;
+  at_s_ = std::max(at_s_, now_s);
   known_ = true;
 }
 

@@ -16,6 +16,9 @@ OperatorLink::OperatorLink(std::uint32_t robot_id, std::optional<Key> key, std::
     : endpoint_(robot_id, std::move(key), session) {}
 
 void OperatorLink::countSequence(const Header& h) {
+  // Only what the robot sends every operator alike: its heartbeats and notices are each
+  // operator's own, and their sequence has gaps that are no loss.
+  if (h.type != MessageType::kOdometry && h.type != MessageType::kScanSegment) return;
   std::uint32_t& last = last_seq_[static_cast<std::size_t>(h.type)];
   if (last != 0 && h.sequence > last) lost_ += h.sequence - last - 1;
   last = std::max(last, h.sequence);
@@ -34,7 +37,7 @@ bool OperatorLink::adopt(const Header& h, const Heartbeat& hb, double now_s) {
   }
   robot_session_ = h.session;
   established_ = false;
-  robot_beat_stamp_ns_ = 0;
+  robot_stamp_ns_ = 0;
   clock_ = ClockOffset();
   last_seq_.fill(0);
   assembler_ = ScanAssembler();
@@ -62,8 +65,9 @@ void OperatorLink::receive(std::span<const std::uint8_t> datagram, double now_s)
     // before we started, or of a session we left, answers nobody here.
     if (hb == nullptr || !adopt(h, *hb, now_s)) return;
   }
+  // The newest stamp of the robot's, echoed in all we send: the robot times what we send by it.
+  robot_stamp_ns_ = std::max(robot_stamp_ns_, h.stamp_ns);
   if (hb != nullptr) {
-    robot_beat_stamp_ns_ = std::max(robot_beat_stamp_ns_, h.stamp_ns);
     if ((hb->flags & kBeatChallenge) != 0 || hb->echo_session != endpoint_.session()) {
       heartbeat_due_ = true;  // the robot does not know us (yet): answer at once
     } else {
@@ -115,7 +119,7 @@ std::vector<std::uint8_t> OperatorLink::heartbeat(double now_s) {
   hb.role = Role::kOperator;
   hb.capabilities = endpoint_.keyed() ? kCapKeyed : 0;
   hb.echo_session = robot_session_;
-  hb.echo_stamp_ns = robot_beat_stamp_ns_;
+  hb.echo_stamp_ns = robot_stamp_ns_;
   heartbeat_due_ = false;
   return endpoint_.make(hb, toNanoseconds(now_s));
 }
@@ -123,13 +127,13 @@ std::vector<std::uint8_t> OperatorLink::heartbeat(double now_s) {
 std::vector<std::uint8_t> OperatorLink::command(const Twist& t, bool deadman, double now_s) {
   if (!connected()) return {};
   VelocityCommand c{t.v, t.vy, t.omega, static_cast<std::uint8_t>(deadman ? kCmdDeadman : 0),
-                    robot_session_};
+                    robot_session_, robot_stamp_ns_};
   return endpoint_.make(c, toNanoseconds(now_s));
 }
 
 std::vector<std::uint8_t> OperatorLink::releaseControl(double now_s) {
   if (!connected()) return {};
-  return endpoint_.make(VelocityCommand{0, 0, 0, kCmdReleaseControl, robot_session_},
+  return endpoint_.make(VelocityCommand{0, 0, 0, kCmdReleaseControl, robot_session_, robot_stamp_ns_},
                         toNanoseconds(now_s));
 }
 
@@ -141,7 +145,8 @@ std::vector<std::uint8_t> OperatorLink::releaseEmergency(double now_s) {
   if (!connected()) return {};
   // It names the latch it releases: a release held back past a newer stop releases nothing.
   const std::uint32_t latch = odometry_ ? odometry_->latch : 0;
-  return endpoint_.make(EmergencyRelease{robot_session_, latch}, toNanoseconds(now_s));
+  return endpoint_.make(EmergencyRelease{robot_session_, latch, robot_stamp_ns_},
+                        toNanoseconds(now_s));
 }
 
 std::optional<AssembledScan> OperatorLink::takeScan() {
@@ -151,7 +156,7 @@ std::optional<AssembledScan> OperatorLink::takeScan() {
 }
 
 double OperatorLink::robotTime(double now_s) const {
-  return clock_.known() ? now_s - clock_.value() : now_s;
+  return clock_.known() ? now_s - clock_.value(now_s) : now_s;
 }
 
 LinkStatus OperatorLink::status(double now_s) const {

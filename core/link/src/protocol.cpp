@@ -17,9 +17,9 @@ namespace {
 
 // Payload sizes (PROTOCOL.md).
 constexpr std::size_t kHeartbeatBytes = 56;
-constexpr std::size_t kCommandBytes = 24;
+constexpr std::size_t kCommandBytes = 32;
 constexpr std::size_t kStopBytes = 8;
-constexpr std::size_t kReleaseBytes = 16;
+constexpr std::size_t kReleaseBytes = 24;
 constexpr std::size_t kOdometryBytes = 88;
 constexpr std::size_t kSegmentFixedBytes = 84;
 constexpr std::size_t kNoticeBytes = 16;
@@ -126,6 +126,7 @@ bool put(Writer& w, const VelocityCommand& m) {
   w.u8(m.flags);
   w.zeros(3);
   w.u64(m.robot_session);
+  w.u64(m.echo_stamp_ns);
   return true;
 }
 bool put(Writer& w, const EmergencyStop& m) {
@@ -136,6 +137,7 @@ bool put(Writer& w, const EmergencyRelease& m) {
   w.u64(m.robot_session);
   w.u32(m.latch);
   w.zeros(4);
+  w.u64(m.echo_stamp_ns);
   return true;
 }
 bool put(Writer& w, const Odometry& m) {
@@ -227,6 +229,7 @@ VelocityCommand getCommand(Reader& r) {
   if ((m.flags & ~(kCmdDeadman | kCmdReleaseControl)) != 0) r.fail();
   r.reserved(3);
   m.robot_session = r.u64();
+  m.echo_stamp_ns = r.u64();
   return m;
 }
 Odometry getOdometry(Reader& r) {
@@ -554,6 +557,7 @@ Decoded decode(std::span<const std::uint8_t> datagram, const Key* key) {
       release.robot_session = p.u64();
       release.latch = p.u32();
       p.reserved(4);
+      release.echo_stamp_ns = p.u64();
       d.message.payload = release;
       break;
     }

@@ -16,21 +16,20 @@ RobotLink::RobotLink(RobotLinkConfig config, Send send, std::uint64_t session)
 void RobotLink::toPeers(const Payload& payload, double now_s) {
   const auto bytes = endpoint_.make(payload, toNanoseconds(now_s));
   if (bytes.empty()) return;
-  // Only operators that finished the handshake get the robot's data: a replayer of an earlier
-  // process's datagrams, or anyone without the key, gets none.
+  // Only operators that finished the handshake are kept, and only those still heard get the
+  // robot's data: a replayer of an earlier process's datagrams, or anyone without the key,
+  // gets none.
   for (const auto& [session, op] : operators_) {
-    if (op.established && alive(op, now_s)) send_(op.peer, bytes);
+    if (alive(op, now_s)) send_(op.peer, bytes);
   }
 }
 
 std::size_t RobotLink::establishedOperators(double now_s) const {
-  return static_cast<std::size_t>(std::count_if(operators_.begin(), operators_.end(), [&](const auto& o) {
-    return o.second.established && alive(o.second, now_s);
-  }));
+  return static_cast<std::size_t>(std::count_if(operators_.begin(), operators_.end(),
+                                                [&](const auto& o) { return alive(o.second, now_s); }));
 }
 
-RobotLink::Operator* RobotLink::operatorFor(std::uint64_t session, double now_s) {
-  if (const auto it = operators_.find(session); it != operators_.end()) return &it->second;
+RobotLink::Operator* RobotLink::addOperator(std::uint64_t session, double now_s) {
   if (operators_.size() >= kMaxOperators) {
     // Make room by the operator heard longest ago, never one still heard.
     auto oldest = operators_.begin();
@@ -43,36 +42,46 @@ RobotLink::Operator* RobotLink::operatorFor(std::uint64_t session, double now_s)
   return &operators_[session];
 }
 
+double RobotLink::echoAge(std::uint64_t echo_stamp_ns, double now_s) {
+  return now_s - toSeconds(echo_stamp_ns);
+}
+
+bool RobotLink::spend(double& tokens, double& clock_s, double per_s, double now_s) {
+  tokens = std::min(per_s, tokens + std::max(0.0, now_s - clock_s) * per_s);
+  clock_s = now_s;
+  if (tokens < 1.0) return false;
+  tokens -= 1.0;
+  return true;
+}
+
 void RobotLink::notice(std::uint64_t session, Operator& op, NoticeCode code, double now_s) {
   if (now_s - op.last_notice_s < 0.5) return;  // told recently
   op.last_notice_s = now_s;
-  // The holder is named only to an operator that finished the handshake.
-  const std::uint64_t holder = op.established ? guard_.controller() : 0;
-  const auto bytes = endpoint_.make(Notice{code, holder}, toNanoseconds(now_s));
+  const auto bytes = endpoint_.make(Notice{code, guard_.controller()}, toNanoseconds(now_s));
   if (!bytes.empty()) send_(op.peer, bytes);
   note("refused operator " + std::to_string(session) + ": " + toString(code));
 }
 
 void RobotLink::refuseAnonymously(std::uint64_t peer, double now_s) {
   const Refused& r = endpoint_.lastRefused();
-  NoticeCode code;
-  if (r.why == Refused::Why::kUnauthenticated && endpoint_.keyed()) {
-    code = NoticeCode::kUnsignedRefused;
+  if (endpoint_.keyed() &&
+      (r.why == Refused::Why::kUnauthenticated || r.why == Refused::Why::kWrongRobot)) {
+    // Whatever id it named: answering only our own id would tell a prober which it is.
+    sendRefusal(peer, NoticeCode::kUnsignedRefused, r.robot_id, now_s);
   } else if (r.why == Refused::Why::kStale && r.type != MessageType::kHeartbeat) {
-    code = NoticeCode::kStale;  // someone else may be sending as this session: say so
-  } else {
-    return;  // not decodable, or for another robot: not ours to answer
+    sendRefusal(peer, NoticeCode::kStale, r.robot_id, now_s);  // someone else may be sending as it
   }
+}
+
+void RobotLink::sendRefusal(std::uint64_t peer, NoticeCode code, std::uint32_t robot_id,
+                            double now_s) {
   // One budget for every unverified sender together, so a flood earns a fixed trickle.
-  refusal_tokens_ = std::min(kRefusalsPerS, refusal_tokens_ + (now_s - refusal_clock_s_) * kRefusalsPerS);
-  refusal_clock_s_ = now_s;
-  if (refusal_tokens_ < 1.0) {
+  if (!spend(refusal_tokens_, refusal_clock_s_, kRefusalsPerS, now_s)) {
     ++refusals_held_back_;
     return;
   }
-  refusal_tokens_ -= 1.0;
   ++refusals_sent_;
-  const auto bytes = Endpoint::refusal(code, r.robot_id);
+  const auto bytes = Endpoint::refusal(code, robot_id);
   if (!bytes.empty()) send_(peer, bytes);
 }
 
@@ -93,10 +102,11 @@ void RobotLink::heartbeat(std::uint64_t session, const Operator& op, double now_
   if (!bytes.empty()) send_(op.peer, bytes);
 }
 
-void RobotLink::challenge(std::uint64_t session, Operator& op, std::uint64_t stamp_ns,
+void RobotLink::challenge(std::uint64_t peer, std::uint64_t session, std::uint64_t stamp_ns,
                           double now_s) {
-  if (now_s - op.last_challenge_s < 0.2) return;  // one answer in flight is enough
-  op.last_challenge_s = now_s;
+  // Stateless, as DTLS's cookie: nothing is kept for a sender until its echo comes back, and
+  // all challenges together are rate-limited (a replayer earns at most one per datagram).
+  if (!spend(challenge_tokens_, challenge_clock_s_, kChallengesPerS, now_s)) return;
   // Who we are and nothing more: no limits, state or controller before the handshake.
   Heartbeat hb;
   hb.role = Role::kRobot;
@@ -105,47 +115,50 @@ void RobotLink::challenge(std::uint64_t session, Operator& op, std::uint64_t sta
   hb.echo_stamp_ns = stamp_ns;
   hb.flags = kBeatChallenge;
   const auto bytes = endpoint_.make(hb, toNanoseconds(now_s));
-  if (!bytes.empty()) send_(op.peer, bytes);
+  if (!bytes.empty()) send_(peer, bytes);
 }
 
-bool RobotLink::echoesUs(const Heartbeat& hb, double now_s) const {
-  const double echo_age = now_s - toSeconds(hb.echo_stamp_ns);
-  return hb.role == Role::kOperator && hb.echo_session == endpoint_.session() &&
-         echo_age >= -1e-6 && echo_age <= kEchoMaxAgeS;
-}
-
-void RobotLink::onHeartbeat(std::uint64_t session, Operator& op, const Header& h,
-                            const Heartbeat& hb, double now_s) {
-  if (hb.role != Role::kOperator) return;
-  op.beat_stamp_ns = std::max(op.beat_stamp_ns, h.stamp_ns);
-  // The echo proves the heartbeat was made after this process's heartbeat reached the
-  // operator: a recording from before cannot hold our session, a held-back one a fresh stamp.
-  const bool echoes_us = hb.echo_session == endpoint_.session();
-  if (echoes_us && (op.established || echoesUs(hb, now_s))) {
-    if (!op.established) {
-      op.established = true;
-      note("operator " + std::to_string(session) + " connected" +
-           (endpoint_.keyed() ? " (authenticated)" : " (unauthenticated link)"));
-      heartbeat(session, op, now_s);  // introduce ourselves at once, not at the next beat
+bool RobotLink::onHeartbeat(std::uint64_t peer, const Header& h, const Heartbeat& hb,
+                            double now_s) {
+  if (hb.role != Role::kOperator) return false;
+  // The echo proves the heartbeat was made after this process's datagram reached the operator:
+  // a recording from before cannot hold our session, a held-back one a fresh stamp.
+  const double age = echoAge(hb.echo_stamp_ns, now_s);
+  const bool proven = hb.echo_session == endpoint_.session() && age >= -1e-6 && age <= kEchoMaxAgeS;
+  const auto it = operators_.find(h.session);
+  if (it == operators_.end()) {
+    Operator* op = proven ? addOperator(h.session, now_s) : nullptr;
+    if (op == nullptr) {
+      if (!proven) challenge(peer, h.session, h.stamp_ns, now_s);
+      return false;
     }
-    return;
+    op->peer = peer;
+    op->last_heard_s = now_s;
+    op->beat_stamp_ns = h.stamp_ns;
+    note("operator " + std::to_string(h.session) + " connected" +
+         (endpoint_.keyed() ? " (authenticated)" : " (unauthenticated link)"));
+    heartbeat(h.session, *op, now_s);  // introduce ourselves at once, not at the next beat
+    return true;
   }
-  if (op.established) {
-    op.established = false;  // it no longer knows us (another robot session): no more data
-    note("operator " + std::to_string(session) + " lost the handshake");
+  Operator& op = it->second;
+  if (hb.echo_session != endpoint_.session()) {
+    // It no longer knows us (it took up another robot session): no more data, and ask again.
+    note("operator " + std::to_string(h.session) + " lost the handshake");
+    operators_.erase(it);
+    challenge(peer, h.session, h.stamp_ns, now_s);
+    return false;
   }
-  challenge(session, op, h.stamp_ns, now_s);
+  if (!proven) return false;  // held back: it does not count as heard, nor move the address
+  op.peer = peer;  // a roaming operator moves
+  op.last_heard_s = now_s;
+  op.beat_stamp_ns = std::max(op.beat_stamp_ns, h.stamp_ns);
+  return true;
 }
 
 void RobotLink::onCommand(std::uint64_t session, Operator& op, const Header& h,
                           const VelocityCommand& c, bool late, double now_s) {
   if (c.robot_session != endpoint_.session()) {
     notice(session, op, NoticeCode::kWrongSession, now_s);
-    return;
-  }
-  if (!op.established) {
-    ++unestablished_;
-    notice(session, op, NoticeCode::kNotEstablished, now_s);
     return;
   }
   if (late) {
@@ -171,16 +184,16 @@ void RobotLink::onCommand(std::uint64_t session, Operator& op, const Header& h,
   }
 }
 
-void RobotLink::onStop(std::uint64_t session, const EmergencyStop& s, bool authenticated,
-                       double now_s) {
-  // Stopping is always safe: late, unsigned or from an operator without the handshake, a stop
-  // for this session (or any) latches.
-  if (s.robot_session != 0 && s.robot_session != endpoint_.session()) return;
+void RobotLink::onStop(std::uint64_t session, bool owned, double now_s) {
+  // Stopping is always safe: late, unsigned, naming another session of the robot, or from an
+  // operator without the handshake, a stop latches.
   if (!guard_.emergencyLatched()) {
     ++latch_;
-    latched_by_ = authenticated || !endpoint_.keyed() ? session : 0;
+    latched_by_ = owned ? session : 0;
     note("emergency stop " + std::to_string(latch_) + " from operator " + std::to_string(session) +
-         (authenticated || !endpoint_.keyed() ? "" : " (unsigned)"));
+         (owned ? "" : " (unsigned)"));
+  } else if (latched_by_ == 0 && owned) {
+    latched_by_ = session;  // a signed stop on an unsigned one: its person holds it now
   }
   guard_.emergencyStop();
   sendOdometry(now_s);
@@ -189,11 +202,6 @@ void RobotLink::onStop(std::uint64_t session, const EmergencyStop& s, bool authe
 void RobotLink::onRelease(std::uint64_t session, Operator& op, const EmergencyRelease& r,
                           bool late, double now_s) {
   if (r.robot_session != endpoint_.session() || !guard_.emergencyLatched()) return;
-  if (!op.established) {
-    ++unestablished_;
-    notice(session, op, NoticeCode::kNotEstablished, now_s);
-    return;
-  }
   if (late) {
     ++late_commands_;  // a release held back chooses when the stop ends: refused
     notice(session, op, NoticeCode::kLate, now_s);
@@ -222,60 +230,40 @@ bool RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
   const Header& h = got->message.header;
   if (h.session == 0) return false;  // an anonymous refusal: nothing for a robot
   const bool trusted = got->authenticated || !endpoint_.keyed();
-  if (!trusted) {
-    // A keyed robot takes an unsigned emergency stop and nothing else: no table entry, no reply.
-    if (const auto* s = std::get_if<EmergencyStop>(&got->message.payload)) {
-      onStop(h.session, *s, false, now_s);
-    }
+  if (std::holds_alternative<EmergencyStop>(got->message.payload)) {
+    onStop(h.session, trusted, now_s);
     return false;
   }
-  Operator* op = operatorFor(h.session, now_s);
-  if (op == nullptr) {
-    if (const auto* s = std::get_if<EmergencyStop>(&got->message.payload)) {
-      onStop(h.session, *s, true, now_s);
-    }
-    return false;  // every place is held by an operator still heard
+  if (!trusted) return false;  // a keyed robot takes an unsigned stop and nothing else
+  if (const auto* hb = std::get_if<Heartbeat>(&got->message.payload)) {
+    return onHeartbeat(peer, h, *hb, now_s);
   }
-  // The age by this session's own clock, learned from its verified datagrams only and never
-  // reset: from a new address, a held-back backlog is as late as it was.
-  const double stamp_s = toSeconds(h.stamp_ns);
-  const double age = op->clock.age(now_s, stamp_s);
-  const bool future = op->clock.known() && age < -kFutureToleranceS;
-  // A heartbeat that echoes a fresh stamp of ours was made within kEchoMaxAgeS, whatever the
-  // clock says: when the session's first datagram came late (and so set its offset too high),
-  // this one shows it, and the clock learns from it.
-  const auto* beat = std::get_if<Heartbeat>(&got->message.payload);
-  const bool proven_fresh = beat != nullptr && echoesUs(*beat, now_s);
-  const bool late =
-      !proven_fresh && (future || (op->clock.known() && age > config_.guard.watchdog_s));
-  if (!future || proven_fresh) op->clock.add(now_s, stamp_s);
-  if (!late) {
-    op->peer = peer;  // a roaming operator moves; a backlog does not move it
-    op->last_heard_s = now_s;
-  } else if (op->last_heard_s < -1e299) {
-    op->peer = peer;  // the first we hear of it: somewhere to answer
+  const auto it = operators_.find(h.session);
+  if (it == operators_.end()) {
+    // A command or release from a session without the handshake: nothing is kept for it.
+    ++unestablished_;
+    sendRefusal(peer, NoticeCode::kNotEstablished, h.robot_id, now_s);
+    return false;
   }
-  const std::uint64_t session = h.session;
-  std::visit(
-      [&](const auto& m) {
-        using T = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<T, Heartbeat>) {
-          if (!late) {
-            onHeartbeat(session, *op, h, m, now_s);
-          } else if (!op->established) {
-            // Late, or ahead of a clock a late first datagram set: a challenge costs nothing
-            // and its echo puts the clock right.
-            challenge(session, *op, h.stamp_ns, now_s);
-          }
-        } else if constexpr (std::is_same_v<T, VelocityCommand>) {
-          onCommand(session, *op, h, m, late, now_s);
-        } else if constexpr (std::is_same_v<T, EmergencyStop>) {
-          onStop(session, m, got->authenticated, now_s);
-        } else if constexpr (std::is_same_v<T, EmergencyRelease>) {
-          onRelease(session, *op, m, late, now_s);
-        }
-      },
-      got->message.payload);
+  Operator& op = it->second;
+  // Its age on the robot's own clock: it echoes the newest stamp of ours its operator had, so
+  // a command held back, from whatever address, is as late as it was, and no clock offset is
+  // estimated that a patient relay could move.
+  const auto timely = [&](std::uint64_t echo_ns) {
+    const double age = echoAge(echo_ns, now_s);
+    return age >= -1e-6 && age <= config_.guard.watchdog_s + kOdometryPeriodS;
+  };
+  bool late = true;
+  if (const auto* c = std::get_if<VelocityCommand>(&got->message.payload)) {
+    late = !timely(c->echo_stamp_ns);
+    if (!late) op.peer = peer;
+    onCommand(h.session, op, h, *c, late, now_s);
+  } else if (const auto* r = std::get_if<EmergencyRelease>(&got->message.payload)) {
+    late = !timely(r->echo_stamp_ns);
+    if (!late) op.peer = peer;
+    onRelease(h.session, op, *r, late, now_s);
+  }
+  if (!late) op.last_heard_s = now_s;
   return !late;
 }
 
@@ -320,7 +308,7 @@ Twist RobotLink::control(const RobotReport& report, double now_s, double dt_s) {
   if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS) {
     last_heartbeat_s_ = now_s;
     for (const auto& [session, op] : operators_) {
-      if (op.established && alive(op, now_s)) heartbeat(session, op, now_s);
+      if (alive(op, now_s)) heartbeat(session, op, now_s);
     }
   }
   if (now_s - last_odometry_s_ >= kOdometryPeriodS - 1e-9) sendOdometry(now_s);

@@ -99,23 +99,29 @@ class Endpoint {
 };
 
 /// The offset of a peer's clock from ours without synchronised clocks: the smallest
-/// (our time - its stamp) seen, over the last one or two windows so that a drifting clock is
-/// followed. A stamp's age is then our time - offset - stamp: latency beyond the smallest seen.
+/// (our time - its stamp) seen, each sample allowed to age upward by at most kMaxDrift seconds a
+/// second, so that a peer's clock running slower than ours is followed but a delay that grows
+/// (a relay ramping it up) is not taken for one. A stamp's age is then our time - offset -
+/// stamp: latency beyond the smallest seen.
 class ClockOffset {
  public:
-  static constexpr double kWindowS = 10.0;
+  /// 1,000 ppm: twice the most NTP slews a clock by.
+  static constexpr double kMaxDrift = 1e-3;
   void add(double now_s, double stamp_s);
   [[nodiscard]] bool known() const { return known_; }
-  [[nodiscard]] double value() const { return std::min(current_, previous_); }
+  /// The offset at our time `now_s`.
+  [[nodiscard]] double value(double now_s) const {
+    return offset_ + kMaxDrift * std::max(0.0, now_s - at_s_);
+  }
   /// How old a stamp of the peer's is, at our time `now_s` (0 before any sample).
   [[nodiscard]] double age(double now_s, double stamp_s) const {
-    return known_ ? now_s - value() - stamp_s : 0.0;
+    return known_ ? now_s - value(now_s) - stamp_s : 0.0;
   }
 
  private:
   bool known_ = false;
-  double window_start_s_ = 0.0;
-  double current_ = 1e300, previous_ = 1e300;
+  double offset_ = 0.0;  ///< the bound at `at_s_`
+  double at_s_ = 0.0;
 };
 
 /// A whole laser scan, put together from its segments.

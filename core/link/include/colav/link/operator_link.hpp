@@ -93,7 +93,7 @@ class OperatorLink {
   std::uint64_t robot_session_ = 0;
   bool established_ = false;
   bool heartbeat_due_ = false;
-  std::uint64_t robot_beat_stamp_ns_ = 0;  ///< the robot's newest heartbeat's stamp, echoed
+  std::uint64_t robot_stamp_ns_ = 0;  ///< the newest stamp of the robot session's, echoed
   std::deque<std::uint64_t> retired_;
   std::uint64_t notices_ = 0;
   int robot_restarts_ = 0;

@@ -94,7 +94,9 @@ struct Heartbeat {
   std::uint32_t watchdog_ms = 0;  ///< a robot's watchdog time
   std::uint64_t controller_session = 0;  ///< robot: the operator in control (0: none)
   std::uint64_t echo_session = 0;  ///< the session of the peer this answers (0: none known)
-  std::uint64_t echo_stamp_ns = 0; ///< the stamp of the newest heartbeat heard from that peer
+  /// The newest stamp heard from that peer's session (an operator: of any robot datagram; the
+  /// robot: of the operator's heartbeat it answers).
+  std::uint64_t echo_stamp_ns = 0;
   std::uint8_t flags = 0;
 };
 
@@ -106,6 +108,9 @@ struct VelocityCommand {
   double v = 0.0, vy = 0.0, omega = 0.0;
   std::uint8_t flags = 0;
   std::uint64_t robot_session = 0;  ///< the robot session the command is meant for
+  /// The stamp of the newest datagram the operator had from that robot session when it made
+  /// this: the robot times the command by its own clock, no offset to estimate.
+  std::uint64_t echo_stamp_ns = 0;
 };
 
 struct EmergencyStop {
@@ -114,6 +119,7 @@ struct EmergencyStop {
 struct EmergencyRelease {
   std::uint64_t robot_session = 0;  ///< must be the robot's current session
   std::uint32_t latch = 0;          ///< the latch it releases (odometry's latch counter)
+  std::uint64_t echo_stamp_ns = 0;  ///< as a command's
 };
 
 /// Odometry flags.

@@ -50,15 +50,14 @@ class RobotLink {
   static constexpr double kHeartbeatPeriodS = 1.0;
   static constexpr double kOdometryPeriodS = 0.05;
   static constexpr double kPeerTimeoutS = 3.0;  ///< operators heard within this get the data
-  /// A handshake's echo of our heartbeat's stamp older than this opens nothing: it was held up,
-  /// or recorded.
+  /// An echo of our stamp older than this in an operator's heartbeat opens nothing and counts
+  /// for nothing: it was held up, or recorded.
   static constexpr double kEchoMaxAgeS = 1.0;
-  /// A stamp this far ahead of an operator's clock as we know it is refused (and teaches the
-  /// clock nothing): a monotonic clock does not jump ahead.
-  static constexpr double kFutureToleranceS = 1.0;
   static constexpr std::size_t kMaxOperators = 64;  ///< operator sessions kept (verified only)
   /// Anonymous refusals, for all senders together: unverified traffic earns no more replies.
   static constexpr double kRefusalsPerS = 4.0;
+  /// Challenges to senders without the handshake, all together.
+  static constexpr double kChallengesPerS = 20.0;
 
   RobotLink(RobotLinkConfig config, Send send, std::uint64_t session = randomSession());
 
@@ -75,10 +74,11 @@ class RobotLink {
   [[nodiscard]] const LinkCounters& counters() const { return endpoint_.counters(); }
   [[nodiscard]] std::uint64_t session() const { return endpoint_.session(); }
   /// Messages that would change the robot's state (commands, releases, hand-overs) refused as
-  /// older than the watchdog time when they came (a stalled network's backlog), or stamped
-  /// ahead of their sender's clock: a command that late describes a world that has moved on.
+  /// late: the newest robot stamp they echo is older than the watchdog time (and one odometry
+  /// period) on the robot's own clock, or ahead of it. A command that late describes a world
+  /// that has moved on.
   [[nodiscard]] std::uint64_t lateCommands() const { return late_commands_; }
-  /// Commands and releases refused because their operator has not finished the handshake.
+  /// Commands and releases refused because their session has not finished the handshake.
   [[nodiscard]] std::uint64_t unestablished() const { return unestablished_; }
   /// Anonymous refusals sent, and those the rate limit held back.
   [[nodiscard]] std::uint64_t refusalsSent() const { return refusals_sent_; }
@@ -93,35 +93,34 @@ class RobotLink {
   std::function<void(const std::string&)> log;
 
  private:
-  /// An operator session, known only from datagrams that verified.
+  /// An operator session that finished the handshake (its heartbeat echoed our session and a
+  /// fresh stamp of ours); nothing is kept for any other sender.
   struct Operator {
     std::uint64_t peer = 0;        ///< where its last timely datagram came from
     double last_heard_s = -1e300;  ///< its last timely datagram
-    bool established = false;      ///< its heartbeat echoed our session and a fresh stamp
-    ClockOffset clock;             ///< its clock's offset, for the age of what it sends
     std::uint64_t beat_stamp_ns = 0;  ///< its newest heartbeat's stamp, echoed in ours
-    double last_challenge_s = -1e300;
     double last_notice_s = -1e300;
   };
   [[nodiscard]] bool alive(const Operator& op, double now_s) const {
     return now_s - op.last_heard_s <= kPeerTimeoutS;
   }
-  Operator* operatorFor(std::uint64_t session, double now_s);
+  Operator* addOperator(std::uint64_t session, double now_s);
+  [[nodiscard]] static double echoAge(std::uint64_t echo_stamp_ns, double now_s);
+  /// Takes a token from a bucket refilled at `per_s` (at most `per_s` held).
+  static bool spend(double& tokens, double& clock_s, double per_s, double now_s);
   void heartbeat(std::uint64_t session, const Operator& op, double now_s);
-  void challenge(std::uint64_t session, Operator& op, std::uint64_t stamp_ns, double now_s);
-  /// An operator heartbeat that echoes our session and a stamp of ours under kEchoMaxAgeS old.
-  [[nodiscard]] bool echoesUs(const Heartbeat& hb, double now_s) const;
-  void onHeartbeat(std::uint64_t session, Operator& op, const Header& h, const Heartbeat& hb,
-                   double now_s);
+  void challenge(std::uint64_t peer, std::uint64_t session, std::uint64_t stamp_ns, double now_s);
+  bool onHeartbeat(std::uint64_t peer, const Header& h, const Heartbeat& hb, double now_s);
   void onCommand(std::uint64_t session, Operator& op, const Header& h, const VelocityCommand& c,
                  bool late, double now_s);
-  void onStop(std::uint64_t session, const EmergencyStop& s, bool authenticated, double now_s);
+  void onStop(std::uint64_t session, bool owned, double now_s);
   void onRelease(std::uint64_t session, Operator& op, const EmergencyRelease& r, bool late,
                  double now_s);
   void toPeers(const Payload& payload, double now_s);
   void sendOdometry(double now_s);
   void notice(std::uint64_t session, Operator& op, NoticeCode code, double now_s);
   void refuseAnonymously(std::uint64_t peer, double now_s);
+  void sendRefusal(std::uint64_t peer, NoticeCode code, std::uint32_t robot_id, double now_s);
   void note(const std::string& line) const {
     if (log) log(line);
   }
@@ -144,6 +143,8 @@ class RobotLink {
   std::uint64_t unestablished_ = 0;
   double refusal_tokens_ = kRefusalsPerS;
   double refusal_clock_s_ = -1e300;
+  double challenge_tokens_ = kChallengesPerS;
+  double challenge_clock_s_ = -1e300;
   std::uint64_t refusals_sent_ = 0;
   std::uint64_t refusals_held_back_ = 0;
 };
