@@ -17,6 +17,10 @@ void addRobotOptions(CLI::App& app, RobotCliOptions& o) {
       ->check(wholeIn(0, 65535));
   app.add_option("--key", o.key_file, "Pre-shared key file: accept only authenticated commands")
       ->check(CLI::ExistingFile);
+  app.add_option("--bind", o.bind,
+                 "Address to listen on: 'loopback', 'any', or an address of this machine "
+                 "(default: 'any' with --key, else 'loopback': an unkeyed robot is open to "
+                 "whoever can reach it)");
   app.add_option("--robot-id", o.robot_id, "This robot's id on the link")
       ->check(wholeIn(0, kMaxRobotId))
       ->capture_default_str();

@@ -134,8 +134,10 @@ int runRunCommand(const RunOptions& o) {
     if (!robot) return fail(robot.error().message);
     if (o.key.empty()) {
       std::fprintf(stderr,
-                   "colav-sim run: warning: the link to %s is not authenticated: anyone on the "
-                   "network can drive the robot (give --key)\n",
+                   "colav-sim run: warning: the link to %s is not authenticated (give --key): "
+                   "whoever can reach it can read the robot's scans and odometry, drive it by "
+                   "copying our session, make the robot refuse our commands, and send us false "
+                   "scans that steer it into an obstacle\n",
                    o.robot.c_str());
     }
     holdLowerLimits(robot.value()->robotLimits(), setup->scenario.robot, setup->params);
@@ -151,9 +153,10 @@ int runRunCommand(const RunOptions& o) {
       const link::LinkStatus st = link->status();
       std::fprintf(stderr,
                    "colav-sim run: link: rtt %.1f ms (max %.1f), loss %.1f %%, %llu refused, "
-                   "%llu stale scans skipped\n",
+                   "%llu refused by the robot, %llu stale scans skipped\n",
                    1e3 * st.rtt_s, 1e3 * st.rtt_max_s, 100.0 * st.loss,
                    static_cast<unsigned long long>(st.counters.refused()),
+                   static_cast<unsigned long long>(st.refused_by_robot),
                    static_cast<unsigned long long>(link->staleScans()));
     }
   }
