@@ -98,6 +98,8 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/resources/guide/" DESTINATION ${COLAV_D
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/resources/screenshots"
         DESTINATION ${COLAV_DOC_DIR}/resources FILES_MATCHING PATTERN "*.png")
 install(DIRECTORY example_robot DESTINATION ${COLAV_DOC_DIR})
+# The algorithm as implemented, where the README's link looks for it.
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/docs" DESTINATION ${COLAV_DOC_DIR} FILES_MATCHING PATTERN "*.md")
 
 # The Debian package (cpack -G DEB). Its dependencies come from the programs' shared libraries
 # (dpkg-shlibdeps), plus what they load at run time: Qt's platform plugins (xcb, offscreen).

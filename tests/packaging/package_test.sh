@@ -69,7 +69,7 @@ for f in /usr/bin/colav-studio /usr/bin/colav-sim /usr/bin/colav-robot /usr/bin/
          /usr/share/doc/colav/guide/guide.md /usr/share/doc/colav/guide/parameters.md \
          /usr/share/doc/colav/guide/images/l_sec_0.05.png \
          /usr/share/doc/colav/resources/screenshots/studio_office.png \
-         /usr/share/doc/colav/example_robot/robot_base.cpp; do
+         /usr/share/doc/colav/example_robot/robot_base.cpp /usr/share/doc/colav/docs/algorithm.md; do
   grep -qx "$f" "$work/contents" || fail "the package lacks $f"
 done
 grep -Eq '^/usr/lib/([a-z0-9_-]+/)?libcolav_link\.a$' "$work/contents" || fail "the package lacks libcolav_link.a"
