@@ -115,6 +115,16 @@ TEST(BadInput, ASecondYamlDocumentIsMalformed) {
       << p.error().message;
 }
 
+TEST(BadInput, AStrayCommaIsMalformedAndEnds) {
+  // YAML::LoadAll reads empty documents from "," forever (found by io.fuzz_params).
+  for (const std::string text : {",", ",x\n", "# c\n,"}) {
+    const auto p = parseParams(text, "comma.yaml");
+    ASSERT_FALSE(p.ok()) << text;
+    EXPECT_TRUE(has(p.error().message, "comma.yaml")) << p.error().message;
+    EXPECT_TRUE(has(p.error().message, "malformed YAML")) << p.error().message;
+  }
+}
+
 TEST(BadInput, DeepYamlSaysItNestsTooDeeply) {
   const auto nested = [](int depth) {
     return "blind_sectors: " + std::string(static_cast<size_t>(depth), '[') +

@@ -226,13 +226,17 @@ namespace {
 Result<CarmenLog> readLog(const std::filesystem::path& path) {
   const std::string name = path.string();
   if (Status st = checkRegularFile(path, "CARMEN log"); !st) return st.error();
-  if (std::error_code ec; std::filesystem::file_size(path, ec) > kMaxCarmenBytes && !ec) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxCarmenBytes) {
     return Error{name + ": is larger than " + bytesText(kMaxCarmenBytes) +
                  ", the limit of a CARMEN log"};
   }
   GzFile file(gzopen(name.c_str(), "rb"));
   if (!file) return Error{name + ": cannot open the CARMEN log"};
-  gzbuffer(file.get(), 1 << 17);
+  // Large buffers speed up a large log; for a small one their 384 KB cost more than the
+  // reading (the fuzzer ran 4 times faster without them).
+  if (!ec && size > (std::uintmax_t{1} << 20)) gzbuffer(file.get(), 1 << 17);
 
   CarmenLog log;
   LineReader reader(file.get());

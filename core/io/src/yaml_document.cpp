@@ -1,6 +1,8 @@
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <sstream>
 #include <string>
 
 #include "colav/io/params_yaml.hpp"
@@ -76,12 +78,58 @@ Status check(const YAML::Node& node, std::string_view text, std::string_view sou
   return {};
 }
 
+/// Where a document starts and where its first node is, from yaml-cpp's parser events.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  YAML::Mark start = YAML::Mark::null_mark();
+  YAML::Mark node = YAML::Mark::null_mark();
+
+  void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { first(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { first(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    first(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    first(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    first(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void first(const YAML::Mark& mark) {
+    if (node.is_null()) node = mark;
+  }
+};
+
 }  // namespace
 
 Result<YAML::Node> parseYamlDocument(std::string_view text, std::string_view source_name) {
-  std::vector<YAML::Node> docs;
+  const std::string owned(text);
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(std::string(text));
+    root = YAML::Load(owned);
+    // YAML::Load reads the first document only; a second one is looked for with the parser
+    // (YAML::LoadAll never ends on some malformed input: ',' gives empty documents forever).
+    std::istringstream in(owned);
+    YAML::Parser parser(in);
+    DocumentMarks first, second;
+    parser.HandleNextDocument(first);
+    if (parser.HandleNextDocument(second)) {
+      if (second.start.pos == first.start.pos) {  // no progress: yaml-cpp is stuck
+        return malformed(source_name, first.start,
+                         "the YAML parser cannot read this (a stray ',' or the like)");
+      }
+      return malformed(source_name, second.node.is_null() ? second.start : second.node,
+                       "a second YAML document (after '---'); a file holds one");
+    }
   } catch (const YAML::DeepRecursion& e) {
     return malformed(source_name, e.mark,
                      "lists and maps nest too deeply (more than the " +
@@ -91,17 +139,12 @@ Result<YAML::Node> parseYamlDocument(std::string_view text, std::string_view sou
   } catch (const std::exception& e) {  // yaml-cpp's own bugs (bad_alloc, ...): never an abort
     return malformed(source_name, YAML::Mark::null_mark(), e.what());
   }
-  if (docs.empty()) return YAML::Node();
-  if (docs.size() > 1) {
-    return malformed(source_name, docs[1].Mark(),
-                     "a second YAML document (after '---'); a file holds one");
-  }
   try {
-    if (Status st = check(docs[0], text, source_name, 0); !st) return st.error();
+    if (Status st = check(root, text, source_name, 0); !st) return st.error();
   } catch (const YAML::Exception& e) {
     return malformed(source_name, e.mark, e.msg);
   }
-  return docs[0];
+  return root;
 }
 
 }  // namespace colav::io

@@ -1,0 +1,53 @@
+# The file readers' libFuzzer targets, a project of their own so that they are built with clang
+# (libFuzzer, ASan, UBSan) whatever compiler builds colav: build_reader_fuzzers.sh configures it
+# from the fuzz tests. Only the sources the readers need are compiled, into one library the
+# fuzzers share.
+cmake_minimum_required(VERSION 3.20)
+project(colav_reader_fuzzers VERSION 0 LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT COLAV_SOURCE_DIR)
+  message(FATAL_ERROR "-DCOLAV_SOURCE_DIR=... names colav's source tree")
+endif()
+set(src ${COLAV_SOURCE_DIR})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(Bullet REQUIRED)
+
+set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all)
+add_compile_options(-g -O1 -Wall -Wextra ${sanitize} -fsanitize=fuzzer-no-link)
+add_link_options(${sanitize} -fsanitize=fuzzer)
+
+configure_file(${src}/core/include/colav/core/version.hpp.in
+               ${CMAKE_BINARY_DIR}/generated/colav/core/version.hpp @ONLY)
+file(GLOB core_sources ${src}/core/src/*.cpp ${src}/core/io/src/*.cpp ${src}/core/link/src/*.cpp)
+add_library(colav_readers STATIC ${core_sources}
+  ${src}/sim/src/scenario.cpp
+  ${src}/sim/src/map_image.cpp
+  ${src}/sim/src/recording.cpp
+  ${src}/sim/src/report.cpp
+  ${src}/sim/src/resources.cpp
+  ${src}/sim/src/runner.cpp
+  ${src}/sim/src/simulated_robot.cpp
+  ${src}/sim/src/robot_model.cpp
+  ${src}/sim/src/world.cpp
+  ${src}/sim/src/laser.cpp)
+target_include_directories(colav_readers PUBLIC
+  ${src}/core/include ${src}/core/io/include ${src}/core/link/include ${src}/sim/include
+  ${src}/sim/src ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(colav_readers SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
+target_compile_definitions(colav_readers PRIVATE COLAV_RESOURCE_DIR="${src}/resources"
+                           COLAV_SOURCE_LOGS_DIR="${CMAKE_BINARY_DIR}/logs")
+target_link_libraries(colav_readers PUBLIC Eigen3::Eigen yaml-cpp ZLIB::ZLIB PNG::PNG
+                      nlohmann_json::nlohmann_json OpenSSL::Crypto ${BULLET_COLLISION_LIBRARY}
+                      ${BULLET_MATH_LIBRARY})
+
+foreach(reader scenario params map_image carmen movingai recording)
+  add_executable(${reader}_fuzzer ${src}/tests/fuzz/${reader}_fuzzer.cpp)
+  target_link_libraries(${reader}_fuzzer PRIVATE colav_readers)
+endforeach()
