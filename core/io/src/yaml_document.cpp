@@ -78,6 +78,18 @@ Status check(const YAML::Node& node, std::string_view text, std::string_view sou
   return {};
 }
 
+/// Whether a line of `text` starts with '---' or '...', the markers between YAML documents.
+bool hasDocumentMarker(std::string_view text) {
+  for (size_t at = 0; at < text.size();) {
+    const std::string_view line = text.substr(at, 3);
+    if (line == "---" || line == "...") return true;
+    const size_t end = text.find('\n', at);
+    if (end == std::string_view::npos) break;
+    at = end + 1;
+  }
+  return false;
+}
+
 /// Where a document starts and where its first node is, from yaml-cpp's parser events.
 class DocumentMarks : public YAML::EventHandler {
  public:
@@ -117,12 +129,13 @@ Result<YAML::Node> parseYamlDocument(std::string_view text, std::string_view sou
   try {
     root = YAML::Load(owned);
     // YAML::Load reads the first document only; a second one is looked for with the parser
-    // (YAML::LoadAll never ends on some malformed input: ',' gives empty documents forever).
+    // (YAML::LoadAll never ends on some malformed input: ',' gives empty documents forever),
+    // when there can be one: after a document marker, or when yaml-cpp read nothing.
     std::istringstream in(owned);
     YAML::Parser parser(in);
     DocumentMarks first, second;
-    parser.HandleNextDocument(first);
-    if (parser.HandleNextDocument(second)) {
+    if ((root.IsNull() || hasDocumentMarker(text)) && parser.HandleNextDocument(first) &&
+        parser.HandleNextDocument(second)) {
       if (second.start.pos == first.start.pos) {  // no progress: yaml-cpp is stuck
         return malformed(source_name, first.start,
                          "the YAML parser cannot read this (a stray ',' or the like)");
