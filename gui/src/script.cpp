@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "colav/io/read_file.hpp"
 #include "main_window.hpp"
 
 namespace colav::gui {
@@ -237,8 +238,10 @@ std::span<const ScriptCommandInfo> scriptCommands() {
 }
 
 Status runScript(MainWindow& window, const std::filesystem::path& script) {
-  std::ifstream in(script);
-  if (!in) return Error{script.string() + ": cannot open the script"};
+  // A regular file only, of at most 1 MiB: a pipe or /dev/zero as the script is refused.
+  Result<std::string> text = io::readRegularFile(script, "studio script", io::kMaxParamsBytes);
+  if (!text) return text.error();
+  std::istringstream in(text.value());
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
