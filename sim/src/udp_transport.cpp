@@ -295,6 +295,11 @@ Result<UdpAddress> parseUdpUrl(const std::string& url) {
     port = rest.substr(colon + 1);
   }
   if (a.host.empty()) return bad("no host");
+  if (const auto extra = port.find_first_of("/?#"); extra != std::string::npos) {
+    std::string why = "'";
+    why.append(port, extra, std::string::npos).append("' after the port: nothing may follow it");
+    return bad(why);
+  }
   char* end = nullptr;
   const long p = std::strtol(port.c_str(), &end, 10);
   if (port.empty() || *end != '\0' || p <= 0 || p > 65535) return bad("port must be 1-65535");

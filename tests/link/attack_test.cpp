@@ -536,5 +536,18 @@ TEST(Attack, OnAnOpenLinkALockoutIsShownToTheOperator) {
               static_cast<unsigned long long>(st.refused_by_robot), st.notice.c_str());
 }
 
+TEST(UdpAddress, SaysWhatIsWrongWithAnAddress) {
+  EXPECT_TRUE(parseUdpUrl("udp://127.0.0.1:5600").ok());
+  EXPECT_EQ(parseUdpUrl("udp://[::1]:5600")->host, "::1");
+  const auto with_path = parseUdpUrl("udp://127.0.0.1:5600/path");
+  ASSERT_FALSE(with_path.ok());
+  EXPECT_NE(with_path.error().message.find("'/path' after the port"), std::string::npos)
+      << with_path.error().message;
+  EXPECT_NE(parseUdpUrl("udp://[::1]:5600?x").error().message.find("'?x' after the port"),
+            std::string::npos);
+  EXPECT_NE(parseUdpUrl("udp://robot:99999").error().message.find("port must be 1-65535"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace colav::sim
