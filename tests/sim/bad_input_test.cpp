@@ -14,6 +14,8 @@
 
 #include "colav/io/carmen_log.hpp"
 #include "colav/io/mcap.hpp"
+#include "colav/io/params_yaml.hpp"
+#include "colav/io/read_file.hpp"
 #include "colav/sim/recording.hpp"
 #include "colav/sim/scenario.hpp"
 #include "colav/sim/world.hpp"
@@ -45,6 +47,40 @@ const std::string kHead = "version: 1\nrobot:\n  start: {x: 0, y: 0}\ngoal: {x: 
 std::string scenarioError(const std::string& text) {
   const auto s = parseScenario(text, "bad.yaml", scratch(""));
   return s ? std::string("accepted") : s.error().message;
+}
+
+// --- the limits as documented ---------------------------------------------------------------------
+
+/// 1000000 as "1,000,000", as resources/guide/formats.md writes numbers.
+std::string grouped(std::uint64_t n) {
+  std::string digits = std::to_string(n), out;
+  for (size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+TEST(BadInput, FormatsMdStatesEveryReadersLimit) {
+  std::ifstream in(fs::path(COLAV_SOURCE_DIR) / "resources" / "guide" / "formats.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(doc.empty());
+  for (const std::string& limit :
+       {io::bytesText(io::kMaxScenarioBytes) + " |", io::bytesText(io::kMaxParamsBytes) + " |",
+        io::bytesText(io::kMaxImageBytes) + " |", io::bytesText(io::kMaxCarmenBytes) + ", compressed",
+        io::bytesText(io::kMaxRecordingBytes) + " |", io::bytesText(io::kMaxMovingAiBytes) + " |",
+        grouped(kMaxImagePixels) + " pixels", "a line " + io::bytesText(io::kMaxCarmenLineBytes),
+        grouped(static_cast<std::uint64_t>(io::kMaxCarmenLines)) + " lines",
+        grouped(static_cast<std::uint64_t>(io::kMaxCarmenBeams)) + " beams a scan",
+        grouped(io::kMaxCarmenRanges) + " beams in all", "nesting " + std::to_string(io::kMaxYamlDepth),
+        "at most " + grouped(static_cast<std::uint64_t>(kMaxScenarioMagnitude)) + " (m",
+        "at most " + grouped(static_cast<std::uint64_t>(kMaxDuration_s)) + " s",
+        "at most " + grouped(static_cast<std::uint64_t>(kMaxLaserRate_hz)) + " Hz",
+        "1 to " + grouped(kMaxLaserBeams), "at most " + grouped(kMaxBlindSectors) + " sectors",
+        "at most " + grouped(kMaxObstacles) + " obstacles", "| at most " + grouped(kMaxWallPoints) + " |",
+        "at most " + grouped(kMaxWaypoints) + " |", "at most " + grouped(kMaxShapes) + " circles"}) {
+    EXPECT_TRUE(has(doc, limit)) << "resources/guide/formats.md does not state '" << limit << "'";
+  }
 }
 
 // --- scenario limits ----------------------------------------------------------------------------

@@ -54,6 +54,9 @@ Error tooLarge(const std::filesystem::path& path, std::uintmax_t size, std::stri
 }  // namespace
 
 std::string bytesText(std::uintmax_t bytes) {
+  if (bytes >= 1024 * kMiB && bytes % (1024 * kMiB) == 0) {
+    return std::to_string(bytes / (1024 * kMiB)) + " GiB";
+  }
   if (bytes >= kMiB && bytes % kMiB == 0) return std::to_string(bytes / kMiB) + " MiB";
   if (bytes >= 1024 && bytes % 1024 == 0) return std::to_string(bytes / 1024) + " KiB";
   return std::to_string(bytes) + " bytes";
