@@ -176,6 +176,7 @@ struct World::Impl {
     // map's rows make a chain as deep as they are many, and building it quadratic (a wall of
     // 50,000 points took 92 s). In a shuffled order the tree stays about log n deep; the order
     // (a fixed seed) changes only the tree's shape, never what a ray or footprint finds.
+    if (appearing.empty()) return;
     std::mt19937 shuffle_rng(12345);
     std::shuffle(appearing.begin(), appearing.end(), shuffle_rng);
     for (const size_t i : appearing) {
