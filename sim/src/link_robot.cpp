@@ -10,6 +10,7 @@ namespace {
 
 constexpr double kCommandPeriodS = 0.05;  // 20 Hz while driving
 constexpr double kHeartbeatPeriodS = 1.0;
+constexpr double kHelloPeriodS = 0.25;  // before the handshake: a lost hello costs little
 
 }  // namespace
 
@@ -79,13 +80,17 @@ LinkRobot::~LinkRobot() {
   sendLocked(link_.releaseControl(transport_->now()));
 }
 
+double LinkRobot::heartbeatPeriodLocked() const {
+  return link_.connected() ? kHeartbeatPeriodS : kHelloPeriodS;
+}
+
 void LinkRobot::sendLocked(const std::vector<std::uint8_t>& bytes) {
   if (!bytes.empty()) transport_->send(bytes);
 }
 
 void LinkRobot::serviceLocked(double now_s) {
   constexpr double kEps = 1e-9;  // a due time reached is due, whatever the rounding
-  if (now_s - last_heartbeat_s_ >= kHeartbeatPeriodS - kEps || link_.heartbeatDue()) {
+  if (now_s - last_heartbeat_s_ >= heartbeatPeriodLocked() - kEps || link_.heartbeatDue()) {
     last_heartbeat_s_ = now_s;
     sendLocked(link_.heartbeat(now_s));
   }
@@ -116,7 +121,7 @@ void LinkRobot::pump(double until_s) {
     std::lock_guard lock(mutex_);
     const double now = transport_->now();
     serviceLocked(now);
-    wake = std::min({until_s, last_heartbeat_s_ + kHeartbeatPeriodS,
+    wake = std::min({until_s, last_heartbeat_s_ + heartbeatPeriodLocked(),
                      command_set_s_ > -1e299 && !released_
                          ? last_command_sent_s_ + kCommandPeriodS
                          : until_s});

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <random>
 #include <zlib.h>
@@ -710,7 +711,7 @@ TEST(RobotLink, ReplaysAfterARestartKeepNothingAndARealOperatorStillConnects) {
   {
     Bench first(robotConfig(k));
     for (int i = 0; i < 100; ++i) {  // 100 operator sessions, recorded with their handshakes
-      const double t = 0.1 * i;
+      const double t = 0.3 * i;
       OperatorLink op(7, k);
       recorded.push_back(op.heartbeat(t));
       first.handshake(op, 1, t);
@@ -727,6 +728,49 @@ TEST(RobotLink, ReplaysAfterARestartKeepNothingAndARealOperatorStillConnects) {
   OperatorLink real(7, k);
   second.handshake(real, 1, 1.0);
   EXPECT_TRUE(real.connected());
+}
+
+TEST(RobotLink, AReplayerOfRecordedHeartbeatsCannotStarveANewOperatorsChallenge) {
+  const Key k = key("the robot's pre-shared key");
+  std::vector<std::vector<std::uint8_t>> recorded;
+  for (int s = 0; s < 3; ++s) {  // three operator sessions of an earlier robot process
+    OperatorLink old(7, k);
+    for (int i = 0; i < 400; ++i) recorded.push_back(old.heartbeat(i));
+  }
+  Bench b(robotConfig(k));
+  OperatorLink fresh(7, k);
+  // 2,000 replayed heartbeats a second; the new operator says hello every 0.25 s among them.
+  bool connected_at_all = false;
+  for (std::size_t i = 0; i < recorded.size(); ++i) {
+    const double t = 1.0 + 0.0005 * static_cast<double>(i);
+    b.robot.receive(recorded[i], 9, t);
+    if (i % 500 == 0) {
+      b.robot.receive(fresh.heartbeat(t), 1, t);
+      b.deliver(1, fresh, t);
+      if (fresh.heartbeatDue()) {
+        b.robot.receive(fresh.heartbeat(t), 1, t);
+        b.deliver(1, fresh, t);
+      }
+      connected_at_all = connected_at_all || fresh.connected();
+    }
+  }
+  EXPECT_TRUE(connected_at_all);
+  EXPECT_LE(b.to[9].size(), 3 * static_cast<std::size_t>(0.6 / RobotLink::kChallengesPerSessionS + 2));
+}
+
+TEST(Protocol, AKeyFileIsARegularFileOfAtMostFourKilobytes) {
+  std::string why;
+  EXPECT_FALSE(readKeyFile("/dev/zero", &why).has_value());
+  EXPECT_NE(why.find("not a regular file"), std::string::npos) << why;
+  const std::string big = testing::TempDir() + "/big.key";
+  std::ofstream(big) << std::string(kMaxKeyFileBytes + 1, 'k');
+  EXPECT_FALSE(readKeyFile(big, &why).has_value());
+  EXPECT_NE(why.find("at most 4096 bytes"), std::string::npos) << why;
+  const std::string good = testing::TempDir() + "/good.key";
+  std::ofstream(good) << "correct horse battery staple\r\n";
+  const auto k = readKeyFile(good, &why);
+  ASSERT_TRUE(k.has_value()) << why;
+  EXPECT_EQ(k->bytes.size(), std::strlen("correct horse battery staple"));
 }
 
 TEST(RobotLink, AKeyedRobotAnswersEveryRobotIdAlike) {

@@ -1,5 +1,12 @@
 #include "colav/link/protocol.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
 #include <openssl/hmac.h>
@@ -404,24 +411,47 @@ const char* toString(DecodeError error) {
 }
 
 std::optional<Key> readKeyFile(const std::string& path, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (error) *error = path + ": cannot read the key file";
+  const auto fail = [&](const std::string& why) -> std::optional<Key> {
+    if (error) *error = path + ": " + why;
     return std::nullopt;
+  };
+  // Only a regular file, opened without blocking (a named pipe would wait for a writer) and
+  // read no further than a key can be long: /dev/zero is no key.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return fail(std::string("cannot read the key file: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return fail("the key file is not a regular file");
+  }
+  if (st.st_size > static_cast<off_t>(kMaxKeyFileBytes)) {
+    ::close(fd);
+    return fail("a key file holds at most " + std::to_string(kMaxKeyFileBytes) + " bytes, this one " +
+                std::to_string(st.st_size));
   }
   Key key;
-  key.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  key.bytes.resize(kMaxKeyFileBytes + 1);
+  std::size_t got = 0;
+  for (;;) {
+    const ssize_t n = ::read(fd, key.bytes.data() + got, key.bytes.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      return fail("cannot read the key file: " + why);
+    }
+    if (n == 0 || (got += static_cast<std::size_t>(n)) == key.bytes.size()) break;
+  }
+  ::close(fd);
+  if (got > kMaxKeyFileBytes) return fail("the key file grew past " + std::to_string(kMaxKeyFileBytes) + " bytes");
+  key.bytes.resize(got);
   // One trailing newline (LF, or CR LF) is not part of the key.
   if (!key.bytes.empty() && key.bytes.back() == '\n') {
     key.bytes.pop_back();
     if (!key.bytes.empty() && key.bytes.back() == '\r') key.bytes.pop_back();
   }
   if (key.bytes.size() < 16) {
-    if (error) {
-      *error = path + ": a key needs at least 16 bytes, this one has " +
-               std::to_string(key.bytes.size());
-    }
-    return std::nullopt;
+    return fail("a key needs at least 16 bytes, this one has " + std::to_string(key.bytes.size()));
   }
   return key;
 }

@@ -106,7 +106,14 @@ void RobotLink::challenge(std::uint64_t peer, std::uint64_t session, std::uint64
                           double now_s) {
   // Stateless, as DTLS's cookie: nothing is kept for a sender until its echo comes back, and
   // all challenges together are rate-limited (a replayer earns at most one per datagram).
+  // Two slots a session, from a hash salted per process: a session is held back only when both
+  // are busy, so a new operator shares both with a replayer's few sessions only by rare chance.
+  const std::uint64_t h = (session ^ challenge_salt_) * 0x9E3779B97F4A7C15ull;
+  double& first = challenged_s_[h >> 56];
+  double& second = challenged_s_[(h >> 40) & 0xFF];
+  if (now_s - first < kChallengesPerSessionS && now_s - second < kChallengesPerSessionS) return;
   if (!spend(challenge_tokens_, challenge_clock_s_, kChallengesPerS, now_s)) return;
+  first = second = now_s;
   // Who we are and nothing more: no limits, state or controller before the handshake.
   Heartbeat hb;
   hb.role = Role::kRobot;

@@ -84,6 +84,8 @@ class LinkRobot final : public RobotBackend {
   /// Receives one datagram (or waits until `until_s`) and sends what is due.
   void pump(double until_s);
   void sendLocked(const std::vector<std::uint8_t>& bytes);
+  /// 1 s once the handshake is done, 0.25 s before.
+  [[nodiscard]] double heartbeatPeriodLocked() const;
   void serviceLocked(double now_s);
   /// The robot's latest whole scan when it is fresh enough to plan on (counted as heard); an
   /// older one is counted stale and dropped.

@@ -189,7 +189,11 @@ struct Key {
   std::vector<std::uint8_t> bytes;
 };
 
-/// Reads a key file: its bytes, less one trailing newline; an error names the file and why.
+/// The longest key file read (a key longer than a hash block gains nothing).
+inline constexpr std::size_t kMaxKeyFileBytes = 4096;
+
+/// Reads a key file (a regular file of at most kMaxKeyFileBytes): its bytes, less one trailing
+/// newline; an error names the file and why.
 [[nodiscard]] std::optional<Key> readKeyFile(const std::string& path, std::string* error);
 
 /// Why a datagram was not decoded.

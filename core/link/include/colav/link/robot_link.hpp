@@ -5,6 +5,7 @@
 // scans, notices). A robot's software gives it the bytes and the clock, and applies what
 // control() returns to its motors: see sim/apps/colav_robot_main.cpp for a whole robot.
 
+#include <array>
 #include <functional>
 #include <limits>
 #include <map>
@@ -56,8 +57,13 @@ class RobotLink {
   static constexpr std::size_t kMaxOperators = 64;  ///< operator sessions kept (verified only)
   /// Anonymous refusals, for all senders together: unverified traffic earns no more replies.
   static constexpr double kRefusalsPerS = 4.0;
-  /// Challenges to senders without the handshake, all together.
-  static constexpr double kChallengesPerS = 20.0;
+  /// Challenges to senders without the handshake: all together (a challenge is no larger than
+  /// the heartbeat it answers, so this bounds bandwidth, not amplification), and per sender
+  /// session, in a fixed table of hashed slots (no state grows with senders): a replayer of
+  /// a few recorded sessions cannot use up the budget a new operator's hello needs.
+  static constexpr double kChallengesPerS = 200.0;
+  static constexpr double kChallengesPerSessionS = 0.25;  ///< seconds between two, per slot
+  static constexpr std::size_t kChallengeSlots = 256;
 
   RobotLink(RobotLinkConfig config, Send send, std::uint64_t session = randomSession());
 
@@ -145,6 +151,12 @@ class RobotLink {
   double refusal_clock_s_ = -1e300;
   double challenge_tokens_ = kChallengesPerS;
   double challenge_clock_s_ = -1e300;
+  std::uint64_t challenge_salt_ = randomSession();
+  std::array<double, kChallengeSlots> challenged_s_ = [] {
+    std::array<double, kChallengeSlots> a{};
+    a.fill(-1e300);
+    return a;
+  }();
   std::uint64_t refusals_sent_ = 0;
   std::uint64_t refusals_held_back_ = 0;
 };
