@@ -17,7 +17,7 @@ add_executable(colav-bench
 target_link_libraries(colav-bench PRIVATE colav_core colav_io colav_link colav_test_fixtures Boost::boost
                       benchmark::benchmark colav_warnings)
 if(TARGET colav_sim)
-  target_sources(colav-bench PRIVATE bench_sim.cpp)
+  target_sources(colav-bench PRIVATE bench_sim.cpp bench_build.cpp)
   target_link_libraries(colav-bench PRIVATE colav_sim)
   target_compile_definitions(colav-bench PRIVATE COLAV_BENCH_SIM)
 endif()

@@ -193,6 +193,7 @@ int main(int argc, char** argv) {
   colav::bench::registerLinkBenchmarks();
 #ifdef COLAV_BENCH_SIM
   colav::bench::registerSimBenchmarks();
+  colav::bench::registerBuildBenchmarks();
 #endif
 #ifdef COLAV_BENCH_GUI
   colav::bench::registerGuiBenchmarks();

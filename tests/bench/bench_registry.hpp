@@ -8,6 +8,7 @@ void registerStageBenchmarks();   ///< BM_Stage/<stage>/<world>: each stage alon
 void registerCarmenBenchmarks();  ///< BM_CarmenLog/intel: the planner over a real robot's log
 void registerAStarBenchmarks();   ///< BM_AStar/{colav,boost}/<grid>: our A* against Boost.Graph's
 void registerSimBenchmarks();     ///< BM_Sim/{scan,drive}/<field>: the simulator on BARN fields
+void registerBuildBenchmarks();   ///< BM_Build/{world_wall,carmen}/<n>: building from big input
 void registerGuiBenchmarks();
 void registerLinkBenchmarks();    ///< BM_Link/<what>/{crc,hmac}: the robot link's codec     ///< BM_Gui/render_frame/<scenario>: one frame of the map view
 
