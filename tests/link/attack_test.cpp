@@ -147,6 +147,11 @@ class Relay {
     std::lock_guard lock(mutex_);
     holding_ = on;
   }
+  /// Swaps every two datagrams of the operator's: the second goes on before the first.
+  void reorder(bool on) {
+    std::lock_guard lock(mutex_);
+    reordering_ = on;
+  }
   /// The held datagrams, taken (no longer held).
   std::vector<Bytes> takeHeld() {
     std::lock_guard lock(mutex_);
@@ -175,8 +180,11 @@ class Relay {
         to_robot_.push_back(d->first);
         if (holding_) {
           held_.push_back(std::move(d->first));
+        } else if (reordering_ && !swapped_) {
+          swapped_ = std::move(d->first);
         } else {
           back_.sendTo(robot_port_, d->first);
+          if (swapped_) back_.sendTo(robot_port_, *std::exchange(swapped_, std::nullopt));
         }
       }
       while (auto d = back_.receive(0.0)) {
@@ -193,6 +201,8 @@ class Relay {
   std::atomic<bool> stop_{false};
   std::mutex mutex_;
   bool holding_ = false;
+  bool reordering_ = false;
+  std::optional<Bytes> swapped_;
   std::vector<Bytes> held_, to_robot_, to_operator_;
   std::thread thread_;
 };
@@ -272,6 +282,24 @@ TEST(Attack, CommandsHeldBackAndDeliveredFromFreshSocketsNeverMoveTheRobot) {
   std::printf("held %zu datagrams; robot refused %llu as late and %llu as stale\n", held.size(),
               static_cast<unsigned long long>(node.link().lateCommands()),
               static_cast<unsigned long long>(node.link().counters().stale));
+}
+
+TEST(Attack, ReorderedCommandsAreTakenOnlyNewestFirst) {
+  const Scenario s = load("long_hallway.yaml");
+  RobotProcess robot(s, kKey);
+  Relay relay(robot.port());
+  auto op = connectTo(relay.port(), kKey);
+  ASSERT_TRUE(op);
+  relay.reorder(true);
+  double fastest = 0.0;
+  const int frames = drive(*op, 0.5, 2.0, &fastest);
+  relay.reorder(false);
+  EXPECT_GE(frames, 10) << op->error();  // the drive goes on through the swaps...
+  EXPECT_GT(fastest, 0.3);
+  op.reset();
+  const RobotNode& node = robot.stop();
+  EXPECT_GT(node.link().counters().stale, 10u);  // ... and every older one that came second is
+                                                  // refused, never acted on after a newer one
 }
 
 TEST(Attack, AnEmergencyReleaseHeldBackReleasesNothing) {
