@@ -215,6 +215,10 @@ Status setParamValue(Params& params, const ParamSpec& spec, double value) {
   return {};
 }
 
+/// A sector spans at most a whole turn (and a hair, for [-180, 180] given in radians rounded).
+constexpr double kMaxSectorWidthRad = 2.0 * M_PI + 1e-9;
+constexpr const char* kSectorWidth = "a sector spans at most 360 degrees";
+
 /// What a sector's bounds must be, in the words of a scenario's blind_sectors_deg.
 constexpr const char* kSectorOrder =
     "expected from < to (a sector runs counter-clockwise from 'from' to 'to'; one across the back "
@@ -300,6 +304,11 @@ Status validate(const Params& params) {
     if (!(s.from_rad < s.to_rad)) {
       return Error{"parameter 'blind_sectors': [" + number(s.from_rad / kRadPerDeg) + ", " +
                    number(s.to_rad / kRadPerDeg) + "]: " + kSectorOrder};
+    }
+    if (s.to_rad - s.from_rad > kMaxSectorWidthRad) {
+      // The planner reads angles modulo a turn: a wider sector would be a narrow one.
+      return Error{"parameter 'blind_sectors': [" + number(s.from_rad / kRadPerDeg) + ", " +
+                   number(s.to_rad / kRadPerDeg) + "]: " + kSectorWidth};
     }
   }
   return {};

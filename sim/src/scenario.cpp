@@ -680,6 +680,10 @@ Status Reader::readLaser(const Fields& top, LaserSpec& laser) const {
                     "got [" +
                         num(from) + ", " + num(to) + "]");
       }
+      if (to - from > 360.0) {
+        return fail(item.Mark(), item_path,
+                    "a sector spans at most 360 degrees, got [" + num(from) + ", " + num(to) + "]");
+      }
       laser.blind_sectors.push_back({from * kRadPerDeg, to * kRadPerDeg});
     }
   }

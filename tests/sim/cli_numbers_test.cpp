@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <regex>
 #include <string>
@@ -336,6 +337,26 @@ TEST(CliNumbers, ABlindSectorFromTwoToOneIsRefusedByParametersAsByScenarios) {
   // (A scenario's blind_sectors_deg: [[2, 1]] is refused with the same words: scenario_test.cpp.)
   // And a sector the right way round is taken by both.
   EXPECT_EQ(run(COLAV_SIM_EXE, "params --set blind_sectors=170:190").exit_code, 0);
+}
+
+TEST(CliNumbers, ABlindSectorWiderThanATurnIsRefusedByParametersAndScenarios) {
+  // The planner reads angles modulo a turn: [0, 400] would have been a 40-degree sector.
+  const test::ProgramRun set = run(COLAV_SIM_EXE, "params --set blind_sectors=0:400");
+  EXPECT_EQ(set.exit_code, 2) << set.out;
+  EXPECT_TRUE(has(set.out, "at most 360 degrees")) << set.out;
+  std::ifstream in(resourceFile("scenarios/blind_sectors.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string sectors = "blind_sectors_deg: [[-100, -80], [80, 100]]";
+  ASSERT_NE(text.find(sectors), std::string::npos);
+  text.replace(text.find(sectors), sectors.size(), "blind_sectors_deg: [[0, 400]]");
+  const fs::path scenario = scratch() / "wide_sector.yaml";
+  std::ofstream(scenario) << text;
+  const test::ProgramRun file = run(COLAV_SIM_EXE, "run " + shellQuoted(scenario.string()) + " -q");
+  EXPECT_EQ(file.exit_code, 2) << file.out;
+  EXPECT_TRUE(has(file.out, "wide_sector.yaml:41")) << file.out;
+  EXPECT_TRUE(has(file.out, "at most 360 degrees")) << file.out;
+  // A whole turn is still a sector.
+  EXPECT_EQ(run(COLAV_SIM_EXE, "params --set blind_sectors=-180:180").exit_code, 0);
 }
 
 TEST(CliNumbers, AnAddressWithAPathSaysWhatIsWrong) {
