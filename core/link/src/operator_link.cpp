@@ -27,8 +27,7 @@ void OperatorLink::countSequence(const Header& h) {
 
 bool OperatorLink::adopt(const Header& h, const Heartbeat& hb, double now_s) {
   if (hb.role != Role::kRobot || hb.echo_session != endpoint_.session()) return false;
-  const double echo_age = now_s - toSeconds(hb.echo_stamp_ns);
-  if (echo_age < -1e-6 || echo_age > kEchoMaxAgeS) return false;
+  if (!echoFresh(hb.echo_stamp_ns, now_s, kEchoMaxAgeS)) return false;
   if (std::find(retired_.begin(), retired_.end(), h.session) != retired_.end()) return false;
   if (robot_session_ != 0) {
     ++robot_restarts_;

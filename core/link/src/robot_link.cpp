@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 #include <vector>
 
 namespace colav::link {
@@ -42,11 +41,7 @@ RobotLink::Operator* RobotLink::addOperator(std::uint64_t session, double now_s)
   return &operators_[session];
 }
 
-double RobotLink::echoAge(std::uint64_t echo_stamp_ns, double now_s) {
-  return now_s - toSeconds(echo_stamp_ns);
-}
-
-bool RobotLink::spend(double& tokens, double& clock_s, double per_s, double now_s) {
+bool RobotLink::RateLimit::take(double now_s) {
   tokens = std::min(per_s, tokens + std::max(0.0, now_s - clock_s) * per_s);
   clock_s = now_s;
   if (tokens < 1.0) return false;
@@ -76,7 +71,7 @@ void RobotLink::refuseAnonymously(std::uint64_t peer, double now_s) {
 void RobotLink::sendRefusal(std::uint64_t peer, NoticeCode code, std::uint32_t robot_id,
                             double now_s) {
   // One budget for every unverified sender together, so a flood earns a fixed trickle.
-  if (!spend(refusal_tokens_, refusal_clock_s_, kRefusalsPerS, now_s)) {
+  if (!refusals_.take(now_s)) {
     ++refusals_held_back_;
     return;
   }
@@ -112,7 +107,7 @@ void RobotLink::challenge(std::uint64_t peer, std::uint64_t session, std::uint64
   double& first = challenged_s_[h >> 56];
   double& second = challenged_s_[(h >> 40) & 0xFF];
   if (now_s - first < kChallengesPerSessionS && now_s - second < kChallengesPerSessionS) return;
-  if (!spend(challenge_tokens_, challenge_clock_s_, kChallengesPerS, now_s)) return;
+  if (!challenges_.take(now_s)) return;
   first = second = now_s;
   // Who we are and nothing more: no limits, state or controller before the handshake.
   Heartbeat hb;
@@ -130,8 +125,8 @@ bool RobotLink::onHeartbeat(std::uint64_t peer, const Header& h, const Heartbeat
   if (hb.role != Role::kOperator) return false;
   // The echo proves the heartbeat was made after this process's datagram reached the operator:
   // a recording from before cannot hold our session, a held-back one a fresh stamp.
-  const double age = echoAge(hb.echo_stamp_ns, now_s);
-  const bool proven = hb.echo_session == endpoint_.session() && age >= -1e-6 && age <= kEchoMaxAgeS;
+  const bool proven =
+      hb.echo_session == endpoint_.session() && echoFresh(hb.echo_stamp_ns, now_s, kEchoMaxAgeS);
   const auto it = operators_.find(h.session);
   if (it == operators_.end()) {
     Operator* op = proven ? addOperator(h.session, now_s) : nullptr;
@@ -253,24 +248,20 @@ bool RobotLink::receive(std::span<const std::uint8_t> datagram, std::uint64_t pe
     return false;
   }
   Operator& op = it->second;
+  const auto* c = std::get_if<VelocityCommand>(&got->message.payload);
+  const auto* r = std::get_if<EmergencyRelease>(&got->message.payload);
+  if (c == nullptr && r == nullptr) return false;  // nothing else comes from an operator
   // Its age on the robot's own clock: it echoes the newest stamp of ours its operator had, so
   // a command held back, from whatever address, is as late as it was, and no clock offset is
   // estimated that a patient relay could move.
-  const auto timely = [&](std::uint64_t echo_ns) {
-    const double age = echoAge(echo_ns, now_s);
-    return age >= -1e-6 && age <= config_.guard.watchdog_s + kOdometryPeriodS;
-  };
-  bool late = true;
-  if (const auto* c = std::get_if<VelocityCommand>(&got->message.payload)) {
-    late = !timely(c->echo_stamp_ns);
-    if (!late) op.peer = peer;
-    onCommand(h.session, op, h, *c, late, now_s);
-  } else if (const auto* r = std::get_if<EmergencyRelease>(&got->message.payload)) {
-    late = !timely(r->echo_stamp_ns);
-    if (!late) op.peer = peer;
-    onRelease(h.session, op, *r, late, now_s);
+  const bool late = !echoFresh(c != nullptr ? c->echo_stamp_ns : r->echo_stamp_ns, now_s,
+                               config_.guard.watchdog_s + kOdometryPeriodS);
+  if (!late) {
+    op.peer = peer;  // a roaming operator moves; a backlog does not move it
+    op.last_heard_s = now_s;
   }
-  if (!late) op.last_heard_s = now_s;
+  if (c != nullptr) onCommand(h.session, op, h, *c, late, now_s);
+  else onRelease(h.session, op, *r, late, now_s);
   return !late;
 }
 

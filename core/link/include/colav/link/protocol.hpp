@@ -245,5 +245,11 @@ struct Decoded {
 [[nodiscard]] std::uint64_t toNanoseconds(double s);
 /// A stamp's nanoseconds as seconds.
 [[nodiscard]] inline double toSeconds(std::uint64_t ns) { return static_cast<double>(ns) * 1e-9; }
+/// Whether a stamp of our own clock, echoed back by the peer, is at most `max_age_s` old at our
+/// time `now_s` (and not ahead of it): what the peer sent was made within that time.
+[[nodiscard]] inline bool echoFresh(std::uint64_t echo_ns, double now_s, double max_age_s) {
+  const double age = now_s - toSeconds(echo_ns);
+  return age >= -1e-6 && age <= max_age_s;
+}
 
 }  // namespace colav::link

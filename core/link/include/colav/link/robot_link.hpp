@@ -101,6 +101,13 @@ class RobotLink {
  private:
   /// An operator session that finished the handshake (its heartbeat echoed our session and a
   /// fresh stamp of ours); nothing is kept for any other sender.
+  /// A token bucket refilled at `per_s`, holding at most `per_s`.
+  struct RateLimit {
+    double per_s;
+    double tokens = per_s;
+    double clock_s = -1e300;
+    bool take(double now_s);
+  };
   struct Operator {
     std::uint64_t peer = 0;        ///< where its last timely datagram came from
     double last_heard_s = -1e300;  ///< its last timely datagram
@@ -111,9 +118,6 @@ class RobotLink {
     return now_s - op.last_heard_s <= kPeerTimeoutS;
   }
   Operator* addOperator(std::uint64_t session, double now_s);
-  [[nodiscard]] static double echoAge(std::uint64_t echo_stamp_ns, double now_s);
-  /// Takes a token from a bucket refilled at `per_s` (at most `per_s` held).
-  static bool spend(double& tokens, double& clock_s, double per_s, double now_s);
   void heartbeat(std::uint64_t session, const Operator& op, double now_s);
   void challenge(std::uint64_t peer, std::uint64_t session, std::uint64_t stamp_ns, double now_s);
   bool onHeartbeat(std::uint64_t peer, const Header& h, const Heartbeat& hb, double now_s);
@@ -147,10 +151,8 @@ class RobotLink {
   std::uint64_t latched_by_ = 0;
   std::uint64_t late_commands_ = 0;
   std::uint64_t unestablished_ = 0;
-  double refusal_tokens_ = kRefusalsPerS;
-  double refusal_clock_s_ = -1e300;
-  double challenge_tokens_ = kChallengesPerS;
-  double challenge_clock_s_ = -1e300;
+  RateLimit refusals_{kRefusalsPerS};
+  RateLimit challenges_{kChallengesPerS};
   std::uint64_t challenge_salt_ = randomSession();
   std::array<double, kChallengeSlots> challenged_s_ = [] {
     std::array<double, kChallengeSlots> a{};
