@@ -24,6 +24,7 @@ add_library(colav_sim
   src/udp_transport.cpp
   src/robot_node.cpp
   src/link_robot.cpp
+  src/live_teleop.cpp
   src/recording.cpp
   src/mcap_chunked.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp

@@ -1,22 +1,19 @@
 #include "run_command.hpp"
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <mutex>
 #include <optional>
 #include <thread>
 #include <vector>
 
 #include "colav/sim/foxglove_server.hpp"
 #include "colav/sim/link_robot.hpp"
+#include "colav/sim/live_teleop.hpp"
 #include "colav/sim/output_file.hpp"
 #include "colav/sim/recording.hpp"
 #include "colav/sim/report.hpp"
@@ -92,57 +89,6 @@ Result<std::unique_ptr<LinkRobot>> connectRobot(const RunOptions& o) {
   if (!address) return address.error();
   return LinkRobot::connectUdp(address->host, address->port, o.robot_id, o.key.string());
 }
-
-/// The latest Twist a live-view client published on /cmd_vel (Foxglove's Teleop panel), from the
-/// server's thread to the drive's.
-class LiveTeleop {
- public:
-  /// How long a Twist drives the robot: without a newer one, it stops (a released deadman).
-  /// Checked before every cycle, which then waits for its scan (0.1 s at 10 Hz): the stop is
-  /// commanded at most 0.25 + 2 x 0.1 s after the last Twist, within 0.5 s. Foxglove's Teleop
-  /// panel publishes at 10 Hz by default.
-  static constexpr double kHoldS = 0.25;
-
-  /// A message of `topic`: a Twist (linear.x, angular.z numbers) on /cmd_vel drives.
-  void take(const std::string& topic, const std::string& text) {
-    if (topic != "/cmd_vel") return;
-    const auto j = nlohmann::json::parse(text, nullptr, false);
-    const auto number = [&j](const char* part, const char* axis) -> std::optional<double> {
-      if (!j.is_object() || !j.contains(part) || !j[part].is_object()) return std::nullopt;
-      const auto it = j[part].find(axis);
-      if (it == j[part].end()) return 0.0;  // an axis left out is 0
-      if (!it->is_number() || !std::isfinite(it->get<double>())) return std::nullopt;
-      return it->get<double>();
-    };
-    const auto v = number("linear", "x"), omega = number("angular", "z");
-    if (!v || !omega) return;  // not a Twist: ignored
-    std::lock_guard<std::mutex> lock(mutex_);
-    v_ = *v;
-    omega_ = *omega;
-    when_ = std::chrono::steady_clock::now();
-    any_ = true;
-  }
-  /// Before a cycle: a recent Twist drives the robot directly (through Planner::limit, as every
-  /// teleop command); once the Twists stop, the robot is stopped.
-  void apply(DriveSession& drive, const core::Params& params) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!any_) return;
-    const double age = std::chrono::duration<double>(std::chrono::steady_clock::now() - when_).count();
-    if (drive.mode() != DriveMode::kDirect) drive.setMode(DriveMode::kDirect);
-    if (age <= kHoldS) {
-      drive.setTeleop({std::clamp(v_ / params.max_v_mps, -1.0, 1.0),
-                       std::clamp(omega_ / params.max_omega_radps, -1.0, 1.0), true});
-    } else {
-      drive.setTeleop({});
-    }
-  }
-
- private:
-  std::mutex mutex_;
-  double v_ = 0.0, omega_ = 0.0;
-  std::chrono::steady_clock::time_point when_;
-  bool any_ = false;
-};
 
 }  // namespace
 
@@ -260,8 +206,11 @@ int runRunCommand(const RunOptions& o) {
   if (o.robot.empty() && live) {  // runScenario's loop, with a Teleop panel's Twists
     const auto wall_start = std::chrono::steady_clock::now();
     DriveSession drive(setup->scenario, setup->params, hooks);
-    do {
-      teleop.apply(drive, setup->params);
+    do {  // a Twist drives directly, through Planner::limit as every teleop command
+      if (const auto input = teleop.poll(setup->params)) {
+        if (drive.mode() != DriveMode::kDirect) drive.setMode(DriveMode::kDirect);
+        drive.setTeleop(*input);
+      }
     } while (drive.cycle());
     report = drive.report();
     report.wall_time_s =
