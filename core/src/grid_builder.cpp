@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace colav::core {
 
 EllipseAxes ellipseAxes(const Params& params, const Inflation& inf, double beam_angle) {
@@ -39,52 +43,150 @@ GridPlacement placeGrid(const Params& params, const Pose2& pose, const Vec2& tra
 
 namespace {
 
-// drawEllipse with the heading's cosine and sine given: all ellipses of a cycle share them.
-void drawEllipseCS(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& axes, double c,
-                   double s) {
-  const double cs = grid.cellSize();
+// An ellipse in grid units around its centre: Q(dx, dy) = A dx^2 + B dx dy + C dy^2 <= 1, with
+// the constants of its row spans precomputed in the order the formulas below evaluate them (so
+// that every span is the same double, whichever way it is computed).
+struct EllipseShape {
+  double BB;  // B * B
+  double A4;  // 4 * A
+  double C;
+  double nB;  // -B
+  double A2;  // 2 * A
+  double ex, ey;     // half extents
+  double y_at_left;  // dy of the leftmost point; of the rightmost: -it
+};
+
+// The x-extent [lo, hi] of the ellipse at height dy from its centre (grid units).
+inline void span(const EllipseShape& e, double dy, double* lo, double* hi) {
+  const double disc = std::max(0.0, e.BB * dy * dy - e.A4 * (e.C * dy * dy - 1.0));
+  const double root = std::sqrt(disc);
+  *lo = (e.nB * dy - root) / e.A2;
+  *hi = (e.nB * dy + root) / e.A2;
+}
+
+// span() at n heights: two at a time where SSE2 is there (the same IEEE operations, so the same
+// doubles: sqrt and division are correctly rounded in both, and nothing is fused).
+void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi) {
+  int i = 0;
+#if defined(__SSE2__)
+  const __m128d bb = _mm_set1_pd(e.BB), a4 = _mm_set1_pd(e.A4), cc = _mm_set1_pd(e.C);
+  const __m128d nb = _mm_set1_pd(e.nB), a2 = _mm_set1_pd(e.A2), one = _mm_set1_pd(1.0);
+  const __m128d zero = _mm_setzero_pd();
+  for (; i + 2 <= n; i += 2) {
+    const __m128d d = _mm_loadu_pd(dy + i);
+    const __m128d q = _mm_mul_pd(a4, _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(cc, d), d), one));
+    // std::max(0.0, x) is x when 0 < x, else 0 (NaN too): MAXPD(x, 0) exactly.
+    const __m128d disc = _mm_max_pd(_mm_sub_pd(_mm_mul_pd(_mm_mul_pd(bb, d), d), q), zero);
+    const __m128d root = _mm_sqrt_pd(disc);
+    const __m128d m = _mm_mul_pd(nb, d);
+    _mm_storeu_pd(lo + i, _mm_div_pd(_mm_sub_pd(m, root), a2));
+    _mm_storeu_pd(hi + i, _mm_div_pd(_mm_add_pd(m, root), a2));
+  }
+#endif
+  for (; i < n; ++i) span(e, dy[i], lo + i, hi + i);
+}
+
+// floor(v) as an int, for |v| well inside int's range (a cell index near the grid).
+inline int floorToInt(double v) {
+  const int t = static_cast<int>(v);  // towards zero
+  return v < t ? t - 1 : t;
+}
+
+// Raises cells [x0, x1] of a row to at least kOccupied (a kHit stays one).
+inline void occupy(std::uint8_t* row, int x0, int x1) {
+  const int n = x1 - x0 + 1;
+  std::uint8_t* p = row + x0;
+#if defined(__SSE2__)
+  // Rows of an ellipse are a few to a few tens of cells: whole 16- or 8-byte blocks, the last
+  // one overlapping the one before rather than a cell-by-cell tail (raising a cell twice is
+  // harmless). The last block is read before the others are written, which both keeps it right
+  // and spares a load that a store just before overlaps (a store-forwarding stall).
+  if (n >= 16) {
+    const __m128i occ = _mm_set1_epi8(static_cast<char>(kOccupied));
+    auto* last = reinterpret_cast<__m128i*>(p + n - 16);
+    const __m128i tail = _mm_max_epu8(_mm_loadu_si128(last), occ);
+    for (int i = 0; i + 16 < n; i += 16) {
+      auto* q = reinterpret_cast<__m128i*>(p + i);
+      _mm_storeu_si128(q, _mm_max_epu8(_mm_loadu_si128(q), occ));
+    }
+    _mm_storeu_si128(last, tail);
+    return;
+  }
+  if (n >= 8) {
+    const __m128i occ = _mm_set1_epi8(static_cast<char>(kOccupied));
+    auto* first = reinterpret_cast<__m128i*>(p);
+    auto* last = reinterpret_cast<__m128i*>(p + n - 8);
+    const __m128i head = _mm_max_epu8(_mm_loadl_epi64(first), occ);
+    const __m128i tail = _mm_max_epu8(_mm_loadl_epi64(last), occ);
+    _mm_storel_epi64(first, head);
+    _mm_storel_epi64(last, tail);
+    return;
+  }
+#endif
+  for (int i = 0; i < n; ++i) p[i] = std::max<std::uint8_t>(p[i], kOccupied);
+}
+
+// Rows of an ellipse handled in one pass: their band edges' spans are computed together.
+constexpr int kChunkRows = 48;
+
+// The shape of an ellipse of semi-axes `along` x `across` (metres) whose along axis has the
+// direction (c, s), in grid units of `cs`; false when it has no area.
+bool makeShape(const EllipseAxes& axes, double cs, double c, double s, EllipseShape* e) {
   const double a = axes.along / cs, b = axes.across / cs;  // grid units
-  if (!(a > 0.0) || !(b > 0.0)) return;
-  // Q(dx, dy) = A dx^2 + B dx dy + C dy^2 <= 1 around the centre, in grid units.
+  if (!(a > 0.0) || !(b > 0.0)) return false;
   const double ia = 1.0 / (a * a), ib = 1.0 / (b * b);
   const double A = c * c * ia + s * s * ib;
   const double B = 2.0 * c * s * (ia - ib);
   const double C = s * s * ia + c * c * ib;
-  const double ex = std::sqrt(a * a * c * c + b * b * s * s);  // half extents
-  const double ey = std::sqrt(a * a * s * s + b * b * c * c);
-  const double y_at_left = B * ex / (2.0 * C);  // dy of the leftmost point; rightmost: -it
-  auto span = [&](double dy, double* lo, double* hi) {
-    const double disc = std::max(0.0, B * B * dy * dy - 4.0 * A * (C * dy * dy - 1.0));
-    const double root = std::sqrt(disc);
-    *lo = (-B * dy - root) / (2.0 * A);
-    *hi = (-B * dy + root) / (2.0 * A);
-  };
-  const Vec2 g = grid.toGrid(center);
-  const int y0 = std::max(0, static_cast<int>(std::floor(g.y() - ey)));
-  const int y1 = std::min(grid.height() - 1, static_cast<int>(std::floor(g.y() + ey)));
+  e->BB = B * B;
+  e->A4 = 4.0 * A;
+  e->C = C;
+  e->nB = -B;
+  e->A2 = 2.0 * A;
+  e->ex = std::sqrt(a * a * c * c + b * b * s * s);
+  e->ey = std::sqrt(a * a * s * s + b * b * c * c);
+  e->y_at_left = B * e->ex / (2.0 * C);
+  return true;
+}
+
+// Marks the cells the ellipse `e` centred at `g` (grid units) covers.
+void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
+  const int y0 = std::max(0, static_cast<int>(std::floor(g.y() - e.ey)));
+  const int y1 = std::min(grid.height() - 1, static_cast<int>(std::floor(g.y() + e.ey)));
+  if (y0 > y1) return;
   std::uint8_t* cells = grid.data();
   const int w = grid.width();
   // The ellipse's x-extent over a row's band [y, y + 1]: a convex shape's extremes lie on the
   // band's edges, or at its leftmost / rightmost point when that falls in the band. A row's
   // top edge is the next row's bottom edge: each edge's span is computed once.
-  double lo0 = 0, hi0 = 0;
-  double edge0 = std::max(y0 - g.y(), -ey);
-  span(edge0, &lo0, &hi0);
-  for (int y = y0; y <= y1; ++y) {
-    const double b0 = edge0, b1 = std::min(y + 1.0 - g.y(), ey);
-    double lo1, hi1;
-    span(b1, &lo1, &hi1);
-    double lo = std::min(lo0, lo1), hi = std::max(hi0, hi1);
-    if (y_at_left >= b0 && y_at_left <= b1) lo = -ex;
-    if (-y_at_left >= b0 && -y_at_left <= b1) hi = ex;
-    edge0 = b1;
-    lo0 = lo1;
-    hi0 = hi1;
-    if (b0 > b1) continue;
-    const int x0 = std::max(0, static_cast<int>(std::floor(g.x() + lo)));
-    const int x1 = std::min(w - 1, static_cast<int>(std::floor(g.x() + hi)));
-    std::uint8_t* row = cells + static_cast<size_t>(y) * w;
-    for (int x = x0; x <= x1; ++x) row[x] = std::max<std::uint8_t>(row[x], kOccupied);
+  double edge[kChunkRows + 1], lo[kChunkRows + 1], hi[kChunkRows + 1];
+  int first[kChunkRows], last[kChunkRows];
+  edge[0] = std::max(y0 - g.y(), -e.ey);
+  for (int ya = y0; ya <= y1; ya += kChunkRows) {
+    const int rows = std::min(kChunkRows, y1 - ya + 1);
+    for (int k = 1; k <= rows; ++k) edge[k] = std::min((ya + k) - g.y(), e.ey);
+    if (ya == y0) {
+      spans(e, edge, rows + 1, lo, hi);
+    } else {
+      spans(e, edge + 1, rows, lo + 1, hi + 1);  // edge 0 is the last chunk's top edge
+    }
+    // Each row's first and last cell (a loop without branches, so that it vectorises).
+    for (int k = 0; k < rows; ++k) {
+      const double b0 = edge[k], b1 = edge[k + 1];
+      double l = std::min(lo[k], lo[k + 1]), h = std::max(hi[k], hi[k + 1]);
+      l = e.y_at_left >= b0 && e.y_at_left <= b1 ? -e.ex : l;
+      h = -e.y_at_left >= b0 && -e.y_at_left <= b1 ? e.ex : h;
+      first[k] = floorToInt(g.x() + l);
+      last[k] = floorToInt(g.x() + h);
+    }
+    for (int k = 0; k < rows; ++k) {
+      if (edge[k] > edge[k + 1]) continue;
+      const int x0 = std::max(0, first[k]), x1 = std::min(w - 1, last[k]);
+      if (x0 <= x1) occupy(cells + static_cast<size_t>(ya + k) * w, x0, x1);
+    }
+    edge[0] = edge[rows];
+    lo[0] = lo[rows];
+    hi[0] = hi[rows];
   }
 }
 
@@ -92,7 +194,10 @@ void drawEllipseCS(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& a
 
 void drawEllipse(OccupancyGrid& grid, const Vec2& center, const EllipseAxes& axes,
                  double heading) {
-  drawEllipseCS(grid, center, axes, std::cos(heading), std::sin(heading));
+  EllipseShape e;
+  if (makeShape(axes, grid.cellSize(), std::cos(heading), std::sin(heading), &e)) {
+    drawShape(grid, grid.toGrid(center), e);
+  }
 }
 
 void drawObstacles(const Params& params, const Inflation& inflation, const Pose2& robot,
@@ -110,6 +215,9 @@ void drawObstacles(const Params& params, const Inflation& inflation, const Pose2
       grid.origin() + Vec2(grid.width() * cs, grid.height() * cs) + Vec2::Constant(reach_margin);
   const double cutoff2 = cutoff_m > 0 ? cutoff_m * cutoff_m : 1e300;
   const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+  EllipseAxes shape_axes{-1.0, -1.0};  // the axes `shape` was made for (none yet)
+  EllipseShape shape{};
+  bool has_area = false;
   for (const Hit& h : hits) {
     const Vec2& p = h.point;
     if (p.x() < lo.x() || p.y() < lo.y() || p.x() > hi.x() || p.y() > hi.y()) continue;
@@ -121,9 +229,15 @@ void drawObstacles(const Params& params, const Inflation& inflation, const Pose2
     const double sin_beam = r > 0 ? std::abs(c * dy - s * dx) / r : 0.0;
     const double cos_beam = r > 0 ? std::abs(c * dx + s * dy) / r : 1.0;
     const EllipseAxes axes = ellipseAxes(params, inflation, sin_beam, cos_beam);
-    drawEllipseCS(grid, p, axes, c, s);
+    // All ellipses share the heading; at rest, or turning without driving, their axes too.
+    if (axes.along != shape_axes.along || axes.across != shape_axes.across) {
+      shape_axes = axes;
+      has_area = makeShape(axes, cs, c, s, &shape);
+    }
+    const Vec2 g = grid.toGrid(p);  // grid.cellAt(p) is its floor
+    if (has_area) drawShape(grid, g, shape);
     if (ellipses != nullptr) ellipses->push_back({p, axes, robot.theta});
-    const Cell hit_cell = grid.cellAt(p);
+    const Cell hit_cell{static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y()))};
     if (grid.contains(hit_cell)) grid.set(hit_cell, kHit);  // later ellipses never lower it
   }
 }

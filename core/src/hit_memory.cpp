@@ -4,20 +4,41 @@
 #include <cmath>
 
 namespace colav::core {
+namespace {
+
+// wrapAngle(a), without std::remainder when `a` already lies in (-pi, pi] (where wrapAngle
+// returns it as it is): the same double either way.
+inline double wrapNear(double a) { return a > -M_PI && a <= M_PI ? a : wrapAngle(a); }
+
+// std::lround(x): half-way cases away from zero. Exact, since x - trunc(x) is.
+inline long roundHalfAway(double x) {
+  if (!(std::abs(x) < 0x1p52)) return std::lround(x);
+  long k = static_cast<long>(x);  // towards zero
+  const double frac = x - static_cast<double>(k);
+  if (frac >= 0.5) ++k;
+  if (frac <= -0.5) --k;
+  return k;
+}
+
+}  // namespace
 
 void HitMemory::reset(int window_cells, double cell_m) {
   window_ = std::max(window_cells, 1);
   cell_ = cell_m;
   slots_.assign(static_cast<size_t>(window_) * static_cast<size_t>(window_), Slot{});
   list_.clear();
+  places_.clear();
   scratch_.clear();
+  scratch_places_.clear();
 }
 
 std::int64_t HitMemory::keyOf(const Vec2& p, int* slot) const {
   const std::int64_t gx = static_cast<std::int64_t>(std::floor(p.x() / cell_));
   const std::int64_t gy = static_cast<std::int64_t>(std::floor(p.y() / cell_));
   const std::int64_t w = window_;
-  const std::int64_t sx = ((gx % w) + w) % w, sy = ((gy % w) + w) % w;
+  std::int64_t sx = gx % w, sy = gy % w;  // the floored remainders, in [0, w)
+  if (sx < 0) sx += w;
+  if (sy < 0) sy += w;
   *slot = static_cast<int>(sy * w + sx);
   return (gx + (std::int64_t{1} << 31)) << 32 | ((gy + (std::int64_t{1} << 31)) & 0xffffffff);
 }
@@ -28,11 +49,11 @@ bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserSc
   if (!beams.sorted || n < 2) return false;
   const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
   const double r = std::sqrt(dx * dx + dy * dy);
-  const double bearing = wrapAngle(std::atan2(dy, dx) - laser_pose.theta);
+  const double bearing = wrapNear(std::atan2(dy, dx) - laser_pose.theta);
   size_t i = 0;
   if (beams.uniform) {
     // Evenly spread beams: the index is arithmetic (a full circle wraps around).
-    long k = std::lround((bearing - scan.angles.front()) / beams.spacing);
+    long k = roundHalfAway((bearing - scan.angles.front()) / beams.spacing);
     const long count = static_cast<long>(n);
     if (beams.full_circle) k = ((k % count) + count) % count;
     if (k < 0 || k >= count) return false;
@@ -42,7 +63,7 @@ bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserSc
     i = static_cast<size_t>(it - scan.angles.begin());
     if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
   }
-  if (std::abs(wrapAngle(scan.angles[i] - bearing)) > 0.5 * beams.spacing + 1e-9) return false;
+  if (std::abs(wrapNear(scan.angles[i] - bearing)) > 0.5 * beams.spacing + 1e-9) return false;
   const double ri = scan.ranges[i];
   // Only a valid return farther away proves the space free; NaN, inf and blind beams do not.
   if (!std::isfinite(ri) || ri <= 0.0 || ri > scan.max_range_m) return false;
@@ -70,16 +91,23 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
   auto in_window = [&](const Vec2& p) {
     return std::abs(p.x() - window_center.x()) < half && std::abs(p.y() - window_center.y()) < half;
   };
+  // The hits kept, in their order. Each held hit has a slot of its own, so the kept ones go
+  // back into the slots they had (their keys are those they were filed under).
   scratch_.clear();
-  for (const Hit& h : list_) {
-    int slot = 0;
-    (void)keyOf(h.point, &slot);
-    slots_[slot] = Slot{};
+  scratch_places_.clear();
+  for (size_t i = 0; i < list_.size(); ++i) {
+    const Hit& h = list_[i];
+    slots_[places_[i].slot] = Slot{};
     if (h.stamp < stamp - duration_s || h.stamp > stamp || !in_window(h.point)) continue;
     if (seenThrough(h, laser_pose, scan, beams)) continue;
     scratch_.push_back(h);
+    scratch_places_.push_back(places_[i]);
   }
-  list_.clear();
+  list_.swap(scratch_);
+  places_.swap(scratch_places_);
+  for (size_t i = 0; i < list_.size(); ++i) {
+    slots_[places_[i].slot] = Slot{places_[i].key, static_cast<int>(i)};
+  }
   auto insert = [&](const Hit& h) {
     int slot = 0;
     const std::int64_t key = keyOf(h.point, &slot);
@@ -90,14 +118,15 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
     }
     if (s.key != -1) {
       list_[s.list_index] = h;  // a toroidal alias of a cell outside the window: replace it
+      places_[s.list_index].key = key;
       s.key = key;
       return;
     }
     s.key = key;
     s.list_index = static_cast<int>(list_.size());
     list_.push_back(h);
+    places_.push_back({key, slot});
   };
-  for (const Hit& h : scratch_) insert(h);
   for (const Hit& h : fresh) {
     if (in_window(h.point)) insert(h);
   }

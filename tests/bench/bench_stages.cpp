@@ -1,9 +1,14 @@
 // BM_Stage/<stage>/<world>: each stage of the cycle alone, on inputs taken from a moment of a
 // closed-loop drive in the world (stageInputs, prepared before timing): grid building, A*,
-// smoothing, the collision-free triangle, the two motion searches and the footprint sweep.
+// smoothing, the collision-free triangle, the two motion searches and the footprint sweep; and
+// the floor of the grid stage (BM_Stage/grid_floor, grid_memory_floor: the same cells written
+// from a list, nothing computed).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -22,24 +27,106 @@ void snapshotCounters(benchmark::State& state, const StageInputs& in) {
   state.counters["hits"] = static_cast<double>(in.hits.size());
 }
 
-// placeGrid, clearing the grid and drawObstacles over the scan's hits, as Planner::buildGrid.
-void gridStage(benchmark::State& state, size_t world) {
+// The hits a grid benchmark draws: this scan's (the stage as it was first measured) or the
+// planner's own at that moment, this scan's and the remembered ones (what the full cycle draws).
+enum class GridHits { kScan, kMemory };
+
+const std::vector<core::Hit>& gridHits(const StageInputs& in, GridHits which) {
+  return which == GridHits::kScan ? in.hits : in.memory_hits;
+}
+
+double occupiedShare(const core::OccupancyGrid& grid) {
+  std::size_t occupied = 0;
+  for (int i = 0; i < grid.size(); ++i) occupied += grid.data()[i] >= core::kOccupied ? 1 : 0;
+  return static_cast<double>(occupied) / grid.size();
+}
+
+// placeGrid, clearing the grid and drawObstacles over the hits, as Planner::buildGrid.
+void gridStage(benchmark::State& state, size_t world, GridHits which) {
   const StageInputs& in = stageInputs(world);
   const core::Params& p = in.params;
+  const std::vector<core::Hit>& hits = gridHits(in, which);
   core::OccupancyGrid grid(p.grid_width_cells, p.grid_height_cells, p.cell_size_m);
   std::vector<core::EllipseInfo> ellipses;
-  ellipses.reserve(in.hits.size());
+  ellipses.reserve(hits.size());
   for (auto _ : state) {
     const core::GridPlacement place = core::placeGrid(p, in.pose, in.travel, in.speed);
     grid.reset(p.grid_width_cells, p.grid_height_cells, p.cell_size_m, place.origin);
-    core::drawObstacles(p, in.inflation, in.pose, in.hits, p.range_cutoff_m, grid, &ellipses);
+    core::drawObstacles(p, in.inflation, in.pose, hits, p.range_cutoff_m, grid, &ellipses);
     benchmark::DoNotOptimize(grid.data());
     benchmark::ClobberMemory();
   }
   snapshotCounters(state, in);
-  std::size_t occupied = 0;
-  for (int i = 0; i < grid.size(); ++i) occupied += grid.data()[i] >= core::kOccupied ? 1 : 0;
-  state.counters["occupied_share"] = static_cast<double>(occupied) / grid.size();
+  state.counters["hits"] = static_cast<double>(hits.size());
+  state.counters["ellipses"] = static_cast<double>(ellipses.size());
+  state.counters["occupied_share"] = occupiedShare(grid);
+}
+
+// The floor of the grid stage: the cells of the same ellipses, listed before timing as one span
+// per ellipse row (each ellipse drawn alone into a scratch grid), written once into a cleared
+// grid, then the hits' own cells. Computing nothing, it is what any way of drawing them costs at
+// least; the grid stage is measured against it (issue 19: at most 3x). The result is checked
+// against drawObstacles' grid: a mismatch is an error, not a figure.
+void gridFloor(benchmark::State& state, size_t world, GridHits which) {
+  const StageInputs& in = stageInputs(world);
+  const core::Params& p = in.params;
+  const std::vector<core::Hit>& hits = gridHits(in, which);
+  const core::GridPlacement place = core::placeGrid(p, in.pose, in.travel, in.speed);
+  core::OccupancyGrid reference(p.grid_width_cells, p.grid_height_cells, p.cell_size_m,
+                                place.origin);
+  std::vector<core::EllipseInfo> ellipses;
+  core::drawObstacles(p, in.inflation, in.pose, hits, p.range_cutoff_m, reference, &ellipses);
+
+  struct Span {
+    int start;   // first cell, as an index into the grid
+    int length;  // cells
+  };
+  std::vector<Span> spans;
+  std::vector<int> hit_cells;
+  core::OccupancyGrid scratch(p.grid_width_cells, p.grid_height_cells, p.cell_size_m,
+                              place.origin);
+  const int w = scratch.width();
+  for (const core::EllipseInfo& e : ellipses) {
+    core::drawEllipse(scratch, e.center, e.axes, e.heading);
+    for (int y = 0; y < scratch.height(); ++y) {
+      std::uint8_t* row = scratch.data() + static_cast<size_t>(y) * w;
+      int x = 0;
+      while (x < w && row[x] == core::kFree) ++x;
+      if (x == w) continue;
+      const int x0 = x;
+      while (x < w && row[x] != core::kFree) row[x++] = core::kFree;
+      spans.push_back({y * w + x0, x - x0});
+      while (x < w && row[x] == core::kFree) ++x;
+      if (x != w) {
+        state.SkipWithError("an ellipse row is not one span");
+        return;
+      }
+    }
+    const core::Cell c = scratch.cellAt(e.center);
+    if (scratch.contains(c)) hit_cells.push_back(scratch.index(c));
+  }
+
+  core::OccupancyGrid grid(p.grid_width_cells, p.grid_height_cells, p.cell_size_m);
+  for (auto _ : state) {
+    grid.reset(p.grid_width_cells, p.grid_height_cells, p.cell_size_m, place.origin);
+    std::uint8_t* cells = grid.data();
+    for (const Span& s : spans) std::fill_n(cells + s.start, s.length, core::kOccupied);
+    for (const int i : hit_cells) cells[i] = core::kHit;
+    benchmark::DoNotOptimize(grid.data());
+    benchmark::ClobberMemory();
+  }
+  if (!std::equal(grid.data(), grid.data() + grid.size(), reference.data())) {
+    state.SkipWithError("the spans written do not give drawObstacles' grid");
+    return;
+  }
+  std::size_t cells_written = 0;
+  for (const Span& s : spans) cells_written += static_cast<std::size_t>(s.length);
+  snapshotCounters(state, in);
+  state.counters["hits"] = static_cast<double>(hits.size());
+  state.counters["ellipses"] = static_cast<double>(ellipses.size());
+  state.counters["spans"] = static_cast<double>(spans.size());
+  state.counters["cells_written"] = static_cast<double>(cells_written);
+  state.counters["occupied_share"] = occupiedShare(grid);
 }
 
 // GridAStar::search from the robot's cell to a far reachable cell.
@@ -136,9 +223,24 @@ void footprintStage(benchmark::State& state, size_t world) {
 }  // namespace
 
 void registerStageBenchmarks() {
+  // The grid stage and its floor on this scan's hits (BM_Stage/grid, BM_Stage/grid_floor) and
+  // on the planner's own, remembered ones included (BM_Stage/grid_memory, .../grid_memory_floor).
+  using Grid = void (*)(benchmark::State&, size_t, GridHits);
+  const std::tuple<const char*, Grid, GridHits> grids[] = {
+      {"grid", gridStage, GridHits::kScan},
+      {"grid_floor", gridFloor, GridHits::kScan},
+      {"grid_memory", gridStage, GridHits::kMemory},
+      {"grid_memory_floor", gridFloor, GridHits::kMemory},
+  };
+  for (const auto& [stage, fn, which] : grids) {
+    for (size_t i = 0; i < benchWorlds().size(); ++i) {
+      const std::string name = std::string("BM_Stage/") + stage + "/" + benchWorlds()[i].name;
+      benchmark::RegisterBenchmark(name.c_str(), fn, i, which)->Unit(benchmark::kMicrosecond);
+    }
+  }
   using Stage = void (*)(benchmark::State&, size_t);
   const std::pair<const char*, Stage> stages[] = {
-      {"grid", gridStage},           {"astar", astarStage},       {"smooth", smoothStage},
+      {"astar", astarStage},         {"smooth", smoothStage},
       {"triangle", triangleStage},   {"rotation", rotationStage}, {"translation", translationStage},
       {"footprint", footprintStage},
   };

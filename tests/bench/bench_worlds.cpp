@@ -228,6 +228,11 @@ StageInputs prepareStages(const WorldCase& wc) {
   in.velocity = drive.velocity();
   in.last_command = last;
   in.scan = drive.sense();
+  // One more cycle on this scan: the ellipses the planner draws are those of its memory's hits.
+  for (const core::EllipseInfo& e :
+       planner.step(drive.time(), in.scan, in.pose, in.velocity, wc.target).diagnostics.ellipses) {
+    in.memory_hits.push_back({e.center, 0.0});
+  }
   const core::Pose2& pose = in.pose;
   const core::Velocity& vel = in.velocity;
 

@@ -67,6 +67,9 @@ struct StageInputs {
 
   // Grid building.
   std::vector<core::Hit> hits;     ///< this scan's hits, odometry frame
+  /// The hits the planner's own grid is drawn from at this moment: this scan's and the
+  /// remembered ones (HitMemory), as the full cycle draws them.
+  std::vector<core::Hit> memory_hits;
   std::vector<core::Vec2> points;  ///< the same hits as points (footprint check)
   core::Inflation inflation;
   core::Vec2 travel = core::Vec2::Zero();

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
 
 namespace colav::core {
 namespace {
@@ -52,6 +56,154 @@ TEST(HitMemory, DropsHitsOutsideTheWindow) {
   m.update(0.0, 5.0, {0, 0, 0}, fan(std::nan("")), std::vector<Hit>{{{1.0, 0.0}, 0.0}}, {0, 0});
   m.update(0.1, 5.0, {0, 0, 0}, fan(std::nan("")), {}, {4.0, 0});
   EXPECT_EQ(m.hits().size(), 0u);
+}
+
+// HitMemory as it was before it kept each held hit's key and slot (issue 19), for comparison.
+class ReferenceMemory {
+ public:
+  explicit ReferenceMemory(int window) : window_(window) {
+    slots_.assign(static_cast<size_t>(window) * static_cast<size_t>(window), Slot{});
+  }
+  const std::vector<Hit>& hits() const { return list_; }
+
+  void update(double stamp, double duration_s, const Pose2& laser_pose, const LaserScan& scan,
+              const std::vector<Hit>& fresh, const Vec2& window_center) {
+    const size_t n = scan.angles.size();
+    sorted_ = n >= 2 && std::is_sorted(scan.angles.begin(), scan.angles.end());
+    uniform_ = full_circle_ = false;
+    spacing_ = 0.0;
+    if (sorted_) {
+      spacing_ = (scan.angles.back() - scan.angles.front()) / static_cast<double>(n - 1);
+      uniform_ = spacing_ > 0;
+      for (size_t i = 0; i < n && uniform_; ++i) {
+        uniform_ = std::abs(scan.angles[i] - (scan.angles.front() + i * spacing_)) < 1e-6 * spacing_;
+      }
+      full_circle_ = spacing_ * static_cast<double>(n) > 2.0 * M_PI - 1e-6;
+    }
+    const double half = 0.5 * window_ * cell_ - cell_;
+    auto in_window = [&](const Vec2& p) {
+      return std::abs(p.x() - window_center.x()) < half &&
+             std::abs(p.y() - window_center.y()) < half;
+    };
+    scratch_.clear();
+    for (const Hit& h : list_) {
+      int slot = 0;
+      (void)keyOf(h.point, &slot);
+      slots_[slot] = Slot{};
+      if (h.stamp < stamp - duration_s || h.stamp > stamp || !in_window(h.point)) continue;
+      if (seenThrough(h, laser_pose, scan)) continue;
+      scratch_.push_back(h);
+    }
+    list_.clear();
+    auto insert = [&](const Hit& h) {
+      int slot = 0;
+      const std::int64_t key = keyOf(h.point, &slot);
+      Slot& s = slots_[slot];
+      if (s.key == key) {
+        if (h.stamp >= list_[s.list_index].stamp) list_[s.list_index] = h;
+        return;
+      }
+      if (s.key != -1) {
+        list_[s.list_index] = h;
+        s.key = key;
+        return;
+      }
+      s.key = key;
+      s.list_index = static_cast<int>(list_.size());
+      list_.push_back(h);
+    };
+    for (const Hit& h : scratch_) insert(h);
+    for (const Hit& h : fresh) {
+      if (in_window(h.point)) insert(h);
+    }
+  }
+
+ private:
+  struct Slot {
+    std::int64_t key = -1;
+    int list_index = -1;
+  };
+  std::int64_t keyOf(const Vec2& p, int* slot) const {
+    const std::int64_t gx = static_cast<std::int64_t>(std::floor(p.x() / cell_));
+    const std::int64_t gy = static_cast<std::int64_t>(std::floor(p.y() / cell_));
+    const std::int64_t w = window_;
+    const std::int64_t sx = ((gx % w) + w) % w, sy = ((gy % w) + w) % w;
+    *slot = static_cast<int>(sy * w + sx);
+    return (gx + (std::int64_t{1} << 31)) << 32 | ((gy + (std::int64_t{1} << 31)) & 0xffffffff);
+  }
+  bool seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan) const {
+    const size_t n = scan.angles.size();
+    if (!sorted_ || n < 2) return false;
+    const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
+    const double r = std::sqrt(dx * dx + dy * dy);
+    const double bearing = wrapAngle(std::atan2(dy, dx) - laser_pose.theta);
+    size_t i = 0;
+    if (uniform_) {
+      long k = std::lround((bearing - scan.angles.front()) / spacing_);
+      const long count = static_cast<long>(n);
+      if (full_circle_) k = ((k % count) + count) % count;
+      if (k < 0 || k >= count) return false;
+      i = static_cast<size_t>(k);
+    } else {
+      const auto it = std::lower_bound(scan.angles.begin(), scan.angles.end(), bearing);
+      i = static_cast<size_t>(it - scan.angles.begin());
+      if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
+    }
+    if (std::abs(wrapAngle(scan.angles[i] - bearing)) > 0.5 * spacing_ + 1e-9) return false;
+    const double ri = scan.ranges[i];
+    if (!std::isfinite(ri) || ri <= 0.0 || ri > scan.max_range_m) return false;
+    return ri > r + 2.0 * cell_ + r * spacing_;
+  }
+
+  int window_;
+  double cell_ = 0.05;
+  bool sorted_ = false, uniform_ = false, full_circle_ = false;
+  double spacing_ = 0.0;
+  std::vector<Slot> slots_;
+  std::vector<Hit> list_, scratch_;
+};
+
+TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) {
+  // A robot wandering among random points with a full-circle, a front-half and an uneven scan,
+  // in a window small enough for cells to alias: every update must hold exactly the old hits.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vec2> world;
+  for (int i = 0; i < 3000; ++i) world.push_back({-12 + 24 * u(rng), -12 + 24 * u(rng)});
+  LaserScan uneven = LaserScan::uniform(180, M_PI, 8.0);
+  for (size_t i = 1; i + 1 < uneven.angles.size(); ++i) uneven.angles[i] += 0.004 * (u(rng) - 0.5);
+  const LaserScan scans[] = {LaserScan::uniform(360, 2 * M_PI, 8.0),
+                             LaserScan::uniform(181, M_PI, 8.0), uneven};
+  for (const LaserScan& proto : scans) {
+    HitMemory m;
+    m.reset(160, 0.05);
+    ReferenceMemory want(160);
+    Pose2 pose{0, 0, 0};
+    for (int step = 0; step < 150; ++step) {
+      const double stamp = 0.1 * step;
+      pose = {pose.x + 0.08 * std::cos(pose.theta), pose.y + 0.08 * std::sin(pose.theta),
+              pose.theta + 0.3 * (u(rng) - 0.5) + (step % 50 == 0 ? 8.0 : 0.0)};
+      LaserScan scan = proto;
+      std::vector<Hit> fresh;
+      for (size_t i = 0; i < scan.angles.size(); ++i) {
+        scan.ranges[i] = i % 17 == 0 ? std::nan("") : 0.5 + 7.0 * u(rng);
+        if (!std::isfinite(scan.ranges[i])) continue;
+        if (u(rng) < 0.7) continue;  // most beams pass through: a moving, thinning world
+        const double a = pose.theta + scan.angles[i];
+        const Vec2 p = world[static_cast<size_t>(u(rng) * 2999)];
+        fresh.push_back({{pose.x + scan.ranges[i] * std::cos(a) + 0.01 * p.x(),
+                          pose.y + scan.ranges[i] * std::sin(a) + 0.01 * p.y()},
+                         stamp});
+      }
+      m.update(stamp, 3.0, pose, scan, fresh, pose.position());
+      want.update(stamp, 3.0, pose, scan, fresh, pose.position());
+      ASSERT_EQ(m.hits().size(), want.hits().size()) << "step " << step;
+      for (size_t k = 0; k < want.hits().size(); ++k) {
+        ASSERT_EQ(m.hits()[k].point, want.hits()[k].point) << "step " << step << ", hit " << k;
+        ASSERT_EQ(m.hits()[k].stamp, want.hits()[k].stamp) << "step " << step << ", hit " << k;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -38,6 +38,10 @@ class HitMemory {
     std::int64_t key = -1;  // global cell key, -1 when empty
     int list_index = -1;
   };
+  struct Place {  // where a held hit is filed: its cell's key and its slot
+    std::int64_t key = -1;
+    int slot = -1;
+  };
   struct BeamIndex {  // how to find the beam that looks at a bearing
     bool sorted = false;
     bool uniform = false;
@@ -52,7 +56,9 @@ class HitMemory {
   double cell_ = 0.05;
   std::vector<Slot> slots_;
   std::vector<Hit> list_;
+  std::vector<Place> places_;  // list_[i] is filed at places_[i]
   std::vector<Hit> scratch_;
+  std::vector<Place> scratch_places_;
 };
 
 }  // namespace colav::core
