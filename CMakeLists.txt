@@ -19,7 +19,15 @@ option(COLAV_BUILD_BENCHMARKS "Build colav-bench (Google Benchmark)" ON)
 set(COLAV_SANITIZE OFF CACHE STRING
     "Sanitizers to build with: OFF, ON (AddressSanitizer and UndefinedBehaviorSanitizer) or thread")
 set_property(CACHE COLAV_SANITIZE PROPERTY STRINGS OFF ON thread)
-option(COLAV_WERROR "Treat warnings as errors" OFF)
+# Warnings are errors in CI (CI=true, as CI services set it for .ci/run); elsewhere they are not
+# unless asked, so a newer compiler's new warning does not stop a user's build.
+if("$ENV{CI}" STREQUAL "true")
+  set(colav_werror_default ON)
+else()
+  set(colav_werror_default OFF)
+endif()
+option(COLAV_WERROR "Treat warnings as errors (default: ON when the environment has CI=true)"
+       ${colav_werror_default})
 set(COLAV_SHARED_DIR "${CMAKE_SOURCE_DIR}/tests/data" CACHE PATH
     "Folder holding the benchmark data's benchmarks/ (default: the copy in tests/data)")
 
@@ -29,6 +37,20 @@ add_library(colav_warnings INTERFACE)
 target_compile_options(colav_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
                        $<$<BOOL:${COLAV_WERROR}>:-Werror>)
+# Known false positives of GCC inside the standard library, still printed but not errors:
+if(COLAV_WERROR AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+     AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12 at -O2 sees an overlapping memcpy in <string>'s basic_string::_M_replace inlined into
+    # a string's assignment or insert (GCC bugs 105329 and 105651, fixed in GCC 13).
+    target_compile_options(colav_warnings INTERFACE -Wno-error=restrict)
+  endif()
+  if(COLAV_SANITIZE AND NOT COLAV_SANITIZE STREQUAL "thread")
+    # Under -fsanitize=address GCC's flow analysis loses track of values inside <regex>'s
+    # executor and warns that they may be used uninitialised; they are not.
+    target_compile_options(colav_warnings INTERFACE -Wno-error=maybe-uninitialized)
+  endif()
+endif()
 
 if(COLAV_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
