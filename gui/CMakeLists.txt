@@ -3,6 +3,7 @@
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Svg Charts)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(SDL2 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(colav_gui STATIC
   src/sim_controller.cpp
@@ -17,6 +18,8 @@ add_library(colav_gui STATIC
   src/connection_panel.cpp
   src/timeline.cpp
   src/drive_status.cpp
+  src/tune_view.cpp
+  src/live_panel.cpp
   # The studio's icon (the desktop entry's too, packaging/), as :/colav/icons/.
   ${PROJECT_SOURCE_DIR}/resources/colav.qrc
 )
@@ -24,7 +27,8 @@ set_target_properties(colav_gui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(colav_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(colav_gui
   PUBLIC colav_sim colav_core Qt6::Widgets Qt6::Svg Qt6::Charts
-  PRIVATE colav_io SDL2::SDL2 colav_warnings)
+  # the live view's server (sim/), and a tune's JSON Lines (nlohmann_json)
+  PRIVATE colav_io colav_foxglove_server nlohmann_json::nlohmann_json SDL2::SDL2 colav_warnings)
 
 add_executable(colav-studio app/colav_studio_main.cpp)
 # colav_sim_apps for the checks every program's command line shares (cli_checks.hpp).
