@@ -1,6 +1,11 @@
-# colav_sim: the simulated world (Bullet's broadphase, exact 2D geometry), the laser, the robot's
-# kinematics, scenario files, the robot-backend interface and the closed-loop runner. Bullet
-# types stay in src/ (pimpl); the public headers need only colav_core.
+# Two libraries. colav_runtime, the drive runtime: scenario files, the robot-backend interface
+# (robot_backend.hpp) and the drive session (runner), the backends that need no simulator (the
+# UDP link robot, a recording replayed), recordings, reports and replan; no Bullet. colav_simulator,
+# the simulator: the world (Bullet's broadphase, exact 2D geometry), the laser, the robot's
+# kinematics, the simulated robot and drive, and the robot side of the link (colav-robot's
+# RobotNode). Bullet types stay in src/ (pimpl); the public headers need only colav_core.
+# colav_sim is both. The test runtime.links_without_bullet (tests/sim) links colav_runtime alone
+# into a program and checks that no Bullet is in it.
 find_package(Bullet REQUIRED)
 find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -10,19 +15,14 @@ find_package(Threads REQUIRED)
 # NLopt: the derivative-free optimisers of colav-sim tune (Debian: libnlopt-cxx-dev).
 find_package(NLopt REQUIRED)
 
-add_library(colav_sim
+add_library(colav_runtime
   src/scenario.cpp
   src/map_image.cpp
-  src/world.cpp
-  src/laser.cpp
-  src/robot_model.cpp
-  src/simulated_robot.cpp
   src/runner.cpp
   src/report.cpp
   src/output_file.cpp
   src/resources.cpp
   src/udp_transport.cpp
-  src/robot_node.cpp
   src/link_robot.cpp
   src/live_teleop.cpp
   src/recording.cpp
@@ -31,7 +31,7 @@ add_library(colav_sim
   src/replan.cpp
   src/replay_robot.cpp
 )
-target_include_directories(colav_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(colav_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The recordings' message schemas (resources/schemas), embedded; recordings are zstd-compressed
 # (libzstd) with zlib's CRC-32.
 find_package(PkgConfig REQUIRED)
@@ -43,15 +43,31 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
   DEPENDS ${COLAV_SCHEMA_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
   COMMENT "Embedding resources/schemas" VERBATIM)
-target_include_directories(colav_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(colav_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # The source tree's resources (the default scenario), for programs run from the build tree.
-target_compile_definitions(colav_sim PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
+target_compile_definitions(colav_runtime PRIVATE COLAV_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
                           COLAV_SOURCE_LOGS_DIR="${PROJECT_SOURCE_DIR}/logs")
-target_include_directories(colav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
-target_link_libraries(colav_sim
+target_link_libraries(colav_runtime
   PUBLIC colav_core colav_link colav_io
-  PRIVATE colav_io yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::ZSTD ZLIB::ZLIB
-          ${BULLET_COLLISION_LIBRARY} ${BULLET_MATH_LIBRARY} colav_warnings)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::ZSTD ZLIB::ZLIB colav_warnings)
+
+add_library(colav_simulator
+  src/world.cpp
+  src/laser.cpp
+  src/robot_model.cpp
+  src/simulated_robot.cpp
+  src/simulated_drive.cpp
+  src/robot_node.cpp
+)
+target_include_directories(colav_simulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(colav_simulator SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+target_link_libraries(colav_simulator
+  PUBLIC colav_runtime colav_core colav_link
+  PRIVATE ${BULLET_COLLISION_LIBRARY} ${BULLET_MATH_LIBRARY} colav_warnings)
+
+# Both: what the studio, colav-sim and most tests link.
+add_library(colav_sim INTERFACE)
+target_link_libraries(colav_sim INTERFACE colav_simulator colav_runtime)
 
 # The live view's Foxglove WebSocket server, on WebSocket++ (libwebsocketpp-dev) and standalone
 # Asio (libasio-dev): a packaged, maintained WebSocket rather than our own. WebSocket++ 0.8.2

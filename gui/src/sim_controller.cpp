@@ -1,7 +1,9 @@
 #include "sim_controller.hpp"
 
+#include "colav/sim/foxglove_server.hpp"
 #include "colav/sim/replan.hpp"
 #include "colav/sim/replay_robot.hpp"
+#include "colav/sim/simulated_robot.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -74,7 +76,10 @@ void SimController::adoptRobotLatch() {
   publish();
 }
 
-SimController::~SimController() { finishRecording(); }
+SimController::~SimController() {
+  finishRecording();
+  live_.reset();
+}
 
 void SimController::setRecording(const std::filesystem::path& folder, std::uintmax_t cap_bytes) {
   record_folder_ = folder;
@@ -125,6 +130,7 @@ void SimController::reset() {
 
 void SimController::dropLink() {
   finishRecording();
+  finishLiveDrive();
   session_.reset();  // the drive lets go of the robot first
   link_timer_.stop();
   link_.reset();     // then the link: the robot is told to stand and released
@@ -133,8 +139,10 @@ void SimController::dropLink() {
 void SimController::restart() {
   halt();
   std::unique_ptr<sim::RobotBackend> backend;
+  replay_robot_ = nullptr;  // a replay's factory sets it anew
   if (backend_factory_) backend = backend_factory_(scenario_);
   finishRecording();
+  finishLiveDrive();
   session_.reset();
   sim::Scenario scenario = scenario_;
   core::Params params = params_;
@@ -154,17 +162,24 @@ void SimController::restart() {
       recorder_ = std::move(rec.value());
       recording_file_ = file;
       sim::enforceRecordingCap(record_folder_, record_cap_, file);
-      hooks.on_command = [r = recorder_.get()](const sim::CycleRecord& c) { r->cycle(c); };
     } else {
       emit problem(QString::fromStdString(rec.error().message + " (this drive is not recorded)"));
     }
   }
+  // The file's recorder and the live view's, whichever there are.
+  hooks.on_command = [this](const sim::CycleRecord& c) {
+    if (recorder_) recorder_->cycle(c);
+    if (live_recorder_) live_recorder_->cycle(c);
+  };
   session_ = std::make_unique<sim::DriveSession>(scenario, std::move(backend), params, hooks);
+  if (live_) startLiveDrive();
   if (goal_override_) session_->setGoal(*goal_override_);
   session_->setMode(mode_);
   if (emergency_) session_->setEmergencyStop(true);  // a new drive does not release it
   trail_.clear();
-  if (session_->simulator() != nullptr) trail_.add(session_->pose().position());
+  if (const sim::GroundTruth* truth = session_->groundTruth(); truth != nullptr && truth->truth()) {
+    trail_.add(session_->pose().position());
+  }
   history_.clear();
   report_at_ = {};
 }
@@ -190,7 +205,7 @@ void SimController::play() {
   playing_ = true;
   const double period_s = 1.0 / scenario_.laser.rate_hz;
   // A real robot sets the pace itself: each cycle waits for its next scan.
-  const bool real_time = session_->backend().realTime();
+  const bool real_time = session_->backend().traits().real_time;
   timer_.start(speed_ > 0 && !real_time ? static_cast<int>(std::lround(1000.0 * period_s / speed_))
                                          : 0);
   emit playingChanged(true);
@@ -282,9 +297,8 @@ class SharedLinkRobot final : public sim::RobotBackend {
   void emergencyStop() override { r_->emergencyStop(); }
   void releaseEmergency() override { r_->releaseEmergency(); }
   [[nodiscard]] core::Command command() const override { return r_->command(); }
-  [[nodiscard]] std::optional<bool> sawCollision() const override { return r_->sawCollision(); }
-  [[nodiscard]] std::optional<double> minClearance() const override { return r_->minClearance(); }
-  [[nodiscard]] bool realTime() const override { return true; }
+  [[nodiscard]] sim::BackendTraits traits() const override { return r_->traits(); }
+  [[nodiscard]] sim::GroundTruth* groundTruth() override { return r_->groundTruth(); }
   [[nodiscard]] double reactionAllowance() const override { return r_->reactionAllowance(); }
   [[nodiscard]] std::string error() const override { return r_->error(); }
 
@@ -325,8 +339,10 @@ void SimController::openRecording(const RecordingPtr& recording, const std::stri
   params_ = params;
   goal_override_.reset();
   mode_ = sim::DriveMode::kAutonomous;
-  backend_factory_ = [recording, name](const sim::Scenario&) {
-    return std::make_unique<sim::ReplayRobot>(recording, "replay " + name);
+  backend_factory_ = [this, recording, name](const sim::Scenario&) {
+    auto robot = std::make_unique<sim::ReplayRobot>(recording, "replay " + name);
+    replay_robot_ = robot.get();  // the drive owns it from now on
+    return robot;
   };
   updateMarks();
   restart();
@@ -367,6 +383,101 @@ void SimController::setEmergencyStop(bool latched) {
   publish();
 }
 
+void SimController::startLiveDrive() {
+  live_recorder_.reset();
+  if (!session_) return;
+  const sim::Scenario& scenario = session_->scenario();
+  std::ifstream text_in(scenario.file);
+  const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
+  auto rec = sim::Recorder::create({}, scenario.name, text, std::string(session_->backend().name()),
+                                   [this](std::uint16_t channel, std::uint64_t t, const std::string& data) {
+                                     if (live_) {
+                                       live_->publish(channel, t, data);
+                                     } else if (live_starting_) {
+                                       live_early_.push_back({channel, t, data});
+                                     }
+                                   });
+  if (!rec) {
+    emit problem(QString::fromStdString(rec.error().message + " (the live view shows no drive)"));
+    return;
+  }
+  live_recorder_ = std::move(rec.value());
+}
+
+void SimController::finishLiveDrive() {
+  if (!live_recorder_) return;
+  // The report ends the drive for the clients too.
+  const sim::RunReport report = session_ ? session_->report() : sim::RunReport{};
+  (void)live_recorder_->close(session_ ? &report : nullptr);  // no file: nothing to fail
+  live_recorder_.reset();
+}
+
+void SimController::startLive(int port) {
+  stopLive();
+  if (port < 0 || port > 65535) {
+    emit liveChanged(false, 0, tr("the live view's port %1 is not 0 to 65535").arg(port));
+    return;
+  }
+  // The channels are a recording's; the drive's messages until the server listens wait.
+  live_starting_ = true;
+  live_early_.clear();
+  startLiveDrive();
+  std::vector<sim::LiveChannel> channels;
+  if (live_recorder_) {
+    for (const sim::RecordedChannel& c : live_recorder_->channels()) {
+      channels.push_back({c.id, c.topic, c.schema_name, c.schema});
+    }
+  }
+  // The wall clock at the drive's time 0 (serverInfo's stamp_zero_unix_ns), as run tells it.
+  const double drive_now_s = session_ ? session_->now() : 0.0;
+  const auto unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count() -
+                       static_cast<long long>(std::llround(1e9 * (std::isfinite(drive_now_s) ? drive_now_s : 0.0)));
+  auto server = sim::FoxgloveServer::start(
+      "127.0.0.1", static_cast<std::uint16_t>(port), std::move(channels), "colav-studio " + scenario_.name,
+      static_cast<std::uint64_t>(std::max<long long>(0, unix_ns)),
+      [this](const std::string& topic, const std::string&, const std::string& json) {
+        live_teleop_.take(topic, json);  // the server's thread: the teleop hands it over
+      });
+  live_starting_ = false;
+  if (!server) {
+    live_early_.clear();
+    live_recorder_.reset();
+    emit liveChanged(false, 0, QString::fromStdString(server.error().message));
+    return;
+  }
+  live_ = std::move(server.value());
+  for (const EarlyMessage& m : live_early_) live_->publish(m.channel, m.t, m.data);
+  live_early_.clear();
+  emit liveChanged(true, live_->port(), {});
+}
+
+void SimController::stopLive() {
+  if (!live_) return;
+  finishLiveDrive();
+  live_.reset();  // the clients told the drive ended
+  if (live_driving_ && session_) session_->setTeleop({});  // a client gone drives no more
+  live_driving_ = false;
+  emit liveChanged(false, 0, {});
+}
+
+void SimController::applyLiveTeleop() {
+  if (!live_ || !session_) return;
+  const auto input = live_teleop_.poll(session_->planner().params());
+  // Only the simulator takes Twists, as in colav-sim run: an unauthenticated port must not
+  // drive a real robot (a UDP robot) or rewrite a replay.
+  // The scenario's simulator is the robot exactly when no backend factory makes another.
+  if (!input || backend_factory_) return;
+  if (mode_ != sim::DriveMode::kDirect) {
+    mode_ = sim::DriveMode::kDirect;
+    session_->setMode(mode_);
+    emit modeTaken(mode_);
+  }
+  session_->setTeleop(*input);  // capped by Planner::limit, as every teleop command
+  live_driving_ = input->deadman;
+}
+
 void SimController::runFor(double seconds) {
   halt();
   if (!session_) return;
@@ -378,7 +489,7 @@ void SimController::runFor(double seconds) {
 
 void SimController::tick() {
   if (!session_) return;
-  if (speed_ > 0 || session_->backend().realTime()) {
+  if (speed_ > 0 || session_->backend().traits().real_time) {
     cycleOnce();
   } else {
     const auto start = std::chrono::steady_clock::now();
@@ -396,6 +507,7 @@ void SimController::cycleOnce() {
   if (!session_) return;
   preview_.reset();
   adoptRobotLatch();
+  applyLiveTeleop();
   if (!session_->cycle()) return;
   const sim::SimState st = state();
   Sample sample;
@@ -414,12 +526,13 @@ void SimController::cycleOnce() {
 
 const sim::ReplayRobot* SimController::replayRobot() const {
   if (!replay_ || !session_) return nullptr;
-  return dynamic_cast<const sim::ReplayRobot*>(&session_->backend());
+  return replay_robot_;
 }
 
 sim::SimState SimController::state() const {
   const sim::RobotBackend& backend = session_->backend();
-  if (auto truth = backend.truth()) {
+  const sim::GroundTruth* ground_truth = session_->groundTruth();
+  if (auto truth = ground_truth != nullptr ? ground_truth->truth() : std::nullopt) {
     truth->command = backend.command();  // the set-point in force now, not at the last step
     return *truth;
   }
@@ -443,8 +556,10 @@ void SimController::publish() {
   s->velocity = st.velocity;
   s->clearance_m = st.clearance_m;
   s->command = st.command;  // the set-point in force now (a stop shows at once)
-  s->footprint = {0.5 * scenario_.robot.length_m, 0.5 * scenario_.robot.width_m, 0.0};
-  if (const sim::World* world = session_->backend().world()) s->shapes = world->presentShapes();
+  s->footprint = scenario_.robot.footprint();  // the one outline: a round robot is its circle
+  if (const sim::GroundTruth* truth = session_->groundTruth(); truth != nullptr && truth->world()) {
+    s->shapes = truth->world()->presentShapes();
+  }
   s->backend = std::string(session_->backend().name());
   s->emergency = session_->emergencyStopped();
   s->recording = recording_file_.string();

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "colav/sim/live_teleop.hpp"
 #include "colav/sim/recording.hpp"
 #include "colav/sim/runner.hpp"
 #include "colav/sim/scenario.hpp"
@@ -18,6 +19,7 @@
 #include "snapshot.hpp"
 
 namespace colav::sim {
+class FoxgloveServer;
 class ReplayRobot;
 }  // namespace colav::sim
 
@@ -109,6 +111,14 @@ class SimController : public QObject {
   void disconnectRobot();
   /// Latches or releases the emergency stop of the drive's robot.
   void setEmergencyStop(bool latched);
+  /// Serves the drive live on 127.0.0.1:`port` (0: any free one) over the Foxglove WebSocket
+  /// protocol, the channels a recording has, as `colav-sim run --foxglove` does; a Twist a client
+  /// publishes on /cmd_vel drives the simulated robot directly (through Planner::limit, stopped
+  /// 0.25 s after the last; never a UDP robot). liveChanged tells how it went. The protocol has
+  /// no authentication.
+  void startLive(int port);
+  /// Stops serving (the clients are disconnected).
+  void stopLive();
 
  signals:
   void snapshotReady(colav::gui::SnapshotPtr snapshot);
@@ -117,6 +127,10 @@ class SimController : public QObject {
   void problem(QString message);
   /// The outcome of connectRobot: the robot (null on failure) and what happened.
   void robotConnected(colav::gui::LinkRobotPtr robot, QString message);
+  /// The live view serves on `port` now, or (`serving` false) does not, with why.
+  void liveChanged(bool serving, int port, QString message);
+  /// A live-view client took the drive (a Twist): direct mode from now on.
+  void modeTaken(colav::sim::DriveMode mode);
 
  private:
   void tick();
@@ -141,16 +155,36 @@ class SimController : public QObject {
   core::Params params_;
   std::optional<sim::GoalSpec> goal_override_;
   BackendFactory backend_factory_;
+  /// The drive's robot when it is a replay (made by backend_factory_, owned by the drive).
+  const sim::ReplayRobot* replay_robot_ = nullptr;
   LinkRobotPtr link_;
   RecordingPtr replay_;
   std::vector<int> replay_marks_;
   void updateMarks();
   void finishRecording();
+  /// The live view's recorder (no file: every message to the server) for this drive.
+  void startLiveDrive();
+  void finishLiveDrive();
+  /// Before a cycle: a live-view client's Twist, if any, drives.
+  void applyLiveTeleop();
   std::filesystem::path record_folder_;
   std::uintmax_t record_cap_ = kDefaultRecordingCap;
   std::unique_ptr<sim::Recorder> recorder_;
   std::filesystem::path recording_file_;
   bool emergency_ = false;
+  // The live view: its Twists, its server (destroyed first: its thread hands Twists to the
+  // teleop), the drive's messages for it, and those made before it listened.
+  sim::LiveTeleop live_teleop_;
+  std::unique_ptr<sim::FoxgloveServer> live_;
+  std::unique_ptr<sim::Recorder> live_recorder_;
+  struct EarlyMessage {
+    std::uint16_t channel;
+    std::uint64_t t;
+    std::string data;
+  };
+  std::vector<EarlyMessage> live_early_;
+  bool live_starting_ = false;
+  bool live_driving_ = false;  ///< the last Twist polled drives (not yet released)
   std::unique_ptr<sim::DriveSession> session_;
   Trail trail_;
   std::deque<Sample> history_;

@@ -21,6 +21,7 @@
 #include "colav/sim/output_file.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
+#include "colav/sim/simulated_drive.hpp"
 #include "cli_checks.hpp"
 #include "help_examples.hpp"
 #include "scenario_setup.hpp"

@@ -6,6 +6,7 @@
 
 #include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
+#include "colav/sim/simulated_drive.hpp"
 #include "help_examples.hpp"
 #include "scenario_setup.hpp"
 

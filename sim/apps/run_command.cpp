@@ -18,6 +18,7 @@
 #include "colav/sim/recording.hpp"
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
+#include "colav/sim/simulated_drive.hpp"
 #include "colav/sim/scenario.hpp"
 #include "cli_checks.hpp"
 #include "help_examples.hpp"
@@ -205,7 +206,7 @@ int runRunCommand(const RunOptions& o) {
   RunReport report;
   if (o.robot.empty() && live) {  // runScenario's loop, with a Teleop panel's Twists
     const auto wall_start = std::chrono::steady_clock::now();
-    DriveSession drive(setup->scenario, setup->params, hooks);
+    SimulatedDrive drive(setup->scenario, setup->params, hooks);
     do {  // a Twist drives directly, through Planner::limit as every teleop command
       if (const auto input = teleop.poll(setup->params)) {
         if (drive.mode() != DriveMode::kDirect) drive.setMode(DriveMode::kDirect);

@@ -260,16 +260,16 @@ core::Command LinkRobot::command() const {
   return command_;
 }
 
-std::optional<bool> LinkRobot::sawCollision() const {
-  std::lock_guard lock(mutex_);
-  if ((link_.robotHeartbeat().capabilities & link::kCapSimulated) == 0) return std::nullopt;
-  return link_.status(transport_->now()).collided;
+GroundTruth* LinkRobot::groundTruth() { return simulated() ? &remote_truth_ : nullptr; }
+
+bool LinkRobot::RemoteTruth::sawCollision() const {
+  std::lock_guard lock(robot_.mutex_);
+  return robot_.link_.status(robot_.transport_->now()).collided;
 }
 
-std::optional<double> LinkRobot::minClearance() const {
-  std::lock_guard lock(mutex_);
-  if ((link_.robotHeartbeat().capabilities & link::kCapSimulated) == 0) return std::nullopt;
-  return link_.minClearance();
+double LinkRobot::RemoteTruth::minClearance() const {
+  std::lock_guard lock(robot_.mutex_);
+  return robot_.link_.minClearance();
 }
 
 double LinkRobot::reactionAllowance() const {

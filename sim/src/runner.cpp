@@ -75,17 +75,12 @@ std::optional<double> RunReport::barnScore(double k) const {
   return t_opt / std::clamp(time_s, k * t_opt, 8.0 * t_opt);
 }
 
-DriveSession::DriveSession(const Scenario& scenario, const core::Params& params, RunHooks hooks)
-    : DriveSession(scenario, std::make_unique<SimulatedRobot>(scenario), params, std::move(hooks)) {
-}
-
 DriveSession::DriveSession(const Scenario& scenario, std::unique_ptr<RobotBackend> backend,
                            const core::Params& params, RunHooks hooks)
     : scenario_(scenario),
       params_(params),
       hooks_(std::move(hooks)),
       backend_(std::move(backend)),
-      simulator_(dynamic_cast<SimulatedRobot*>(backend_.get())),
       sensed_min_clearance_(std::numeric_limits<double>::infinity()),
       planner_(core::validate(params) ? params : core::Params{}),
       best_distance_(std::numeric_limits<double>::infinity()),
@@ -95,7 +90,7 @@ DriveSession::DriveSession(const Scenario& scenario, std::unique_ptr<RobotBacken
   report_.expected = scenario_.expect;
   report_.seed = scenario_.seed;
   report_.reference_path_length_m = scenario_.reference_path_length_m;
-  report_.ground_truth = backend_->truth().has_value() || backend_->sawCollision().has_value();
+  report_.ground_truth = backend_->groundTruth() != nullptr;
   setGoal(scenario_.goal);
   previous_ = pose();
   cycle_us_.reserve(static_cast<size_t>(scenario_.duration_s * scenario_.laser.rate_hz) + 2);
@@ -106,20 +101,26 @@ DriveSession::DriveSession(const Scenario& scenario, std::unique_ptr<RobotBacken
     ended_ = true;  // outcome stays error
     return;
   }
-  if (const auto t = backend_->truth(); t && judge(*t)) {
+  if (const auto t = trueState(); t && judge(*t)) {
     // The ground truth comes from the simulator's steps; the drive itself goes through the
     // interface every robot backend has (see cycle()).
-    judged_each_step_ = backend_->observeSteps([this](const SimState& st) { return judge(st); });
+    judged_each_step_ =
+        backend_->groundTruth()->observeSteps([this](const SimState& st) { return judge(st); });
   }
 }
 
+std::optional<SimState> DriveSession::trueState() const {
+  const GroundTruth* truth = backend_->groundTruth();
+  return truth != nullptr ? truth->truth() : std::nullopt;
+}
+
 double DriveSession::now() const {
-  if (const auto t = backend_->truth()) return t->t_s;
+  if (const auto t = trueState()) return t->t_s;
   return std::isfinite(t0_) ? frame_.stamp_s - t0_ : 0.0;
 }
 
 core::Pose2 DriveSession::pose() const {
-  if (const auto t = backend_->truth()) return t->pose;
+  if (const auto t = trueState()) return t->pose;
   return frame_.pose;
 }
 
@@ -128,7 +129,8 @@ void DriveSession::setGoal(const GoalSpec& goal) {
   target_.pose = {goal.position.x(), goal.position.y(), goal.yaw.value_or(0.0)};
   target_.has_heading = goal.yaw.has_value();
   // A goal inside an obstacle can only be approached, never reached (SCENARIO.md).
-  goal_blocked_ = backend_->world() != nullptr && backend_->world()->contains(goal.position);
+  const GroundTruth* truth = backend_->groundTruth();
+  goal_blocked_ = truth != nullptr && truth->insideObstacle(goal.position);
   best_distance_ = std::numeric_limits<double>::infinity();
   last_progress_s_ = now();
 }
@@ -203,7 +205,11 @@ Status DriveSession::driveOn(const GoalSpec& goal) {
     if (!report_.message.empty()) why += ": " + report_.message;
     return Error{why + "); only a new drive (reset) goes on from here"};
   }
-  if (simulator_ != nullptr) simulator_->resume();
+  if (judged_each_step_) {
+    // The simulator stopped stepping when the drive ended: observed afresh, it steps on.
+    judged_each_step_ =
+        backend_->groundTruth()->observeSteps([this](const SimState& st) { return judge(st); });
+  }
   ended_ = false;
   report_.outcome = RunOutcome::kError;  // as before any end; report() says running
   report_.reached_goal = false;
@@ -241,14 +247,14 @@ bool DriveSession::judge(const SimState& s) {
     report_.collided = true;
     report_.at_fault_collision = true;  // unless the ground truth says otherwise
     std::string why = "the footprint touched an obstacle";
-    if (simulator_ != nullptr && simulator_->contact()) {
-      const Contact& c = *simulator_->contact();
+    const GroundTruth* truth = backend_->groundTruth();
+    if (const std::optional<Contact> contact = truth != nullptr ? truth->contact() : std::nullopt) {
+      const Contact& c = *contact;
       report_.contact = c;
       report_.at_fault_collision = c.at_fault;
-      const auto& obstacles = simulator_->world()->obstacles();
       std::string what = "an obstacle";
-      if (c.obstacle >= 0 && static_cast<size_t>(c.obstacle) < obstacles.size()) {
-        report_.contact_obstacle = obstacles[static_cast<size_t>(c.obstacle)].where;
+      if (c.obstacle >= 0) {
+        report_.contact_obstacle = truth->obstacleSource(c.obstacle);
         what = std::string(c.obstacle_moving ? "a moving" : "a still") + " obstacle (" +
                (report_.contact_obstacle.empty() ? "obstacle " + std::to_string(c.obstacle)
                                                  : report_.contact_obstacle) +
@@ -299,7 +305,7 @@ void DriveSession::judgeFrame() {
   // No ground truth to step through: judge the drive from the frame (odometry and time), and a
   // backend that simulates but cannot be stepped through by its state now.
   SimState s;
-  if (const auto t = backend_->truth()) {
+  if (const auto t = trueState()) {
     s = *t;
   } else {
     if (!std::isfinite(t0_)) t0_ = frame_.stamp_s;  // a robot's clock need not start at 0
@@ -313,7 +319,8 @@ void DriveSession::judgeFrame() {
     s.velocity = frame_.velocity;
     s.command = backend_->command();
     s.clearance_m = sensed;
-    s.collided = backend_->sawCollision().value_or(false);  // a remote simulator tells
+    const GroundTruth* truth = backend_->groundTruth();
+    s.collided = truth != nullptr && truth->sawCollision();  // a remote simulator tells
   }
   if (!frame_judged_) previous_ = s.pose;  // the first pose known
   frame_judged_ = true;
@@ -328,9 +335,11 @@ bool DriveSession::cycle() {
       std::string why = backend_->error();
       if (why.empty()) why = std::string(backend_->name()) + " sent no more frames";
       frames_over_ = true;
-      const bool normal_end = simulator_ != nullptr || backend_->isReplay();
+      // The simulator here (it knows the true state) and a log end as the drive ends.
+      const bool simulation = trueState().has_value();
+      const bool normal_end = simulation || backend_->traits().replay;
       end(normal_end ? RunOutcome::kTimeout : RunOutcome::kError, now(),
-          simulator_ != nullptr ? "the simulation ended" : why);
+          simulation ? "the simulation ended" : why);
     }
     backend_->stop();
     return false;
@@ -410,7 +419,8 @@ bool DriveSession::cycle() {
   last_outcome_ = res.outcome;
   if (hooks_.on_cycle) hooks_.on_cycle(frame_, res);
   if (hooks_.on_command) {
-    hooks_.on_command({frame_, aim, res, command, planner_.params(), teleop_wanted});
+    hooks_.on_command({frame_, aim, res, command, planner_.params(), planner_.paramsVersion(),
+                       teleop_wanted});
   }
   if (ended_) backend_->stop();
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -419,7 +429,8 @@ bool DriveSession::cycle() {
 
 RunReport DriveSession::report() const {
   RunReport r = report_;
-  r.min_clearance_m = backend_->minClearance().value_or(sensed_min_clearance_);
+  const GroundTruth* truth = backend_->groundTruth();
+  r.min_clearance_m = truth != nullptr ? truth->minClearance() : sensed_min_clearance_;
   std::vector<double> us = cycle_us_;
   r.cycle_us.max = us.empty() ? 0.0 : *std::max_element(us.begin(), us.end());
   r.cycle_us.p50 = percentile(us, 0.50);
@@ -430,17 +441,6 @@ RunReport DriveSession::report() const {
     r.outcome = RunOutcome::kRunning;
     r.time_s = now();
   }
-  return r;
-}
-
-RunReport runScenario(const Scenario& scenario, const core::Params& params, const RunHooks& hooks) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  DriveSession drive(scenario, params, hooks);
-  while (drive.cycle()) {
-  }
-  RunReport r = drive.report();
-  r.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
 }
 

@@ -55,6 +55,12 @@ void SimulatedRobot::noteContact() {
   contact_ = c;
 }
 
+std::string SimulatedRobot::obstacleSource(int index) const {
+  const auto& obstacles = world_.obstacles();
+  if (index < 0 || static_cast<size_t>(index) >= obstacles.size()) return {};
+  return obstacles[static_cast<size_t>(index)].where;
+}
+
 bool SimulatedRobot::scanDue() const {
   return static_cast<double>(step_) * step_s_ >= static_cast<double>(scans_) * scan_period_s_ - 1e-9;
 }

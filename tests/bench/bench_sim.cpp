@@ -4,7 +4,8 @@
 // resources/params/barn.yaml) on one thread; the counter x_real_time is simulated seconds per
 // wall-clock second. BM_Sim/drive_recorded/barn_000: the same drive recorded to MCAP.
 // BM_Record/barn_000: recording alone, the cycles of that drive captured once and then written
-// (Recorder::cycle, chunked zstd MCAP): the cost per cycle and the bytes per cycle.
+// (Recorder::cycle, chunked zstd MCAP): the cost per cycle and the bytes per cycle;
+// BM_Record/unchunked/barn_000: the same messages unchunked and uncompressed, as before.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -14,11 +15,13 @@
 
 #include "bench_data.hpp"
 #include "bench_registry.hpp"
+#include "colav/io/mcap.hpp"
 #include "colav/io/params_file.hpp"
 #include "colav/sim/laser.hpp"
 #include "colav/sim/recording.hpp"
 #include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
+#include "colav/sim/simulated_drive.hpp"
 #include "colav/sim/scenario.hpp"
 #include "colav/sim/world.hpp"
 
@@ -143,18 +146,24 @@ struct CapturedCycle {
   std::optional<core::Command> teleop_wanted;
 };
 
-void recordCycles(benchmark::State& state, const std::string& name) {
-  const Field f = loadField(name);
-  if (!f.error.empty()) {
-    state.SkipWithError(f.error.c_str());
-    return;
-  }
+/// Every cycle of `f`'s drive, copied.
+std::vector<CapturedCycle> captureCycles(const Field& f) {
   std::vector<CapturedCycle> cycles;
   sim::RunHooks hooks;
   hooks.on_command = [&](const sim::CycleRecord& c) {
     cycles.push_back({c.frame, c.target, c.result, c.sent, c.params, c.teleop_wanted});
   };
   (void)sim::runScenario(f.scenario, f.params, hooks);
+  return cycles;
+}
+
+void recordCycles(benchmark::State& state, const std::string& name) {
+  const Field f = loadField(name);
+  if (!f.error.empty()) {
+    state.SkipWithError(f.error.c_str());
+    return;
+  }
+  const std::vector<CapturedCycle> cycles = captureCycles(f);
   const fs::path file = fs::temp_directory_path() / ("colav_bench_record_" + name + ".mcap");
   std::uint64_t bytes = 0;
   for (auto _ : state) {
@@ -178,11 +187,76 @@ void recordCycles(benchmark::State& state, const std::string& name) {
       benchmark::Counter(n * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// BM_Record/unchunked/barn_000: the same messages (Recorder's, through its tap) written the
+/// way colav recorded before chunked MCAP: unchunked, uncompressed, unindexed (io::McapWriter),
+/// flushed every cycle. Beside BM_Record/barn_000, what chunks and zstd cost and save.
+void recordCyclesUnchunked(benchmark::State& state, const std::string& name) {
+  const Field f = loadField(name);
+  if (!f.error.empty()) {
+    state.SkipWithError(f.error.c_str());
+    return;
+  }
+  const std::vector<CapturedCycle> cycles = captureCycles(f);
+  const fs::path file = fs::temp_directory_path() / ("colav_bench_record_unchunked_" + name + ".mcap");
+  std::uint64_t bytes = 0;
+  for (auto _ : state) {
+    auto w = io::McapWriter::create(file, "colav bench");
+    if (!w) {
+      state.SkipWithError(w.error().message.c_str());
+      return;
+    }
+    io::McapWriter* out = w.value().get();
+    std::vector<std::uint16_t> ids;  // the recorder's channel id -> the writer's
+    struct Early {
+      std::uint16_t channel;
+      std::uint64_t t;
+      std::string data;
+    };
+    std::vector<Early> early;  // what the recorder writes before its channels are known here
+    auto rec = sim::Recorder::create({}, f.scenario.name, "", "simulator",
+                                     [&](std::uint16_t channel, std::uint64_t t, const std::string& data) {
+                                       if (channel < ids.size() && ids[channel] != 0) {
+                                         out->write(ids[channel], t, data);
+                                       } else {
+                                         early.push_back({channel, t, data});
+                                       }
+                                     });
+    if (!rec) {
+      state.SkipWithError(rec.error().message.c_str());
+      return;
+    }
+    for (const sim::RecordedChannel& c : rec.value()->channels()) {
+      if (ids.size() <= c.id) ids.resize(c.id + 1u, 0);
+      ids[c.id] = out->addChannel(out->addSchema(c.schema_name, c.schema), c.topic);
+    }
+    for (const Early& e : early) out->write(ids[e.channel], e.t, e.data);
+    for (const CapturedCycle& c : cycles) {
+      rec.value()->cycle(c.frame, c.target, c.result, c.sent, c.params, c.teleop_wanted);
+      out->flush();
+    }
+    (void)rec.value()->close(nullptr);
+    (void)out->close();
+    bytes = out->bytesWritten();
+  }
+  fs::remove(file);
+  const auto n = static_cast<double>(cycles.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(cycles.size()));
+  state.counters["cycles"] = n;
+  state.counters["bytes_per_cycle"] = static_cast<double>(bytes) / n;
+  state.counters["us_per_cycle"] =
+      benchmark::Counter(n * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
 void registerSimBenchmarks() {
   benchmark::RegisterBenchmark("BM_Record/barn_000",
                                [](benchmark::State& s) { recordCycles(s, "barn_000"); })
+      ->Unit(benchmark::kMillisecond)
+      ->MeasureProcessCPUTime()
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("BM_Record/unchunked/barn_000",
+                               [](benchmark::State& s) { recordCyclesUnchunked(s, "barn_000"); })
       ->Unit(benchmark::kMillisecond)
       ->MeasureProcessCPUTime()
       ->UseRealTime();

@@ -10,13 +10,16 @@ add_executable(colav_sim_tests
   link_drive_test.cpp
   recording_test.cpp
   mcap_chunked_test.cpp
+  robot_teleop_test.cpp
+  foxglove_server_test.cpp
+  tf_geometry_test.cpp
   bad_input_test.cpp
   dynamic_test.cpp
 )
 find_package(ZLIB REQUIRED)
 # bad_input_test.cpp tests the map image reader, private to colav_sim (sim/src/map_image.hpp).
 target_include_directories(colav_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
-target_link_libraries(colav_sim_tests PRIVATE colav_sim colav_io colav_test_fixtures
+target_link_libraries(colav_sim_tests PRIVATE colav_sim colav_foxglove_server colav_io colav_test_fixtures
                       nlohmann_json::nlohmann_json ZLIB::ZLIB GTest::gtest_main colav_warnings)
 target_compile_definitions(colav_sim_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>"
                            COLAV_ROBOT_EXE="$<TARGET_FILE:colav-robot>")
@@ -101,9 +104,32 @@ if(COLAV_NODE)
   set_tests_properties(LiveView.ATwistFromTheClientDrivesAndItsAbsenceStopsTheRobot PROPERTIES
                        LABELS sim TIMEOUT 60 SKIP_RETURN_CODE 77)
 endif()
+# The robot side's live view (colav-robot --foxglove): the same channels from the robot's own
+# scans, a Twist that drives it through the robot's Planner::limit and stops within 0.5 s, SIGTERM
+# exit 0. About 8 s (real time).
+if(COLAV_NODE)
+  add_test(NAME LiveView.RobotSideServesItsScansAndATwistDrivesItThroughTheLimit
+           COMMAND ${COLAV_NODE} ${PROJECT_SOURCE_DIR}/tests/mcap/check_ws_robot.mjs
+                   $<TARGET_FILE:colav-robot> ${PROJECT_SOURCE_DIR}/resources/scenarios/empty_room.yaml)
+  set_tests_properties(LiveView.RobotSideServesItsScansAndATwistDrivesItThroughTheLimit PROPERTIES
+                       LABELS sim TIMEOUT 60 SKIP_RETURN_CODE 77)
+endif()
 # A live view that cannot listen (192.0.2.1, TEST-NET-1, is no address of this machine) is bad
 # input: named, exit 2.
 add_test(NAME LiveView.AnAddressItCannotListenOnIsExitTwo
          COMMAND sh -c "out=$(\"$1\" run \"$2\" --foxglove 0 --foxglove-host 192.0.2.1 -q 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'the Foxglove WebSocket server on 192.0.2.1:0: '" sh
                  $<TARGET_FILE:colav-sim> ${PROJECT_SOURCE_DIR}/resources/scenarios/empty_room.yaml)
 set_tests_properties(LiveView.AnAddressItCannotListenOnIsExitTwo PROPERTIES LABELS sim TIMEOUT 30)
+
+# The drive runtime without the simulator: colav_runtime alone links into a program (it would not
+# if the runtime called into the Bullet world), no Bullet library or symbol is in it, and it
+# drives the planner on a CARMEN log's first 300 scans, records the drive and re-plans it bit for
+# bit (tests/sim/runtime_only.cmake; about 2 s).
+add_executable(colav_runtime_only runtime_only_main.cpp)
+target_link_libraries(colav_runtime_only PRIVATE colav_runtime colav_warnings)
+add_test(NAME runtime.links_without_bullet
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:colav_runtime_only>
+                 -DLOG=${PROJECT_SOURCE_DIR}/tests/data/benchmarks/carmen/intel-corrected.log.gz
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runtime_only.mcap
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/runtime_only.cmake)
+set_tests_properties(runtime.links_without_bullet PROPERTIES LABELS sim TIMEOUT 60)

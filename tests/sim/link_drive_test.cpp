@@ -76,7 +76,7 @@ TEST(LinkDrive, ReachesTheGoalOverTheLinkWithTheRobotsOwnCollisionFigures) {
   EXPECT_FALSE(r.collided);
   EXPECT_TRUE(r.ground_truth);  // the robot is a simulator and says so
   // The clearance is the robot's truth, the one its own simulator measured.
-  EXPECT_NEAR(r.min_clearance_m, *net.robot().simulator().minClearance(), 0.0011);
+  EXPECT_NEAR(r.min_clearance_m, net.robot().simulator().minClearance(), 0.0011);
   EXPECT_TRUE(d.frames_in_order);
   EXPECT_GT(d.frames, 50);
   // The planner allows for the scan's age, the round trip, the command's repeats (0.15 s) and

@@ -22,6 +22,7 @@
 #include "colav/sim/replay_robot.hpp"
 #include "colav/sim/scenario.hpp"
 #include "colav/sim/runner.hpp"
+#include "colav/sim/simulated_drive.hpp"
 #include "fixtures/run_program.hpp"
 #include "fixtures/shared_data.hpp"
 
@@ -66,7 +67,7 @@ Seen recordDrive(const fs::path& scenario_file, const fs::path& file, int change
     seen.planned.push_back(c.result.command);
     rec.value()->cycle(c);
   };
-  DriveSession drive(s.value(), s->params, hooks);
+  SimulatedDrive drive(s.value(), s->params, hooks);
   if (person) {
     drive.setMode(DriveMode::kDirect);
     drive.setTeleop({0.9, 0.35, true});
@@ -137,12 +138,48 @@ TEST(Recording, InvalidRangesSurviveAlthoughJsonHasNoNaN) {
   f.scan.ranges = {1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
                    -std::numeric_limits<double>::infinity(), 0.0, -1.0, 1e-300, 9.999999999999998};
   core::StepResult r;
-  rec.value()->cycle(f, {}, r, {}, core::Params{});
+  rec.value()->cycle(f, {}, r, {}, core::Params{}, 0);
   ASSERT_TRUE(rec.value()->close(nullptr).ok());
   auto back = readRecording(file);
   ASSERT_TRUE(back.ok()) << back.error().message;
   ASSERT_EQ(back->cycles.size(), 1u);
   expectSameFrame(f, back->cycles[0].frame, 0);
+}
+
+TEST(Recording, AParameterSetIsWrittenWhenThePlannersParametersChangeOnly) {
+  // The recorder follows the planner's parameter version (no whole comparison each cycle): a
+  // setParams with the same values writes nothing, a change and the change back one set each.
+  const fs::path file = scratch("versions.mcap");
+  auto s = loadScenario(kScenarios / "empty_room.yaml");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  s->duration_s = 3.0;
+  auto rec = Recorder::create(file, s->name, "", "simulator");
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  RunHooks hooks;
+  hooks.on_command = [&](const CycleRecord& c) { rec.value()->cycle(c); };
+  SimulatedDrive drive(s.value(), s->params, hooks);
+  core::Params changed = s->params;
+  changed.l_sec_m = 0.08;
+  int n = 0;
+  while (drive.cycle()) {
+    ++n;
+    if (n == 5 || n == 6) EXPECT_TRUE(drive.setParams(s->params).ok());  // the same values
+    if (n == 10) EXPECT_TRUE(drive.setParams(changed).ok());
+    if (n == 15) EXPECT_TRUE(drive.setParams(s->params).ok());  // and back
+  }
+  ASSERT_GT(n, 16);
+  ASSERT_TRUE(rec.value()->close(nullptr).ok());
+  auto back = readRecording(file);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->params.size(), 3u);
+  EXPECT_EQ(back->params[0], s->params);
+  EXPECT_EQ(back->params[1], changed);
+  EXPECT_EQ(back->params[2], s->params);
+  EXPECT_EQ(back->cycles[6].params_index, 0);  // after the same values were set twice
+  EXPECT_EQ(back->cycles[9].params_index, 0);
+  EXPECT_EQ(back->cycles[10].params_index, 1);  // in force from the next cycle on
+  EXPECT_EQ(back->cycles[14].params_index, 1);
+  EXPECT_EQ(back->cycles[15].params_index, 2);
 }
 
 TEST(Recording, ReplanningWithTheRecordedParametersGivesTheRecordedCommandsAgain) {

@@ -131,7 +131,7 @@ TEST(SimulatedRobot, StepsAtTheLaserRateAndMeasuresClearanceAndCollision) {
   while (robot.nextFrame(f) && !robot.collided()) {
   }
   EXPECT_TRUE(robot.collided());
-  EXPECT_LE(*robot.minClearance(), 0.0);
+  EXPECT_LE(robot.minClearance(), 0.0);
   EXPECT_NEAR(robot.state().pose.x, 2.9 - 0.254, 0.02);  // touching the wall's face
 }
 

@@ -5,6 +5,7 @@
 
 #include "colav/sim/report.hpp"
 #include "colav/sim/runner.hpp"
+#include "colav/sim/simulated_drive.hpp"
 #include "fixtures/odometry_robot.hpp"
 #include "shapes.hpp"
 
@@ -116,7 +117,7 @@ TEST(DriveSession, SteppedCycleByCycleItDrivesAsTheRunnerAndTakesNewGoalsAndPara
   Scenario s = open(6.0, 1.0);
   s.obstacles = {obstacle(box(3.0, 0.5, 0.2, 0.8))};
   const RunReport whole = runScenario(s, s.params);
-  DriveSession stepped(s, s.params);
+  SimulatedDrive stepped(s, s.params);
   int cycles = 0;
   while (stepped.cycle()) ++cycles;
   EXPECT_TRUE(stepped.ended());
@@ -127,7 +128,7 @@ TEST(DriveSession, SteppedCycleByCycleItDrivesAsTheRunnerAndTakesNewGoalsAndPara
   EXPECT_EQ(r.path_length_m, whole.path_length_m);
   EXPECT_FALSE(stepped.cycle());  // nothing after the end
 
-  DriveSession moved(s, s.params);
+  SimulatedDrive moved(s, s.params);
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(moved.cycle());
   ASSERT_NE(moved.lastResult(), nullptr);
   GoalSpec behind = s.goal;
@@ -144,7 +145,7 @@ TEST(DriveSession, SteppedCycleByCycleItDrivesAsTheRunnerAndTakesNewGoalsAndPara
   }
   const RunReport m = moved.report();
   EXPECT_EQ(m.outcome, RunOutcome::kReached) << m.message;
-  EXPECT_LT((moved.simulator()->state().pose.position() - behind.position).norm(), s.goal.tolerance_m);
+  EXPECT_LT((moved.simulator().state().pose.position() - behind.position).norm(), s.goal.tolerance_m);
 }
 
 // Steered straight at a wall, full stick, in every mode: the checks stop the robot short of it.
@@ -154,13 +155,13 @@ TEST(DriveSession, NoModeLetsARobotSteeredAtAWallHitIt) {
     s.obstacles = {obstacle(box(4.0, 0.0, 0.1, 3.0))};  // a wall across the way, face at x = 3.9
     s.duration_s = 12.0;
     s.stuck_after_s = 100.0;
-    DriveSession drive(s, s.params);
+    SimulatedDrive drive(s, s.params);
     drive.setMode(mode);
     drive.setTeleop({1.0, 0.0, true});
     double max_x = 0.0, top_speed = 0.0;
     while (drive.cycle()) {
-      max_x = std::max(max_x, drive.simulator()->state().pose.x);
-      top_speed = std::max(top_speed, drive.simulator()->state().velocity.v);
+      max_x = std::max(max_x, drive.simulator().state().pose.x);
+      top_speed = std::max(top_speed, drive.simulator().state().velocity.v);
     }
     const RunReport r = drive.report();
     EXPECT_FALSE(r.collided) << toString(mode);
@@ -175,42 +176,42 @@ TEST(DriveSession, NoModeLetsARobotSteeredAtAWallHitIt) {
 
 TEST(DriveSession, ReleasingTheDeadmanStopsTheRobotAtOnce) {
   Scenario s = open(12.0, 0.0);
-  DriveSession drive(s, s.params);
+  SimulatedDrive drive(s, s.params);
   drive.setMode(DriveMode::kDirect);
   drive.setTeleop({0.8, 0.2, true});
   for (int i = 0; i < 20; ++i) ASSERT_TRUE(drive.cycle());
-  EXPECT_GT(drive.simulator()->model().command().v, 1.0);
-  const double before = drive.simulator()->state().velocity.v;
+  EXPECT_GT(drive.simulator().model().command().v, 1.0);
+  const double before = drive.simulator().state().velocity.v;
   EXPECT_GT(before, 1.0);
   drive.setTeleop({0.8, 0.2, false});  // stick still pushed, deadman let go
-  EXPECT_TRUE(drive.simulator()->model().command().isZero());  // before any further cycle
+  EXPECT_TRUE(drive.simulator().model().command().isZero());  // before any further cycle
   ASSERT_TRUE(drive.cycle());
-  EXPECT_TRUE(drive.simulator()->model().command().isZero());
+  EXPECT_TRUE(drive.simulator().model().command().isZero());
   // Braking at full deceleration (2 m/s^2) through the whole cycle (0.1 s).
-  EXPECT_NEAR(drive.simulator()->state().velocity.v, before - 0.2, 1e-9);
+  EXPECT_NEAR(drive.simulator().state().velocity.v, before - 0.2, 1e-9);
   // Switching modes hands nobody the stick: the robot stands.
   drive.setMode(DriveMode::kAssisted);
-  EXPECT_TRUE(drive.simulator()->model().command().isZero());
+  EXPECT_TRUE(drive.simulator().model().command().isZero());
 }
 
 TEST(DriveSession, AnEmergencyStopHoldsTheRobotInEveryModeUntilReleased) {
   for (const DriveMode mode : {DriveMode::kAutonomous, DriveMode::kDirect}) {
     Scenario s = open(12.0, 0.0);
-    DriveSession drive(s, s.params);
+    SimulatedDrive drive(s, s.params);
     drive.setMode(mode);
     drive.setTeleop({1.0, 0.0, true});
     for (int i = 0; i < 15; ++i) ASSERT_TRUE(drive.cycle());
-    ASSERT_GT(drive.simulator()->state().velocity.v, 1.0) << toString(mode);
+    ASSERT_GT(drive.simulator().state().velocity.v, 1.0) << toString(mode);
     drive.setEmergencyStop(true);
-    EXPECT_TRUE(drive.simulator()->command().isZero());  // at once
+    EXPECT_TRUE(drive.simulator().command().isZero());  // at once
     for (int i = 0; i < 30; ++i) ASSERT_TRUE(drive.cycle());
-    EXPECT_EQ(drive.simulator()->state().velocity.v, 0.0) << toString(mode);
-    const double x = drive.simulator()->state().pose.x;
+    EXPECT_EQ(drive.simulator().state().velocity.v, 0.0) << toString(mode);
+    const double x = drive.simulator().state().pose.x;
     for (int i = 0; i < 10; ++i) ASSERT_TRUE(drive.cycle());
-    EXPECT_EQ(drive.simulator()->state().pose.x, x) << toString(mode);
+    EXPECT_EQ(drive.simulator().state().pose.x, x) << toString(mode);
     drive.setEmergencyStop(false);
     for (int i = 0; i < 10; ++i) ASSERT_TRUE(drive.cycle());
-    EXPECT_GT(drive.simulator()->state().pose.x, x + 0.1) << toString(mode);
+    EXPECT_GT(drive.simulator().state().pose.x, x + 0.1) << toString(mode);
   }
 }
 
@@ -226,7 +227,7 @@ TEST(DriveSession, DrivesAnyBackendAndJudgesOneWithoutGroundTruthFromItsOdometry
   auto backend = std::make_unique<OdometryOnlyRobot>(s);
   const OdometryOnlyRobot& robot = *backend;
   DriveSession drive(s, std::move(backend), s.params);
-  EXPECT_EQ(drive.simulator(), nullptr);
+  EXPECT_EQ(drive.groundTruth(), nullptr);
   EXPECT_EQ(drive.backend().name(), "odometry robot");
   while (drive.cycle()) {
   }
@@ -269,7 +270,7 @@ TEST(Runner, TellsAnAtFaultCollisionFromBeingHitStanding) {
   walker.motion = Motion{{{-2.0, 0.0}}, 1.2, 0.0, false};
   walker.where = "walker.yaml:7";
   s.obstacles = {walker};
-  DriveSession held(s, s.params);
+  SimulatedDrive held(s, s.params);
   held.setEmergencyStop(true);
   while (held.cycle()) {
   }
@@ -292,14 +293,14 @@ TEST(Runner, TellsAnAtFaultCollisionFromBeingHitStanding) {
   Obstacle box_ahead = obstacle(box(5.0, 0.0, 0.1, 1.0));
   box_ahead.appear_at_s = 100.0;  // placed below once the robot's pose is known
   sudden.obstacles = {box_ahead};
-  DriveSession drive(sudden, sudden.params);
+  SimulatedDrive drive(sudden, sudden.params);
   double appear_at = -1.0;
   while (appear_at < 0.0 && drive.cycle()) {
-    const SimState& st = drive.simulator()->state();
+    const SimState& st = drive.simulator().state();
     if (st.velocity.v > 1.5) appear_at = st.t_s;
   }
   ASSERT_GT(appear_at, 0.0);
-  const double x = drive.simulator()->state().pose.x;
+  const double x = drive.simulator().state().pose.x;
   sudden.obstacles[0] = obstacle(box(x + 0.254 + 0.3 + 0.1, 0.0, 0.1, 1.0));
   sudden.obstacles[0].appear_at_s = appear_at;
   const RunReport r = runScenario(sudden, sudden.params);  // the same drive up to there

@@ -45,14 +45,14 @@ class LinkRobot final : public RobotBackend {
   LinkRobot& operator=(const LinkRobot&) = delete;
 
   [[nodiscard]] std::string_view name() const override { return name_; }
+  [[nodiscard]] BackendTraits traits() const override { return {.real_time = true, .replay = false}; }
   bool nextFrame(SensorFrame& frame) override;
   void sendCommand(const core::Command& command) override;
   void stop() override;
   [[nodiscard]] core::Command command() const override;
-  [[nodiscard]] std::optional<bool> sawCollision() const override;
-  [[nodiscard]] std::optional<double> minClearance() const override;
   [[nodiscard]] double reactionAllowance() const override;
-  [[nodiscard]] bool realTime() const override { return true; }
+  /// A simulated robot's (simulated()): the collisions and the smallest clearance it reports.
+  [[nodiscard]] GroundTruth* groundTruth() override;
 
   /// Keeps the link alive while no drive asks for frames (a paused or ended drive): reads what
   /// came in without waiting, sends the heartbeat and what else is due, and keeps the robot's
@@ -80,6 +80,18 @@ class LinkRobot final : public RobotBackend {
   [[nodiscard]] std::string error() const override;
 
  private:
+  /// What a simulator at the far end tells: collisions and the smallest clearance, from its
+  /// status reports.
+  class RemoteTruth final : public GroundTruth {
+   public:
+    explicit RemoteTruth(const LinkRobot& robot) : robot_(robot) {}
+    [[nodiscard]] bool sawCollision() const override;
+    [[nodiscard]] double minClearance() const override;
+
+   private:
+    const LinkRobot& robot_;
+  };
+
   LinkRobot(std::unique_ptr<Transport> transport, const LinkRobotOptions& options);
   /// Receives one datagram (or waits until `until_s`) and sends what is due.
   void pump(double until_s);
@@ -113,6 +125,7 @@ class LinkRobot final : public RobotBackend {
   bool held_after_stop_ = false;    ///< a stop latched since our person's last release
   std::uint64_t robot_session_ = 0;
   std::string error_;
+  RemoteTruth remote_truth_{*this};
 };
 
 /// The lower of the scenario's limits and a robot's advertised ones hold: lowers `robot` and

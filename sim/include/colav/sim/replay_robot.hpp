@@ -17,12 +17,12 @@ class ReplayRobot final : public RobotBackend {
   ReplayRobot(std::shared_ptr<const Recording> recording, std::string name);
 
   [[nodiscard]] std::string_view name() const override { return name_; }
+  [[nodiscard]] BackendTraits traits() const override { return {.real_time = false, .replay = true}; }
   bool nextFrame(SensorFrame& frame) override;
   void sendCommand(const core::Command& command) override { command_ = command; }
   void stop() override { command_ = {}; }
   [[nodiscard]] core::Command command() const override { return command_; }
   [[nodiscard]] std::string error() const override;
-  [[nodiscard]] bool isReplay() const override { return true; }
 
   /// The recorded cycle of the last frame given (null before the first).
   [[nodiscard]] const RecordedCycle* current() const;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -11,7 +12,6 @@
 #include "colav/core/planner.hpp"
 #include "colav/sim/robot_backend.hpp"
 #include "colav/sim/scenario.hpp"
-#include "colav/sim/simulated_robot.hpp"
 
 namespace colav::sim {
 
@@ -72,6 +72,7 @@ struct CycleRecord {
   const core::StepResult& result;   ///< what it decided
   const core::Command& sent;        ///< the command sent to the robot
   const core::Params& params;       ///< what the planner ran with
+  std::uint64_t params_version = 0;  ///< Planner::paramsVersion(): changes when `params` do
   std::optional<core::Command> teleop_wanted;  ///< a person's command, capped by Planner::limit
 };
 
@@ -99,16 +100,15 @@ struct TeleopInput {
 };
 
 /// One drive of a scenario, a planner cycle at a time (the studio steps it; the runner loops it),
-/// on any robot backend: the scenario's simulator by default. A collision, the goal reached, no
-/// progress for stuck_after_s, or the time limit ends it. A backend with a ground truth (the
-/// simulator) is judged after every step on it; any other from its odometry once a frame, its
-/// clearance then the one its laser senses.
+/// on any robot backend (in the simulator: SimulatedDrive, simulated_drive.hpp). A collision,
+/// the goal reached, no progress for stuck_after_s, or the time limit ends it. A backend with a
+/// ground truth that steps (the simulator) is judged after every step on it; any other from its
+/// odometry once a frame, its clearance then the one its laser senses.
 class DriveSession {
  public:
-  /// Checks `params` against the robot; a problem ends the drive at once with outcome error.
-  DriveSession(const Scenario& scenario, const core::Params& params, RunHooks hooks = {});
-  /// The same on `backend` (not null): the scenario then gives the goal, the limits and the
-  /// time allowed; its world is the backend's own.
+  /// A drive on `backend` (not null): the scenario gives the goal, the limits and the time
+  /// allowed; its world is the backend's own. Checks `params` against the robot; a problem ends
+  /// the drive at once with outcome error.
   DriveSession(const Scenario& scenario, std::unique_ptr<RobotBackend> backend,
                const core::Params& params, RunHooks hooks = {});
   DriveSession(const DriveSession&) = delete;
@@ -155,8 +155,8 @@ class DriveSession {
 
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const RobotBackend& backend() const { return *backend_; }
-  /// The backend as the simulator, or null when it is another.
-  [[nodiscard]] const SimulatedRobot* simulator() const { return simulator_; }
+  /// The backend's ground truth, or null (a real robot).
+  [[nodiscard]] const GroundTruth* groundTruth() const { return backend_->groundTruth(); }
   /// The drive's clock: the true time where known, else the last frame's stamp.
   [[nodiscard]] double now() const;
   /// The robot's pose now: the true one where known, else the last frame's odometry.
@@ -170,6 +170,8 @@ class DriveSession {
   [[nodiscard]] const core::StepResult* lastResult() const { return last_; }
 
  private:
+  /// The true state now, where the backend knows it.
+  [[nodiscard]] std::optional<SimState> trueState() const;
   bool judge(const SimState& s);
   void judgeFrame();
   [[nodiscard]] bool atGoal(const core::Pose2& p) const;
@@ -179,7 +181,6 @@ class DriveSession {
   core::Params params_;
   RunHooks hooks_;
   std::unique_ptr<RobotBackend> backend_;
-  SimulatedRobot* simulator_ = nullptr;
   bool judged_each_step_ = false;
   double sensed_min_clearance_;
   double sensed_clearance_ = std::numeric_limits<double>::infinity();
@@ -213,10 +214,5 @@ class DriveSession {
   SensorFrame frame_;
   const core::StepResult* last_ = nullptr;
 };
-
-/// Drives `scenario` in the simulator with `params` (usually scenario.params plus overrides),
-/// as fast as the machine allows, and reports how it went. Never throws.
-[[nodiscard]] RunReport runScenario(const Scenario& scenario, const core::Params& params,
-                                    const RunHooks& hooks = {});
 
 }  // namespace colav::sim
