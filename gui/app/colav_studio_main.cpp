@@ -123,6 +123,18 @@ int main(int argc, char** argv) {
   cli.add_option("--robot-id", robot.robot_id, "The robot's id on the link")
       ->check(colav::sim::wholeIn(0, colav::sim::kMaxRobotId))
       ->capture_default_str();
+  std::filesystem::path tune;
+  cli.add_option("--tune", tune,
+                 "Open the output folder of colav-sim tune --out: its best parameters (best.yaml) "
+                 "over the scenario's, and the plot of its evaluations")
+      ->check(CLI::ExistingDirectory);
+  int foxglove_port = -1;
+  cli.add_option("--foxglove", foxglove_port,
+                 "Serve the drive live on 127.0.0.1:PORT (0: any free one) over the Foxglove "
+                 "WebSocket protocol (Foxglove's and Lichtblick's \"Foxglove WebSocket\" "
+                 "connection), as the Live view panel's toggle does; a Twist on /cmd_vel drives, "
+                 "capped by the planner's braking checks. The protocol has NO authentication")
+      ->check(colav::sim::wholeIn(0, 65535));
   const std::string doorway = colav::sim::resourceFile("scenarios/doorway.yaml").string();
   cli.footer(
       std::string("Without a display: QT_QPA_PLATFORM=offscreen colav-studio --scenario F.yaml "
@@ -138,7 +150,9 @@ int main(int argc, char** argv) {
       "  colav-studio --scenario " + doorway + " --set l_sec=0.1\n"
       "  QT_QPA_PLATFORM=offscreen colav-studio --scenario " + doorway +
       " --run-for 10 --screenshot doorway.png --report r.json --quit\n"
-      "  colav-studio --robot udp://127.0.0.1:5600 --key robot.key");
+      "  colav-studio --robot udp://127.0.0.1:5600 --key robot.key\n"
+      "  colav-studio --scenario " + doorway + " --tune tune-out/\n"
+      "  colav-studio --foxglove 8765");
   colav::sim::checkEveryOption(cli);  // last: NaN, infinity and empty values refused everywhere
   try {
     cli.parse(argc, argv);
@@ -201,6 +215,22 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "colav-studio: warning: the link to %s is not authenticated: anyone on "
                    "the network can drive the robot (give --key)\n", robot_url.c_str());
     }
+  }
+  if (!tune.empty()) {
+    if (colav::Status st = window.openTune(tune); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+      return 2;
+    }
+  }
+  if (foxglove_port >= 0) {
+    if (colav::Status st = window.startLive(foxglove_port); !st) {
+      std::fprintf(stderr, "colav-studio: %s\n", st.error().message.c_str());
+      return 2;
+    }
+    std::fprintf(stderr,
+                 "colav-studio: live view on ws://127.0.0.1:%d (Foxglove WebSocket; no "
+                 "authentication)\n",
+                 window.livePort());
   }
   if (!script.empty()) {
     if (colav::Status st = colav::gui::runScript(window, script); !st) {

@@ -41,9 +41,11 @@
 #include "gamepad.hpp"
 #include "joystick_pad.hpp"
 #include "layer_list.hpp"
+#include "live_panel.hpp"
 #include "param_panel.hpp"
 #include "plots_panel.hpp"
 #include "sim_controller.hpp"
+#include "tune_view.hpp"
 
 // The compiled-in resources (resources/colav.qrc) of this static library: named here, so the
 // linker keeps them; Q_INIT_RESOURCE must be called outside any namespace.
@@ -198,6 +200,43 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   addDockWidget(Qt::TopDockWidgetArea, timeline_dock_);  // the whole width, under the tool bar
   timeline_dock_->hide();
   connect(timeline_, &Timeline::seekRequested, this, &MainWindow::seek);
+  // A tune's evaluations, beside the plots once a tune is opened.
+  tune_view_ = new TuneView;
+  tune_dock_ = new QDockWidget(tr("Tune"), this);
+  tune_dock_->setObjectName("tune");
+  tune_dock_->setWidget(tune_view_);
+  addDockWidget(Qt::BottomDockWidgetArea, tune_dock_);
+  tabifyDockWidget(plots_dock_, tune_dock_);
+  tune_dock_->hide();
+  // The live view: the toggle (also in the File menu), its port and the note.
+  live_action_ = new QAction(tr("Serve live view"), this);
+  live_action_->setCheckable(true);
+  live_action_->setToolTip(tr("Serve the drive live over the Foxglove WebSocket protocol on "
+                              "127.0.0.1 (no authentication)"));
+  connect(live_action_, &QAction::toggled, this, [this](bool on) {
+    if (on && live_port_ == 0) {
+      if (Status st = startLive(live_panel_->port()); !st) showNote(QString::fromStdString(st.error().message), 10000);
+    } else if (!on && live_port_ != 0) {
+      stopLive();
+    }
+  });
+  live_panel_ = new LivePanel(live_action_);
+  live_dock_ = new QDockWidget(tr("Live view"), this);
+  live_dock_->setObjectName("live");
+  auto* live_scroll = new QScrollArea;
+  live_scroll->setWidget(live_panel_);
+  live_scroll->setWidgetResizable(true);
+  live_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  live_dock_->setWidget(live_scroll);
+  addDockWidget(Qt::RightDockWidgetArea, live_dock_);
+  tabifyDockWidget(robot_dock_, live_dock_);
+  robot_dock_->raise();
+  connect(controller_, &SimController::liveChanged, this, &MainWindow::showLive);
+  connect(controller_, &SimController::modeTaken, this, [this](sim::DriveMode mode) {
+    const QSignalBlocker block(mode_);
+    mode_->setCurrentIndex(mode_->findData(static_cast<int>(mode)));
+    showNote(tr("a live-view client drives (direct mode, capped by the planner's checks)"), 8000);
+  });
   gamepad_ = new Gamepad(this);
   connect(gamepad_, &Gamepad::inputChanged, this, [this](const sim::TeleopInput& in) {
     // Only the window in focus drives: a pad in the hand of someone looking elsewhere does not.
@@ -482,6 +521,9 @@ void MainWindow::buildActions() {
       QMessageBox::warning(this, tr("Cannot replay"), QString::fromStdString(st.error().message));
     }
   });
+  QAction* open_tune = file->addAction(tr("Open tune…"), this, &MainWindow::openTuneDialog);
+  open_tune->setToolTip(tr("Open the output folder of colav-sim tune: load its best parameters "
+                           "and plot its evaluations"));
   recent_ = file->addMenu(tr("Open recent"));
   file->addSeparator();
   file->addAction(tr("Load parameters…"), this, [this] {
@@ -509,6 +551,9 @@ void MainWindow::buildActions() {
       QMessageBox::warning(this, tr("Export"), QString::fromStdString(st.error().message));
     }
   });
+  file->addSeparator();
+  file->addAction(live_action_);
+  file->addSeparator();
   file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   undo_goal_ = edit->addAction(tr("Undo goal"), this, &MainWindow::undoGoal);
@@ -516,7 +561,7 @@ void MainWindow::buildActions() {
   undo_goal_->setEnabled(false);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   // Every panel, so a closed one comes back.
-  for (QDockWidget* d : {params_dock_, plots_dock_, pad_dock_, robot_dock_, timeline_dock_}) {
+  for (QDockWidget* d : {params_dock_, plots_dock_, pad_dock_, robot_dock_, live_dock_, timeline_dock_, tune_dock_}) {
     view->addAction(d->toggleViewAction());
   }
   view->addAction(bar->toggleViewAction());
@@ -744,6 +789,78 @@ Status MainWindow::openRecording(const std::filesystem::path& file) {
   fit_on_first_cycle_ = true;  // what the laser sees frames the map: no world is known
   sync();
   return {};
+}
+
+void MainWindow::openTuneDialog() {
+  // Not the desktop's own dialog: the same everywhere, and a folder can be typed.
+  QFileDialog dialog(this, tr("Open a tune's output folder (colav-sim tune --out)"));
+  dialog.setOption(QFileDialog::DontUseNativeDialog);
+  dialog.setFileMode(QFileDialog::Directory);
+  dialog.setOption(QFileDialog::ShowDirsOnly);
+  if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return;
+  const QString folder = dialog.selectedFiles().front();
+  if (Status st = openTune(folder.toStdString()); !st) {
+    QMessageBox::warning(this, tr("Cannot open the tune"), QString::fromStdString(st.error().message));
+  }
+}
+
+Status MainWindow::openTune(const std::filesystem::path& folder) {
+  auto tune = readTuneOutput(folder);
+  if (!tune) return tune.error();
+  // best.yaml over the parameters in force, checked against the robot; refused: nothing changes.
+  if (Status st = loadParamsFile(tune->best_file); !st) return st;
+  tune_view_->setTune(tune.value());
+  tune_dock_->show();
+  tune_dock_->raise();
+  showNote(tr("tune %1: its best parameters are in force (best.yaml)")
+               .arg(QString::fromStdString(folder.filename().empty() ? folder.parent_path().filename().string()
+                                                                     : folder.filename().string())),
+           8000);
+  return {};
+}
+
+Status MainWindow::startLive(int port) {
+  bool serving = false;
+  int bound = 0;
+  QString message;
+  QMetaObject::Connection c = connect(
+      controller_, &SimController::liveChanged, this,
+      [&](bool on, int p, const QString& m) {
+        serving = on;
+        bound = p;
+        message = m;
+      },
+      Qt::DirectConnection);
+  onControllerAndWait([ctl = controller_, port] { ctl->startLive(port); });
+  disconnect(c);
+  QApplication::processEvents();  // the queued liveChanged: the panel and the toggle follow
+  showLive(serving, bound, message);
+  if (!serving) return Error{"the live view: " + message.toStdString()};
+  return {};
+}
+
+void MainWindow::stopLive() {
+  onControllerAndWait([c = controller_] { c->stopLive(); });
+  showLive(false, 0, {});
+}
+
+void MainWindow::showLive(bool serving, int port, const QString& message) {
+  live_port_ = serving ? port : 0;
+  live_panel_->setServing(serving, port, message);
+  if (live_action_->isChecked() != serving) {
+    const QSignalBlocker block(live_action_);
+    live_action_->setChecked(serving);
+  }
+  if (serving) {
+    showNote(tr("live view on ws://127.0.0.1:%1 (Foxglove WebSocket; no authentication)").arg(port), 8000);
+  } else if (!message.isEmpty()) {
+    showNote(tr("the live view: %1").arg(message), 10000);
+  }
+}
+
+void MainWindow::play() {
+  onControllerAndWait([c = controller_] { c->play(); });
+  sync();
 }
 
 void MainWindow::seek(int index) {

@@ -26,6 +26,8 @@ namespace colav::gui {
 
 class ConnectionPanel;
 class LayerList;
+class LivePanel;
+class TuneView;
 class Timeline;
 class Gamepad;
 class ParamPanel;
@@ -97,6 +99,22 @@ class MainWindow : public QMainWindow {
   Status openRecording(const std::filesystem::path& file);
   /// In a replay, to cycle `index` (from 0).
   void seek(int index);
+  /// Opens the output folder of `colav-sim tune --out DIR`: best.yaml's parameters go into the
+  /// panel and the drive (as Load parameters does), and the Tune panel plots every evaluation
+  /// with the header saying how the set was found. On an error (naming the file and line)
+  /// nothing changes.
+  Status openTune(const std::filesystem::path& folder);
+  [[nodiscard]] TuneView* tuneView() const { return tune_view_; }
+  /// Serves the drive live on 127.0.0.1:`port` (0: any free one) over the Foxglove WebSocket
+  /// protocol (the Live view panel's toggle); waits for the server. No authentication.
+  Status startLive(int port);
+  void stopLive();
+  /// The port the live view serves on (0: not serving).
+  [[nodiscard]] int livePort() const { return live_port_; }
+  [[nodiscard]] QAction* liveAction() const { return live_action_; }
+  [[nodiscard]] LivePanel* livePanel() const { return live_panel_; }
+  /// Plays the drive (the tool bar's Play).
+  void play();
   [[nodiscard]] Timeline* timeline() const { return timeline_; }
   /// Waits until the view shows the newest snapshot.
   void sync();
@@ -173,6 +191,15 @@ class MainWindow : public QMainWindow {
   QDockWidget* plots_dock_ = nullptr;
   QDockWidget* pad_dock_ = nullptr;
   QDockWidget* robot_dock_ = nullptr;
+  QDockWidget* tune_dock_ = nullptr;
+  TuneView* tune_view_ = nullptr;
+  QDockWidget* live_dock_ = nullptr;
+  LivePanel* live_panel_ = nullptr;
+  QAction* live_action_ = nullptr;
+  int live_port_ = 0;
+  void openTuneDialog();
+  /// The live view started (port) or stopped, with why when it failed: the toggle follows.
+  void showLive(bool serving, int port, const QString& message);
   LayerList* layers_ = nullptr;
   QWidget* layers_scroll_ = nullptr;  ///< the list's scroll area beside the map
   bool layers_auto_collapsed_ = false;  ///< collapsed for lack of room, not by the person

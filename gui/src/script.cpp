@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -185,6 +186,32 @@ Status seekCommand(const Call& c) {
   return {};
 }
 
+Status tuneCommand(const Call& c) {
+  if (c.w.size() != 2) return c.wrong();
+  return c.failed(c.window.openTune(c.w[1]));
+}
+
+Status liveCommand(const Call& c) {
+  double port = 0;
+  if (c.w.size() != 2) return c.wrong();
+  if (c.w[1] == "off") {
+    c.window.stopLive();
+    return {};
+  }
+  if (!number(c.w[1], port) || port < 0 || port > 65535 || port != std::floor(port)) return c.wrong();
+  if (Status st = c.window.startLive(static_cast<int>(port)); !st) return c.failed(st);
+  // The address, for whoever started the script (port 0: the one chosen).
+  std::fprintf(stderr, "colav-studio: live view on ws://127.0.0.1:%d (Foxglove WebSocket; no authentication)\n",
+               c.window.livePort());
+  return {};
+}
+
+Status playCommand(const Call& c) {
+  if (c.w.size() != 1) return c.wrong();
+  c.window.play();
+  return {};
+}
+
 constexpr std::array kCommands{
     ScriptCommand{{"set", "set NAME VALUE", "set a planner parameter"}, setCommand},
     ScriptCommand{{"goal", "goal X Y [YAW]", "a new goal (metres, radians)"}, goalCommand},
@@ -215,6 +242,13 @@ constexpr std::array kCommands{
     ScriptCommand{{"replay", "replay FILE.mcap|CARMEN.log", "replay a recording with the current parameters"},
                   replayCommand},
     ScriptCommand{{"seek", "seek CYCLE", "go to a cycle of the replay"}, seekCommand},
+    ScriptCommand{{"tune", "tune FOLDER", "open a tune's output (colav-sim tune --out): its best parameters, its plot"},
+                  tuneCommand},
+    ScriptCommand{{"live", "live PORT|off",
+                   "serve the drive live over the Foxglove WebSocket protocol on 127.0.0.1:PORT (0: any "
+                   "free one; no authentication), or stop"},
+                  liveCommand},
+    ScriptCommand{{"play", "play", "play the drive in real time (it goes on after the script)"}, playCommand},
 };
 
 std::string commandNames() {

@@ -63,3 +63,40 @@ add_test(NAME studio_e2e_atspi
 set_tests_properties(studio_e2e_atspi PROPERTIES
   LABELS "gui;xcb;e2e" TIMEOUT 300 RUN_SERIAL TRUE
   ENVIRONMENT "COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")
+
+# colav_gui_tune_tests: a tune's output opened in the studio (a small real tune made by
+# colav-sim tune, and the BARN tune of tests/gui/data/tune_barn), damaged ones refused, and the
+# live view's toggle; offscreen.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(colav_gui_tune_tests tune_live_test.cpp)
+set_target_properties(colav_gui_tune_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(colav_gui_tune_tests PRIVATE colav_gui colav_io colav_test_fixtures Qt6::Test
+                      nlohmann_json::nlohmann_json colav_warnings)
+target_compile_definitions(colav_gui_tune_tests PRIVATE COLAV_SIM_EXE="$<TARGET_FILE:colav-sim>"
+                           COLAV_STUDIO_EXE="$<TARGET_FILE:colav-studio>")
+add_dependencies(colav_gui_tune_tests colav-sim colav-studio)
+add_test(NAME colav_gui_tune_tests COMMAND colav_gui_tune_tests)
+set_tests_properties(colav_gui_tune_tests PROPERTIES
+  LABELS gui TIMEOUT 300
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime;COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")
+# The studio's live view through the official Foxglove WebSocket client (tests/gui/
+# check_studio_ws.mjs, with tests/mcap/node_modules): channels, scans at the laser's rate, a
+# Twist that turns the robot through Planner::limit and its absence that stops it. ~8 s.
+find_program(COLAV_NODE node)
+if(COLAV_NODE)
+  add_test(NAME LiveView.TheStudiosToggleServesItsDriveToAFoxgloveClient
+           COMMAND ${COLAV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/check_studio_ws.mjs
+                   $<TARGET_FILE:colav-studio> ${PROJECT_SOURCE_DIR}/resources/scenarios/empty_room.yaml)
+  set_tests_properties(LiveView.TheStudiosToggleServesItsDriveToAFoxgloveClient PROPERTIES
+                       LABELS gui TIMEOUT 90 SKIP_RETURN_CODE 77)
+endif()
+# studio_e2e_tune_live: File > Open tune… with the folder typed into the file dialog (the k_v box
+# shows best.yaml's value, the Tune panel its header and plot; a folder that is no tune's: a
+# message), and the Live view panel's toggle serving a client, with real X events through the
+# accessibility tree (tests/gui/e2e/tune_live_e2e.py). About 40 s; alone, as studio_e2e_atspi.
+add_test(NAME studio_e2e_tune_live
+  COMMAND bash ${COLAV_XVFB_SESSION} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/tune_live_e2e.py
+          --studio $<TARGET_FILE:colav-studio> --artifacts ${CMAKE_BINARY_DIR}/e2e-artifacts-tune-live)
+set_tests_properties(studio_e2e_tune_live PROPERTIES
+  LABELS "gui;xcb;e2e" TIMEOUT 240 RUN_SERIAL TRUE
+  ENVIRONMENT "COLAV_RECORD_DIR=${CMAKE_BINARY_DIR}/test-recordings")
