@@ -1,6 +1,7 @@
 #include "colav/core/planner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <optional>
 
@@ -44,11 +45,18 @@ std::string_view toString(Outcome outcome) {
   return "unknown";
 }
 
+namespace {
+/// The source of parameter versions, shared by every planner of the process: a version names one
+/// planner's set, so a recording that outlives a planner still sees the next one's as new.
+std::atomic<std::uint64_t> g_params_versions{0};
+}  // namespace
+
 Planner::Planner(const Params& params) {
   if (Status s = validate(params); !s.ok()) {
     throw std::invalid_argument("colav::core::Planner: " + s.error().message);
   }
   params_ = params;
+  params_version_ = ++g_params_versions;
   reset();
 }
 
@@ -519,6 +527,8 @@ void Planner::applyPendingParams() {
                         pending_.grid_height_cells != params_.grid_height_cells ||
                         pending_.target_relocation_m != params_.target_relocation_m ||
                         pending_.shift_max != params_.shift_max;
+  // Compared when a change is pending only, never each cycle; the same values count nothing.
+  if (!(pending_ == params_)) params_version_ = ++g_params_versions;
   params_ = pending_;
   params_dirty_ = false;
   footprint_ = footprintOf(params_);

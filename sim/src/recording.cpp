@@ -147,9 +147,10 @@ void Recorder::put(std::uint16_t channel, std::uint64_t t, const std::string& da
 
 void Recorder::cycle(const SensorFrame& f, const core::Target& target, const core::StepResult& res,
                      const core::Command& sent, const core::Params& params,
+                     std::uint64_t params_version,
                      const std::optional<core::Command>& teleop_wanted) {
   const std::uint64_t t = link::toNanoseconds(f.stamp_s);
-  if (!last_params_ || !(params == *last_params_)) {  // the set is written only on a change
+  if (last_params_version_ != params_version) {  // the set is written only on a change
     ++params_index_;
     json values = json::object(), numbers = json::object();
     for (const core::ParamSpec& spec : core::parameterTable()) {
@@ -162,7 +163,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
                    json{{"index", params_index_}, {"yaml", io::dumpParams(params)},
                         {"values", values}, {"numbers", numbers}}
                        .dump());
-    last_params_ = params;
+    last_params_version_ = params_version;
   }
   const json when = stamp(f.stamp_s);
   const core::LaserScan& s = f.scan;
@@ -310,7 +311,7 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
 }
 
 void Recorder::cycle(const CycleRecord& c) {
-  cycle(c.frame, c.target, c.result, c.sent, c.params, c.teleop_wanted);
+  cycle(c.frame, c.target, c.result, c.sent, c.params, c.params_version, c.teleop_wanted);
 }
 
 Status Recorder::close(const RunReport* report) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -111,6 +112,11 @@ class Planner {
   /// Replaces the parameters from the next cycle on; rejects invalid ones (nothing changes).
   Status setParams(const Params& params);
   [[nodiscard]] const Params& params() const { return params_; }
+  /// Names the parameters in force: a new value (unique in the process) when a cycle starts with
+  /// parameters other than the cycle before's (a setParams with the same values changes nothing):
+  /// a recording writes the set only when it changes, without comparing the whole Params every
+  /// cycle.
+  [[nodiscard]] std::uint64_t paramsVersion() const { return params_version_; }
   /// Forgets the path, the remembered hits and the time.
   void reset();
   /// Starts the dead-end watch afresh from the next cycle: time the robot was held still by a
@@ -180,6 +186,7 @@ class Planner {
   Params params_;
   Params pending_;
   bool params_dirty_ = false;
+  std::uint64_t params_version_ = 0;
 
   StepResult result_;
   OccupancyGrid narrow_grid_;

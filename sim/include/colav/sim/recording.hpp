@@ -72,9 +72,11 @@ class Recorder {
   [[nodiscard]] static Result<std::unique_ptr<Recorder>> create(
       const std::filesystem::path& file, const std::string& scenario_name,
       const std::string& scenario_text, const std::string& backend, MessageTap tap = {});
-  /// One cycle, with the parameters the planner ran it with (recorded when they change).
+  /// One cycle, with the parameters the planner ran it with and their version
+  /// (Planner::paramsVersion()): the set is recorded on the first cycle and when the version
+  /// changes, so the parameters are not compared whole every cycle.
   void cycle(const SensorFrame& frame, const core::Target& target, const core::StepResult& result,
-             const core::Command& sent, const core::Params& params,
+             const core::Command& sent, const core::Params& params, std::uint64_t params_version,
              const std::optional<core::Command>& teleop_wanted = std::nullopt);
   void cycle(const CycleRecord& c);
   /// The report at the end, the summary and footer.
@@ -94,7 +96,7 @@ class Recorder {
   std::uint16_t tf_ = 0, plot_ = 0;
   std::uint16_t grid_ = 0, scene_ = 0;
   double last_grid_s_ = -1e300;
-  std::optional<core::Params> last_params_;
+  std::optional<std::uint64_t> last_params_version_;
   std::vector<double> last_angles_;
   core::Pose2 last_mount_;
   double last_max_range_ = -1.0;
