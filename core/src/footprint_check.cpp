@@ -59,7 +59,8 @@ Footprint footprintOf(const Params& params) {
 double clearanceToMovers(const Footprint& fp, const Pose2& pose, double t,
                          std::span<const MovingDisc> movers) {
   double best = std::numeric_limits<double>::infinity();
-  for (const MovingDisc& m : movers) best = std::min(best, fp.distanceTo(pose, m.at(t)) - m.radiusAt(t));
+  for (const MovingDisc& m : movers)
+    best = std::min(best, fp.distanceTo(pose, m.at(t)) - m.radiusAt(t));
   return best;
 }
 
@@ -120,7 +121,8 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     // c - target before it could fall below the target, so far from obstacles the samples
     // can be sparse; near them they are max_step_m apart.
     const double room = last_clearance - target;
-    const double step_m = room < 0.02 ? s.fine_step_m : std::clamp(room, s.max_step_m, s.max_leap_m);
+    const double step_m =
+        room < 0.02 ? s.fine_step_m : std::clamp(room, s.max_step_m, s.max_leap_m);
     double dt = fastest > 1e-9 ? step_m / fastest : 1e9;
     // End each phase exactly, and the last braking step exactly at rest.
     dt = std::min(dt, in_flight ? s.latency_s - t : (holding ? hold_end - t : t_stop));
@@ -133,9 +135,10 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     const Pose2 next_pose = integrate(pose, mean, dt);
     // Clearance changes no faster than the footprint moves: between samples at c0 and c1, with
     // no point moving more than `moved`, it stays at least (c0 + c1 - moved) / 2.
-    const double moved = std::hypot(next_pose.x - pose.x, next_pose.y - pose.y) +
-                         (fp.isCircle() ? 0.0 : std::abs(wrapAngle(next_pose.theta - pose.theta)) * circ) +
-                         mover_speed * dt;
+    const double moved =
+        std::hypot(next_pose.x - pose.x, next_pose.y - pose.y) +
+        (fp.isCircle() ? 0.0 : std::abs(wrapAngle(next_pose.theta - pose.theta)) * circ) +
+        mover_speed * dt;
     pose = next_pose;
     vel = next;
     t += dt;

@@ -80,7 +80,8 @@ bool buildTriangle(const OccupancyGrid& grid, const Vec2& robot, double heading,
   const Vec2 rw = out.visible - robot;
   out.d_p = rw.dot(dir);
   out.projection = robot + out.d_p * dir;
-  out.alpha = rw.norm() > 1e-12 ? std::atan2(dir.x() * rw.y() - dir.y() * rw.x(), dir.dot(rw)) : 0.0;
+  out.alpha =
+      rw.norm() > 1e-12 ? std::atan2(dir.x() * rw.y() - dir.y() * rw.x(), dir.dot(rw)) : 0.0;
   return true;
 }
 

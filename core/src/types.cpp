@@ -13,7 +13,8 @@ LaserScan LaserScan::uniform(int beams, double fov_rad, double max_range_m) {
   const bool full = fov_rad >= 2.0 * M_PI - 1e-9;
   const double step = beams == 1 ? 0.0 : (full ? fov_rad / beams : fov_rad / (beams - 1));
   const double first = full ? -M_PI + step : -0.5 * fov_rad;
-  for (int i = 0; i < beams; ++i) scan.angles[static_cast<size_t>(i)] = beams == 1 ? 0.0 : first + i * step;
+  for (int i = 0; i < beams; ++i)
+    scan.angles[static_cast<size_t>(i)] = beams == 1 ? 0.0 : first + i * step;
   return scan;
 }
 

@@ -64,8 +64,9 @@ QString statusLine(const Snapshot& s, const DriveStatus& status) {
     if (!s.message.empty()) line += QStringLiteral(", ") + QString::fromStdString(s.message);
   }
   if (!s.recording.empty()) {
-    line += tr("   recording: %1")
-                .arg(QString::fromStdString(std::filesystem::path(s.recording).filename().string()));
+    line +=
+        tr("   recording: %1")
+            .arg(QString::fromStdString(std::filesystem::path(s.recording).filename().string()));
   }
   return line;
 }

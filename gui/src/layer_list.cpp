@@ -53,7 +53,8 @@ LayerList::LayerList(QWidget* parent) : QWidget(parent) {
     box->setToolTip(tr("Show or hide the map's %1 (script: layer %2 on|off)")
                         .arg(name, QString::fromUtf8(info.key)));
     box->setFocusPolicy(Qt::StrongFocus);
-    connect(box, &QCheckBox::toggled, this, [this, l = info.layer](bool on) { emit layerToggled(l, on); });
+    connect(box, &QCheckBox::toggled, this,
+            [this, l = info.layer](bool on) { emit layerToggled(l, on); });
     list->addWidget(box);
     boxes_[info.layer] = box;
     available_[info.layer] = true;
@@ -88,7 +89,8 @@ void LayerList::setCollapsed(bool collapsed) {
     toggle_->setChecked(!collapsed);
   }
   toggle_->setArrowType(collapsed ? Qt::RightArrow : Qt::DownArrow);
-  toggle_->setAccessibleName(collapsed ? tr("Expand the layer list") : tr("Collapse the layer list"));
+  toggle_->setAccessibleName(collapsed ? tr("Expand the layer list")
+                                       : tr("Collapse the layer list"));
   toggle_->setToolTip(toggle_->accessibleName());
   body_->setVisible(!collapsed);
   if (changed) emit collapsedChanged(collapsed);

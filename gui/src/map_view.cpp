@@ -103,7 +103,8 @@ QColor triangleFill() { return withAlpha(layerInfo(Layer::kTriangle).color, 70);
 QPen trianglePen() { return cosmetic(layerInfo(Layer::kTriangle).color.darker(115), 1.5); }
 
 /// An arrow from `a` to `b` (world), its head `head_px` pixels long at `scale` pixels a metre.
-void drawArrow(QPainter& painter, const QPointF& a, const QPointF& b, double scale, double head_px) {
+void drawArrow(QPainter& painter, const QPointF& a, const QPointF& b, double scale,
+               double head_px) {
   const QPointF d = b - a;
   const double len = std::hypot(d.x(), d.y());
   if (len <= 0.0) return;
@@ -375,8 +376,9 @@ void MapView::fit() {
     add(cx - hx, cy - hy);
     add(cx + hx, cy + hy);
   };
-  const double robot_r = s.footprint.isCircle() ? s.footprint.radius
-                                                : std::hypot(s.footprint.half_length, s.footprint.half_width);
+  const double robot_r = s.footprint.isCircle()
+                             ? s.footprint.radius
+                             : std::hypot(s.footprint.half_length, s.footprint.half_width);
   addBox(s.pose.x, s.pose.y, robot_r, robot_r);
   addBox(s.goal.position.x(), s.goal.position.y(), s.goal.tolerance_m, s.goal.tolerance_m);
   for (const auto& ps : s.shapes) {
@@ -585,7 +587,8 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     // of them), thin and translucent, and none a few pixels small (the grid shows those).
     std::vector<double> across;
     across.reserve(d.ellipses.size());
-    for (const auto& e : d.ellipses) across.push_back(std::min(e.axes.along, e.axes.across) * scale_);
+    for (const auto& e : d.ellipses)
+      across.push_back(std::min(e.axes.along, e.axes.across) * scale_);
     std::nth_element(across.begin(), across.begin() + across.size() / 2, across.end());
     const double bin = std::clamp(0.9 * across[across.size() / 2], 8.0, 60.0);
     QSet<quint64> drawn;
@@ -597,7 +600,8 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     constexpr int kSides = 40;
     static const auto unit = [] {
       std::array<QPointF, kSides> u;
-      for (int i = 0; i < kSides; ++i) u[i] = {std::cos(2 * M_PI * i / kSides), std::sin(2 * M_PI * i / kSides)};
+      for (int i = 0; i < kSides; ++i)
+        u[i] = {std::cos(2 * M_PI * i / kSides), std::sin(2 * M_PI * i / kSides)};
       return u;
     }();
     QPainterPath outlines;
@@ -729,7 +733,8 @@ void MapView::paintLegend(QPainter& painter, const QSize& size) const {
   std::vector<const LayerInfo*> rows;
   int text_w = 0;
   for (const auto& i : layerInfos()) {
-    if (i.layer == Layer::kLegend || !layerVisible(i.layer) || !layerHasContent(s, i.layer)) continue;
+    if (i.layer == Layer::kLegend || !layerVisible(i.layer) || !layerHasContent(s, i.layer))
+      continue;
     rows.push_back(&i);
     text_w = std::max(text_w, fm.horizontalAdvance(QString::fromUtf8(i.name)));
   }
@@ -774,15 +779,16 @@ void MapView::paintLegend(QPainter& painter, const QSize& size) const {
     }
   }
   // What is happening, bottom left.
-  const QString status = QString("t = %1 s   %2   v = %3 m/s   omega = %4 rad/s%5")
-                             .arg(s.t_s, 0, 'f', 1)
-                             .arg(s.has_cycle ? QString::fromUtf8(core::toString(s.outcome).data())
-                                              : QStringLiteral("ready"))
-                             .arg(s.velocity.v, 0, 'f', 2)
-                             .arg(s.velocity.omega, 0, 'f', 2)
-                             .arg(s.ended ? QString("   drive ended: %1")
-                                                .arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
-                                          : QString());
+  const QString status =
+      QString("t = %1 s   %2   v = %3 m/s   omega = %4 rad/s%5")
+          .arg(s.t_s, 0, 'f', 1)
+          .arg(s.has_cycle ? QString::fromUtf8(core::toString(s.outcome).data())
+                           : QStringLiteral("ready"))
+          .arg(s.velocity.v, 0, 'f', 2)
+          .arg(s.velocity.omega, 0, 'f', 2)
+          .arg(s.ended ? QString("   drive ended: %1")
+                             .arg(QString::fromUtf8(sim::toString(s.report.outcome).data()))
+                       : QString());
   const QString shown = fm.elidedText(status, Qt::ElideRight, size.width() - 20);
   const QRect sbox(6, size.height() - line - 2 * pad - 6, fm.horizontalAdvance(shown) + 2 * pad,
                    line + 2 * pad);
@@ -821,7 +827,8 @@ QString MapView::describe(const QPointF& world) const {
     const core::Cell c = g.cellAt(toEigen(world));
     if (g.contains(c)) {
       static const char* names[] = {"free", "exit", "occupied (ellipse)", "laser hit"};
-      text += QString("   cell (%1, %2): %3").arg(c.x).arg(c.y).arg(names[std::min<int>(g.at(c), 3)]);
+      text +=
+          QString("   cell (%1, %2): %3").arg(c.x).arg(c.y).arg(names[std::min<int>(g.at(c), 3)]);
     } else {
       text += "   outside the grid";
     }

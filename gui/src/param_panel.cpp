@@ -48,7 +48,8 @@ class Typed final : public Box {
   }
   /// The number in a box's text, without its unit.
   [[nodiscard]] QString number(QString text) const {
-    if (!this->suffix().isEmpty() && text.endsWith(this->suffix())) text.chop(this->suffix().size());
+    if (!this->suffix().isEmpty() && text.endsWith(this->suffix()))
+      text.chop(this->suffix().size());
     return text.trimmed();
   }
   /// Whether `text` is a number outside the range.
@@ -88,7 +89,8 @@ int ParamPanel::decimalsFor(const core::ParamSpec& spec) {
   const double step = stepFor(spec);
   int d = std::clamp(static_cast<int>(std::ceil(-std::log10(step))), 0, 4);
   const double def = core::paramValue(core::Params{}, spec);
-  while (d < 4 && std::abs(def * std::pow(10.0, d) - std::round(def * std::pow(10.0, d))) > 1e-6) ++d;
+  while (d < 4 && std::abs(def * std::pow(10.0, d) - std::round(def * std::pow(10.0, d))) > 1e-6)
+    ++d;
   return std::max(d, 1);
 }
 
@@ -234,7 +236,8 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
           // Arrow keys step by a round amount: 0.05 -> 0.055, not -> 0.0549.
           spin->setSingleStep(niceStep(spec.max - spec.min, 100));
           connect(spin, &QDoubleSpinBox::editingFinished, this, [this, &spec, spin] {
-            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, spin->number(t));
+            if (const QString t = spin->takeTyped(); spin->outOfRange(t))
+              refuseOutOfRange(spec, spin->number(t));
           });
           spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;
@@ -246,7 +249,8 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
           spin->setRange(static_cast<int>(spec.min), static_cast<int>(spec.max));
           spin->setSingleStep(static_cast<int>(std::max(1.0, niceStep(spec.max - spec.min, 100))));
           connect(spin, &QSpinBox::editingFinished, this, [this, &spec, spin] {
-            if (const QString t = spin->takeTyped(); spin->outOfRange(t)) refuseOutOfRange(spec, spin->number(t));
+            if (const QString t = spin->takeTyped(); spin->outOfRange(t))
+              refuseOutOfRange(spec, spin->number(t));
           });
           spin->setSuffix(unit.isEmpty() ? QString() : " " + unit);
           box = spin;
@@ -324,7 +328,9 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
     reset->setAccessibleName(tr("Reset %1").arg(qs(spec.name)));
     connect(reset, &QToolButton::clicked, this, [this, &spec] {
       const std::string text = core::formatParam(baseline_, spec);
-      apply(spec, [&spec, text](core::Params& p) { return core::setParamFromString(p, spec.name, text); });
+      apply(spec, [&spec, text](core::Params& p) {
+        return core::setParamFromString(p, spec.name, text);
+      });
     });
     h->addWidget(reset);
     row.label->setBuddy(row.editor);
@@ -423,7 +429,8 @@ void ParamPanel::setFilter(const QString& text) {
 }
 
 int ParamPanel::rowsMinimumWidth() const {
-  return rows_widget_->minimumSizeHint().width() + scroll_->verticalScrollBar()->sizeHint().width() + 8;
+  return rows_widget_->minimumSizeHint().width() +
+         scroll_->verticalScrollBar()->sizeHint().width() + 8;
 }
 
 int ParamPanel::visibleCount() const {
@@ -443,8 +450,12 @@ void ParamPanel::announceTuned(const QStringList& names) {
   notice_->show();
 }
 
-QString ParamPanel::announcement() const { return notice_->isVisible() ? notice_text_->text() : QString(); }
-QString ParamPanel::problemText() const { return problem_->isVisible() ? problem_->text() : QString(); }
+QString ParamPanel::announcement() const {
+  return notice_->isVisible() ? notice_text_->text() : QString();
+}
+QString ParamPanel::problemText() const {
+  return problem_->isVisible() ? problem_->text() : QString();
+}
 
 QWidget* ParamPanel::sliderFor(std::string_view name) const {
   for (const Row& r : rows_) {

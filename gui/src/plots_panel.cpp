@@ -497,8 +497,8 @@ void PlotsPanel::display(const SnapshotPtr& snapshot) {
   shown_ = snapshot;
   static const std::vector<Sample> kNone;
   const std::vector<Sample>& h = snapshot ? snapshot->history : kNone;
-  const bool replay =
-      std::any_of(h.begin(), h.end(), [](const Sample& s) { return s.recorded_command.has_value(); });
+  const bool replay = std::any_of(h.begin(), h.end(),
+                                  [](const Sample& s) { return s.recorded_command.has_value(); });
   for (Plot& plot : plots_) fill(plot, h, replay);
   const double t = h.empty() ? 0.0 : h.back().t_s;
   setXRange(std::max(0.0, t - kWindowS), std::max(kWindowS, t));
@@ -631,7 +631,8 @@ QString PlotsPanel::readoutText(int plot, double t, QString* html) const {
     }
   }
   QStringList lines{head};
-  for (const auto& [i, value] : values) lines << p.specs[static_cast<size_t>(i)].name + "  " + value;
+  for (const auto& [i, value] : values)
+    lines << p.specs[static_cast<size_t>(i)].name + "  " + value;
   if (html) {
     *html = "<b>" + head.toHtmlEscaped() + "</b><table cellspacing=0 cellpadding=0>";
     for (const auto& [i, value] : values) {

@@ -20,15 +20,16 @@ void Timeline::setSnapshot(const SnapshotPtr& snapshot) {
   if (snapshot_ && snapshot_->recorded) {
     const RecordedView& r = *snapshot_->recorded;
     const Snapshot& s = *snapshot_;
-    text_ = tr("cycle %1 / %2   recorded: v %3 m/s, ω %4 rad/s (%5)   now: v %6 m/s, ω %7 rad/s (%8)")
-                .arg(r.index + 1)
-                .arg(r.cycles)
-                .arg(r.command.v, 0, 'f', 2)
-                .arg(r.command.omega, 0, 'f', 2)
-                .arg(QString::fromUtf8(core::toString(r.outcome).data()))
-                .arg(s.planner_command.v, 0, 'f', 2)
-                .arg(s.planner_command.omega, 0, 'f', 2)
-                .arg(QString::fromUtf8(core::toString(s.outcome).data()));
+    text_ =
+        tr("cycle %1 / %2   recorded: v %3 m/s, ω %4 rad/s (%5)   now: v %6 m/s, ω %7 rad/s (%8)")
+            .arg(r.index + 1)
+            .arg(r.cycles)
+            .arg(r.command.v, 0, 'f', 2)
+            .arg(r.command.omega, 0, 'f', 2)
+            .arg(QString::fromUtf8(core::toString(r.outcome).data()))
+            .arg(s.planner_command.v, 0, 'f', 2)
+            .arg(s.planner_command.omega, 0, 'f', 2)
+            .arg(QString::fromUtf8(core::toString(s.outcome).data()));
   }
   update();
 }

@@ -137,7 +137,8 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
   socklen_t local_len = sizeof local;
   if (bind(fd, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0 ||
       getsockname(fd, reinterpret_cast<sockaddr*>(&local), &local_len) != 0) {
-    std::fprintf(stderr, "example_robot: cannot serve UDP port %d: %s\n", port, std::strerror(errno));
+    std::fprintf(stderr, "example_robot: cannot serve UDP port %d: %s\n", port,
+                 std::strerror(errno));
     close(fd);
     return 2;
   }
@@ -166,7 +167,8 @@ int serve(int port, const std::string& key_file, std::uint32_t robot_id) {
       const ssize_t n = recvfrom(fd, buffer.data(), buffer.size(), 0,
                                  reinterpret_cast<sockaddr*>(&from), &len);
       if (n > 0) {
-        link.receive({buffer.data(), static_cast<std::size_t>(n)}, peerOf(from), monotonicSeconds());
+        link.receive({buffer.data(), static_cast<std::size_t>(n)}, peerOf(from),
+                     monotonicSeconds());
       }
     }
     const double now = monotonicSeconds();

@@ -36,7 +36,8 @@ int runExportCommand(const ExportOptions& o) {
     return 2;
   }
   if (!rec->complete) {
-    std::fprintf(stderr, "colav-sim export: warning: %s; exporting the %zu whole cycles before it\n",
+    std::fprintf(stderr,
+                 "colav-sim export: warning: %s; exporting the %zu whole cycles before it\n",
                  rec->problem.c_str(), rec->cycles.size());
   }
   auto file = OutputFile::open(o.csv, "the CSV");
@@ -47,18 +48,19 @@ int runExportCommand(const ExportOptions& o) {
   std::ostream& out = file->stream();
   out.precision(17);
   out << "t,x,y,theta,v,vy,omega,cmd_v,cmd_vy,cmd_omega,planner_v,planner_vy,planner_omega,"
-         "outcome,grid_us,search_us,smooth_us,command_us,total_us,beams,invalid_beams,params_index\n";
+         "outcome,grid_us,search_us,smooth_us,command_us,total_us,beams,invalid_beams,"
+         "params_index\n";
   for (const RecordedCycle& c : rec->cycles) {
     const SensorFrame& f = c.frame;
     int invalid = 0;
     for (const double r : f.scan.ranges) invalid += !std::isfinite(r);
     out << f.stamp_s << ',' << f.pose.x << ',' << f.pose.y << ',' << f.pose.theta << ','
-        << f.velocity.v << ',' << f.velocity.vy << ',' << f.velocity.omega << ',' << c.command.v << ','
-        << c.command.vy << ',' << c.command.omega << ',' << c.planner_command.v << ','
-        << c.planner_command.vy << ',' << c.planner_command.omega << ',' << core::toString(c.outcome)
-        << ',' << c.times.grid_us << ',' << c.times.search_us << ',' << c.times.smooth_us << ','
-        << c.times.command_us << ',' << c.times.total_us << ',' << f.scan.ranges.size() << ','
-        << invalid << ',' << c.params_index << '\n';
+        << f.velocity.v << ',' << f.velocity.vy << ',' << f.velocity.omega << ',' << c.command.v
+        << ',' << c.command.vy << ',' << c.command.omega << ',' << c.planner_command.v << ','
+        << c.planner_command.vy << ',' << c.planner_command.omega << ','
+        << core::toString(c.outcome) << ',' << c.times.grid_us << ',' << c.times.search_us << ','
+        << c.times.smooth_us << ',' << c.times.command_us << ',' << c.times.total_us << ','
+        << f.scan.ranges.size() << ',' << invalid << ',' << c.params_index << '\n';
   }
   if (Status st = file->commit(); !st) {
     std::fprintf(stderr, "colav-sim export: %s\n", st.error().message.c_str());

@@ -54,7 +54,8 @@ int runReplanCommand(const ReplanOptions& o) {
     return 2;
   }
   if (!rec->complete) {
-    std::fprintf(stderr, "colav-sim replan: warning: %s; re-planning the %zu whole cycles before it\n",
+    std::fprintf(stderr,
+                 "colav-sim replan: warning: %s; re-planning the %zu whole cycles before it\n",
                  rec->problem.c_str(), rec->cycles.size());
   }
   std::optional<core::Params> params;
@@ -86,9 +87,10 @@ int runReplanCommand(const ReplanOptions& o) {
     csv.precision(17);
     csv << "t,v_recorded,omega_recorded,v_new,omega_new,dv,domega,outcome_recorded,outcome_new\n";
     for (const ReplanCycle& k : r.cycles) {
-      csv << k.stamp << ',' << k.recorded.v << ',' << k.recorded.omega << ',' << k.replanned.v << ','
-          << k.replanned.omega << ',' << k.dv() << ',' << k.domega() << ','
-          << core::toString(k.recorded_outcome) << ',' << core::toString(k.replanned_outcome) << '\n';
+      csv << k.stamp << ',' << k.recorded.v << ',' << k.recorded.omega << ',' << k.replanned.v
+          << ',' << k.replanned.omega << ',' << k.dv() << ',' << k.domega() << ','
+          << core::toString(k.recorded_outcome) << ',' << core::toString(k.replanned_outcome)
+          << '\n';
     }
   }
   if (report_file) {
@@ -96,7 +98,9 @@ int runReplanCommand(const ReplanOptions& o) {
     j["log"] = o.log.string();
     j["source"] = rec->backend;
     j["complete"] = rec->complete;
-    j["params"] = o.recorded_params ? "recorded" : (o.params.file.empty() && o.params.sets.empty() ? "defaults" : "given");
+    j["params"] = o.recorded_params
+                      ? "recorded"
+                      : (o.params.file.empty() && o.params.sets.empty() ? "defaults" : "given");
     j["cycles"] = s.cycles;
     j["identical"] = s.identical;
     j["outcome_changes"] = s.outcome_changes;
@@ -108,11 +112,12 @@ int runReplanCommand(const ReplanOptions& o) {
     j["changed_most"] = s.changed_most;
     nlohmann::ordered_json per = nlohmann::ordered_json::array();
     for (const ReplanCycle& k : r.cycles) {
-      per.push_back({{"t", k.stamp},
-                     {"recorded", {{"v", k.recorded.v}, {"vy", k.recorded.vy}, {"omega", k.recorded.omega}}},
-                     {"new", {{"v", k.replanned.v}, {"vy", k.replanned.vy}, {"omega", k.replanned.omega}}},
-                     {"outcome_recorded", core::toString(k.recorded_outcome)},
-                     {"outcome_new", core::toString(k.replanned_outcome)}});
+      per.push_back(
+          {{"t", k.stamp},
+           {"recorded", {{"v", k.recorded.v}, {"vy", k.recorded.vy}, {"omega", k.recorded.omega}}},
+           {"new", {{"v", k.replanned.v}, {"vy", k.replanned.vy}, {"omega", k.replanned.omega}}},
+           {"outcome_recorded", core::toString(k.recorded_outcome)},
+           {"outcome_new", core::toString(k.replanned_outcome)}});
     }
     j["per_cycle"] = per;
     report_file->stream() << j.dump() << '\n';

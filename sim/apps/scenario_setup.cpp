@@ -38,8 +38,8 @@ std::string blameRobotLimit(const std::string& problem, const std::filesystem::p
   }
   if (!name.empty() && !options.file.empty()) {
     if (const int line = keyLine(options.file, name); line > 0) {
-      return options.file.string() + ":" + std::to_string(line) + ": " + problem + " (the robot of " +
-             scenario_file.string() + ")";
+      return options.file.string() + ":" + std::to_string(line) + ": " + problem +
+             " (the robot of " + scenario_file.string() + ")";
     }
   }
   return scenario_file.string() + ": " + problem;

@@ -20,7 +20,7 @@ struct TuneOptions {
   std::filesystem::path params;                  ///< the base parameter file (optional)
   std::filesystem::path path_lengths;            ///< reference lengths for the BARN score
   int budget = 60;                               ///< evaluations (batches), the base's included
-  int jobs = 0;                                  ///< drives at once in an evaluation (0: a core each)
+  int jobs = 0;                                  ///< drives at once in an evaluation (0: 1/core)
   long long seed = 1;
   std::string objective = "barn";  ///< barn (BARN score, k = 2), barn2022 (k = 4) or time
   std::vector<std::filesystem::path> validate;   ///< re-run the best set on these

@@ -30,7 +30,8 @@ bool LiveTeleop::take(const std::string& topic, const std::string& json) {
 std::optional<TeleopInput> LiveTeleop::poll(const core::Params& params) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!fresh_) return std::nullopt;
-  const double age = std::chrono::duration<double>(std::chrono::steady_clock::now() - when_).count();
+  const double age =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - when_).count();
   if (age > kHoldS) {
     fresh_ = false;
     return TeleopInput{};  // the Twists stopped: the robot stops

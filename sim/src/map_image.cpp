@@ -96,8 +96,9 @@ Result<OccupancyImage> readPgm(const std::string& image, std::string_view data) 
     if (header[i] < 0) {
       in.pos() = at;
       in.skipSpace();
-      return imageError(image, "at byte " + std::to_string(in.pos()) + ": PGM header: expected the " +
-                                   names[i] + " (a whole number), got " + in.token());
+      return imageError(image, "at byte " + std::to_string(in.pos()) +
+                                   ": PGM header: expected the " + names[i] +
+                                   " (a whole number), got " + in.token());
     }
   }
   const long long width = header[0];

@@ -10,12 +10,15 @@ namespace colav::sim {
 
 ReplanResult replan(const Recording& rec, const std::optional<core::Params>& params) {
   ReplanResult out;
-  const core::Params first = params ? *params : (rec.params.empty() ? core::Params{} : rec.params.front());
+  const core::Params first =
+      params ? *params : (rec.params.empty() ? core::Params{} : rec.params.front());
   core::Planner planner(first);
   int in_force = 0;
   for (const RecordedCycle& c : rec.cycles) {
-    if (!params && c.params_index != in_force && c.params_index < static_cast<int>(rec.params.size())) {
-      (void)planner.setParams(rec.params[static_cast<size_t>(c.params_index)]);  // from this cycle on
+    if (!params && c.params_index != in_force &&
+        c.params_index < static_cast<int>(rec.params.size())) {
+      // In force from this cycle on.
+      (void)planner.setParams(rec.params[static_cast<size_t>(c.params_index)]);
       in_force = c.params_index;
     }
     const core::StepResult& r =

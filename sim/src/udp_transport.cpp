@@ -198,7 +198,8 @@ Result<std::unique_ptr<Transport>> connectUdp(const std::string& host, int port)
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_DGRAM;
   addrinfo* found = nullptr;
-  if (const int e = getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found); e != 0) {
+  if (const int e = getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found);
+      e != 0) {
     return Error{"udp://" + host + ":" + std::to_string(port) + ": " + gai_strerror(e)};
   }
   const int fd = ::socket(found->ai_family, found->ai_socktype | SOCK_CLOEXEC, found->ai_protocol);

@@ -38,10 +38,10 @@ btDbvtVolume volumeOf(const Shape& s) {
   }
   ex += kAabbPad + 1e-6 * std::abs(s.center.x());
   ey += kAabbPad + 1e-6 * std::abs(s.center.y());
-  const btVector3 lo(static_cast<btScalar>(s.center.x() - ex), static_cast<btScalar>(s.center.y() - ey),
-                     -1);
-  const btVector3 hi(static_cast<btScalar>(s.center.x() + ex), static_cast<btScalar>(s.center.y() + ey),
-                     1);
+  const btVector3 lo(static_cast<btScalar>(s.center.x() - ex),
+                     static_cast<btScalar>(s.center.y() - ey), -1);
+  const btVector3 hi(static_cast<btScalar>(s.center.x() + ex),
+                     static_cast<btScalar>(s.center.y() + ey), 1);
   return btDbvtVolume::FromMM(lo, hi);
 }
 
@@ -253,7 +253,8 @@ double World::castRay(const Vec2& origin, const Vec2& dir, double max_range, int
       best_item = *hint;
     }
   }
-  // Bullet's tree traversal with a ray that shortens at every exact hit, so that boxes beyond the nearest hit are never opened (btDbvt::rayTest keeps the full length).
+  // Bullet's tree traversal with a ray that shortens at every exact hit, so that boxes beyond the
+  // nearest hit are never opened (btDbvt::rayTest keeps the full length).
   const btVector3 from(static_cast<btScalar>(origin.x()), static_cast<btScalar>(origin.y()), 0);
   btVector3 inv;
   for (int i = 0; i < 2; ++i) {

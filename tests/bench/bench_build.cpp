@@ -37,8 +37,9 @@ void buildWall(benchmark::State& state) {
 
 /// A CARMEN log of `n` FLASER lines of 180 beams and `n` ODOM lines, interleaved.
 std::filesystem::path carmenLog(std::size_t n) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("colav_bench_carmen_" + std::to_string(::getpid()) + "_" + std::to_string(n) + ".log");
+  const auto path =
+      std::filesystem::temp_directory_path() /
+      ("colav_bench_carmen_" + std::to_string(::getpid()) + "_" + std::to_string(n) + ".log");
   std::ofstream out(path);
   std::string ranges;
   for (int b = 0; b < 180; ++b) ranges += " 2.50";

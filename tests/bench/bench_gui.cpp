@@ -68,7 +68,8 @@ void renderFrame(benchmark::State& state, const std::string& scenario_name, doub
   view.setSnapshot(snapshot);
   view.fitToWorld();
   // COLAV_BENCH_LAYERS_OFF=grid,laser,...: the frame without those layers (to see what costs).
-  for (const QString& key : qEnvironmentVariable("COLAV_BENCH_LAYERS_OFF").split(',', Qt::SkipEmptyParts)) {
+  for (const QString& key :
+       qEnvironmentVariable("COLAV_BENCH_LAYERS_OFF").split(',', Qt::SkipEmptyParts)) {
     for (const auto& info : gui::layerInfos()) {
       if (key == QLatin1String(info.key)) view.setLayerVisible(info.layer, false);
     }
@@ -142,7 +143,8 @@ void longDrive(benchmark::State& state, double minutes) {
       const gui::SnapshotPtr s = window.latest();
       if (s->t_s >= 60.0 * next_minute) {
         for (const int m : {1, 10, 30, 60}) {
-          if (m == next_minute) state.counters["rss_mb_" + std::to_string(m) + "min"] = residentMb();
+          if (m == next_minute)
+            state.counters["rss_mb_" + std::to_string(m) + "min"] = residentMb();
         }
         ++next_minute;
       }

@@ -61,7 +61,8 @@ void decodeScan(benchmark::State& state, bool keyed) {
     ok += whole.has_value();
     benchmark::DoNotOptimize(whole);
   }
-  if (ok != static_cast<std::size_t>(state.iterations())) state.SkipWithError("a scan did not decode");
+  if (ok != static_cast<std::size_t>(state.iterations()))
+    state.SkipWithError("a scan did not decode");
   state.counters["bytes"] = static_cast<double>(wire[0].size() + wire[1].size());
 }
 

@@ -23,21 +23,29 @@ constexpr const char* kHelp =
 Usage: colav-bench [OPTIONS] [--benchmark_...=VALUE]...
 
 What it times (--benchmark_list_tests=true lists every benchmark):
-  BM_Cycle/<world>            Planner::step in closed loop in synthetic worlds (empty_room, hallway_door, cluttered)
-  BM_Stage/<stage>/<world>    Each stage alone: grid, astar, smooth, triangle, rotation, translation, footprint
-  BM_CarmenLog/intel          The planner over every scan of the Intel Research Lab log (shared data)
+  BM_Cycle/<world>            Planner::step in closed loop in synthetic worlds (empty_room,
+                              hallway_door, cluttered)
+  BM_Stage/<stage>/<world>    Each stage alone: grid, astar, smooth, triangle, rotation,
+                              translation, footprint
+  BM_CarmenLog/intel          The planner over every scan of the Intel Research Lab log
+                              (shared data)
   BM_AStar/{colav,boost}/<grid>
-                              Our grid A* against Boost.Graph's astar_search, same problems, same costs (arena and maze512: MovingAI maps from the shared data)
-  BM_Link/<what>/{crc,hmac}   The robot link's codec: publishing and decoding a 720-beam scan, a command
+                              Our grid A* against Boost.Graph's astar_search, same problems,
+                              same costs (arena and maze512: MovingAI maps from the shared data)
+  BM_Link/<what>/{crc,hmac}   The robot link's codec: publishing and decoding a 720-beam scan,
+                              a command
   BM_Sim/{scan,drive,drive_recorded}/<field>
-                              The simulator on BARN fields (shared data): one laser scan, whole closed-loop drives, a drive recorded to MCAP
+                              The simulator on BARN fields (shared data): one laser scan, whole
+                              closed-loop drives, a drive recorded to MCAP
   BM_Gui/render_frame/<scenario>
                               One frame of the studio's map view, offscreen
 
 Options:
   -h,--help                   Print this help message and exit
   --version                   Print the version and exit
-  --data DIR                  The folder holding benchmarks/ (barn/, carmen/, movingai/): the shared benchmark data. Default: $COLAV_SHARED_DIR, else the build's COLAV_SHARED_DIR
+  --data DIR                  The folder holding benchmarks/ (barn/, carmen/, movingai/): the
+                              shared benchmark data. Default: $COLAV_SHARED_DIR, else the
+                              build's COLAV_SHARED_DIR
 
 Google Benchmark's options, passed through (each as --benchmark_NAME=VALUE):
   --benchmark_filter=REGEX    Run only the benchmarks whose name matches (default: all)
@@ -68,14 +76,20 @@ Google Benchmark's options, passed through (each as --benchmark_NAME=VALUE):
                               Unit of the times of benchmarks that set none
   --v=N                       Google Benchmark's log verbosity
 
-A benchmark that cannot run (its data missing, our A* and Boost's disagreeing) reports ERROR OCCURRED with the reason in its row; the others still run.
+A benchmark that cannot run (its data missing, our A* and Boost's disagreeing) reports ERROR
+OCCURRED with the reason in its row; the others still run.
 
-Exit status: 0 the selected benchmarks ran (some may report an error), 1 no benchmark matches --benchmark_filter, 2 an option neither colav-bench nor Google Benchmark knows, a --data folder without benchmarks/, a --benchmark_format or --benchmark_out_format other than console, json, csv, or a number flag's value that is no finite number in its range (--benchmark_min_time=nan).
+Exit status: 0 the selected benchmarks ran (some may report an error), 2 bad input (an option
+neither colav-bench nor Google Benchmark knows, a --data folder without benchmarks/, a
+--benchmark_format or --benchmark_out_format other than console, json, csv, or a number flag's
+value that is no finite number in its range: --benchmark_min_time=nan), 1 no benchmark matches
+--benchmark_filter.
 
 Examples:
   colav-bench --benchmark_filter=BM_Cycle
   colav-bench --data ../shared --benchmark_filter=BM_Sim/drive --benchmark_format=json > sim.json
-  colav-bench --benchmark_filter=BM_Stage/astar --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+  colav-bench --benchmark_filter=BM_Stage/astar --benchmark_repetitions=5 )"
+    R"(--benchmark_report_aggregates_only=true
   colav-bench --benchmark_list_tests=true
 )";
 

@@ -18,7 +18,8 @@ std::atomic<long> g_allocations{0};
 // Every replaceable form, so that no allocation escapes the count and every pair matches.
 namespace {
 void* counted(std::size_t n) noexcept {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_armed.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
   return std::malloc(n == 0 ? 1 : n);
 }
 }  // namespace

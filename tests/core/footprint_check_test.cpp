@@ -32,7 +32,8 @@ TEST(FootprintCheck, DrivingIntoAWallFailsAndBrakingDistanceIsRight) {
   const std::vector<Vec2> wall{{0.254 + 0.35, -0.1}, {0.254 + 0.35, 0.1}};
   EXPECT_FALSE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {1, 0, 0}, {1, 0, 0}, s, wall), 0.03));
   // At 0.5 m/s: 0.075 + 0.0625 m: clear of a wall 0.35 m ahead with the 3 cm margin.
-  EXPECT_TRUE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {0.5, 0, 0}, {0.5, 0, 0}, s, wall), 0.03));
+  EXPECT_TRUE(
+      sweepPasses(check.sweep(jackal(), {0, 0, 0}, {0.5, 0, 0}, {0.5, 0, 0}, s, wall), 0.03));
 }
 
 TEST(FootprintCheck, TurningSwingsTheCorners) {

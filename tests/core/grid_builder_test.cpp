@@ -162,7 +162,8 @@ TEST(GridBuilder, EllipsesAreDrawnBitForBitAsBefore) {
   OccupancyGrid got8(64, 48, 0.125), want8(64, 48, 0.125);
   for (int trial = 0; trial < 400; ++trial) {
     const Vec2 c{std::floor(u(rng) * 140) * 0.0625 - 0.5, std::floor(u(rng) * 110) * 0.0625 - 0.5};
-    const EllipseAxes ax{0.125 * (1 + std::floor(u(rng) * 8)), 0.125 * (1 + std::floor(u(rng) * 8))};
+    const EllipseAxes ax{0.125 * (1 + std::floor(u(rng) * 8)),
+                         0.125 * (1 + std::floor(u(rng) * 8))};
     const double heading = M_PI / 2 * std::floor(u(rng) * 4) - M_PI;
     drawEllipse(got8, c, ax, heading);
     referenceEllipse(want8, c, ax, heading);

@@ -76,7 +76,8 @@ class ReferenceMemory {
       spacing_ = (scan.angles.back() - scan.angles.front()) / static_cast<double>(n - 1);
       uniform_ = spacing_ > 0;
       for (size_t i = 0; i < n && uniform_; ++i) {
-        uniform_ = std::abs(scan.angles[i] - (scan.angles.front() + i * spacing_)) < 1e-6 * spacing_;
+        uniform_ =
+            std::abs(scan.angles[i] - (scan.angles.front() + i * spacing_)) < 1e-6 * spacing_;
       }
       full_circle_ = spacing_ * static_cast<double>(n) > 2.0 * M_PI - 1e-6;
     }

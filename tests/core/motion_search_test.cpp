@@ -40,7 +40,8 @@ TEST(MotionSearch, RotationNeverOvershootsItsAngle) {
     const double omega0 = trial % 3 == 0 ? 0.0 : rate(rng);
     const MotionPlan plan = search.search(alpha, omega0, lim);
     const double sign = alpha < 0 ? -1.0 : 1.0;
-    double covered = 0.0, w = std::lround(omega0 / (lim.acc_omega * lim.dt)) * lim.acc_omega * lim.dt;
+    double covered = 0.0,
+           w = std::lround(omega0 / (lim.acc_omega * lim.dt)) * lim.acc_omega * lim.dt;
     for (double next : plan.velocities) {
       ASSERT_LE(std::abs(next - w), lim.acc_omega * lim.dt + 1e-9) << "acceleration limit";
       covered += 0.5 * (w + next) * lim.dt;

@@ -112,7 +112,8 @@ TEST(PathTools, SmoothedPathsStayCollisionFreeOnRandomGrids) {
     if (!r.reached_goal || cells.size() < 3) continue;
     cellsToPoints(g, cells, path);
     thinPath(g, path, 0.05 * (1 + trial % 6));
-    for (int round = 0; round < 3; ++round) smoothPath(g, 15, path);  // as reuse does, cycle on cycle
+    for (int round = 0; round < 3; ++round)
+      smoothPath(g, 15, path);  // as reuse does, cycle on cycle
     ++checked;
     ASSERT_EQ(g.cellAt(path.front()), s);
     ASSERT_EQ(g.cellAt(path.back()), t);

@@ -46,15 +46,27 @@ DriveLog drive(const SyntheticWorld& world, const Params& params, Pose2 pose, co
     const StepResult& r = planner.step(t, scan, pose, vel, target);
     ++log.cycles;
     if (std::getenv("COLAV_TRACE") != nullptr) {
-      std::printf("t=%.1f pose=(%.2f %.2f %.2f) v=%.2f w=%.2f out=%s cmd=(%.2f %.2f) dw=%.2f dc=%.2f dp=%.2f hit=%.2f a=%.2f reuse=%d path=%zu %s\n", t,
-                  pose.x, pose.y, pose.theta, vel.v, vel.omega, std::string(toString(r.outcome)).c_str(),
-                  r.command.v, r.command.omega, r.diagnostics.triangle.d_w, r.diagnostics.triangle.d_c,
-                  r.diagnostics.triangle.d_p, r.diagnostics.triangle.hit_distance, r.diagnostics.triangle.alpha,
-                  static_cast<int>(r.diagnostics.path_reused), r.diagnostics.smoothed_path.size(), r.message.c_str());
-      if (std::getenv("COLAV_TRACE_CELL")) std::printf("   robot cell %d,%d value %d (pose cell %d,%d) replaced %d planned (%.2f %.2f)\n", r.diagnostics.robot_cell.x, r.diagnostics.robot_cell.y, int(r.diagnostics.grid.at(r.diagnostics.robot_cell)), r.diagnostics.grid.cellAt(pose.position()).x, r.diagnostics.grid.cellAt(pose.position()).y, int(r.diagnostics.command_replaced), r.diagnostics.planned.v, r.diagnostics.planned.omega);
+      std::printf(
+          "t=%.1f pose=(%.2f %.2f %.2f) v=%.2f w=%.2f out=%s cmd=(%.2f %.2f) dw=%.2f dc=%.2f "
+          "dp=%.2f hit=%.2f a=%.2f reuse=%d path=%zu %s\n",
+          t, pose.x, pose.y, pose.theta, vel.v, vel.omega, std::string(toString(r.outcome)).c_str(),
+          r.command.v, r.command.omega, r.diagnostics.triangle.d_w, r.diagnostics.triangle.d_c,
+          r.diagnostics.triangle.d_p, r.diagnostics.triangle.hit_distance,
+          r.diagnostics.triangle.alpha, static_cast<int>(r.diagnostics.path_reused),
+          r.diagnostics.smoothed_path.size(), r.message.c_str());
+      if (std::getenv("COLAV_TRACE_CELL"))
+        std::printf(
+            "   robot cell %d,%d value %d (pose cell %d,%d) replaced %d planned (%.2f %.2f)\n",
+            r.diagnostics.robot_cell.x, r.diagnostics.robot_cell.y,
+            int(r.diagnostics.grid.at(r.diagnostics.robot_cell)),
+            r.diagnostics.grid.cellAt(pose.position()).x,
+            r.diagnostics.grid.cellAt(pose.position()).y, int(r.diagnostics.command_replaced),
+            r.diagnostics.planned.v, r.diagnostics.planned.omega);
       if (std::getenv("COLAV_TRACE_PATH") != nullptr) {
-        for (const auto& p : r.diagnostics.smoothed_path) std::printf("   (%.3f %.3f)", p.x(), p.y());
-        std::printf("  local=(%.3f %.3f) in_grid=%d\n", r.diagnostics.local_target.x(), r.diagnostics.local_target.y(), int(r.diagnostics.target_in_grid));
+        for (const auto& p : r.diagnostics.smoothed_path)
+          std::printf("   (%.3f %.3f)", p.x(), p.y());
+        std::printf("  local=(%.3f %.3f) in_grid=%d\n", r.diagnostics.local_target.x(),
+                    r.diagnostics.local_target.y(), int(r.diagnostics.target_in_grid));
       }
     }
     if (r.outcome == Outcome::kEscaping) ++log.escapes;
@@ -181,10 +193,14 @@ TEST(PlannerDrive, GoalInsideAnObstacleEndsStillAndUntouched) {
     nearest = std::min(nearest, std::hypot(pose.x - 4.0, pose.y));
     const StepResult& r = planner.step(t, scan, pose, vel, {{4.0, 0.0, 0}, false});
     if (std::getenv("COLAV_TRACE") != nullptr) {
-      std::printf("t=%.1f pose=(%.2f %.2f %.2f) v=%.2f out=%s cmd=(%.2f %.2f) local=(%.2f %.2f) reloc=%d in=%d reach=%d path=%zu %s\n", t, pose.x,
-                  pose.y, pose.theta, vel.v, std::string(toString(r.outcome)).c_str(), r.command.v, r.command.omega,
-                  r.diagnostics.local_target.x(), r.diagnostics.local_target.y(), int(r.diagnostics.target_relocated),
-                  int(r.diagnostics.target_in_grid), int(r.diagnostics.target_reachable), r.diagnostics.smoothed_path.size(), r.message.c_str());
+      std::printf(
+          "t=%.1f pose=(%.2f %.2f %.2f) v=%.2f out=%s cmd=(%.2f %.2f) local=(%.2f %.2f) reloc=%d "
+          "in=%d reach=%d path=%zu %s\n",
+          t, pose.x, pose.y, pose.theta, vel.v, std::string(toString(r.outcome)).c_str(),
+          r.command.v, r.command.omega, r.diagnostics.local_target.x(),
+          r.diagnostics.local_target.y(), int(r.diagnostics.target_relocated),
+          int(r.diagnostics.target_in_grid), int(r.diagnostics.target_reachable),
+          r.diagnostics.smoothed_path.size(), r.message.c_str());
     }
     ASSERT_NE(r.outcome, Outcome::kReached);
     last = r.outcome;
@@ -250,7 +266,8 @@ SyntheticWorld barnField(const std::filesystem::path& file) {
   std::string line;
   while (std::getline(in, line)) {
     double x = 0, y = 0, r = 0;
-    if (std::sscanf(line.c_str(), " - {type: cylinder, x: %lf, y: %lf, radius: %lf}", &x, &y, &r) == 3) {
+    if (std::sscanf(line.c_str(), " - {type: cylinder, x: %lf, y: %lf, radius: %lf}", &x, &y,
+                    &r) == 3) {
       w.circles.push_back({{x, y}, r});
     }
   }

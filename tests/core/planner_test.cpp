@@ -142,7 +142,8 @@ TEST(Planner, TurnsToTheGoalHeadingThenReportsReached) {
   EXPECT_EQ(r.outcome, Outcome::kDriving);
   EXPECT_GT(r.command.omega, 0.0);
   EXPECT_EQ(r.command.v, 0.0);
-  const StepResult& done = planner.step(0.1, roomScan({0, 0, M_PI / 2}), {0, 0, M_PI / 2}, {}, goal);
+  const StepResult& done =
+      planner.step(0.1, roomScan({0, 0, M_PI / 2}), {0, 0, M_PI / 2}, {}, goal);
   EXPECT_EQ(done.outcome, Outcome::kReached);
   EXPECT_TRUE(done.command.isZero());
 }
@@ -221,7 +222,8 @@ TEST(Planner, EveryCommandPassesTheBrakingAndFootprintChecks) {
     for (size_t i = 0; i < scan.ranges.size(); ++i) {
       if (std::isfinite(scan.ranges[i])) {
         const double a = pose.theta + scan.angles[i];
-        hits.push_back({pose.x + scan.ranges[i] * std::cos(a), pose.y + scan.ranges[i] * std::sin(a)});
+        hits.push_back(
+            {pose.x + scan.ranges[i] * std::cos(a), pose.y + scan.ranges[i] * std::sin(a)});
       }
     }
     const Footprint fp = footprintOf(p);

@@ -582,7 +582,8 @@ TEST(Tracker, ATrackThatIsGoneIsDropped) {
       if (t >= gone_at && !present && dropped_after < 0) dropped_after = t - gone_at;
     }
     std::printf("[tracker] %-34s dropped %.1f s after it vanished\n",
-                behind_pillar ? "vanishing behind a pillar" : "vanishing in the open", dropped_after);
+                behind_pillar ? "vanishing behind a pillar" : "vanishing in the open",
+                dropped_after);
     ASSERT_GE(id, 0);
     EXPECT_GE(dropped_after, 0.0);
     EXPECT_LE(dropped_after, (behind_pillar ? tracker.params().coast_hidden_s

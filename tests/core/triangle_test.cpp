@@ -82,7 +82,8 @@ TEST(Triangle, EveryCellOfEveryTriangleIsFreeOnRandomGrids) {
     // Independently of the rasteriser: dense samples of the triangle all lie on free cells.
     for (int i = 0; i <= 60; ++i) {
       for (int j = 0; j <= 60 - i; ++j) {
-        const Vec2 p = t.robot + (t.collision - t.robot) * (i / 60.0) + (t.visible - t.robot) * (j / 60.0);
+        const Vec2 p =
+            t.robot + (t.collision - t.robot) * (i / 60.0) + (t.visible - t.robot) * (j / 60.0);
         ASSERT_TRUE(g.passable(g.cellAt(p))) << "trial " << trial;
       }
     }

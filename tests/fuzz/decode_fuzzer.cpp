@@ -36,7 +36,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // 12, as in link_corpus); a clock slow enough that the seeds' stamps stay fresh for a while.
   static OperatorLink op(1, std::nullopt, 11);
   static OperatorLink keyed_op(1, fuzzKey(), 12);
-  static RobotLink robot(RobotLinkConfig{}, [](std::uint64_t, std::span<const std::uint8_t>) {}, 13);
+  static RobotLink robot(
+      RobotLinkConfig{}, [](std::uint64_t, std::span<const std::uint8_t>) {}, 13);
   static RobotLink keyed_robot(
       [] {
         RobotLinkConfig c;
@@ -61,8 +62,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fixed[6] &= static_cast<std::uint8_t>(~kFlagAuthenticated);
     fixed[32] = static_cast<std::uint8_t>(length);
     fixed[33] = static_cast<std::uint8_t>(length >> 8);
-    const auto c = static_cast<std::uint32_t>(crc32(0, fixed.data(), static_cast<uInt>(size - kCrcBytes)));
-    for (std::size_t i = 0; i < 4; ++i) fixed[size - 4 + i] = static_cast<std::uint8_t>(c >> (8 * i));
+    const auto c =
+        static_cast<std::uint32_t>(crc32(0, fixed.data(), static_cast<uInt>(size - kCrcBytes)));
+    for (std::size_t i = 0; i < 4; ++i)
+      fixed[size - 4 + i] = static_cast<std::uint8_t>(c >> (8 * i));
     const Decoded d = decode(fixed, nullptr);
     if (d.error == DecodeError::kNone) {
       const auto again = encode(d.message, nullptr);

@@ -61,7 +61,8 @@ std::vector<QPointF> corners(const std::vector<PlacedShape>& shapes) {
     const Shape& s = p.shape;
     if (s.kind == Shape::Kind::kCircle) {
       for (double dx : {-s.radius, s.radius}) {
-        for (double dy : {-s.radius, s.radius}) out.emplace_back(s.center.x() + dx, s.center.y() + dy);
+        for (double dy : {-s.radius, s.radius})
+          out.emplace_back(s.center.x() + dx, s.center.y() + dy);
       }
     } else {
       const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
@@ -82,7 +83,11 @@ bool framesTightly(const MapView& map, const std::vector<QPointF>& pts, QString*
   for (const QPointF& w : pts) {
     const QPointF p = map.toWidget(w);
     if (p.x() < -0.5 || p.y() < -0.5 || p.x() > map.width() + 0.5 || p.y() > map.height() + 0.5) {
-      *why = QString("(%1, %2) is outside the view at (%3, %4)").arg(w.x()).arg(w.y()).arg(p.x()).arg(p.y());
+      *why = QString("(%1, %2) is outside the view at (%3, %4)")
+                 .arg(w.x())
+                 .arg(w.y())
+                 .arg(p.x())
+                 .arg(p.y());
       return false;
     }
     x0 = std::min(x0, p.x());
@@ -112,7 +117,8 @@ int pixelsNear(const QImage& image, const QRect& area, const QColor& color, int 
   for (int y = r.top(); y <= r.bottom(); ++y) {
     for (int x = r.left(); x <= r.right(); ++x) {
       const QColor c = image.pixelColor(x, y);
-      if (std::abs(c.red() - color.red()) <= tolerance && std::abs(c.green() - color.green()) <= tolerance &&
+      if (std::abs(c.red() - color.red()) <= tolerance &&
+          std::abs(c.green() - color.green()) <= tolerance &&
           std::abs(c.blue() - color.blue()) <= tolerance) {
         ++n;
       }
@@ -197,7 +203,8 @@ class MapTest : public QObject {
     QSignalSpy toggled(list, &LayerList::layerToggled);
     QStyleOptionButton opt;
     opt.initFrom(robot_box);
-    const QRect indicator = robot_box->style()->subElementRect(QStyle::SE_CheckBoxIndicator, &opt, robot_box);
+    const QRect indicator =
+        robot_box->style()->subElementRect(QStyle::SE_CheckBoxIndicator, &opt, robot_box);
     QTest::mouseClick(robot_box, Qt::LeftButton, {}, indicator.center());
     QCOMPARE(toggled.count(), 1);
     QCOMPARE(toggled.at(0).at(0).value<Layer>(), Layer::kRobot);

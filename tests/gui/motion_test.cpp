@@ -39,7 +39,8 @@ SnapshotPtr cycle(double t, double x, bool playing = true) {
 void robotOnly(MapView& map, const double* clock) {
   map.resize(600, 300);
   map.setClock([clock] { return *clock; });
-  for (const auto& info : colav::gui::layerInfos()) map.setLayerVisible(info.layer, info.layer == Layer::kRobot);
+  for (const auto& info : colav::gui::layerInfos())
+    map.setLayerVisible(info.layer, info.layer == Layer::kRobot);
 }
 
 /// The centre of what is painted (not the background) in `image` of `map`, in world metres.
@@ -110,10 +111,12 @@ class MotionTest : public QObject {
     now = 0.5;  // no next cycle yet: it waits there
     QCOMPARE(map.shownPose().x, 0.4);
     // On screen, not only in the numbers: the painted robot moved 0.2 m, then 0.2 m again.
-    QVERIFY2(std::abs(halfway.x() - first.x() - 0.2) < 0.01,
-             qPrintable(QString("halfway the robot is painted %1 m on").arg(halfway.x() - first.x())));
-    QVERIFY2(std::abs(last.x() - first.x() - 0.4) < 0.01,
-             qPrintable(QString("at the end the robot is painted %1 m on").arg(last.x() - first.x())));
+    QVERIFY2(
+        std::abs(halfway.x() - first.x() - 0.2) < 0.01,
+        qPrintable(QString("halfway the robot is painted %1 m on").arg(halfway.x() - first.x())));
+    QVERIFY2(
+        std::abs(last.x() - first.x() - 0.4) < 0.01,
+        qPrintable(QString("at the end the robot is painted %1 m on").arg(last.x() - first.x())));
     QVERIFY(std::abs(halfway.y() - first.y()) < 0.01);
 
     // The next cycle came 0.45 s after the last: its glide lasts as long.
@@ -154,7 +157,8 @@ class MotionTest : public QObject {
     qInfo("%d frames in a glide of about %.0f ms (%s)", counter.paints, glide_ms,
           qPrintable(QGuiApplication::platformName()));
     // Several frames in the glide (a frame every MapView::kFrameMs), not one a cycle.
-    QVERIFY2(counter.paints >= 2, qPrintable(QString("%1 frames in the glide").arg(counter.paints)));
+    QVERIFY2(counter.paints >= 2,
+             qPrintable(QString("%1 frames in the glide").arg(counter.paints)));
     QCOMPARE(map.shownPose().x, 0.2);
     // Ended, the frames stop until the next cycle.
     counter.paints = 0;
@@ -211,8 +215,9 @@ class MotionTest : public QObject {
     QCOMPARE(trail.points().front().x(), 10.0);
     QCOMPARE(trail.points().front().y(), 0.0);
     const double a_end = 5'000'000 * step / 10.0;
-    QVERIFY((trail.points().back() - colav::core::Vec2(10.0 * std::cos(a_end), 10.0 * std::sin(a_end))).norm() <
-            trail.step());
+    QVERIFY(
+        (trail.points().back() - colav::core::Vec2(10.0 * std::cos(a_end), 10.0 * std::sin(a_end)))
+            .norm() < trail.step());
     // Every point still on the circle, and the whole circle still covered: no gap wider than
     // the step the thinning came to.
     for (const auto& p : trail.points()) QVERIFY(std::abs(p.norm() - 10.0) < 1e-9);

@@ -181,8 +181,9 @@ class PlotsTest : public QObject {
                                                     .arg(span, 0, 'g', 17)
                                                     .arg(max_ticks)
                                                     .arg(step, 0, 'g', 17)));
-          QVERIFY2(span / step <= max_ticks * (1 + 1e-9),
-                   qPrintable(QString("span %1 ticks %2: step %3").arg(span).arg(max_ticks).arg(step)));
+          QVERIFY2(
+              span / step <= max_ticks * (1 + 1e-9),
+              qPrintable(QString("span %1 ticks %2: step %3").arg(span).arg(max_ticks).arg(step)));
           // The smallest such: one step finer would need more ticks.
           QVERIFY2(span / smallerStep(step) > max_ticks * (1 - 1e-9),
                    qPrintable(QString("span %1 ticks %2: step %3 is not the finest")
@@ -214,7 +215,8 @@ class PlotsTest : public QObject {
       QCOMPARE(panel.xTitle(i), QString("t [s]"));
       QCOMPARE(panel.yTitle(i), titles[i]);
       QVERIFY(oneTwoFive(panel.xTickInterval(i)));
-      QVERIFY2(oneTwoFive(panel.yTickInterval(i)), qPrintable(QString::number(panel.yTickInterval(i))));
+      QVERIFY2(oneTwoFive(panel.yTickInterval(i)),
+               qPrintable(QString::number(panel.yTickInterval(i))));
       const auto [lo, hi] = panel.yRange(i);
       const double intervals = (hi - lo) / panel.yTickInterval(i);
       QVERIFY2(intervals >= 1.5 && intervals <= 5.0 + 1e-6, qPrintable(QString::number(intervals)));
@@ -553,7 +555,8 @@ class PlotsTest : public QObject {
     QVERIFY(recorded && recorded->name() == "recorded v");
     QCOMPARE(recorded->pen().style(), Qt::DashLine);
     QCOMPARE(recorded->at(0).y(), 0.9);
-    const QString text = panel.readoutAt(PlotsPanel::kSpeed, plotPoint(panel, PlotsPanel::kSpeed, 0.2));
+    const QString text =
+        panel.readoutAt(PlotsPanel::kSpeed, plotPoint(panel, PlotsPanel::kSpeed, 0.2));
     QVERIFY2(text.contains("recorded v  0.90 m/s"), qPrintable(text));
 
     // Back outside a replay: hidden again.

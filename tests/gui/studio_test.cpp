@@ -184,7 +184,8 @@ class StudioTest : public QObject {
                  again.paramPanel()->announcement().contains("k_v"),
              qPrintable(again.paramPanel()->announcement()));
     // The announcement's Reset brings back the scenario's value, and that is remembered too.
-    QTest::mouseClick(byName<QPushButton>(again.paramPanel(), "Reset tuned values"), Qt::LeftButton);
+    QTest::mouseClick(byName<QPushButton>(again.paramPanel(), "Reset tuned values"),
+                      Qt::LeftButton);
     QVERIFY(again.paramPanel()->announcement().isEmpty());
     QCOMPARE(again.paramPanel()->params().k_v, 0.5);
     QVERIFY(again.close());
@@ -233,8 +234,9 @@ class StudioTest : public QObject {
     QCOMPARE(k_v->value(), 0.3);
     auto* slider = qobject_cast<QSlider*>(panel->sliderFor("k_v"));
     const auto* spec = colav::core::findParam("k_v");
-    QCOMPARE(slider->value(),
-             static_cast<int>(std::lround((0.3 - spec->min) / colav::gui::ParamPanel::stepFor(*spec))));
+    QCOMPARE(
+        slider->value(),
+        static_cast<int>(std::lround((0.3 - spec->min) / colav::gui::ParamPanel::stepFor(*spec))));
     w.runFor(0.2);
     QCOMPARE(w.latest()->params.k_v, 0.3);  // the planner runs with it
 
@@ -254,7 +256,8 @@ class StudioTest : public QObject {
     typeInto(k_v, "999", Qt::Key_Return);
     QCOMPARE(w.currentParams().k_v, 0.3);
     QCOMPARE(k_v->value(), 0.3);
-    QVERIFY2(panel->problemText().contains("999 is outside its range"), qPrintable(panel->problemText()));
+    QVERIFY2(panel->problemText().contains("999 is outside its range"),
+             qPrintable(panel->problemText()));
     // The arrow keys step by round amounts.
     k_v->setFocus();
     QTest::keyClick(k_v, Qt::Key_Up);
@@ -371,7 +374,8 @@ class StudioTest : public QObject {
     QVERIFY(showActive(w, kScenarios / "empty_room.yaml"));
     w.runFor(30.0);
     QVERIFY(w.latest()->ended);
-    QVERIFY2(w.latest()->report.outcome == colav::sim::RunOutcome::kReached, w.latest()->report.message.c_str());
+    QVERIFY2(w.latest()->report.outcome == colav::sim::RunOutcome::kReached,
+             w.latest()->report.message.c_str());
     const double t_end = w.latest()->t_s;
     const colav::core::Vec2 at_end = w.latest()->pose.position();
     // Play on an ended drive: the button does not stay pressed, the status says why.
@@ -386,13 +390,17 @@ class StudioTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.playAction()->isChecked(), 2000);
     w.runFor(25.0);
     QVERIFY(w.latest()->ended);
-    QVERIFY2(w.latest()->report.outcome == colav::sim::RunOutcome::kReached, w.latest()->report.message.c_str());
+    QVERIFY2(w.latest()->report.outcome == colav::sim::RunOutcome::kReached,
+             w.latest()->report.message.c_str());
     QVERIFY(w.latest()->t_s > t_end);
-    QVERIFY((w.latest()->pose.position() - colav::core::Vec2(goal_world.x(), goal_world.y())).norm() < 0.5);
+    QVERIFY(
+        (w.latest()->pose.position() - colav::core::Vec2(goal_world.x(), goal_world.y())).norm() <
+        0.5);
     // Ctrl+Z: the goal before.
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
     w.sync();
-    QVERIFY((w.latest()->goal.position - colav::core::Vec2(goal_world.x(), goal_world.y())).norm() > 0.5);
+    QVERIFY((w.latest()->goal.position - colav::core::Vec2(goal_world.x(), goal_world.y())).norm() >
+            0.5);
     // Reset after an end, then one press of Play plays (it does not only pause).
     w.runFor(30.0);
     QVERIFY(w.latest()->ended);
@@ -443,8 +451,9 @@ class StudioTest : public QObject {
     QTest::qWait(100);
     auto* release = w.connectionPanel()->findChild<QPushButton*>("release_emergency");
     const QPoint bottom = release->mapTo(&w, QPoint(0, release->height()));
-    QVERIFY2(release->isVisible() && bottom.y() <= w.height(),
-             qPrintable(QString("release button ends at y %1 of %2").arg(bottom.y()).arg(w.height())));
+    QVERIFY2(
+        release->isVisible() && bottom.y() <= w.height(),
+        qPrintable(QString("release button ends at y %1 of %2").arg(bottom.y()).arg(w.height())));
   }
 
   void theFileDialogsOpenWhereTheFilesAre() {
@@ -527,8 +536,9 @@ class StudioTest : public QObject {
     w.resize(1200, 800);
     w.show();
     QVERIFY(w.open({kScenarios / "doorway.yaml", {}, {}}).ok());
-    const fs::path png = scratch("shot.png"), svg = scratch("map.svg"), map_png = scratch("map.png"),
-                   json = scratch("report.json"), script = scratch("script.txt");
+    const fs::path png = scratch("shot.png"), svg = scratch("map.svg"),
+                   map_png = scratch("map.png"), json = scratch("report.json"),
+                   script = scratch("script.txt");
     for (const auto& f : {png, svg, map_png, json}) fs::remove(f);
     std::ofstream(script) << "# a comment\nset l_sec 0.06\nrun 2.5\nview 4.5 0.8 100\n"
                           << "screenshot " << png.string() << "\nexport " << svg.string()
@@ -596,7 +606,8 @@ class StudioTest : public QObject {
     std::ofstream(script) << "run 0.5\nfrobnicate 3\nrun 100\n";
     const colav::Status st = colav::gui::runScript(w, script);
     QVERIFY(!st.ok());
-    QVERIFY2(st.error().message.find("bad.txt:2:") != std::string::npos, st.error().message.c_str());
+    QVERIFY2(st.error().message.find("bad.txt:2:") != std::string::npos,
+             st.error().message.c_str());
     QVERIFY(st.error().message.find("frobnicate") != std::string::npos);
     QVERIFY(w.latest()->t_s < 1.0);  // line 3 never ran
     std::ofstream(script) << "set l_sec 0.9\n";
@@ -748,7 +759,8 @@ class StudioTest : public QObject {
     w.runFor(1.5);  // braking from at most 2 m/s at 2 m/s^2 takes at most 1 s
     QCOMPARE(w.latest()->velocity.v, 0.0);
     QTest::qWait(150);
-    QVERIFY2(panel->warningText().contains("EMERGENCY STOP latched"), qPrintable(panel->warningText()));
+    QVERIFY2(panel->warningText().contains("EMERGENCY STOP latched"),
+             qPrintable(panel->warningText()));
     QVERIFY(panel->robot()->status().emergency_latched);
     const double x_held = w.latest()->pose.x;
     w.runFor(1.0);
@@ -788,7 +800,8 @@ class StudioTest : public QObject {
     for (int i = 0; i < 3; ++i) {
       const fs::path old = dir / ("2020010" + std::to_string(i) + "-000000-old.mcap");
       std::ofstream(old) << std::string(1000000, 'x');
-      fs::last_write_time(old, fs::file_time_type::clock::now() - std::chrono::hours(24 * (10 - i)));
+      fs::last_write_time(old,
+                          fs::file_time_type::clock::now() - std::chrono::hours(24 * (10 - i)));
     }
     MainWindow w(nullptr, false);
     w.setRecording(dir, 2500000);
@@ -825,7 +838,8 @@ class StudioTest : public QObject {
     w.setRecording({});
     w.resetDrive();
     int files = 0;
-    for (const auto& e : fs::directory_iterator(dir)) files += e.path().extension() == ".mcap" ? 1 : 0;
+    for (const auto& e : fs::directory_iterator(dir))
+      files += e.path().extension() == ".mcap" ? 1 : 0;
     QCOMPARE(files, 1);
   }
 
@@ -848,7 +862,8 @@ class StudioTest : public QObject {
     QCOMPARE(w.latest()->t_s, t);  // no cycle ran: the same frame, planned again
     QVERIFY(w.latest()->preview);
     QCOMPARE(w.latest()->params.l_sec_m, 0.2);
-    QVERIFY2(cells() > before, qPrintable(QString("ellipses' half widths %1 -> %2 m").arg(before).arg(cells())));
+    QVERIFY2(cells() > before,
+             qPrintable(QString("ellipses' half widths %1 -> %2 m").arg(before).arg(cells())));
     w.runFor(0.2);
     QVERIFY(!w.latest()->preview);
     QCOMPARE(w.latest()->params.l_sec_m, 0.2);
@@ -898,7 +913,8 @@ class StudioTest : public QObject {
     std::ofstream(junk) << "junk";
     const colav::Status bad = w.openRecording(junk);
     QVERIFY(!bad.ok());
-    QVERIFY2(bad.error().message.find("junk.mcap:1:") != std::string::npos, bad.error().message.c_str());
+    QVERIFY2(bad.error().message.find("junk.mcap:1:") != std::string::npos,
+             bad.error().message.c_str());
     QVERIFY(QString::fromStdString(w.latest()->backend).startsWith("replay "));  // as it was
   }
 

@@ -29,8 +29,8 @@ TEST(IntelLog, EveryCommandCanBrakeAndOnlyBackwardStampsAreBadInput) {
   for (const io::CarmenLaser& laser : log->lasers) {
     const core::LaserScan scan = io::toScan(laser);
     const core::Pose2& pose = laser.odom;
-    const core::Target target{{pose.x + 3.0 * std::cos(pose.theta), pose.y + 3.0 * std::sin(pose.theta), 0.0},
-                              false};
+    const core::Target target{
+        {pose.x + 3.0 * std::cos(pose.theta), pose.y + 3.0 * std::sin(pose.theta), 0.0}, false};
     const bool backwards = laser.ipc_timestamp < newest;
     newest = std::max(newest, laser.ipc_timestamp);
     expected_bad += backwards;

@@ -142,7 +142,8 @@ TEST(BadInput, DeepYamlSaysItNestsTooDeeply) {
 // --- CARMEN logs --------------------------------------------------------------------------------
 
 TEST(BadInput, ACarmenLogWithoutAScanIsAnError) {
-  const auto log = readCarmenLog(write("no_scan.log", "# nothing\nODOM 1 2 0.5 0.1 0.2 0.3 10.5 h 10.6\n"));
+  const auto log =
+      readCarmenLog(write("no_scan.log", "# nothing\nODOM 1 2 0.5 0.1 0.2 0.3 10.5 h 10.6\n"));
   ASSERT_FALSE(log.ok());
   EXPECT_TRUE(has(log.error().message, "no FLASER line in 2 lines")) << log.error().message;
 }

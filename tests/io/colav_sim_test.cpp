@@ -58,8 +58,8 @@ TEST(ColavSim, PathfindOnArenaMatchesEveryOptimalLength) {
   COLAV_REQUIRE_SHARED_DATA(shared);
 #ifdef COLAV_SIM_EXE
   const fs::path dir = shared / "movingai";
-  const SimRun run = runSim("pathfind --map " + test::shellQuoted((dir / "arena.map").string()) + " --scen " +
-                                test::shellQuoted((dir / "arena.map.scen").string()),
+  const SimRun run = runSim("pathfind --map " + test::shellQuoted((dir / "arena.map").string()) +
+                                " --scen " + test::shellQuoted((dir / "arena.map.scen").string()),
                             false);
   EXPECT_EQ(run.exit_code, 0) << run.out;
   ASSERT_FALSE(run.out.empty());
@@ -81,10 +81,10 @@ TEST(ColavSim, PathfindExitCodeFollowsMismatches) {
 #ifdef COLAV_SIM_EXE
   const fs::path dir = shared / "movingai";
   // Manhattan overestimates diagonal moves, so some paths come out longer than optimal.
-  const SimRun run =
-      runSim("pathfind --heuristic manhattan --map " + test::shellQuoted((dir / "arena.map").string()) +
-                 " --scen " + test::shellQuoted((dir / "arena.map.scen").string()),
-             false);
+  const SimRun run = runSim("pathfind --heuristic manhattan --map " +
+                                test::shellQuoted((dir / "arena.map").string()) + " --scen " +
+                                test::shellQuoted((dir / "arena.map.scen").string()),
+                            false);
   const auto json = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(json.is_discarded()) << run.out;
   EXPECT_EQ(json.at("problems").get<int>(), 160);
@@ -152,8 +152,9 @@ TEST(ColavSim, PathfindBadInputExitsTwoNamingTheFile) {
     std::fputs("version 1\n0\tm\t2\t2\t0\t0\t1\t0\t1\n0\tm\t2\t2\t0\t0\t1\t1\t1.41421356\n", f);
     std::fclose(f);
   }
-  const SimRun blocked =
-      runSim("pathfind --map " + test::shellQuoted(map.string()) + " --scen " + test::shellQuoted(scen.string()), true);
+  const SimRun blocked = runSim("pathfind --map " + test::shellQuoted(map.string()) + " --scen " +
+                                    test::shellQuoted(scen.string()),
+                                true);
   EXPECT_EQ(blocked.exit_code, 2);
   EXPECT_NE(blocked.out.find(scen.string() + ":3:"), std::string::npos) << blocked.out;
   EXPECT_NE(blocked.out.find("blocked"), std::string::npos) << blocked.out;

@@ -33,7 +33,8 @@ TEST(Mcap, AChannelsMetadataAndMessagesReadBack) {
     ASSERT_TRUE(w.ok()) << w.error().message;
     const auto schema = w.value()->addSchema("test.Thing", R"({"type":"object"})");
     const auto channel = w.value()->addChannel(
-        schema, "/thing", {{"frame", "base_link"}, {"a longer key than fits inline", std::string(300, 'x')}});
+        schema, "/thing",
+        {{"frame", "base_link"}, {"a longer key than fits inline", std::string(300, 'x')}});
     w.value()->write(channel, 5, R"({"n":1})");
     w.value()->write(channel, 7, R"({"n":2})");
     ASSERT_TRUE(w.value()->close().ok());

@@ -253,7 +253,9 @@ std::map<link::MessageType, int> byType(const std::vector<Bytes>& datagrams) {
   return n;
 }
 
-double distance(const core::Pose2& a, const core::Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double distance(const core::Pose2& a, const core::Pose2& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 TEST(Attack, CommandsHeldBackAndDeliveredFromFreshSocketsNeverMoveTheRobot) {
   const Scenario s = load("long_hallway.yaml");
@@ -424,10 +426,11 @@ TEST(Attack, ReplaysAfterTheRobotRestartsOpenNothingAndEarnNoData) {
   op.reset();
   const RobotNode& node = second.stop();
   EXPECT_LT(distance(node.simulator().state().pose, s.robot.start), 0.001);
-  std::printf("replayed %zu datagrams (%zu bytes) to the restarted robot: %zu came back (%zu bytes), "
-              "none odometry or scan; %llu refused as stale\n",
-              2 * to_robot.size(), sent_bytes, got.size(), got_bytes,
-              static_cast<unsigned long long>(node.link().counters().stale));
+  std::printf(
+      "replayed %zu datagrams (%zu bytes) to the restarted robot: %zu came back (%zu bytes), "
+      "none odometry or scan; %llu refused as stale\n",
+      2 * to_robot.size(), sent_bytes, got.size(), got_bytes,
+      static_cast<unsigned long long>(node.link().counters().stale));
 }
 
 TEST(Attack, JunkFromManyPortsDoesNotCostTheOperatorItsScans) {
@@ -484,7 +487,8 @@ TEST(Attack, ARobotReportingANonsensePoseEndsTheDriveAsAnError) {
     std::vector<double> ranges(360, 5.0);
     double next_scan = 0.0;
     while (running) {
-      if (auto d = socket.receive(0.01)) robot.receive(d->first, static_cast<std::uint64_t>(d->second), now());
+      if (auto d = socket.receive(0.01))
+        robot.receive(d->first, static_cast<std::uint64_t>(d->second), now());
       link::RobotReport r;
       r.x = 1e300;
       robot.control(r, now(), 0.01);

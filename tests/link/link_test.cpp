@@ -167,7 +167,8 @@ TEST(Protocol, BadDatagramsAreRefusedWithTheirReason) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(&bytes[kHeaderBytes], &nan, 4);  // this machine is little-endian too
   bytes.resize(bytes.size() - kCrcBytes);
-  const std::uint32_t c = static_cast<std::uint32_t>(crc32(0, bytes.data(), static_cast<unsigned>(bytes.size())));
+  const std::uint32_t c =
+      static_cast<std::uint32_t>(crc32(0, bytes.data(), static_cast<unsigned>(bytes.size())));
   for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(c >> (8 * i)));
   EXPECT_EQ(decode(bytes, nullptr).error, DecodeError::kMalformed);
   // A keyed datagram cannot be checked without the key, so it is not trusted.
@@ -213,7 +214,8 @@ TEST(Endpoint, WithAKeyNoForgedTamperedOrReplayedDatagramIsAccepted) {
       t[rng() % t.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
     } else {
       const std::uint32_t seq = 100000 + static_cast<std::uint32_t>(i);
-      for (int b = 0; b < 4; ++b) t[20 + static_cast<size_t>(b)] = static_cast<std::uint8_t>(seq >> (8 * b));
+      for (int b = 0; b < 4; ++b)
+        t[20 + static_cast<size_t>(b)] = static_cast<std::uint8_t>(seq >> (8 * b));
     }
     EXPECT_FALSE(robot.accept(t).has_value());
   }
@@ -223,7 +225,8 @@ TEST(Endpoint, WithAKeyNoForgedTamperedOrReplayedDatagramIsAccepted) {
     if (i % 3 == 1) f = unkeyed.make(VelocityCommand{2, 0, 0, kCmdDeadman, 1}, 5);
     if (i % 3 == 2) {
       f = op.make(VelocityCommand{2, 0, 0, kCmdDeadman, 1}, 5);  // a fresh one, its tag replaced
-      for (size_t b = f.size() - kTagBytes; b < f.size(); ++b) f[b] = static_cast<std::uint8_t>(rng());
+      for (size_t b = f.size() - kTagBytes; b < f.size(); ++b)
+        f[b] = static_cast<std::uint8_t>(rng());
     }
     EXPECT_FALSE(robot.accept(f).has_value());
   }
@@ -539,7 +542,8 @@ TEST(RobotLink, ADelayThatGrowsSlowlyIsRefusedOnceItPassesTheWatchdog) {
     b.robot.control({}, t, 0.01);
     for (const auto& d : b.to[1]) {
       const Decoded m = decode(d, &k);
-      if (const auto* o = std::get_if<Odometry>(&m.message.payload); o && o->echo_sequence != last_echo) {
+      if (const auto* o = std::get_if<Odometry>(&m.message.payload);
+          o && o->echo_sequence != last_echo) {
         last_echo = o->echo_sequence;  // sent at once on a command taken: how old it was
         oldest_taken = std::max(oldest_taken, t - toSeconds(o->echo_stamp_ns));
       }
@@ -755,7 +759,8 @@ TEST(RobotLink, AReplayerOfRecordedHeartbeatsCannotStarveANewOperatorsChallenge)
     }
   }
   EXPECT_TRUE(connected_at_all);
-  EXPECT_LE(b.to[9].size(), 3 * static_cast<std::size_t>(0.6 / RobotLink::kChallengesPerSessionS + 2));
+  EXPECT_LE(b.to[9].size(),
+            3 * static_cast<std::size_t>(0.6 / RobotLink::kChallengesPerSessionS + 2));
 }
 
 TEST(Protocol, AKeyFileIsARegularFileOfAtMostFourKilobytes) {
@@ -827,7 +832,8 @@ TEST(RobotLink, UnverifiedTrafficEarnsAFixedTrickleOfRefusalsAndNoPlace) {
   std::size_t replies = 0;
   for (int i = 0; i < 10000; ++i) {
     const double t = i * 1e-4;  // 10,000 datagrams a second from 10,000 addresses
-    EXPECT_FALSE(b.robot.receive(wrong.make(Heartbeat{}, 1), 100 + static_cast<std::uint64_t>(i), t));
+    EXPECT_FALSE(
+        b.robot.receive(wrong.make(Heartbeat{}, 1), 100 + static_cast<std::uint64_t>(i), t));
   }
   for (const auto& [peer, out] : b.to) {
     replies += out.size();

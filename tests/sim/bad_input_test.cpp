@@ -49,7 +49,7 @@ std::string scenarioError(const std::string& text) {
   return s ? std::string("accepted") : s.error().message;
 }
 
-// --- the limits as documented ---------------------------------------------------------------------
+// --- the limits as documented --------------------------------------------------------------------
 
 /// 1000000 as "1,000,000", as resources/guide/formats.md writes numbers.
 std::string grouped(std::uint64_t n) {
@@ -66,24 +66,32 @@ TEST(BadInput, FormatsMdStatesEveryReadersLimit) {
   const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_FALSE(doc.empty());
   for (const std::string& limit :
-       {io::bytesText(io::kMaxScenarioBytes) + " |", io::bytesText(io::kMaxParamsBytes) + " |",
-        io::bytesText(io::kMaxImageBytes) + " |", io::bytesText(io::kMaxCarmenBytes) + ", compressed",
-        io::bytesText(io::kMaxRecordingBytes) + " |", io::bytesText(io::kMaxMovingAiBytes) + " |",
-        grouped(kMaxImagePixels) + " pixels", "a line " + io::bytesText(io::kMaxCarmenLineBytes),
+       {io::bytesText(io::kMaxScenarioBytes) + " |",
+        io::bytesText(io::kMaxParamsBytes) + " |",
+        io::bytesText(io::kMaxImageBytes) + " |",
+        io::bytesText(io::kMaxCarmenBytes) + ", compressed",
+        io::bytesText(io::kMaxRecordingBytes) + " |",
+        io::bytesText(io::kMaxMovingAiBytes) + " |",
+        grouped(kMaxImagePixels) + " pixels",
+        "a line " + io::bytesText(io::kMaxCarmenLineBytes),
         grouped(static_cast<std::uint64_t>(io::kMaxCarmenLines)) + " lines",
         grouped(static_cast<std::uint64_t>(io::kMaxCarmenBeams)) + " beams a scan",
-        grouped(io::kMaxCarmenRanges) + " beams in all", "nesting " + std::to_string(io::kMaxYamlDepth),
+        grouped(io::kMaxCarmenRanges) + " beams in all",
+        "nesting " + std::to_string(io::kMaxYamlDepth),
         "at most " + grouped(static_cast<std::uint64_t>(kMaxScenarioMagnitude)) + " (m",
         "at most " + grouped(static_cast<std::uint64_t>(kMaxDuration_s)) + " s",
         "at most " + grouped(static_cast<std::uint64_t>(kMaxLaserRate_hz)) + " Hz",
-        "1 to " + grouped(kMaxLaserBeams), "at most " + grouped(kMaxBlindSectors) + " sectors",
-        "at most " + grouped(kMaxObstacles) + " obstacles", "| at most " + grouped(kMaxWallPoints) + " |",
-        "at most " + grouped(kMaxWaypoints) + " |", "at most " + grouped(kMaxShapes) + " circles"}) {
+        "1 to " + grouped(kMaxLaserBeams),
+        "at most " + grouped(kMaxBlindSectors) + " sectors",
+        "at most " + grouped(kMaxObstacles) + " obstacles",
+        "| at most " + grouped(kMaxWallPoints) + " |",
+        "at most " + grouped(kMaxWaypoints) + " |",
+        "at most " + grouped(kMaxShapes) + " circles"}) {
     EXPECT_TRUE(has(doc, limit)) << "resources/guide/formats.md does not state '" << limit << "'";
   }
 }
 
-// --- scenario limits ----------------------------------------------------------------------------
+// --- scenario limits -----------------------------------------------------------------------------
 
 TEST(BadInput, ScenarioNumbersBeyondTheirLimitsAreRefusedNamingTheLimit) {
   struct Case {
@@ -105,7 +113,8 @@ TEST(BadInput, ScenarioNumbersBeyondTheirLimitsAreRefusedNamingTheLimit) {
       // duration_s 1e9 reserved without bound.
       {kHead + "duration_s: 1e9\n", "bad.yaml:5: duration_s: 1e9 is beyond 86400"},
       {kHead + "stuck_after_s: 1e7\n", "stuck_after_s: 1e7 is beyond 86400"},
-      {kHead + "laser: {beams: 100001}\n", "laser.beams: 100001 is more than the 100000 a scenario may have"},
+      {kHead + "laser: {beams: 100001}\n",
+       "laser.beams: 100001 is more than the 100000 a scenario may have"},
   };
   for (const Case& c : cases) {
     const std::string e = scenarioError(c.text);
@@ -118,7 +127,8 @@ TEST(BadInput, ScenarioNumbersBeyondTheirLimitsAreRefusedNamingTheLimit) {
 
 TEST(BadInput, AWallWithMorePointsThanTheLimitIsRefusedBeforeItsPointsAreRead) {
   std::string points = "[";
-  for (size_t i = 0; i <= kMaxWallPoints; ++i) points += (i ? ", [" : "[") + std::to_string(i % 1000) + ", " + std::to_string(i / 1000) + "]";
+  for (size_t i = 0; i <= kMaxWallPoints; ++i)
+    points += (i ? ", [" : "[") + std::to_string(i % 1000) + ", " + std::to_string(i / 1000) + "]";
   points += "]";
   const std::string e = scenarioError(kHead + "world:\n  obstacles:\n    - {type: wall, points: " +
                                       points + "}\n");
@@ -135,7 +145,7 @@ TEST(BadInput, AMapBeyondTheWorldsExtentIsRefused) {
   EXPECT_TRUE(has(e, "beyond 100000 m")) << e;
 }
 
-// --- scenario files -----------------------------------------------------------------------------
+// --- scenario files ------------------------------------------------------------------------------
 
 TEST(BadInput, AScenarioMustBeARegularFile) {
   const fs::path folder = scratch("scenario_folder");
@@ -163,7 +173,7 @@ TEST(BadInput, ScenarioYamlThatYamlCppLetsPassIsMalformed) {
   EXPECT_TRUE(has(deep, "malformed YAML: lists and maps nest too deeply")) << deep;
 }
 
-// --- map images -----------------------------------------------------------------------------------
+// --- map images ----------------------------------------------------------------------------------
 
 std::string imageError(const std::string& name, const std::string& bytes) {
   const auto img = readOccupancyImage(write(name, bytes));
@@ -227,7 +237,7 @@ TEST(BadInput, AFolderOrDeviceAsAMapImageSaysWhatItIs) {
   EXPECT_TRUE(has(zero.error().message, "is a character device")) << zero.error().message;
 }
 
-// --- the map as boxes, the world built in bulk --------------------------------------------------
+// --- the map as boxes, the world built in bulk ---------------------------------------------------
 
 Obstacle obstacleOf(std::vector<Shape> shapes) {
   Obstacle o;
@@ -246,7 +256,8 @@ TEST(BadInput, MapBoxesAreMergedRunsThatCoverExactlyTheOccupiedPixels) {
     const bool blocky = trial % 2 == 0;  // large same-column runs, or noise
     for (int r = 0; r < img.height; ++r) {
       for (int c = 0; c < img.width; ++c) {
-        const bool occupied = blocky ? ((c / 4 + r / 5) % 2 == 0 && rng() % 20 != 0) : rng() % 2 == 0;
+        const bool occupied =
+            blocky ? ((c / 4 + r / 5) % 2 == 0 && rng() % 20 != 0) : rng() % 2 == 0;
         img.occupancy.push_back(occupied ? 1.0 : 0.0);
       }
     }
@@ -319,7 +330,7 @@ TEST(BadInput, ALongWallBuildsAWorldThatRaysFind) {
   EXPECT_TRUE(std::isinf(world.castRay({-1.0, 0.0}, {-1.0, 0.0}, 10.0)));
 }
 
-// --- recordings -----------------------------------------------------------------------------------
+// --- recordings ----------------------------------------------------------------------------------
 
 /// A recording of one scan written by hand: the messages readRecording needs, `scan` as the /scan
 /// message's JSON.
@@ -333,7 +344,8 @@ fs::path handRecording(const std::string& name, const std::string& scan) {
   const auto geometry = m.addChannel(schema, "/colav/laser_geometry");
   const auto scans = m.addChannel(schema, "/scan");
   m.write(scenario, 0, R"({"name": "hand", "text": ""})");
-  m.write(geometry, 0, R"({"angles": [0, 1, 2], "max_range": 10, "mount": {"x": 0, "y": 0, "theta": 0}})");
+  m.write(geometry, 0,
+          R"({"angles": [0, 1, 2], "max_range": 10, "mount": {"x": 0, "y": 0, "theta": 0}})");
   m.write(scans, 0, scan);
   EXPECT_TRUE(m.close().ok());
   return path;
@@ -350,8 +362,10 @@ TEST(BadInput, ANonFiniteIndexOutsideTheScanIsAnErrorNamingTopicKeyAndOffset) {
                                        "number in [0, 3), got 7"))
       << rec.error().message;
   EXPECT_TRUE(has(rec.error().message, path.string() + ": at byte ")) << rec.error().message;
-  for (const std::string bad : {R"({"ranges": [1, null, 3], "colav_nonfinite": {"nan": [-1], "inf": [], "neg_inf": []}})",
-                                R"({"ranges": [1, null, 3], "colav_nonfinite": {"nan": [1e300], "inf": [], "neg_inf": []}})"}) {
+  const std::string nan_indices[] = {
+      R"({"ranges": [1, null, 3], "colav_nonfinite": {"nan": [-1], "inf": [], "neg_inf": []}})",
+      R"({"ranges": [1, null, 3], "colav_nonfinite": {"nan": [1e300], "inf": [], "neg_inf": []}})"};
+  for (const std::string& bad : nan_indices) {
     const auto r = readDriveLog(handRecording("nonfinite2.mcap", bad));
     ASSERT_FALSE(r.ok());
     EXPECT_TRUE(has(r.error().message, "key colav_nonfinite.nan[0]")) << r.error().message;
@@ -360,9 +374,11 @@ TEST(BadInput, ANonFiniteIndexOutsideTheScanIsAnErrorNamingTopicKeyAndOffset) {
 
 TEST(BadInput, RecordingJsonErrorsNameTopicKeyAndOffset) {
   const auto wrong_type = readDriveLog(handRecording(
-      "type.mcap", R"({"ranges": [1, "x", 3], "colav_nonfinite": {"nan": [], "inf": [], "neg_inf": []}})"));
+      "type.mcap",
+      R"({"ranges": [1, "x", 3], "colav_nonfinite": {"nan": [], "inf": [], "neg_inf": []}})"));
   ASSERT_FALSE(wrong_type.ok());
-  EXPECT_TRUE(has(wrong_type.error().message, "/scan: key ranges[1]: expected a number, got string"))
+  EXPECT_TRUE(
+      has(wrong_type.error().message, "/scan: key ranges[1]: expected a number, got string"))
       << wrong_type.error().message;
   const auto missing = readDriveLog(handRecording("missing.mcap", R"({"intensities": []})"));
   ASSERT_FALSE(missing.ok());
@@ -375,17 +391,20 @@ TEST(BadInput, RecordingJsonErrorsNameTopicKeyAndOffset) {
 }
 
 TEST(BadInput, ARecordingWithADamagedMagicIsNotReadAsACarmenLog) {
-  const fs::path good = handRecording("good.mcap", R"({"ranges": [1, 2, 3], "colav_nonfinite": {"nan": [], "inf": [], "neg_inf": []}})");
+  const fs::path good = handRecording(
+      "good.mcap",
+      R"({"ranges": [1, 2, 3], "colav_nonfinite": {"nan": [], "inf": [], "neg_inf": []}})");
   std::ifstream in(good, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   bytes[2] = 'X';
   const auto rec = readDriveLog(write("damaged.mcap", bytes));
   ASSERT_FALSE(rec.ok());
-  EXPECT_TRUE(has(rec.error().message, "at byte 2: the MCAP magic is damaged")) << rec.error().message;
+  EXPECT_TRUE(has(rec.error().message, "at byte 2: the MCAP magic is damaged"))
+      << rec.error().message;
   EXPECT_FALSE(has(rec.error().message, "FLASER")) << rec.error().message;
 }
 
-// --- CARMEN import ---------------------------------------------------------------------------------
+// --- CARMEN import -------------------------------------------------------------------------------
 
 TEST(BadInput, CarmenOdometryIsMatchedToEachScanAsTheNearestInTime) {
   // The merge (a sort and a binary search) against the search per scan it replaced, with ties:
@@ -412,7 +431,8 @@ TEST(BadInput, CarmenOdometryIsMatchedToEachScanAsTheNearestInTime) {
   for (size_t k = 0; k < scans.size(); ++k) {
     const std::pair<double, double>* near = nullptr;
     for (const auto& o : odom) {
-      if (near == nullptr || std::abs(o.first - scans[k]) < std::abs(near->first - scans[k])) near = &o;
+      if (near == nullptr || std::abs(o.first - scans[k]) < std::abs(near->first - scans[k]))
+        near = &o;
     }
     ASSERT_NE(near, nullptr);
     EXPECT_EQ(rec->cycles[k].frame.stamp_s, scans[k]);

@@ -334,7 +334,8 @@ TEST(CliNumbers, ABlindSectorFromTwoToOneIsRefusedByParametersAsByScenarios) {
   EXPECT_TRUE(has(set.out, "expected from < to")) << set.out;
   const fs::path params = scratch() / "sectors.yaml";
   std::ofstream(params) << "k_v: 1.0\nblind_sectors: [[2, 1]]\n";
-  const test::ProgramRun file = run(COLAV_SIM_EXE, "params --params " + shellQuoted(params.string()));
+  const test::ProgramRun file =
+      run(COLAV_SIM_EXE, "params --params " + shellQuoted(params.string()));
   EXPECT_EQ(file.exit_code, 2) << file.out;
   EXPECT_TRUE(has(file.out, params.string() + ":2")) << file.out;
   EXPECT_TRUE(has(file.out, "expected from < to")) << file.out;
@@ -399,7 +400,8 @@ TEST(CliNumbers, TheStudiosRecordingFolderMustBeAFolder) {
   offscreenQt();
   const fs::path file = scratch() / "not_a_folder";
   std::ofstream(file) << "x";
-  const test::ProgramRun r = run(COLAV_STUDIO_EXE, "--quit --record-dir " + shellQuoted(file.string()));
+  const test::ProgramRun r =
+      run(COLAV_STUDIO_EXE, "--quit --record-dir " + shellQuoted(file.string()));
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r.out, "is not a folder")) << r.out;
 }

@@ -392,7 +392,8 @@ TEST(ColavRobot, TheRunnerDrivesItOverUdpToTheGoalWithoutAndWithAKey) {
     // The robot's log: the operator came, drove, and handed control back at the end.
     std::string log;
     while (auto line = robot.readLine(1.0)) log += *line + "\n";
-    EXPECT_NE(log.find(keyed ? "connected (authenticated)" : "connected"), std::string::npos) << log;
+    EXPECT_NE(log.find(keyed ? "connected (authenticated)" : "connected"), std::string::npos)
+        << log;
     EXPECT_NE(log.find("-> driven"), std::string::npos) << log;
     EXPECT_NE(log.find("driven -> idle"), std::string::npos) << log;
     EXPECT_EQ(robot.stop(), 0);
@@ -435,7 +436,8 @@ TEST(ColavRobot, WithoutAKeyItListensOnLoopbackAndSaysWhatAnOpenLinkMeans) {
     EXPECT_NE(run.out.find(word), std::string::npos) << word << " in: " << run.out;
   }
   // --bind takes an address of the machine: IPv6's loopback, reached as [::1].
-  test::BackgroundProgram robot(COLAV_ROBOT_EXE, {scenario.string(), "--port", "0", "--bind", "::1"});
+  test::BackgroundProgram robot(COLAV_ROBOT_EXE,
+                                {scenario.string(), "--port", "0", "--bind", "::1"});
   const int port = startRobot(robot);
   ASSERT_GT(port, 0);
   run = sim("run " + shellQuoted(scenario.string()) + " --robot udp://[::1]:" +
@@ -455,11 +457,13 @@ TEST(ColavRobot, AWrongKeyOrAnAbsentRobotIsAClearError) {
   const int port = startRobot(robot);
   ASSERT_GT(port, 0);
   const std::string at = " --robot udp://127.0.0.1:" + std::to_string(port);
-  auto run = sim("run " + shellQuoted(scenario.string()) + at + " --key " + shellQuoted(wrong.string()));
+  auto run =
+      sim("run " + shellQuoted(scenario.string()) + at + " --key " + shellQuoted(wrong.string()));
   EXPECT_EQ(run.exit_code, 2) << run.out;
   EXPECT_NE(run.out.find("no heartbeat from robot 1"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("key"), std::string::npos) << run.out;
-  run = sim("run " + shellQuoted(scenario.string()) + at + " --key " + shellQuoted(shorty.string()));
+  run =
+      sim("run " + shellQuoted(scenario.string()) + at + " --key " + shellQuoted(shorty.string()));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.out.find("short.key: a key needs at least 16 bytes"), std::string::npos) << run.out;
   run = sim("run " + shellQuoted(scenario.string()) + " --robot tcp://somewhere:1");

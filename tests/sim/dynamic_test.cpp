@@ -148,7 +148,8 @@ void expectDynabarnWorld(const Scenario& s, const Band& band) {
     // Both ends on the border: the loop touches the field's edge twice.
     int on_border = 0;
     for (const Vec2& p : m.waypoints) {
-      on_border += std::abs(std::abs(p.x()) - 10.0) < 1e-6 || std::abs(std::abs(p.y()) - 10.0) < 1e-6;
+      on_border +=
+          std::abs(std::abs(p.x()) - 10.0) < 1e-6 || std::abs(std::abs(p.y()) - 10.0) < 1e-6;
     }
     EXPECT_EQ(on_border, 2);
     // Never on the robot in the first seconds, nor on the goal at the start.
@@ -169,7 +170,8 @@ void expectDynabarnWorld(const Scenario& s, const Band& band) {
 TEST(ColavSimGenerate, DynabarnWorldsFollowTheFamilyAndTheSeed) {
   const fs::path dir = tempDir();
   for (const Band& band : kBands) {
-    const fs::path a = dir / (std::string("a_") + band.name), b = dir / (std::string("b_") + band.name);
+    const fs::path a = dir / (std::string("a_") + band.name),
+                   b = dir / (std::string("b_") + band.name);
     const std::string args = std::string(" --seed 7 --count 4 --band ") + band.name + " --out ";
     ASSERT_EQ(sim("generate dynabarn" + args + shellQuoted(a.string())).exit_code, 0);
     ASSERT_EQ(sim("generate dynabarn" + args + shellQuoted(b.string())).exit_code, 0);

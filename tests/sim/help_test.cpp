@@ -229,7 +229,8 @@ TEST(ProgramHelp, TheStudioListsEveryScriptCommandItKnows) {
   // An unknown command makes the studio name every command its reader dispatches (from the one
   // table it runs them from); --help gives each its own line, with its arguments.
   offscreenQt();
-  const fs::path script = fs::temp_directory_path() / ("colav_help_script_" + std::to_string(getpid()) + ".txt");
+  const fs::path script =
+      fs::temp_directory_path() / ("colav_help_script_" + std::to_string(getpid()) + ".txt");
   std::ofstream(script) << "no_such_command\n";
   const test::ProgramRun bad = test::runProgram(
       COLAV_STUDIO_EXE, "--no-record --quit --script " + test::shellQuoted(script.string()), true);
@@ -242,15 +243,17 @@ TEST(ProgramHelp, TheStudioListsEveryScriptCommandItKnows) {
   std::string known = bad.out.substr(from + 10, to - from - 10);
   for (char& c : known) c = c == ',' ? ' ' : c;
   std::istringstream words(known);
-  const std::vector<std::string> help_lines = lines(help({"colav-studio", COLAV_STUDIO_EXE, ""}).out);
+  const std::vector<std::string> help_lines =
+      lines(help({"colav-studio", COLAV_STUDIO_EXE, ""}).out);
   int commands = 0;
   for (std::string w; words >> w;) {
     if (w == "or") continue;
     ++commands;
-    const bool listed = std::any_of(help_lines.begin(), help_lines.end(), [&](const std::string& l) {
-      return l == "  " + w || l.starts_with("  " + w + " ");
-    });
-    EXPECT_TRUE(listed) << "the script command '" << w << "' has no line of its own in colav-studio --help";
+    const bool listed = std::any_of(
+        help_lines.begin(), help_lines.end(),
+        [&](const std::string& l) { return l == "  " + w || l.starts_with("  " + w + " "); });
+    EXPECT_TRUE(listed) << "the script command '" << w
+                        << "' has no line of its own in colav-studio --help";
   }
   EXPECT_GE(commands, 17) << known;
 }

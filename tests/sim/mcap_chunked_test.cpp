@@ -29,18 +29,22 @@ std::string bytesOf(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 void writeBytes(const fs::path& file, std::string_view bytes) {
-  std::ofstream(file, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(file, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 std::uint64_t le(std::string_view s, size_t at, int bytes) {
   std::uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
+  for (int i = 0; i < bytes; ++i)
+    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
   return v;
 }
 std::uint32_t crcOf(std::string_view s) {
-  return static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(s.data()), static_cast<uInt>(s.size())));
+  return static_cast<std::uint32_t>(
+      crc32(0, reinterpret_cast<const Bytef*>(s.data()), static_cast<uInt>(s.size())));
 }
 std::string payload(int i) {
-  return "{\"i\":" + std::to_string(i) + ",\"pad\":\"" + std::string(200 + (i * 37) % 300, 'a' + i % 26) + "\"}";
+  return "{\"i\":" + std::to_string(i) + ",\"pad\":\"" +
+         std::string(200 + (i * 37) % 300, 'a' + i % 26) + "\"}";
 }
 
 struct Written {
@@ -58,7 +62,8 @@ Written writeFile(const fs::path& file, McapWriterOptions options) {
   Written out;
   for (int i = 0; i < 300; ++i) {
     const std::uint64_t before = m.bytesWritten();
-    m.write(i % 3 == 0 ? b : a, 1'000'000'000ull + static_cast<std::uint64_t>(i) * 100'000'000ull, payload(i));
+    m.write(i % 3 == 0 ? b : a, 1'000'000'000ull + static_cast<std::uint64_t>(i) * 100'000'000ull,
+            payload(i));
     if (m.bytesWritten() != before) out.on_disk.emplace_back(m.bytesWritten(), i + 1);
   }
   EXPECT_TRUE(m.close().ok());
@@ -107,7 +112,8 @@ TEST(ChunkedMcap, ChunksOfASecondCompressedWithEveryCrcRight) {
   const std::uint64_t summary_start = le(f, footer + 9, 8);
   const std::uint64_t offsets_start = le(f, footer + 17, 8);
   EXPECT_GT(offsets_start, summary_start);
-  EXPECT_EQ(le(f, f.size() - 12, 4), crcOf(std::string_view(f).substr(summary_start, f.size() - 12 - summary_start)));
+  EXPECT_EQ(le(f, f.size() - 12, 4),
+            crcOf(std::string_view(f).substr(summary_start, f.size() - 12 - summary_start)));
   const size_t data_end = summary_start - 13;
   ASSERT_EQ(f[data_end], '\x0F');
   EXPECT_EQ(le(f, data_end + 9, 4), crcOf(std::string_view(f).substr(0, data_end)));
@@ -128,7 +134,8 @@ TEST(ChunkedMcap, AChunkThatDeclaresAHugeSizeIsDamagedAndNothingIsAllocatedForIt
   for (const std::uint64_t declared : {1ull << 40, (128ull << 20) + 1}) {
     std::string f = w.bytes;
     size_t pos = 8, chunks = 0;
-    while (pos + 9 <= f.size() && !(f[pos] == '\x06' && ++chunks == 3)) pos += 9 + le(f, pos + 1, 8);
+    while (pos + 9 <= f.size() && !(f[pos] == '\x06' && ++chunks == 3))
+      pos += 9 + le(f, pos + 1, 8);
     ASSERT_LT(pos + 9 + 24, f.size());
     for (int i = 0; i < 8; ++i) f[pos + 9 + 16 + i] = static_cast<char>(declared >> (8 * i));
     const fs::path bad = scratch("huge_bad.mcap");
@@ -176,9 +183,13 @@ TEST(ChunkedMcap, AFileCutAnywhereGivesItsWholeChunks) {
   EXPECT_GT(cuts, 100);
   // An empty file and one that is not MCAP are errors, not recordings cut short.
   writeBytes(cut, "");
-  EXPECT_FALSE(readMcapChunked(cut, [](const io::McapChannel&, const io::McapMessage&) { return Status{}; }).ok());
+  EXPECT_FALSE(readMcapChunked(cut, [](const io::McapChannel&, const io::McapMessage&) {
+                 return Status{};
+               }).ok());
   writeBytes(cut, "FLASER 3 1 2 3\n");
-  EXPECT_FALSE(readMcapChunked(cut, [](const io::McapChannel&, const io::McapMessage&) { return Status{}; }).ok());
+  EXPECT_FALSE(readMcapChunked(cut, [](const io::McapChannel&, const io::McapMessage&) {
+                 return Status{};
+               }).ok());
 }
 
 TEST(ChunkedMcap, TheUnchunkedFilesOfOlderColavStillRead) {

@@ -21,8 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::shellQuoted;
 
-test::ProgramRun sim(const std::string& args) { return test::runProgram(COLAV_SIM_EXE, args, true); }
-
+test::ProgramRun sim(const std::string& args) {
+  return test::runProgram(COLAV_SIM_EXE, args, true);
+}
 
 using test::deterministic;
 using test::lines;

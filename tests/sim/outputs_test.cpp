@@ -175,10 +175,10 @@ TEST(Outputs, AFailedRunLeavesEveryOutputAsItWas) {
        {"run " + s + " -q --trace " + t + " --report " + r + " --record " + nowhere + "/x.mcap",
         "run " + s + " -q --trace " + t + " --record " + x + " --report " + nowhere + "/r.json",
         "run " + s + " -q --trace " + t + " --record " + x + " --report /dev/full",
-        "run " + s + " -q --trace " + t + " --record " + x + " --report " + r +
-            " --set l_sec=-1",
+        "run " + s + " -q --trace " + t + " --record " + x + " --report " + r + " --set l_sec=-1",
         "run " + s + " -q --trace " + t + " --report " + r + " --robot udp://127.0.0.1:1/x",
-        "run " + s + " -q --trace " + t + " --report " + r + " --record " + shellQuoted(dir.string())}) {
+        "run " + s + " -q --trace " + t + " --report " + r + " --record " +
+            shellQuoted(dir.string())}) {
     SCOPED_TRACE(args);
     const test::ProgramRun run = sim(args);
     EXPECT_EQ(run.exit_code, 2) << run.out;
@@ -188,9 +188,9 @@ TEST(Outputs, AFailedRunLeavesEveryOutputAsItWas) {
 
 TEST(Outputs, AFailedRunLeavesNoNewOutputBehind) {
   const fs::path dir = freshFolder("failed_new");
-  const test::ProgramRun run =
-      sim("run " + shellQuoted(doorway()) + " -q --record " + shellQuoted((dir / "x.mcap").string()) +
-          " --trace " + shellQuoted((dir / "t.csv").string()) + " --report /dev/full");
+  const test::ProgramRun run = sim("run " + shellQuoted(doorway()) + " -q --record " +
+                                   shellQuoted((dir / "x.mcap").string()) + " --trace " +
+                                   shellQuoted((dir / "t.csv").string()) + " --report /dev/full");
   EXPECT_EQ(run.exit_code, 2) << run.out;
   EXPECT_TRUE(snapshot(dir).empty()) << "left behind: " << snapshot(dir).begin()->first;
 }
@@ -293,8 +293,8 @@ TEST(Outputs, TheStudiosReportChecksEveryWrite) {
       true);
   EXPECT_EQ(script.exit_code, 2) << script.out;
   EXPECT_TRUE(has(script.out, "full.txt:2:")) << script.out;
-  const test::ProgramRun option =
-      test::runProgram(COLAV_STUDIO_EXE, "--no-record --quit --run-for 0.3 --report /dev/full", true);
+  const test::ProgramRun option = test::runProgram(
+      COLAV_STUDIO_EXE, "--no-record --quit --run-for 0.3 --report /dev/full", true);
   EXPECT_EQ(option.exit_code, 2) << option.out;
   // A report it cannot write leaves an earlier screenshot as it was (it was replaced first).
   write(dir / "shot.png", "the old screenshot");

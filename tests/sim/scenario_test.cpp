@@ -712,7 +712,8 @@ TEST(ScenarioErrors, MissingMapImage) {
                                     "    resolution: 0.05\n",
                                 kData);
   EXPECT_TRUE(has(e, "bad.yaml:6: world.map.image: ")) << e;
-  EXPECT_TRUE(has(e, "maps/nothing_here.pgm: cannot open the map image: No such file or directory")) << e;
+  EXPECT_TRUE(has(e, "maps/nothing_here.pgm: cannot open the map image: No such file or directory"))
+      << e;
   const std::string not_image =
       errorOf(kHead + "world:\n  map: {image: minimal.yaml, resolution: 0.05}\n", kData);
   EXPECT_TRUE(has(not_image, "bad.yaml:5: world.map.image: ")) << not_image;

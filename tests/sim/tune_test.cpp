@@ -20,7 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::shellQuoted;
 
-test::ProgramRun sim(const std::string& args) { return test::runProgram(COLAV_SIM_EXE, args, true); }
+test::ProgramRun sim(const std::string& args) {
+  return test::runProgram(COLAV_SIM_EXE, args, true);
+}
 
 fs::path tempDir() {
   const fs::path dir = fs::temp_directory_path() /

@@ -50,7 +50,8 @@ Vec2 incoming(const Vec2& n, std::mt19937_64& rng) {
   double off = u(rng) < 0.25 ? M_PI / 2 - std::pow(10.0, -4.0 + 3.0 * u(rng)) : (M_PI / 2) * u(rng);
   if (u(rng) < 0.5) off = -off;
   const Vec2 m = -n;
-  return {std::cos(off) * m.x() - std::sin(off) * m.y(), std::sin(off) * m.x() + std::cos(off) * m.y()};
+  return {std::cos(off) * m.x() - std::sin(off) * m.y(),
+          std::sin(off) * m.x() + std::cos(off) * m.y()};
 }
 
 double pointSegmentDistance(const Vec2& q, const Vec2& a, const Vec2& b) {
@@ -70,8 +71,9 @@ TEST(WorldRays, HitDistancesMatchTheGeometryOnAHundredThousandBeams) {
   std::vector<Shape> shapes;
   for (int i = 0; i < 120; ++i) {
     const double x = -15 + 30 * u(rng), y = -15 + 30 * u(rng);
-    const Shape s = i % 2 == 0 ? circle(x, y, 0.03 + 0.6 * u(rng))
-                               : box(x, y, 2 * M_PI * u(rng), 0.02 + 0.8 * u(rng), 0.02 + 0.8 * u(rng));
+    const Shape s = i % 2 == 0
+                        ? circle(x, y, 0.03 + 0.6 * u(rng))
+                        : box(x, y, 2 * M_PI * u(rng), 0.02 + 0.8 * u(rng), 0.02 + 0.8 * u(rng));
     shapes.push_back(s);
     obstacles.push_back(single(s));
   }
@@ -88,7 +90,9 @@ TEST(WorldRays, HitDistancesMatchTheGeometryOnAHundredThousandBeams) {
     // answer: the distance to that point.
     bool clear = true;
     for (size_t j = 0; j < shapes.size() && clear; ++j) {
-      if (j != k && pointSegmentDistance(shapes[j].center, origin, sp.p) <= boundingRadius(shapes[j]) + 2e-3) clear = false;
+      if (j != k &&
+          pointSegmentDistance(shapes[j].center, origin, sp.p) <= boundingRadius(shapes[j]) + 2e-3)
+        clear = false;
     }
     if (!clear) continue;
     ++checked;
@@ -152,9 +156,10 @@ TEST(WorldFootprint, DistancesMatchDenseSamplingOfTheOutlines) {
   const core::Footprint fp{0.254, 0.215, 0.0};
   for (int i = 0; i < 300; ++i) {
     const core::Pose2 pose{0, 0, 2 * M_PI * u(rng)};
-    const Shape s = i % 2 == 0 ? circle(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), 0.05 + 0.3 * u(rng))
-                               : box(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), 2 * M_PI * u(rng),
-                                     0.05 + 0.3 * u(rng), 0.05 + 0.3 * u(rng));
+    const Shape s = i % 2 == 0
+                        ? circle(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), 0.05 + 0.3 * u(rng))
+                        : box(-1.2 + 2.4 * u(rng), -1.2 + 2.4 * u(rng), 2 * M_PI * u(rng),
+                              0.05 + 0.3 * u(rng), 0.05 + 0.3 * u(rng));
     const double d = footprintDistance(fp, pose, s);
     // Brute force: the smallest distance between points on the two outlines, by sampling.
     const auto outline = [](const Vec2& c, double yaw, const Vec2& half, double radius) {

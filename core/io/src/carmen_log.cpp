@@ -55,7 +55,8 @@ class LineReader {
       }
       const char* start = buf_ + pos_;
       const auto* newline = static_cast<const char*>(std::memchr(start, '\n', len_ - pos_));
-      const size_t take = newline != nullptr ? static_cast<size_t>(newline - start) + 1 : len_ - pos_;
+      const size_t take =
+          newline != nullptr ? static_cast<size_t>(newline - start) + 1 : len_ - pos_;
       if (std::memchr(start, '\0', take) != nullptr) {
         error_ = "a NUL byte (binary data, not a text log)";
         return std::nullopt;

@@ -14,7 +14,8 @@ std::uint64_t randomSession() {
       std::random_device rd;  // OpenSSL's generator failed: the system's
       for (auto& c : b) c = static_cast<unsigned char>(rd());
     }
-    for (int i = 0; i < 8; ++i) s |= static_cast<std::uint64_t>(b[static_cast<size_t>(i)]) << (8 * i);
+    for (int i = 0; i < 8; ++i)
+      s |= static_cast<std::uint64_t>(b[static_cast<size_t>(i)]) << (8 * i);
   }
   return s;
 }

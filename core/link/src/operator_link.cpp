@@ -132,8 +132,9 @@ std::vector<std::uint8_t> OperatorLink::command(const Twist& t, bool deadman, do
 
 std::vector<std::uint8_t> OperatorLink::releaseControl(double now_s) {
   if (!connected()) return {};
-  return endpoint_.make(VelocityCommand{0, 0, 0, kCmdReleaseControl, robot_session_, robot_stamp_ns_},
-                        toNanoseconds(now_s));
+  return endpoint_.make(
+      VelocityCommand{0, 0, 0, kCmdReleaseControl, robot_session_, robot_stamp_ns_},
+      toNanoseconds(now_s));
 }
 
 std::vector<std::uint8_t> OperatorLink::emergencyStop(double now_s) {

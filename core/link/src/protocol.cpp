@@ -375,7 +375,8 @@ const char* toString(NoticeCode code) {
     case NoticeCode::kWrongSession:
       return "a command for another session of the robot";
     case NoticeCode::kStale:
-      return "refused as stale: its sequence was not newer (a replay, or another sender using this session)";
+      return "refused as stale: its sequence was not newer (a replay, or another sender using this "
+             "session)";
     case NoticeCode::kLate:
       return "refused as late: older than the robot's watchdog time when it arrived";
     case NoticeCode::kNotEstablished:
@@ -426,8 +427,8 @@ std::optional<Key> readKeyFile(const std::string& path, std::string* error) {
   }
   if (st.st_size > static_cast<off_t>(kMaxKeyFileBytes)) {
     ::close(fd);
-    return fail("a key file holds at most " + std::to_string(kMaxKeyFileBytes) + " bytes, this one " +
-                std::to_string(st.st_size));
+    return fail("a key file holds at most " + std::to_string(kMaxKeyFileBytes) +
+                " bytes, this one " + std::to_string(st.st_size));
   }
   Key key;
   key.bytes.resize(kMaxKeyFileBytes + 1);
@@ -443,7 +444,8 @@ std::optional<Key> readKeyFile(const std::string& path, std::string* error) {
     if (n == 0 || (got += static_cast<std::size_t>(n)) == key.bytes.size()) break;
   }
   ::close(fd);
-  if (got > kMaxKeyFileBytes) return fail("the key file grew past " + std::to_string(kMaxKeyFileBytes) + " bytes");
+  if (got > kMaxKeyFileBytes)
+    return fail("the key file grew past " + std::to_string(kMaxKeyFileBytes) + " bytes");
   key.bytes.resize(got);
   // One trailing newline (LF, or CR LF) is not part of the key.
   if (!key.bytes.empty() && key.bytes.back() == '\n') {
@@ -561,7 +563,8 @@ Decoded decode(std::span<const std::uint8_t> datagram, const Key* key) {
       return d;
     }
     const std::size_t at = kHeaderBytes + kSegmentFixedBytes - 4;
-    beams = static_cast<std::size_t>(datagram[at]) | static_cast<std::size_t>(datagram[at + 1]) << 8;
+    beams = static_cast<std::size_t>(datagram[at]) |
+            static_cast<std::size_t>(datagram[at + 1]) << 8;
     if (beams > kMaxBeamsPerSegment) {
       d.error = DecodeError::kMalformed;
       return d;
@@ -610,7 +613,8 @@ std::vector<ScanSegment> splitScan(const ScanSegment& proto,
   std::vector<ScanSegment> out;
   const std::size_t n = ranges_mm.size();
   if (n > 0xFFFF) return out;
-  const std::size_t parts = std::max<std::size_t>(1, (n + kMaxBeamsPerSegment - 1) / kMaxBeamsPerSegment);
+  const std::size_t parts =
+      std::max<std::size_t>(1, (n + kMaxBeamsPerSegment - 1) / kMaxBeamsPerSegment);
   // Equal shares, so no segment is a small remainder.
   const std::size_t share = (n + parts - 1) / parts;
   for (std::size_t k = 0; k < parts; ++k) {

@@ -24,8 +24,8 @@ void RobotLink::toPeers(const Payload& payload, double now_s) {
 }
 
 std::size_t RobotLink::establishedOperators(double now_s) const {
-  return static_cast<std::size_t>(std::count_if(operators_.begin(), operators_.end(),
-                                                [&](const auto& o) { return alive(o.second, now_s); }));
+  return static_cast<std::size_t>(std::count_if(
+      operators_.begin(), operators_.end(), [&](const auto& o) { return alive(o.second, now_s); }));
 }
 
 RobotLink::Operator* RobotLink::addOperator(std::uint64_t session, double now_s) {
@@ -171,7 +171,8 @@ void RobotLink::onCommand(std::uint64_t session, Operator& op, const Header& h,
   if ((c.flags & kCmdReleaseControl) != 0 && guard_.emergencyLatched() && latched_by_ == session) {
     // An operator that leaves hands back its stop too: from now on anyone's to release.
     latched_by_ = 0;
-    note("operator " + std::to_string(session) + " left; its emergency stop is anyone's to release");
+    note("operator " + std::to_string(session) +
+         " left; its emergency stop is anyone's to release");
   }
   const auto verdict = guard_.command(session, {c.v, c.vy, c.omega}, (c.flags & kCmdDeadman) != 0,
                                       (c.flags & kCmdReleaseControl) != 0, now_s);
@@ -219,7 +220,8 @@ void RobotLink::onRelease(std::uint64_t session, Operator& op, const EmergencyRe
     return;
   }
   guard_.releaseEmergency();
-  note("emergency stop " + std::to_string(latch_) + " released by operator " + std::to_string(session));
+  note("emergency stop " + std::to_string(latch_) + " released by operator " +
+       std::to_string(session));
   sendOdometry(now_s);
 }
 
@@ -287,9 +289,10 @@ void RobotLink::sendOdometry(double now_s) {
   o.latch = latch_;
   o.latched_by = latched_by_;
   if (config_.simulated) {
-    o.clearance_mm = std::isfinite(r.clearance_m)
-                         ? static_cast<std::uint16_t>(std::clamp(r.clearance_m * 1000.0, 0.0, 65534.0))
-                         : kRangeNoReturn;
+    o.clearance_mm =
+        std::isfinite(r.clearance_m)
+            ? static_cast<std::uint16_t>(std::clamp(r.clearance_m * 1000.0, 0.0, 65534.0))
+            : kRangeNoReturn;
   }
   toPeers(o, now_s);
   last_odometry_s_ = now_s;

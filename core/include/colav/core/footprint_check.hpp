@@ -18,7 +18,7 @@ struct SweepSettings {
   double hold_s = 0.15;
   double acc_v = 2.0;
   double acc_omega = 4.0;
-  double max_step_m = 0.02;     ///< travel of the footprint's farthest point per sample near obstacles
+  double max_step_m = 0.02;     ///< farthest footprint point's travel per sample near obstacles
   double max_leap_m = 0.25;     ///< ...and at most this far from them
   double fine_step_m = 0.002;   ///< ...and this close within 2 cm of the clearance to keep
   double margin_m = 0.03;       ///< the clearance to keep (as in sweepPasses)
@@ -35,7 +35,9 @@ struct MovingDisc {
   double horizon_s = 0.0;
 
   [[nodiscard]] Vec2 at(double t) const { return position + velocity * std::min(t, horizon_s); }
-  [[nodiscard]] double radiusAt(double t) const { return radius + growth_mps * std::min(t, horizon_s); }
+  [[nodiscard]] double radiusAt(double t) const {
+    return radius + growth_mps * std::min(t, horizon_s);
+  }
   /// How fast a point of its edge moves at most, m/s.
   [[nodiscard]] double edgeSpeed() const { return velocity.norm() + growth_mps; }
 };

@@ -32,7 +32,8 @@ struct Inflation {
 };
 
 /// Semi-axes for a hit seen at `beam_angle` (robot frame):
-/// along = l1 + l_sec + k_v*l1*|sin(beam)|*|v|, across = l2 + l_sec + k_omega*l2*|cos(beam)|*|omega|.
+/// along = l1 + l_sec + k_v*l1*|sin(beam)|*|v|,
+/// across = l2 + l_sec + k_omega*l2*|cos(beam)|*|omega|.
 [[nodiscard]] EllipseAxes ellipseAxes(const Params& params, const Inflation& inflation,
                                       double beam_angle);
 /// The same from |sin| and |cos| of the beam angle.

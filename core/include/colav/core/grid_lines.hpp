@@ -13,7 +13,8 @@ template <class Visit>
 bool forEachCellOnSegment(const OccupancyGrid& grid, const Vec2& a, const Vec2& b, Visit&& visit) {
   const Vec2 ga = grid.toGrid(a), gb = grid.toGrid(b);
   int x = static_cast<int>(std::floor(ga.x())), y = static_cast<int>(std::floor(ga.y()));
-  const int x_end = static_cast<int>(std::floor(gb.x())), y_end = static_cast<int>(std::floor(gb.y()));
+  const int x_end = static_cast<int>(std::floor(gb.x())),
+            y_end = static_cast<int>(std::floor(gb.y()));
   const double dx = gb.x() - ga.x(), dy = gb.y() - ga.y();
   const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
   constexpr double kInf = 1e300;

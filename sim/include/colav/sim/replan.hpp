@@ -12,7 +12,8 @@ namespace colav::sim {
 struct ReplanCycle {
   double stamp = 0.0;
   core::Command recorded, replanned;
-  core::Outcome recorded_outcome = core::Outcome::kDriving, replanned_outcome = core::Outcome::kDriving;
+  core::Outcome recorded_outcome = core::Outcome::kDriving,
+                replanned_outcome = core::Outcome::kDriving;
   std::string message;  ///< the new outcome's, when it is not driving
   [[nodiscard]] double dv() const { return std::abs(replanned.v - recorded.v); }
   [[nodiscard]] double domega() const { return std::abs(replanned.omega - recorded.omega); }

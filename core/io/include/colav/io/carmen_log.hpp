@@ -48,8 +48,9 @@ inline constexpr std::size_t kMaxCarmenRanges = 50'000'000;  ///< beams of all F
 inline constexpr int kMaxCarmenBeams = 100000;               ///< beams of one FLASER line
 
 /// Reads a CARMEN log, plain or gzip-compressed (at most io::kMaxCarmenBytes, compressed and
-/// decompressed), a regular file only. A log without a single FLASER line is an error. FLASER and ODOM lines are parsed; blank lines,
-/// `#` comments and lines of any other message (PARAM, NEFF, SYNC, RLASER, ...) are skipped.
+/// decompressed), a regular file only. A log without a single FLASER line is an error. FLASER and
+/// ODOM lines are parsed; blank lines, `#` comments and lines of any other message (PARAM, NEFF,
+/// SYNC, RLASER, ...) are skipped.
 /// A malformed FLASER or ODOM line, or a line that does not start with a message name, is an
 /// error naming the file and the line.
 [[nodiscard]] Result<CarmenLog> readCarmenLog(const std::filesystem::path& path);

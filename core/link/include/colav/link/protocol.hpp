@@ -125,7 +125,8 @@ struct EmergencyRelease {
 /// Odometry flags.
 inline constexpr std::uint8_t kOdoCollided = 1u << 0;
 inline constexpr std::uint8_t kOdoEmergencyLatched = 1u << 1;
-inline constexpr std::uint8_t kOdoClamped = 1u << 2;  ///< the applied command differs from the asked
+/// The applied command differs from the asked.
+inline constexpr std::uint8_t kOdoClamped = 1u << 2;
 
 struct Odometry {
   double x = 0.0, y = 0.0, theta = 0.0;
