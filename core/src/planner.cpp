@@ -135,7 +135,8 @@ bool Planner::targetVisible(const Pose2& pose, const Vec2& target) const {
   const Vec2 to = target - pose.position();
   const double dist = to.norm();
   if (dist > sanitized_.max_range_m) return false;
-  const double bearing = wrapAngle(std::atan2(to.y(), to.x()) - pose.theta - sanitized_.mount.theta);
+  const double bearing =
+      wrapAngle(std::atan2(to.y(), to.x()) - pose.theta - sanitized_.mount.theta);
   const double spacing = std::abs(a.back() - a.front()) / static_cast<double>(a.size() - 1);
   size_t best = 0;
   double best_off = 1e9;
@@ -167,9 +168,10 @@ bool Planner::seen(double angle) const {
 
 void Planner::integrateScan(double stamp, const LaserScan& scan, const Pose2& pose) {
   Diagnostics& d = result_.diagnostics;
-  const Pose2 laser = {pose.x + std::cos(pose.theta) * scan.mount.x - std::sin(pose.theta) * scan.mount.y,
-                       pose.y + std::sin(pose.theta) * scan.mount.x + std::cos(pose.theta) * scan.mount.y,
-                       pose.theta + scan.mount.theta};
+  const Pose2 laser = {
+      pose.x + std::cos(pose.theta) * scan.mount.x - std::sin(pose.theta) * scan.mount.y,
+      pose.y + std::sin(pose.theta) * scan.mount.x + std::cos(pose.theta) * scan.mount.y,
+      pose.theta + scan.mount.theta};
   sanitized_.angles.assign(scan.angles.begin(), scan.angles.end());
   sanitized_.ranges.assign(scan.ranges.begin(), scan.ranges.end());
   sanitized_.max_range_m = scan.max_range_m;
@@ -179,7 +181,8 @@ void Planner::integrateScan(double stamp, const LaserScan& scan, const Pose2& po
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     bool blind = false;
-    for (const auto& s : params_.blind_sectors) blind = blind || inSector(scan.mount.theta + scan.angles[i], s);
+    for (const auto& s : params_.blind_sectors)
+      blind = blind || inSector(scan.mount.theta + scan.angles[i], s);
     if (blind) {
       ++d.blind_beams;
       sanitized_.ranges[i] = std::nan("");
@@ -247,7 +250,8 @@ void Planner::markExits(OccupancyGrid& grid, Cell start) {
   if (grid.at(start) == kHit) return;
   bfs_.push_back(grid.index(start));
   grid.set(start, kExit);
-  for (size_t head = 0; head < bfs_.size() && bfs_.size() < static_cast<size_t>(max_cells); ++head) {
+  for (size_t head = 0; head < bfs_.size() && bfs_.size() < static_cast<size_t>(max_cells);
+       ++head) {
     const Cell c = grid.cellOf(bfs_[head]);
     const double cc = clearance(c);
     for (int dy = -1; dy <= 1; ++dy) {
@@ -386,8 +390,9 @@ Command Planner::alignCommand(const Pose2& pose, const Velocity& vel, double alp
   d.rotation_expansions = rot.expansions;
   Command cmd;
   cmd.v = approach(vel.v, 0.0, lim.acc_v * lim.dt);
-  cmd.omega = rot.velocities.empty() ? (rot.reached ? 0.0 : approach(vel.omega, 0.0, lim.acc_omega * lim.dt))
-                                     : rot.velocities.front();
+  cmd.omega = rot.velocities.empty()
+                  ? (rot.reached ? 0.0 : approach(vel.omega, 0.0, lim.acc_omega * lim.dt))
+                  : rot.velocities.front();
   (void)pose;
   return cmd;
 }
@@ -477,8 +482,9 @@ Command Planner::limit(const Pose2& pose, const Velocity& vel, const Command& wa
   if (has_stamp_ && wanted.finite()) {
     Command w = wanted;
     w.v = std::clamp(w.v, -params_.max_v_mps, params_.max_v_mps);
-    w.vy = params_.drive == DriveType::kOmni ? std::clamp(w.vy, -params_.max_vy_mps, params_.max_vy_mps)
-                                              : 0.0;
+    w.vy = params_.drive == DriveType::kOmni
+               ? std::clamp(w.vy, -params_.max_vy_mps, params_.max_vy_mps)
+               : 0.0;
     w.omega = std::clamp(w.omega, -params_.max_omega_radps, params_.max_omega_radps);
     // Backwards only where the laser sees: the checks know nothing of an unseen sector.
     if (w.v < 0.0 && !seen(M_PI)) w.v = 0.0;
@@ -512,7 +518,8 @@ SafetyVerdict Planner::escapeNow(const SafetyInput& in) {
     if (way < 0.0 && !in.back_seen) continue;
     for (const double frac : {0.5, 0.25, 0.0}) {
       creep.command = {way * ev, 0.0, bend * frac * we};
-      if (safety_.creepFits(in, creep.command.v) && safety_.passes(in, creep.command, &creep.sweep)) {
+      if (safety_.creepFits(in, creep.command.v) &&
+          safety_.passes(in, creep.command, &creep.sweep)) {
         return creep;
       }
     }
@@ -691,7 +698,8 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
   // 3. Smoothing a thinned copy of the path.
   t0 = Clock::now();
   d.smoothed_path = d.raw_path;
-  if (!d.path_reused) thinPath(d.grid, d.smoothed_path, params_.smooth_stride_cells * params_.cell_size_m);
+  if (!d.path_reused)
+    thinPath(d.grid, d.smoothed_path, params_.smooth_stride_cells * params_.cell_size_m);
   smoothPath(d.grid, params_.eps_max_cells, d.smoothed_path);
   previous_path_ = d.smoothed_path;
   previous_narrow_ = narrow;

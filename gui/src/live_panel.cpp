@@ -26,7 +26,8 @@ LivePanel::LivePanel(QAction* toggle, QWidget* parent) : QWidget(parent) {
   port_->setRange(0, 65535);
   port_->setValue(kDefaultPort);
   port_->setAccessibleName(tr("Live view port"));
-  port_->setToolTip(tr("The TCP port on 127.0.0.1 (0: any free one); applies when the live view starts"));
+  port_->setToolTip(
+      tr("The TCP port on 127.0.0.1 (0: any free one); applies when the live view starts"));
   form->addRow(tr("Port"), port_);
   layout->addLayout(form);
   status_ = new QLabel(this);

@@ -215,7 +215,8 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
                               "127.0.0.1 (no authentication)"));
   connect(live_action_, &QAction::toggled, this, [this](bool on) {
     if (on && live_port_ == 0) {
-      if (Status st = startLive(live_panel_->port()); !st) showNote(QString::fromStdString(st.error().message), 10000);
+      if (Status st = startLive(live_panel_->port()); !st)
+        showNote(QString::fromStdString(st.error().message), 10000);
     } else if (!on && live_port_ != 0) {
       stopLive();
     }
@@ -300,7 +301,8 @@ void MainWindow::fitLayerList() {
   if (!layers_->collapsed() && room < kLeastMap + kLayerListWidth) {
     layers_->setCollapsed(true);
     layers_auto_collapsed_ = true;
-  } else if (layers_auto_collapsed_ && layers_->collapsed() && room >= kLeastMap + kLayerListWidth + 40) {
+  } else if (layers_auto_collapsed_ && layers_->collapsed() &&
+             room >= kLeastMap + kLayerListWidth + 40) {
     layers_->setCollapsed(false);  // its collapsedChanged clears layers_auto_collapsed_
   }
 }
@@ -426,7 +428,8 @@ void MainWindow::buildActions() {
     play_->setChecked(playing);
     play_->setText(playing ? tr("Pause") : tr("Play"));
   });
-  QAction* step = bar->addAction(tr("Step"), this, [this] { onController([c = controller_] { c->step(); }); });
+  QAction* step =
+      bar->addAction(tr("Step"), this, [this] { onController([c = controller_] { c->step(); }); });
   step->setShortcut(Qt::Key_N);
   step->setToolTip(tr("One planner cycle, then paused (N)"));
   // Not a bare letter beside WASD: a slip of the hand must not throw a drive away.
@@ -484,8 +487,10 @@ void MainWindow::buildActions() {
   stop->setObjectName("toolbar_emergency_stop");
   stop->setAccessibleName(tr("Emergency stop"));
   stop->setText(tr("EMERGENCY STOP (space)"));
-  stop->setMinimumWidth(std::max(stop->fontMetrics().horizontalAdvance(tr("EMERGENCY STOP latched")),
-                                 stop->fontMetrics().horizontalAdvance(tr("EMERGENCY STOP (space)"))) + 40);
+  stop->setMinimumWidth(
+      std::max(stop->fontMetrics().horizontalAdvance(tr("EMERGENCY STOP latched")),
+               stop->fontMetrics().horizontalAdvance(tr("EMERGENCY STOP (space)"))) +
+      40);
   stop->setStyleSheet(kStopStyle);
   connect(stop, &QToolButton::clicked, this, &MainWindow::emergencyStop);
   bar->addWidget(stop);
@@ -561,7 +566,8 @@ void MainWindow::buildActions() {
   undo_goal_->setEnabled(false);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   // Every panel, so a closed one comes back.
-  for (QDockWidget* d : {params_dock_, plots_dock_, pad_dock_, robot_dock_, live_dock_, timeline_dock_, tune_dock_}) {
+  for (QDockWidget* d : {params_dock_, plots_dock_, pad_dock_, robot_dock_, live_dock_,
+                         timeline_dock_, tune_dock_}) {
     view->addAction(d->toggleViewAction());
   }
   view->addAction(bar->toggleViewAction());
@@ -778,13 +784,16 @@ Status MainWindow::openRecording(const std::filesystem::path& file) {
   if (!rec->complete) showNote(QString::fromStdString(rec->problem), 15000);
   auto recording = std::make_shared<const sim::Recording>(std::move(rec.value()));
   const sim::Scenario scenario = sim::replayScenario(*recording);
-  const core::Params params = recording->params.empty() ? core::Params{} : recording->params.front();
+  const core::Params params =
+      recording->params.empty() ? core::Params{} : recording->params.front();
   scenario_ = scenario;
   params_->setParams(params, params);  // what reproduces the recording; change them: what if
-  setWindowTitle(tr("colav studio — replay of %1").arg(QString::fromStdString(file.filename().string())));
+  setWindowTitle(
+      tr("colav studio — replay of %1").arg(QString::fromStdString(file.filename().string())));
   const std::string name = file.filename().string();
   timeline_dock_->show();  // before the fit below: the map's size changes with it
-  onControllerAndWait([c = controller_, recording, name, params] { c->openRecording(recording, name, params); });
+  onControllerAndWait(
+      [c = controller_, recording, name, params] { c->openRecording(recording, name, params); });
   connection_->setRobot(nullptr, tr("replay"));
   fit_on_first_cycle_ = true;  // what the laser sees frames the map: no world is known
   sync();
@@ -800,7 +809,8 @@ void MainWindow::openTuneDialog() {
   if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return;
   const QString folder = dialog.selectedFiles().front();
   if (Status st = openTune(folder.toStdString()); !st) {
-    QMessageBox::warning(this, tr("Cannot open the tune"), QString::fromStdString(st.error().message));
+    QMessageBox::warning(this, tr("Cannot open the tune"),
+                         QString::fromStdString(st.error().message));
   }
 }
 
@@ -813,8 +823,9 @@ Status MainWindow::openTune(const std::filesystem::path& folder) {
   tune_dock_->show();
   tune_dock_->raise();
   showNote(tr("tune %1: its best parameters are in force (best.yaml)")
-               .arg(QString::fromStdString(folder.filename().empty() ? folder.parent_path().filename().string()
-                                                                     : folder.filename().string())),
+               .arg(QString::fromStdString(folder.filename().empty()
+                                               ? folder.parent_path().filename().string()
+                                               : folder.filename().string())),
            8000);
   return {};
 }
@@ -852,7 +863,8 @@ void MainWindow::showLive(bool serving, int port, const QString& message) {
     live_action_->setChecked(serving);
   }
   if (serving) {
-    showNote(tr("live view on ws://127.0.0.1:%1 (Foxglove WebSocket; no authentication)").arg(port), 8000);
+    showNote(tr("live view on ws://127.0.0.1:%1 (Foxglove WebSocket; no authentication)").arg(port),
+             8000);
   } else if (!message.isEmpty()) {
     showNote(tr("the live view: %1").arg(message), 10000);
   }

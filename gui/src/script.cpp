@@ -198,11 +198,14 @@ Status liveCommand(const Call& c) {
     c.window.stopLive();
     return {};
   }
-  if (!number(c.w[1], port) || port < 0 || port > 65535 || port != std::floor(port)) return c.wrong();
+  if (!number(c.w[1], port) || port < 0 || port > 65535 || port != std::floor(port))
+    return c.wrong();
   if (Status st = c.window.startLive(static_cast<int>(port)); !st) return c.failed(st);
   // The address, for whoever started the script (port 0: the one chosen).
-  std::fprintf(stderr, "colav-studio: live view on ws://127.0.0.1:%d (Foxglove WebSocket; no authentication)\n",
-               c.window.livePort());
+  std::fprintf(
+      stderr,
+      "colav-studio: live view on ws://127.0.0.1:%d (Foxglove WebSocket; no authentication)\n",
+      c.window.livePort());
   return {};
 }
 
@@ -215,8 +218,9 @@ Status playCommand(const Call& c) {
 constexpr std::array kCommands{
     ScriptCommand{{"set", "set NAME VALUE", "set a planner parameter"}, setCommand},
     ScriptCommand{{"goal", "goal X Y [YAW]", "a new goal (metres, radians)"}, goalCommand},
-    ScriptCommand{{"run", "run SECONDS", "drive this much simulated time (0 to 3600), as fast as possible"},
-                  runCommand},
+    ScriptCommand{
+        {"run", "run SECONDS", "drive this much simulated time (0 to 3600), as fast as possible"},
+        runCommand},
     ScriptCommand{{"reset", "reset", "the drive again from t = 0"}, resetCommand},
     ScriptCommand{{"mode", "mode autonomous|assisted|direct", "who steers"}, modeCommand},
     ScriptCommand{{"press", "press up|down|left|right|w|a|s|d", "hold a drive key"}, keyCommand},
@@ -234,21 +238,25 @@ constexpr std::array kCommands{
                    "save the map alone, or a crop of 16 to 4000 pixels about its centre"},
                   exportCommand},
     ScriptCommand{{"report", "report FILE.json", "write the run report so far"}, reportCommand},
-    ScriptCommand{{"connect", "connect udp://HOST:PORT [KEY_FILE|-] [ROBOT_ID]",
-                   "drive a robot over UDP"},
-                  connectCommand},
+    ScriptCommand{
+        {"connect", "connect udp://HOST:PORT [KEY_FILE|-] [ROBOT_ID]", "drive a robot over UDP"},
+        connectCommand},
     ScriptCommand{{"disconnect", "disconnect", "back to the simulator"}, disconnectCommand},
     ScriptCommand{{"estop", "estop on|off", "latch or release the emergency stop"}, estopCommand},
-    ScriptCommand{{"replay", "replay FILE.mcap|CARMEN.log", "replay a recording with the current parameters"},
-                  replayCommand},
+    ScriptCommand{
+        {"replay", "replay FILE.mcap|CARMEN.log", "replay a recording with the current parameters"},
+        replayCommand},
     ScriptCommand{{"seek", "seek CYCLE", "go to a cycle of the replay"}, seekCommand},
-    ScriptCommand{{"tune", "tune FOLDER", "open a tune's output (colav-sim tune --out): its best parameters, its plot"},
+    ScriptCommand{{"tune", "tune FOLDER",
+                   "open a tune's output (colav-sim tune --out): its best parameters, its plot"},
                   tuneCommand},
-    ScriptCommand{{"live", "live PORT|off",
-                   "serve the drive live over the Foxglove WebSocket protocol on 127.0.0.1:PORT (0: any "
-                   "free one; no authentication), or stop"},
-                  liveCommand},
-    ScriptCommand{{"play", "play", "play the drive in real time (it goes on after the script)"}, playCommand},
+    ScriptCommand{
+        {"live", "live PORT|off",
+         "serve the drive live over the Foxglove WebSocket protocol on 127.0.0.1:PORT (0: any "
+         "free one; no authentication), or stop"},
+        liveCommand},
+    ScriptCommand{{"play", "play", "play the drive in real time (it goes on after the script)"},
+                  playCommand},
 };
 
 std::string commandNames() {

@@ -88,7 +88,8 @@ void SimController::setRecording(const std::filesystem::path& folder, std::uintm
 
 void SimController::closeRecordingInto(const std::filesystem::path& file) {
   std::error_code ec;
-  if (recorder_ && !recording_file_.empty() && std::filesystem::equivalent(file, recording_file_, ec)) {
+  if (recorder_ && !recording_file_.empty() &&
+      std::filesystem::equivalent(file, recording_file_, ec)) {
     finishRecording();
   }
 }
@@ -156,7 +157,8 @@ void SimController::restart() {
     std::filesystem::create_directories(record_folder_, ec);
     const std::filesystem::path file = sim::newRecordingPath(record_folder_, scenario.name);
     std::ifstream text_in(scenario.file);
-    const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
+    const std::string text((std::istreambuf_iterator<char>(text_in)),
+                           std::istreambuf_iterator<char>());
     auto rec = sim::Recorder::create(file, scenario.name, text, std::string(backend->name()));
     if (rec) {
       recorder_ = std::move(rec.value());
@@ -388,15 +390,17 @@ void SimController::startLiveDrive() {
   if (!session_) return;
   const sim::Scenario& scenario = session_->scenario();
   std::ifstream text_in(scenario.file);
-  const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
-  auto rec = sim::Recorder::create({}, scenario.name, text, std::string(session_->backend().name()),
-                                   [this](std::uint16_t channel, std::uint64_t t, const std::string& data) {
-                                     if (live_) {
-                                       live_->publish(channel, t, data);
-                                     } else if (live_starting_) {
-                                       live_early_.push_back({channel, t, data});
-                                     }
-                                   });
+  const std::string text((std::istreambuf_iterator<char>(text_in)),
+                         std::istreambuf_iterator<char>());
+  auto rec = sim::Recorder::create(
+      {}, scenario.name, text, std::string(session_->backend().name()),
+      [this](std::uint16_t channel, std::uint64_t t, const std::string& data) {
+        if (live_) {
+          live_->publish(channel, t, data);
+        } else if (live_starting_) {
+          live_early_.push_back({channel, t, data});
+        }
+      });
   if (!rec) {
     emit problem(QString::fromStdString(rec.error().message + " (the live view shows no drive)"));
     return;
@@ -430,13 +434,14 @@ void SimController::startLive(int port) {
   }
   // The wall clock at the drive's time 0 (serverInfo's stamp_zero_unix_ns), as run tells it.
   const double drive_now_s = session_ ? session_->now() : 0.0;
-  const auto unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                           std::chrono::system_clock::now().time_since_epoch())
-                           .count() -
-                       static_cast<long long>(std::llround(1e9 * (std::isfinite(drive_now_s) ? drive_now_s : 0.0)));
+  const auto unix_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::system_clock::now().time_since_epoch())
+          .count() -
+      static_cast<long long>(std::llround(1e9 * (std::isfinite(drive_now_s) ? drive_now_s : 0.0)));
   auto server = sim::FoxgloveServer::start(
-      "127.0.0.1", static_cast<std::uint16_t>(port), std::move(channels), "colav-studio " + scenario_.name,
-      static_cast<std::uint64_t>(std::max<long long>(0, unix_ns)),
+      "127.0.0.1", static_cast<std::uint16_t>(port), std::move(channels),
+      "colav-studio " + scenario_.name, static_cast<std::uint64_t>(std::max<long long>(0, unix_ns)),
       [this](const std::string& topic, const std::string&, const std::string& json) {
         live_teleop_.take(topic, json);  // the server's thread: the teleop hands it over
       });

@@ -40,18 +40,21 @@ Result<TuneEvaluation> evaluationFrom(const std::string& line) {
   const auto whole = [&](const char* name, int& out) -> Status {
     const nlohmann::json* v = field(name);
     if (v == nullptr) return Error{std::string("no \"") + name + "\""};
-    if (!v->is_number_integer()) return Error{std::string("\"") + name + "\" is not a whole number"};
+    if (!v->is_number_integer())
+      return Error{std::string("\"") + name + "\" is not a whole number"};
     out = v->get<int>();
     return {};
   };
   TuneEvaluation e;
-  for (auto [name, out] : {std::pair{"evaluation", &e.index}, std::pair{"best_evaluation", &e.best_evaluation},
-                           std::pair{"runs", &e.runs}, std::pair{"met", &e.met},
-                           std::pair{"collisions", &e.collisions}}) {
+  for (auto [name, out] :
+       {std::pair{"evaluation", &e.index}, std::pair{"best_evaluation", &e.best_evaluation},
+        std::pair{"runs", &e.runs}, std::pair{"met", &e.met},
+        std::pair{"collisions", &e.collisions}}) {
     if (Status st = whole(name, *out); !st) return st.error();
   }
   if (e.index < 1) return Error{"\"evaluation\" is not 1 or more"};
-  if (const nlohmann::json* v = field("phase"); v != nullptr && v->is_string()) e.phase = v->get<std::string>();
+  if (const nlohmann::json* v = field("phase"); v != nullptr && v->is_string())
+    e.phase = v->get<std::string>();
   const nlohmann::json* objective = field("objective");
   if (objective == nullptr) return Error{"no \"objective\""};
   if (objective->is_number()) {
@@ -60,7 +63,8 @@ Result<TuneEvaluation> evaluationFrom(const std::string& line) {
     return Error{"\"objective\" is not a number"};
   }
   const nlohmann::json* feasible = field("feasible");
-  if (feasible == nullptr || !feasible->is_boolean()) return Error{"\"feasible\" is not true or false"};
+  if (feasible == nullptr || !feasible->is_boolean())
+    return Error{"\"feasible\" is not true or false"};
   e.feasible = feasible->get<bool>();
   const nlohmann::json* params = field("params");
   if (params == nullptr || !params->is_object()) return Error{"\"params\" is not an object"};
@@ -80,7 +84,8 @@ QString objectiveTitle(const std::string& objective) {
 
 QString betterWay(const std::string& objective) {
   if (objective == "time") return QObject::tr("mean drive time, lower is better");
-  if (objective == "barn" || objective == "barn2022") return QObject::tr("mean BARN score, higher is better");
+  if (objective == "barn" || objective == "barn2022")
+    return QObject::tr("mean BARN score, higher is better");
   return {};
 }
 
@@ -120,7 +125,8 @@ Result<TuneOutput> readTuneOutput(const std::filesystem::path& folder) {
   for (int n = 1; std::getline(in, line); ++n) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     auto e = evaluationFrom(line);
-    if (!e) return Error{evaluations.string() + " line " + std::to_string(n) + ": " + e.error().message};
+    if (!e)
+      return Error{evaluations.string() + " line " + std::to_string(n) + ": " + e.error().message};
     out.evaluations.push_back(std::move(e.value()));
   }
   if (out.evaluations.empty()) return Error{evaluations.string() + ": no evaluation in it"};
@@ -129,7 +135,8 @@ Result<TuneOutput> readTuneOutput(const std::filesystem::path& folder) {
     auto t = io::readRegularFile(tune_json, "tune's state file", kMaxTuneJsonBytes);
     if (!t) return t.error();
     const nlohmann::json j = nlohmann::json::parse(t.value(), nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return Error{tune_json.string() + ": not a JSON object"};
+    if (j.is_discarded() || !j.is_object())
+      return Error{tune_json.string() + ": not a JSON object"};
     if (const auto it = j.find("objective"); it != j.end() && it->is_string()) {
       out.objective = it->get<std::string>();
     }
@@ -177,7 +184,8 @@ TuneView::TuneView(QWidget* parent) : QWidget(parent) {
   y_->setTitleText(tr("objective"));
   chart_->addAxis(x_, Qt::AlignBottom);
   chart_->addAxis(y_, Qt::AlignLeft);
-  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{best_, feasible_, infeasible_}) {
+  for (QAbstractSeries* s :
+       std::initializer_list<QAbstractSeries*>{best_, feasible_, infeasible_}) {
     s->attachAxis(x_);
     s->attachAxis(y_);
   }
@@ -238,12 +246,16 @@ void TuneView::setTune(const TuneOutput& tune) {
   y_->setTickInterval(step);
   y_->setLabelFormat(QStringLiteral("%.%1f").arg(stepDecimals(step)));
   y_->setTitleText(objectiveTitle(tune.objective));
-  QString summary = tr("%1: %2 evaluations, %3 feasible").arg(QString::fromStdString(tune.folder.string())).arg(n).arg(feasible);
+  QString summary = tr("%1: %2 evaluations, %3 feasible")
+                        .arg(QString::fromStdString(tune.folder.string()))
+                        .arg(n)
+                        .arg(feasible);
   if (const QString way = betterWay(tune.objective); !way.isEmpty()) summary += " (" + way + ")";
   if (not_driven > 0) summary += tr(", %1 not driven (parameters refused)").arg(not_driven);
   const TuneEvaluation& final = tune.evaluations.back();
   if (const auto it = by_index.find(final.best_evaluation); it != by_index.end()) {
-    summary += tr("; the best: evaluation %1, %2").arg(final.best_evaluation).arg(it->second, 0, 'f', 4);
+    summary +=
+        tr("; the best: evaluation %1, %2").arg(final.best_evaluation).arg(it->second, 0, 'f', 4);
   }
   summary += tr(". Its parameters are loaded (best.yaml).");
   summary_->setText(summary);

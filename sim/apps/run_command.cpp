@@ -117,7 +117,9 @@ int runRunCommand(const RunOptions& o) {
   }
   if (o.verbose) {
     printCycleHeader();
-    hooks.on_cycle = [](const SensorFrame& f, const core::StepResult& r) { printCycle(f, r, true); };
+    hooks.on_cycle = [](const SensorFrame& f, const core::StepResult& r) {
+      printCycle(f, r, true);
+    };
   }
   std::optional<OutputTarget> record_target;
   std::unique_ptr<Recorder> recorder;
@@ -150,15 +152,18 @@ int runRunCommand(const RunOptions& o) {
     if (!target) return fail(target.error().message);
     record_target = std::move(target.value());
     std::ifstream text_in(o.scenario);
-    const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
+    const std::string text((std::istreambuf_iterator<char>(text_in)),
+                           std::istreambuf_iterator<char>());
     auto r = Recorder::create(record_target->writePath(), setup->scenario.name, text,
                               o.robot.empty() ? "simulator" : o.robot, tap);
     if (!r) return fail(record_target->naming(r.error().message));
     recorder = std::move(r.value());
   } else if (live) {
     std::ifstream text_in(o.scenario);
-    const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
-    auto r = Recorder::create({}, setup->scenario.name, text, o.robot.empty() ? "simulator" : o.robot, tap);
+    const std::string text((std::istreambuf_iterator<char>(text_in)),
+                           std::istreambuf_iterator<char>());
+    auto r = Recorder::create({}, setup->scenario.name, text,
+                              o.robot.empty() ? "simulator" : o.robot, tap);
     if (!r) return fail(r.error().message);
     recorder = std::move(r.value());
   }
@@ -173,11 +178,12 @@ int runRunCommand(const RunOptions& o) {
     }
     const auto unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::system_clock::now().time_since_epoch());
-    auto s = FoxgloveServer::start(o.foxglove_host, static_cast<std::uint16_t>(o.foxglove_port),
-                                   std::move(channels), "colav-sim " + setup->scenario.name,
-                                   static_cast<std::uint64_t>(unix_ns.count()),
-                                   [&teleop](const std::string& topic, const std::string&,
-                                             const std::string& text) { teleop.take(topic, text); });
+    auto s = FoxgloveServer::start(
+        o.foxglove_host, static_cast<std::uint16_t>(o.foxglove_port), std::move(channels),
+        "colav-sim " + setup->scenario.name, static_cast<std::uint64_t>(unix_ns.count()),
+        [&teleop](const std::string& topic, const std::string&, const std::string& text) {
+          teleop.take(topic, text);
+        });
     if (!s) return fail(s.error().message);
     server = std::move(s.value());
     for (const Early& e : early) server->publish(e.channel, e.t, e.data);
@@ -191,8 +197,9 @@ int runRunCommand(const RunOptions& o) {
     if (o.robot.empty()) {  // the simulator in real time, so that a person can watch
       hooks.on_step = [live_start, trace_step = std::move(hooks.on_step)](const SimState& st) {
         if (trace_step) trace_step(st);
-        std::this_thread::sleep_until(live_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                       std::chrono::duration<double>(st.t_s)));
+        std::this_thread::sleep_until(
+            live_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(st.t_s)));
       };
     }
   }

@@ -207,7 +207,8 @@ std::string progressSvg(const std::vector<Evaluation>& evals, Objective objectiv
     hi = std::max(hi, e.figures.objective);
   }
   if (!std::isfinite(lo)) lo = 0.0, hi = 1.0;
-  if (hi - lo < 1e-9) lo -= 0.05 * std::max(1e-3, std::abs(lo)), hi += 0.05 * std::max(1e-3, std::abs(hi));
+  if (hi - lo < 1e-9)
+    lo -= 0.05 * std::max(1e-3, std::abs(lo)), hi += 0.05 * std::max(1e-3, std::abs(hi));
   const double pad = 0.05 * (hi - lo);
   lo -= pad;
   hi += pad;
@@ -287,7 +288,8 @@ class Tuner {
     for (const auto& s : o_.scenarios) scenarios.push_back(s.string());
     j["scenarios"] = scenarios;
     nlohmann::ordered_json vary = nlohmann::ordered_json::array();
-    for (const auto& a : axes_) vary.push_back({{"name", a.spec->name}, {"lo", a.lo}, {"hi", a.hi}});
+    for (const auto& a : axes_)
+      vary.push_back({{"name", a.spec->name}, {"lo", a.lo}, {"hi", a.hi}});
     j["vary"] = vary;
     j["params"] = o_.params.string();
     j["path_lengths"] = o_.path_lengths.string();
@@ -310,7 +312,8 @@ class Tuner {
       const nlohmann::ordered_json was = nlohmann::ordered_json::parse(in, nullptr, false);
       const nlohmann::ordered_json now = config();
       if (was.is_discarded() || !was.is_object()) {
-        return Error{config_file.string() + ": not a tune's state (remove it, or use another --out)"};
+        return Error{config_file.string() +
+                     ": not a tune's state (remove it, or use another --out)"};
       }
       for (const auto& [key, value] : now.items()) {
         if (!was.contains(key) || was[key] != value) {
@@ -555,7 +558,8 @@ class Tuner {
     if (k == 0 || e.figures.cost < evaluations_[best_].figures.cost) best_ = k;
     if (k >= replay_.size()) {
       log_ << toJson(e, axes_, evaluations_[best_].index).dump() << std::endl;
-      if (!log_) throw std::runtime_error((o_.out / "evaluations.jsonl").string() + ": cannot write");
+      if (!log_)
+        throw std::runtime_error((o_.out / "evaluations.jsonl").string() + ": cannot write");
     }
     progress(e);
     return e.figures.cost;

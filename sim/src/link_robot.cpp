@@ -109,7 +109,8 @@ void LinkRobot::serviceLocked(double now_s) {
     // A command the planner has not renewed for a while is stale: stand instead. So does one
     // after an emergency stop our person has not released.
     const bool fresh = now_s - command_set_s_ <= options_.command_hold_s && !held_after_stop_;
-    const link::Twist t = fresh ? link::Twist{command_.v, command_.vy, command_.omega} : link::Twist{};
+    const link::Twist t =
+        fresh ? link::Twist{command_.v, command_.vy, command_.omega} : link::Twist{};
     sendLocked(link_.command(t, fresh && deadman_, now_s));
     last_command_sent_s_ = now_s;
   }

@@ -50,9 +50,10 @@ std::string paramsSchema() {
     }
   }
   return json{{"title", "colav.Params"},
-              {"description", "The planner's full parameter set, from this cycle on: as YAML, each "
-                              "parameter as text, and each (but sectors, in degrees in the text) as "
-                              "a number to plot (an enum as the index of its value)"},
+              {"description",
+               "The planner's full parameter set, from this cycle on: as YAML, each "
+               "parameter as text, and each (but sectors, in degrees in the text) as "
+               "a number to plot (an enum as the index of its value)"},
               {"type", "object"},
               {"properties",
                {{"index", {{"type", "integer"}, {"minimum", 0}}},
@@ -75,15 +76,17 @@ json stamp(double t) {
 }
 json pose3(double x, double y, double yaw) {
   return {{"position", {{"x", x}, {"y", y}, {"z", 0.0}}},
-          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
+          {"orientation",
+           {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
 }
 json transform(const json& when, const char* parent, const char* child, double x, double y,
                double yaw) {
-  return {{"timestamp", when},
-          {"parent_frame_id", parent},
-          {"child_frame_id", child},
-          {"translation", {{"x", x}, {"y", y}, {"z", 0.0}}},
-          {"rotation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
+  return {
+      {"timestamp", when},
+      {"parent_frame_id", parent},
+      {"child_frame_id", child},
+      {"translation", {{"x", x}, {"y", y}, {"z", 0.0}}},
+      {"rotation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
 }
 /// `v` when finite; JSON has no NaN or infinity (nlohmann writes them as null).
 void putFinite(json& j, const char* key, double v) {
@@ -97,8 +100,9 @@ json path(const std::vector<core::Vec2>& p) {
 }
 json twist(const core::Command& c) { return {{"v", c.v}, {"vy", c.vy}, {"omega", c.omega}}; }
 core::Outcome outcomeFrom(const std::string& s) {
-  for (const auto o : {core::Outcome::kDriving, core::Outcome::kReached, core::Outcome::kNarrowPassage,
-                       core::Outcome::kEscaping, core::Outcome::kNoPath, core::Outcome::kBadInput}) {
+  for (const auto o :
+       {core::Outcome::kDriving, core::Outcome::kReached, core::Outcome::kNarrowPassage,
+        core::Outcome::kEscaping, core::Outcome::kNoPath, core::Outcome::kBadInput}) {
     if (core::toString(o) == s) return o;
   }
   return core::Outcome::kBadInput;
@@ -126,7 +130,8 @@ Result<std::unique_ptr<Recorder>> Recorder::create(const std::filesystem::path& 
   };
   const auto scenario = channel("colav.Scenario", schema("colav/Scenario.json"), "/colav/scenario");
   r->params_ = channel("colav.Params", paramsSchema(), "/colav/params");
-  r->geometry_ = channel("colav.LaserGeometry", schema("colav/LaserGeometry.json"), "/colav/laser_geometry");
+  r->geometry_ =
+      channel("colav.LaserGeometry", schema("colav/LaserGeometry.json"), "/colav/laser_geometry");
   r->scan_ = channel("foxglove.LaserScan", schema("foxglove/LaserScan.json"), "/scan");
   r->tf_ = channel("foxglove.FrameTransforms", schema("foxglove/FrameTransforms.json"), "/tf");
   r->pose_ = channel("foxglove.PoseInFrame", schema("foxglove/PoseInFrame.json"), "/pose");
@@ -135,8 +140,10 @@ Result<std::unique_ptr<Recorder>> Recorder::create(const std::filesystem::path& 
   r->grid_ = channel("foxglove.Grid", schema("foxglove/Grid.json"), "/grid");
   r->scene_ = channel("foxglove.SceneUpdate", schema("foxglove/SceneUpdate.json"), "/colav/scene");
   r->report_ = channel("colav.RunReport", schema("colav/RunReport.json"), "/colav/report");
-  r->put(scenario, 0, json{{"name", scenario_name}, {"text", scenario_text}, {"backend", backend}}.dump());
-  if (m != nullptr) m->flush();  // in a chunk of its own: a file cut short later is still a recording
+  r->put(scenario, 0,
+         json{{"name", scenario_name}, {"text", scenario_text}, {"backend", backend}}.dump());
+  // In a chunk of its own: a file cut short later is still a recording.
+  if (m != nullptr) m->flush();
   return r;
 }
 
@@ -181,10 +188,10 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
   // The frames: odom (fixed), base_link (the robot, at the odometry pose) and laser (at the
   // mount), linked by /tf every cycle; the scan in laser, the pose, grid and scene in odom.
   put(tf_, t,
-                 json{{"transforms",
-                       {transform(when, "odom", "base_link", f.pose.x, f.pose.y, f.pose.theta),
-                        transform(when, "base_link", "laser", s.mount.x, s.mount.y, s.mount.theta)}}}
-                     .dump());
+      json{{"transforms",
+            {transform(when, "odom", "base_link", f.pose.x, f.pose.y, f.pose.theta),
+             transform(when, "base_link", "laser", s.mount.x, s.mount.y, s.mount.theta)}}}
+          .dump());
   json ranges = json::array();
   ranges.get_ref<json::array_t&>().reserve(s.ranges.size());
   json nan = json::array(), inf = json::array(), neg_inf = json::array(), finite = json::array();
@@ -261,14 +268,21 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
 
   // For Foxglove: the paths and the triangle as line strips, every cycle, and the occupancy
   // grid once a second (it is what most of a recording's size would be).
-  const auto line = [&](const std::vector<core::Vec2>& pts, double r, double g, double b, double width) {
+  const auto line = [&](const std::vector<core::Vec2>& pts, double r, double g, double b,
+                        double width) {
     json points = json::array();
     for (const auto& p : pts) points.push_back({{"x", p.x()}, {"y", p.y()}, {"z", 0.0}});
-    return json{{"type", 0}, {"pose", pose3(0, 0, 0)}, {"thickness", width}, {"scale_invariant", true},
-                {"points", points}, {"color", {{"r", r}, {"g", g}, {"b", b}, {"a", 1.0}}},
-                {"colors", json::array()}, {"indices", json::array()}};
+    return json{{"type", 0},
+                {"pose", pose3(0, 0, 0)},
+                {"thickness", width},
+                {"scale_invariant", true},
+                {"points", points},
+                {"color", {{"r", r}, {"g", g}, {"b", b}, {"a", 1.0}}},
+                {"colors", json::array()},
+                {"indices", json::array()}};
   };
-  json lines = json::array({line(d.raw_path, 0.94, 0.59, 0.08, 1.5), line(d.smoothed_path, 0.08, 0.63, 0.24, 2.5)});
+  json lines = json::array(
+      {line(d.raw_path, 0.94, 0.59, 0.08, 1.5), line(d.smoothed_path, 0.08, 0.63, 0.24, 2.5)});
   if (d.has_triangle) {
     const core::CollisionTriangle& tr = d.triangle;
     lines.push_back(line({tr.robot, tr.collision, tr.visible, tr.robot}, 0.0, 0.67, 0.75, 1.5));
@@ -284,7 +298,8 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
     last_grid_s_ = f.stamp_s;
     const core::OccupancyGrid& g = d.grid;
     const size_t n = static_cast<size_t>(g.width()) * static_cast<size_t>(g.height());
-    static constexpr char kB64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static constexpr char kB64[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string b64;
     b64.reserve((n + 2) / 3 * 4);
     const std::uint8_t* cells = g.data();
@@ -298,14 +313,16 @@ void Recorder::cycle(const SensorFrame& f, const core::Target& target, const cor
       b64 += i + 2 < n ? kB64[v & 63] : '=';
     }
     put(grid_, t,
-                   json{{"timestamp", when}, {"frame_id", "odom"},
-                        {"pose", pose3(g.origin().x(), g.origin().y(), 0.0)},
-                        {"column_count", g.width()},
-                        {"cell_size", {{"x", g.cellSize()}, {"y", g.cellSize()}}},
-                        {"row_stride", g.width()}, {"cell_stride", 1},
-                        {"fields", json::array({{{"name", "occupancy"}, {"offset", 0}, {"type", 1}}})},
-                        {"data", b64}}
-                       .dump());
+        json{{"timestamp", when},
+             {"frame_id", "odom"},
+             {"pose", pose3(g.origin().x(), g.origin().y(), 0.0)},
+             {"column_count", g.width()},
+             {"cell_size", {{"x", g.cellSize()}, {"y", g.cellSize()}}},
+             {"row_stride", g.width()},
+             {"cell_stride", 1},
+             {"fields", json::array({{{"name", "occupancy"}, {"offset", 0}, {"type", 1}}})},
+             {"data", b64}}
+            .dump());
   }
   // On disk with the chunk it is in: at least once a second (ChunkedMcapWriter).
 }
@@ -386,7 +403,9 @@ class Field {
     }
     return out;
   }
-  [[nodiscard]] core::Vec2 vec() const { return {(*this)[size_t{0}].number(), (*this)[1].number()}; }
+  [[nodiscard]] core::Vec2 vec() const {
+    return {(*this)[size_t{0}].number(), (*this)[1].number()};
+  }
   [[nodiscard]] std::vector<core::Vec2> path() const {
     std::vector<core::Vec2> p(size());
     for (size_t i = 0; i < p.size(); ++i) p[i] = (*this)[i].vec();
@@ -611,9 +630,10 @@ Result<Recording> importCarmen(const std::filesystem::path& log) {
     rec.cycles.push_back(std::move(c));
   }
   // A log's time stamps need not be sorted: the planner needs them never decreasing.
-  std::stable_sort(rec.cycles.begin(), rec.cycles.end(), [](const RecordedCycle& a, const RecordedCycle& b) {
-    return a.frame.stamp_s < b.frame.stamp_s;
-  });
+  std::stable_sort(rec.cycles.begin(), rec.cycles.end(),
+                   [](const RecordedCycle& a, const RecordedCycle& b) {
+                     return a.frame.stamp_s < b.frame.stamp_s;
+                   });
   return rec;
 }
 

@@ -229,7 +229,8 @@ std::optional<core::StepResult> DriveSession::previewPlan(const core::Params& pa
   core::Planner copy = planner_;
   core::Params raised = params;
   // The reaction time raised over a link as cycle() raises it.
-  raised.reaction_time_s = std::min(std::max(params.reaction_time_s, backend_->reactionAllowance()), 2.0);
+  raised.reaction_time_s =
+      std::min(std::max(params.reaction_time_s, backend_->reactionAllowance()), 2.0);
   if (!copy.setParams(raised) && !copy.setParams(params)) return std::nullopt;
   return copy.step(frame_.stamp_s, frame_.scan, frame_.pose, frame_.velocity, aim_);
 }

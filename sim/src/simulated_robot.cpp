@@ -62,7 +62,8 @@ std::string SimulatedRobot::obstacleSource(int index) const {
 }
 
 bool SimulatedRobot::scanDue() const {
-  return static_cast<double>(step_) * step_s_ >= static_cast<double>(scans_) * scan_period_s_ - 1e-9;
+  return static_cast<double>(step_) * step_s_ >=
+         static_cast<double>(scans_) * scan_period_s_ - 1e-9;
 }
 
 bool SimulatedRobot::stepOnce() {

@@ -86,7 +86,8 @@ void scanField(benchmark::State& state, const std::string& name) {
     beams += static_cast<long>(scan.ranges.size());
     i = (i + 1) % poses.size();
   }
-  state.counters["beams_per_s"] = benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsRate);
+  state.counters["beams_per_s"] =
+      benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsRate);
 }
 
 void driveField(benchmark::State& state, const std::string& name) {
@@ -180,11 +181,12 @@ void recordCycles(benchmark::State& state, const std::string& name) {
   }
   fs::remove(file);
   const auto n = static_cast<double>(cycles.size());
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(cycles.size()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(cycles.size()));
   state.counters["cycles"] = n;
   state.counters["bytes_per_cycle"] = static_cast<double>(bytes) / n;
-  state.counters["us_per_cycle"] =
-      benchmark::Counter(n * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["us_per_cycle"] = benchmark::Counter(
+      n * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 /// BM_Record/unchunked/barn_000: the same messages (Recorder's, through its tap) written the
@@ -197,7 +199,8 @@ void recordCyclesUnchunked(benchmark::State& state, const std::string& name) {
     return;
   }
   const std::vector<CapturedCycle> cycles = captureCycles(f);
-  const fs::path file = fs::temp_directory_path() / ("colav_bench_record_unchunked_" + name + ".mcap");
+  const fs::path file =
+      fs::temp_directory_path() / ("colav_bench_record_unchunked_" + name + ".mcap");
   std::uint64_t bytes = 0;
   for (auto _ : state) {
     auto w = io::McapWriter::create(file, "colav bench");
@@ -213,14 +216,15 @@ void recordCyclesUnchunked(benchmark::State& state, const std::string& name) {
       std::string data;
     };
     std::vector<Early> early;  // what the recorder writes before its channels are known here
-    auto rec = sim::Recorder::create({}, f.scenario.name, "", "simulator",
-                                     [&](std::uint16_t channel, std::uint64_t t, const std::string& data) {
-                                       if (channel < ids.size() && ids[channel] != 0) {
-                                         out->write(ids[channel], t, data);
-                                       } else {
-                                         early.push_back({channel, t, data});
-                                       }
-                                     });
+    auto rec =
+        sim::Recorder::create({}, f.scenario.name, "", "simulator",
+                              [&](std::uint16_t channel, std::uint64_t t, const std::string& data) {
+                                if (channel < ids.size() && ids[channel] != 0) {
+                                  out->write(ids[channel], t, data);
+                                } else {
+                                  early.push_back({channel, t, data});
+                                }
+                              });
     if (!rec) {
       state.SkipWithError(rec.error().message.c_str());
       return;
@@ -240,11 +244,12 @@ void recordCyclesUnchunked(benchmark::State& state, const std::string& name) {
   }
   fs::remove(file);
   const auto n = static_cast<double>(cycles.size());
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(cycles.size()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(cycles.size()));
   state.counters["cycles"] = n;
   state.counters["bytes_per_cycle"] = static_cast<double>(bytes) / n;
-  state.counters["us_per_cycle"] =
-      benchmark::Counter(n * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["us_per_cycle"] = benchmark::Counter(
+      n * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace
@@ -271,8 +276,9 @@ void registerSimBenchmarks() {
         ->Unit(benchmark::kMicrosecond);
   }
   for (const char* field : {"barn_000", "barn_150", "barn_294"}) {
-    benchmark::RegisterBenchmark((std::string("BM_Sim/drive/") + field).c_str(),
-                                 [f = std::string(field)](benchmark::State& s) { driveField(s, f); })
+    benchmark::RegisterBenchmark(
+        (std::string("BM_Sim/drive/") + field).c_str(),
+        [f = std::string(field)](benchmark::State& s) { driveField(s, f); })
         ->Unit(benchmark::kMillisecond)
         ->MeasureProcessCPUTime()
         ->UseRealTime();

@@ -58,7 +58,8 @@ fs::path copyOfBarnTune(const std::string& name) {
   const fs::path dir = scratch(name);
   fs::remove_all(dir);
   fs::create_directories(dir);
-  for (const auto& e : fs::directory_iterator(kBarnTune)) fs::copy_file(e.path(), dir / e.path().filename());
+  for (const auto& e : fs::directory_iterator(kBarnTune))
+    fs::copy_file(e.path(), dir / e.path().filename());
   return dir;
 }
 
@@ -99,7 +100,8 @@ class TuneLiveTest : public QObject {
     auto best = colav::io::loadParams(out / "best.yaml", before);
     QVERIFY(best.ok());
     const double k_v = best.value().k_v;
-    QVERIFY2(std::abs(k_v - before.k_v) > 1e-3, "the tune found the value the scenario has: no test");
+    QVERIFY2(std::abs(k_v - before.k_v) > 1e-3,
+             "the tune found the value the scenario has: no test");
     const colav::Status st = w.openTune(out);
     QVERIFY2(st.ok(), st ? "" : st.error().message.c_str());
     // The panel shows it (the box and the slider), and the drive runs with it.
@@ -170,7 +172,8 @@ class TuneLiveTest : public QObject {
     colav::Status st = w.openTune(dir);
     QVERIFY(!st.ok());
     QCOMPARE(QString::fromStdString(st.error().message),
-             QString::fromStdString((dir / "evaluations.jsonl").string() + " line 7: not a line of JSON"));
+             QString::fromStdString((dir / "evaluations.jsonl").string() +
+                                    " line 7: not a line of JSON"));
     QCOMPARE(w.currentParams().k_v, 0.42);
     QVERIFY(!w.findChild<QDockWidget*>("tune")->isVisibleTo(&w));
     // A line of JSON that is no evaluation: what is wrong with it.
@@ -181,7 +184,8 @@ class TuneLiveTest : public QObject {
     writeLines(dir / "evaluations.jsonl", ls);
     st = w.openTune(dir);
     QVERIFY(!st.ok());
-    QVERIFY2(st.error().message == (dir / "evaluations.jsonl").string() + " line 3: \"objective\" is not a number",
+    QVERIFY2(st.error().message ==
+                 (dir / "evaluations.jsonl").string() + " line 3: \"objective\" is not a number",
              st.error().message.c_str());
     QCOMPARE(w.currentParams().k_v, 0.42);
     // best.yaml with a value out of its range: named by the parameter reader, nothing changes.
@@ -201,15 +205,17 @@ class TuneLiveTest : public QObject {
     fs::create_directories(empty);
     colav::Status st = w.openTune(empty);
     QVERIFY(!st.ok());
-    QVERIFY2(st.error().message == empty.string() + ": no best.yaml; not the --out folder of colav-sim tune "
-                                                    "(best.yaml, evaluations.jsonl)",
+    QVERIFY2(st.error().message == empty.string() +
+                                       ": no best.yaml; not the --out folder of colav-sim tune "
+                                       "(best.yaml, evaluations.jsonl)",
              st.error().message.c_str());
     st = w.openTune(scratch("not_there"));
     QVERIFY(!st.ok());
     QVERIFY(st.error().message.find("no such folder") != std::string::npos);
     const fs::path only_best = scratch("only_best");
     fs::create_directories(only_best);
-    fs::copy_file(kBarnTune / "best.yaml", only_best / "best.yaml", fs::copy_options::overwrite_existing);
+    fs::copy_file(kBarnTune / "best.yaml", only_best / "best.yaml",
+                  fs::copy_options::overwrite_existing);
     st = w.openTune(only_best);
     QVERIFY(!st.ok());
     QVERIFY(st.error().message.find("no evaluations.jsonl") != std::string::npos);
@@ -217,17 +223,21 @@ class TuneLiveTest : public QObject {
   }
 
   void theStudiosCommandLineOpensATuneOrSaysWhy() {
-    const std::string args = "--scenario " + colav::test::shellQuoted((kScenarios / "doorway.yaml").string()) +
-                             " --no-record --quit --report " + colav::test::shellQuoted(scratch("r.json").string());
-    auto ok = colav::test::runProgram(COLAV_STUDIO_EXE, args + " --tune " + colav::test::shellQuoted(kBarnTune.string()), true);
+    const std::string args =
+        "--scenario " + colav::test::shellQuoted((kScenarios / "doorway.yaml").string()) +
+        " --no-record --quit --report " + colav::test::shellQuoted(scratch("r.json").string());
+    auto ok = colav::test::runProgram(
+        COLAV_STUDIO_EXE, args + " --tune " + colav::test::shellQuoted(kBarnTune.string()), true);
     QVERIFY2(ok.exit_code == 0, ok.out.c_str());
     const fs::path dir = copyOfBarnTune("damaged_cli");
     auto ls = lines(dir / "evaluations.jsonl");
     ls[0] = "{";
     writeLines(dir / "evaluations.jsonl", ls);
-    auto bad = colav::test::runProgram(COLAV_STUDIO_EXE, args + " --tune " + colav::test::shellQuoted(dir.string()), true);
+    auto bad = colav::test::runProgram(
+        COLAV_STUDIO_EXE, args + " --tune " + colav::test::shellQuoted(dir.string()), true);
     QCOMPARE(bad.exit_code, 2);
-    QVERIFY2(bad.out.find((dir / "evaluations.jsonl").string() + " line 1: not a line of JSON") != std::string::npos,
+    QVERIFY2(bad.out.find((dir / "evaluations.jsonl").string() + " line 1: not a line of JSON") !=
+                 std::string::npos,
              bad.out.c_str());
   }
 
@@ -252,7 +262,8 @@ class TuneLiveTest : public QObject {
     QVERIFY(other.open({kScenarios / "empty_room.yaml", {}, {}}).ok());
     const colav::Status st = other.startLive(port);
     QVERIFY(!st.ok());
-    QVERIFY2(st.error().message.find(std::to_string(port)) != std::string::npos, st.error().message.c_str());
+    QVERIFY2(st.error().message.find(std::to_string(port)) != std::string::npos,
+             st.error().message.c_str());
     QVERIFY(!other.liveAction()->isChecked());
     QCOMPARE(other.livePort(), 0);
     QVERIFY(other.livePanel()->statusText().startsWith("Not serving: "));

@@ -19,7 +19,8 @@ namespace {
 using test::Faults;
 using test::VirtualNetwork;
 
-const std::filesystem::path kScenarios = std::filesystem::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
+const std::filesystem::path kScenarios =
+    std::filesystem::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
 
 Scenario load(const char* name) {
   auto s = loadScenario(kScenarios / name);
@@ -251,7 +252,8 @@ TEST(RobotNode, AFloodOfDatagramsDoesNotStarveTheWatchdog) {
   link::Heartbeat answer;
   answer.echo_session = node.link().session();
   net.inject(op.make(answer, 1));
-  net.inject(op.make(link::VelocityCommand{1.0, 0, 0, link::kCmdDeadman, node.link().session()}, 1));
+  net.inject(
+      op.make(link::VelocityCommand{1.0, 0, 0, link::kCmdDeadman, node.link().session()}, 1));
   node.serve(stop);
   // The steps went on under the flood: the watchdog fired 0.3 s after the command and the robot
   // braked to rest (from at most 0.6 m/s at 2 m/s^2).

@@ -93,7 +93,8 @@ void expectSameFrame(const SensorFrame& a, const SensorFrame& b, size_t i) {
   ASSERT_TRUE(sameBits(a.stamp_s, b.stamp_s)) << i;
   EXPECT_TRUE(sameBits(a.pose.x, b.pose.x) && sameBits(a.pose.y, b.pose.y) &&
               sameBits(a.pose.theta, b.pose.theta)) << i;
-  EXPECT_TRUE(sameBits(a.velocity.v, b.velocity.v) && sameBits(a.velocity.omega, b.velocity.omega)) << i;
+  EXPECT_TRUE(sameBits(a.velocity.v, b.velocity.v) && sameBits(a.velocity.omega, b.velocity.omega))
+      << i;
   ASSERT_EQ(a.scan.ranges.size(), b.scan.ranges.size()) << i;
   for (size_t k = 0; k < a.scan.ranges.size(); ++k) {
     ASSERT_TRUE(sameBits(a.scan.ranges[k], b.scan.ranges[k]) ||
@@ -102,7 +103,8 @@ void expectSameFrame(const SensorFrame& a, const SensorFrame& b, size_t i) {
     ASSERT_TRUE(sameBits(a.scan.angles[k], b.scan.angles[k])) << i;
   }
   EXPECT_TRUE(sameBits(a.scan.max_range_m, b.scan.max_range_m));
-  EXPECT_TRUE(sameBits(a.scan.mount.x, b.scan.mount.x) && sameBits(a.scan.mount.theta, b.scan.mount.theta));
+  EXPECT_TRUE(sameBits(a.scan.mount.x, b.scan.mount.x) &&
+              sameBits(a.scan.mount.theta, b.scan.mount.theta));
 }
 
 TEST(Recording, ADriveReadsBackBitForBit) {
@@ -121,7 +123,8 @@ TEST(Recording, ADriveReadsBackBitForBit) {
     expectSameFrame(seen.frames[i], c.frame, i);
     EXPECT_TRUE(sameBits(c.target.pose.x, seen.targets[i].pose.x) &&
                 sameBits(c.target.pose.y, seen.targets[i].pose.y));
-    EXPECT_TRUE(sameBits(c.command.v, seen.sent[i].v) && sameBits(c.command.omega, seen.sent[i].omega));
+    EXPECT_TRUE(sameBits(c.command.v, seen.sent[i].v) &&
+                sameBits(c.command.omega, seen.sent[i].omega));
     EXPECT_TRUE(sameBits(c.planner_command.v, seen.planned[i].v));
     for (double r : c.frame.scan.ranges) no_return += std::isinf(r);
   }
@@ -135,8 +138,14 @@ TEST(Recording, InvalidRangesSurviveAlthoughJsonHasNoNaN) {
   SensorFrame f;
   f.stamp_s = 1.25;
   f.scan = core::LaserScan::uniform(8, M_PI, 10.0);
-  f.scan.ranges = {1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                   -std::numeric_limits<double>::infinity(), 0.0, -1.0, 1e-300, 9.999999999999998};
+  f.scan.ranges = {1.0,
+                   std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(),
+                   0.0,
+                   -1.0,
+                   1e-300,
+                   9.999999999999998};
   core::StepResult r;
   rec.value()->cycle(f, {}, r, {}, core::Params{}, 0);
   ASSERT_TRUE(rec.value()->close(nullptr).ok());
@@ -238,7 +247,8 @@ TEST(Recording, CutShortOrDamagedItGivesItsWholeCyclesAndNeverCrashes) {
   fractions.push_back(0.999);
   for (const double fraction : fractions) {
     const fs::path cut = scratch("cut.mcap");
-    std::ofstream(cut, std::ios::binary).write(all.data(), static_cast<std::streamsize>(all.size() * fraction));
+    std::ofstream(cut, std::ios::binary)
+        .write(all.data(), static_cast<std::streamsize>(all.size() * fraction));
     auto rec = readRecording(cut);
     if (!rec.ok() && previous == 0) {  // cut in the schemas, before the first message
       EXPECT_NE(rec.error().message.find("cut short"), std::string::npos) << rec.error().message;
@@ -250,7 +260,8 @@ TEST(Recording, CutShortOrDamagedItGivesItsWholeCyclesAndNeverCrashes) {
     EXPECT_LE(rec->cycles.size(), seen.frames.size());
     EXPECT_GE(rec->cycles.size(), previous);
     previous = rec->cycles.size();
-    for (size_t i = 0; i < rec->cycles.size(); ++i) expectSameFrame(seen.frames[i], rec->cycles[i].frame, i);
+    for (size_t i = 0; i < rec->cycles.size(); ++i)
+      expectSameFrame(seen.frames[i], rec->cycles[i].frame, i);
   }
   EXPECT_GT(previous, seen.frames.size() * 8 / 10);
   // A byte of a chunk damaged: its CRC (or zstd) says so, the chunks before it stand.
@@ -258,13 +269,15 @@ TEST(Recording, CutShortOrDamagedItGivesItsWholeCyclesAndNeverCrashes) {
     std::string flipped = all;
     flipped[all.size() / 3] ^= 0x01;
     const fs::path bad = scratch("flipped.mcap");
-    std::ofstream(bad, std::ios::binary).write(flipped.data(), static_cast<std::streamsize>(flipped.size()));
+    std::ofstream(bad, std::ios::binary)
+        .write(flipped.data(), static_cast<std::streamsize>(flipped.size()));
     auto rec = readRecording(bad);
     ASSERT_TRUE(rec.ok()) << rec.error().message;
     EXPECT_FALSE(rec->complete);
     EXPECT_NE(rec->problem.find("damaged"), std::string::npos) << rec->problem;
     EXPECT_LT(rec->cycles.size(), seen.frames.size());
-    for (size_t i = 0; i < rec->cycles.size(); ++i) expectSameFrame(seen.frames[i], rec->cycles[i].frame, i);
+    for (size_t i = 0; i < rec->cycles.size(); ++i)
+      expectSameFrame(seen.frames[i], rec->cycles[i].frame, i);
   }
   // A record's length field damaged in the middle: what came before it, and where it broke.
   std::string damaged = all;
@@ -272,7 +285,8 @@ TEST(Recording, CutShortOrDamagedItGivesItsWholeCyclesAndNeverCrashes) {
   ASSERT_NE(at, std::string::npos);
   const fs::path bad = scratch("damaged.mcap");
   damaged[damaged.size() / 2] ^= 0x5A;
-  std::ofstream(bad, std::ios::binary).write(damaged.data(), static_cast<std::streamsize>(damaged.size()));
+  std::ofstream(bad, std::ios::binary)
+      .write(damaged.data(), static_cast<std::streamsize>(damaged.size()));
   auto rec = readRecording(bad);  // an error, or the whole cycles before the damage: no crash
   if (rec.ok()) {
     EXPECT_LE(rec->cycles.size(), seen.frames.size());
@@ -300,7 +314,8 @@ bool nodeReady() {
   return test::runProgram("node", "--version", false).exit_code == 0;
 }
 
-std::optional<nlohmann::json> referenceRead(const fs::path& file, const char* script = "read_mcap.mjs") {
+std::optional<nlohmann::json> referenceRead(const fs::path& file,
+                                            const char* script = "read_mcap.mjs") {
   const fs::path& dir = kNodeTests;
   if (!nodeReady()) return std::nullopt;
   const auto run = test::runProgram("node", test::shellQuoted((dir / script).string()) + " " +
@@ -389,7 +404,8 @@ TEST(Recording, TheReferenceMcapReaderReadsEveryChannelSchemaAndMessage) {
   std::ifstream in(file, std::ios::binary);
   const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const fs::path cut = scratch("reference_cut.mcap");
-  std::ofstream(cut, std::ios::binary).write(all.data(), static_cast<std::streamsize>(all.size() / 2));
+  std::ofstream(cut, std::ios::binary)
+      .write(all.data(), static_cast<std::streamsize>(all.size() / 2));
   const auto k = referenceRead(cut);
   ASSERT_TRUE(k.has_value());
   EXPECT_FALSE(k->at("done").get<bool>());
@@ -413,7 +429,8 @@ TEST(Recording, EveryMessageOfTheSuiteIsValidByTheOfficialSchemasAndTheIndexedRe
   }
   ASSERT_GE(scans.size(), 15u);
   COLAV_REQUIRE_NODE(nodeReady());
-  const auto run = test::runProgram("node", test::shellQuoted((kNodeTests / "check_mcap.mjs").string()) + files, false);
+  const auto run = test::runProgram(
+      "node", test::shellQuoted((kNodeTests / "check_mcap.mjs").string()) + files, false);
   ASSERT_EQ(run.exit_code, 0) << run.out;
   std::istringstream lines(run.out);
   int checked = 0, messages = 0;
@@ -426,11 +443,12 @@ TEST(Recording, EveryMessageOfTheSuiteIsValidByTheOfficialSchemasAndTheIndexedRe
     EXPECT_EQ(j.at("invalid_count").get<int>(), 0) << name << ": " << j.at("invalid").dump(1);
     EXPECT_EQ(j.at("valid").get<int>(), n) << name;
     EXPECT_EQ(j.at("counts").at("/scan").get<size_t>(), scans.at(name)) << name;
-    for (const char* official : {"foxglove.LaserScan", "foxglove.FrameTransforms", "foxglove.PoseInFrame",
-                                 "foxglove.Grid", "foxglove.SceneUpdate"}) {
+    for (const char* official : {"foxglove.LaserScan", "foxglove.FrameTransforms",
+                                 "foxglove.PoseInFrame", "foxglove.Grid", "foxglove.SceneUpdate"}) {
       EXPECT_TRUE(j.at("schemas_official").value(official, false)) << name << ": " << official;
     }
-    for (const auto& [schema, encoding] : j.at("schemas").items()) EXPECT_EQ(encoding, "jsonschema") << schema;
+    for (const auto& [schema, encoding] : j.at("schemas").items())
+      EXPECT_EQ(encoding, "jsonschema") << schema;
     const auto& ix = j.at("indexed");
     EXPECT_EQ(ix.at("messages").get<int>(), n) << name;
     EXPECT_TRUE(ix.at("ordered").get<bool>()) << name;

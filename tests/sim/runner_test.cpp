@@ -85,8 +85,10 @@ TEST(Runner, SameScenarioSameDriveAndTheTraceHasEveryStep) {
   s.obstacles = {obstacle(box(3.0, 0.5, 0.2, 0.8))};
   s.laser.noise_std_m = 0.02;
   std::vector<std::string> trace_a, trace_b;
-  const RunReport a = runScenario(s, s.params, {[&](const SimState& st) { trace_a.push_back(traceRow(st)); }, {}, {}});
-  const RunReport b = runScenario(s, s.params, {[&](const SimState& st) { trace_b.push_back(traceRow(st)); }, {}, {}});
+  const RunReport a = runScenario(
+      s, s.params, {[&](const SimState& st) { trace_a.push_back(traceRow(st)); }, {}, {}});
+  const RunReport b = runScenario(
+      s, s.params, {[&](const SimState& st) { trace_b.push_back(traceRow(st)); }, {}, {}});
   EXPECT_EQ(a.outcome, RunOutcome::kReached);
   EXPECT_EQ(trace_a, trace_b);
   EXPECT_EQ(a.time_s, b.time_s);
@@ -145,7 +147,8 @@ TEST(DriveSession, SteppedCycleByCycleItDrivesAsTheRunnerAndTakesNewGoalsAndPara
   }
   const RunReport m = moved.report();
   EXPECT_EQ(m.outcome, RunOutcome::kReached) << m.message;
-  EXPECT_LT((moved.simulator().state().pose.position() - behind.position).norm(), s.goal.tolerance_m);
+  EXPECT_LT((moved.simulator().state().pose.position() - behind.position).norm(),
+            s.goal.tolerance_m);
 }
 
 // Steered straight at a wall, full stick, in every mode: the checks stop the robot short of it.

@@ -45,7 +45,9 @@ class LinkRobot final : public RobotBackend {
   LinkRobot& operator=(const LinkRobot&) = delete;
 
   [[nodiscard]] std::string_view name() const override { return name_; }
-  [[nodiscard]] BackendTraits traits() const override { return {.real_time = true, .replay = false}; }
+  [[nodiscard]] BackendTraits traits() const override {
+    return {.real_time = true, .replay = false};
+  }
   bool nextFrame(SensorFrame& frame) override;
   void sendCommand(const core::Command& command) override;
   void stop() override;

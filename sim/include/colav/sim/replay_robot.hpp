@@ -17,7 +17,9 @@ class ReplayRobot final : public RobotBackend {
   ReplayRobot(std::shared_ptr<const Recording> recording, std::string name);
 
   [[nodiscard]] std::string_view name() const override { return name_; }
-  [[nodiscard]] BackendTraits traits() const override { return {.real_time = false, .replay = true}; }
+  [[nodiscard]] BackendTraits traits() const override {
+    return {.real_time = false, .replay = true};
+  }
   bool nextFrame(SensorFrame& frame) override;
   void sendCommand(const core::Command& command) override { command_ = command; }
   void stop() override { command_ = {}; }

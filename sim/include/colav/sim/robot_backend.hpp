@@ -38,7 +38,8 @@ inline constexpr double kAtFaultSpeedMps = 0.05;
 /// stood and was hit by something moving (a person walking into a robot that had stopped).
 struct Contact {
   double t_s = 0.0;
-  double robot_speed_mps = 0.0;  ///< the footprint's fastest point: |v| plus |omega| times its reach
+  /// The footprint's fastest point: |v| plus |omega| times its reach.
+  double robot_speed_mps = 0.0;
   int obstacle = -1;             ///< the one touched: a still one when any is, else the first
   bool obstacle_moving = false;  ///< every obstacle touched was moving (or had just appeared)
   bool at_fault = true;
