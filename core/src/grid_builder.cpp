@@ -92,38 +92,34 @@ inline int floorToInt(double v) {
   return v < t ? t - 1 : t;
 }
 
-// Raises cells [x0, x1] of a row to at least kOccupied (a kHit stays one).
-inline void occupy(std::uint8_t* row, int x0, int x1) {
-  const int n = x1 - x0 + 1;
-  std::uint8_t* p = row + x0;
+// Raises the n >= 1 cells from p on to at least kOccupied (a kHit stays one).
+inline void occupy(std::uint8_t* p, int n) {
 #if defined(__SSE2__)
-  // Rows of an ellipse are a few to a few tens of cells: whole 16- or 8-byte blocks, the last
-  // one overlapping the one before rather than a cell-by-cell tail (raising a cell twice is
-  // harmless). The last block is read before the others are written, which both keeps it right
-  // and spares a load that a store just before overlaps (a store-forwarding stall).
-  if (n >= 16) {
-    const __m128i occ = _mm_set1_epi8(static_cast<char>(kOccupied));
-    auto* last = reinterpret_cast<__m128i*>(p + n - 16);
-    const __m128i tail = _mm_max_epu8(_mm_loadu_si128(last), occ);
-    for (int i = 0; i + 16 < n; i += 16) {
-      auto* q = reinterpret_cast<__m128i*>(p + i);
-      _mm_storeu_si128(q, _mm_max_epu8(_mm_loadu_si128(q), occ));
-    }
-    _mm_storeu_si128(last, tail);
+  // Rows of an ellipse are a few to a few tens of cells. Up to 16 in one 16-byte block whose
+  // cells past the row's last are raised by nothing (they may lie in the next row, or in the
+  // grid's padding: OccupancyGrid::kPadding); more in whole blocks, the last one overlapping
+  // the one before (raising a cell twice is harmless) and read before the others are written,
+  // which keeps it right and spares a load that a store just before overlaps.
+  alignas(16) static constexpr std::uint8_t kFirstN[32] = {
+      0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff,
+      0xff, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const __m128i occ = _mm_set1_epi8(static_cast<char>(kOccupied));
+  if (n <= 16) {
+    const __m128i mask = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kFirstN + 16 - n));
+    auto* q = reinterpret_cast<__m128i*>(p);
+    _mm_storeu_si128(q, _mm_max_epu8(_mm_loadu_si128(q), _mm_and_si128(occ, mask)));
     return;
   }
-  if (n >= 8) {
-    const __m128i occ = _mm_set1_epi8(static_cast<char>(kOccupied));
-    auto* first = reinterpret_cast<__m128i*>(p);
-    auto* last = reinterpret_cast<__m128i*>(p + n - 8);
-    const __m128i head = _mm_max_epu8(_mm_loadl_epi64(first), occ);
-    const __m128i tail = _mm_max_epu8(_mm_loadl_epi64(last), occ);
-    _mm_storel_epi64(first, head);
-    _mm_storel_epi64(last, tail);
-    return;
+  auto* last = reinterpret_cast<__m128i*>(p + n - 16);
+  const __m128i tail = _mm_max_epu8(_mm_loadu_si128(last), occ);
+  for (int i = 0; i + 16 < n; i += 16) {
+    auto* q = reinterpret_cast<__m128i*>(p + i);
+    _mm_storeu_si128(q, _mm_max_epu8(_mm_loadu_si128(q), occ));
   }
-#endif
+  _mm_storeu_si128(last, tail);
+#else
   for (int i = 0; i < n; ++i) p[i] = std::max<std::uint8_t>(p[i], kOccupied);
+#endif
 }
 
 // Rows of an ellipse handled in one pass: their band edges' spans are computed together.
@@ -182,7 +178,7 @@ void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
     for (int k = 0; k < rows; ++k) {
       if (edge[k] > edge[k + 1]) continue;
       const int x0 = std::max(0, first[k]), x1 = std::min(w - 1, last[k]);
-      if (x0 <= x1) occupy(cells + static_cast<size_t>(ya + k) * w, x0, x1);
+      if (x0 <= x1) occupy(cells + static_cast<size_t>(ya + k) * w + x0, x1 - x0 + 1);
     }
     edge[0] = edge[rows];
     lo[0] = lo[rows];

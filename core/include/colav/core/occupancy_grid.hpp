@@ -56,6 +56,9 @@ class OccupancyGrid {
   [[nodiscard]] bool passable(int x, int y) const { return contains(x, y) && at(x, y) < kOccupied; }
   [[nodiscard]] bool passable(Cell c) const { return passable(c.x, c.y); }
 
+  /// The cells, row by row. kPadding bytes that belong to no cell follow the last one, so that
+  /// a row's cells can be raised in whole 16-byte blocks up to the grid's very end.
+  static constexpr int kPadding = 16;
   [[nodiscard]] std::uint8_t* data() { return cells_.data(); }
   [[nodiscard]] const std::uint8_t* data() const { return cells_.data(); }
 
