@@ -33,6 +33,20 @@ void addRobotOptions(CLI::App& app, RobotCliOptions& o) {
       ->check(finiteIn(0.1, 60.0, "seconds"))
       ->capture_default_str();
   app.add_flag("--log", o.log, "Print changes of state (stops, refusals) as they happen");
+  app.add_option("--foxglove", o.foxglove_port,
+                 "Serve a live view on this port (0: any free one) over the Foxglove WebSocket "
+                 "protocol (Foxglove's and Lichtblick's \"Foxglove WebSocket\" connection): the "
+                 "robot's scans, transforms and pose, and the grid and paths of a planner the "
+                 "robot runs on its own scans; a Twist on /cmd_vel (Foxglove's Teleop panel) "
+                 "drives the robot while no operator on the link is in control, capped by that "
+                 "planner's braking checks and the robot's limits, stopped 0.25 s after the last. "
+                 "The protocol has NO authentication: whoever reaches the port sees the robot "
+                 "and can drive it")
+      ->check(wholeIn(0, 65535));
+  app.add_option("--foxglove-host", o.foxglove_host,
+                 "The address the live view listens on (0.0.0.0: every interface, open to the "
+                 "network with no authentication)")
+      ->capture_default_str();
   app.set_version_flag("--version", std::string("colav-robot ") + colav::kVersion);
   const std::string doorway = exampleResource("scenarios/doorway.yaml");
   app.footer(
@@ -49,7 +63,9 @@ void addRobotOptions(CLI::App& app, RobotCliOptions& o) {
       doorway +
       " --robot udp://127.0.0.1:5600\n"
       "  head -c 32 /dev/urandom > robot.key; colav-robot " +
-      doorway + " --port 0 --key robot.key --watchdog 0.5");
+      doorway + " --port 0 --key robot.key --watchdog 0.5\n"
+      "  colav-robot " +
+      doorway + " --port 5600 --foxglove 8765   # then Foxglove: ws://127.0.0.1:8765");
   checkEveryOption(app);  // last: every option above, NaN, infinity and empty values refused
 }
 

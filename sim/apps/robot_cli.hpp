@@ -17,6 +17,8 @@ struct RobotCliOptions {
   double watchdog_s = 0.3;
   double control_timeout_s = 1.0;
   bool log = false;
+  int foxglove_port = -1;  ///< serve a live view (Foxglove WebSocket) on this port; -1: none
+  std::string foxglove_host = "127.0.0.1";
 };
 
 /// Registers colav-robot's options, version and help footer on `app` (the program and the test

@@ -66,13 +66,29 @@ struct FoxgloveServer::Impl {
   std::mutex mutex;
   std::deque<Item> queue;
   bool drain_posted = false;
-  std::atomic<std::uint64_t> dropped_queued{0}, dropped_slow{0}, sent{0};
+  std::atomic<std::uint64_t> dropped_queued{0}, dropped_slow{0}, sent{0}, peak_backlog{0};
   std::atomic<std::size_t> open_clients{0};
 
-  void status(Handle h, int level, const std::string& message) {
+  /// Sends `payload` to `h` unless the bytes waiting for that client are past
+  /// kClientBacklogBytes (a client that does not read): then it is dropped, and counted when
+  /// `count`. False when not sent.
+  bool sendBounded(Handle h, const std::string& payload, websocketpp::frame::opcode::value op, bool count) {
     std::error_code ec;
-    ws.send(h, json{{"op", "status"}, {"level", level}, {"message", message}}.dump(),
-            websocketpp::frame::opcode::text, ec);
+    const WsServer::connection_ptr con = ws.get_con_from_hdl(h, ec);
+    if (ec) return false;
+    if (con->get_buffered_amount() > kClientBacklogBytes) {
+      if (count) ++dropped_slow;
+      return false;
+    }
+    ec = con->send(payload, op);
+    const std::uint64_t backlog = con->get_buffered_amount();
+    if (backlog > peak_backlog) peak_backlog = backlog;  // this thread is the only writer
+    return !ec;
+  }
+
+  void status(Handle h, int level, const std::string& message) {
+    (void)sendBounded(h, json{{"op", "status"}, {"level", level}, {"message", message}}.dump(),
+                      websocketpp::frame::opcode::text, false);
   }
 
   void onOpen(Handle h) {
@@ -178,21 +194,13 @@ struct FoxgloveServer::Impl {
   }
 
   void send(Handle h, std::uint32_t subscription, const Item& item) {
-    std::error_code ec;
-    const WsServer::connection_ptr con = ws.get_con_from_hdl(h, ec);
-    if (ec) return;
-    if (con->get_buffered_amount() > kClientBacklogBytes) {
-      ++dropped_slow;
-      return;
-    }
     std::string frame;
     frame.reserve(13 + item.data.size());
     frame.push_back(static_cast<char>(kMessageData));
     putLe(frame, subscription, 4);
     putLe(frame, item.t, 8);
     frame += item.data;
-    con->send(frame, websocketpp::frame::opcode::binary);
-    ++sent;
+    if (sendBounded(h, frame, websocketpp::frame::opcode::binary, true)) ++sent;
   }
 
   void drain() {
@@ -217,8 +225,7 @@ struct FoxgloveServer::Impl {
     time.push_back(static_cast<char>(kTime));
     putLe(time, latest, 8);
     for (auto& entry : clients) {
-      std::error_code ec;
-      ws.send(entry.first, time, websocketpp::frame::opcode::binary, ec);
+      (void)sendBounded(entry.first, time, websocketpp::frame::opcode::binary, false);
     }
   }
 
@@ -315,5 +322,6 @@ std::uint16_t FoxgloveServer::port() const { return impl_->port; }
 std::uint64_t FoxgloveServer::droppedQueued() const { return impl_->dropped_queued; }
 std::uint64_t FoxgloveServer::droppedSlowClient() const { return impl_->dropped_slow; }
 std::uint64_t FoxgloveServer::sent() const { return impl_->sent; }
+std::uint64_t FoxgloveServer::peakClientBacklogBytes() const { return impl_->peak_backlog; }
 
 }  // namespace colav::sim

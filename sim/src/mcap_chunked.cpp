@@ -266,197 +266,40 @@ Status ChunkedMcapWriter::close() {
 
 namespace {
 
-/// Reads a file record by record, keeping the schemas and channels it met.
-class ChunkedReader {
+/// A file's bytes on disk, read as the record loop asks for them (a record at a time).
+class FileBytes final : public io::McapBytes {
  public:
-  using OnMessage = std::function<Status(const io::McapChannel&, const io::McapMessage&)>;
-  ChunkedReader(std::ifstream& in, std::uint64_t size, std::string name, const OnMessage& on)
-      : in_(in), size_(size), name_(std::move(name)), on_(on) {}
-
-  Result<McapReadSummary> read() {
-    std::uint64_t pos = sizeof kMagic;
-    in_.seekg(static_cast<std::streamoff>(pos));
-    std::string content;
-    while (pos < size_) {
-      at_ = pos;
-      if (size_ - pos < 9) return stop("a record's header cut short (the recording was cut short)");
-      char head[9];
-      if (!in_.read(head, 9)) return stop("cannot read the file");
-      Fields h(std::string_view(head, 9));
-      const auto op = static_cast<std::uint8_t>(h.uint(1));
-      const std::uint64_t len = h.uint(8);
-      if (len > size_ - pos - 9) {
-        return stop(op == kChunk ? "a chunk cut short (the recording was cut short; the chunk "
-                                   "open when it stopped is lost)"
-                                 : "a record cut short (the recording was cut short)");
-      }
-      if (len > kMaxChunkBytes) return stop("a record of " + std::to_string(len) + " bytes (damaged)");
-      if (op == kMessageIndex) {  // ours are rebuilt from the chunks: skipped unread
-        in_.seekg(static_cast<std::streamoff>(len), std::ios::cur);
-        pos += 9 + len;
-        continue;
-      }
-      content.resize(len);
-      if (!in_.read(content.data(), static_cast<std::streamsize>(len))) return stop("cannot read the file");
-      pos += 9 + len;
-      if (op == kFooter) {
-        char magic[sizeof kMagic];
-        if (size_ - pos == sizeof kMagic && in_.read(magic, sizeof magic) &&
-            std::equal(magic, magic + sizeof magic, kMagic)) {
-          summary_.complete = true;
-          return std::move(summary_);
-        }
-        return stop("no closing magic after the footer");
-      }
-      if (op == kHeader && at_ != sizeof kMagic) return stop("a second header");
-      if (op == kDataEnd) {
-        in_summary_ = true;  // the summary repeats schemas and channels: nothing new in it
-        continue;
-      }
-      if (in_summary_) continue;
-      if (Status st = record(op, content, at_); !st) {
-        if (error_) return Error{st.error().message};
-        return stop(st.error().message);
-      }
+  FileBytes(std::ifstream& in, std::uint64_t size) : in_(in), size_(size) {}
+  [[nodiscard]] std::uint64_t size() const override { return size_; }
+  std::optional<std::string_view> read(std::uint64_t pos, std::uint64_t n) override {
+    buffer_.resize(n);
+    in_.clear();
+    if (!in_.seekg(static_cast<std::streamoff>(pos)) ||
+        !in_.read(buffer_.data(), static_cast<std::streamsize>(n))) {
+      return std::nullopt;
     }
-    return stop("no footer (the recording was not closed)");
+    return std::string_view(buffer_);
   }
 
  private:
-  /// Stops reading early: what came before stands, `why` says where it stopped.
-  Result<McapReadSummary> stop(const std::string& why) {
-    summary_.problem = name_ + ": at byte " + std::to_string(at_) + ": " + why;
-    return std::move(summary_);
-  }
-
-  Status record(std::uint8_t op, std::string_view content, std::uint64_t at) {
-    Fields r(content);
-    if (op == kSchema) {
-      io::McapSchema s;
-      s.id = static_cast<std::uint16_t>(r.uint(2));
-      s.name = r.string();
-      s.encoding = r.string();
-      s.data = r.string();
-      if (r.bad() || s.id == 0) return Error{"a malformed schema record"};
-      schemas_[s.id] = std::move(s);
-    } else if (op == kChannel) {
-      io::McapChannel c;
-      c.id = static_cast<std::uint16_t>(r.uint(2));
-      c.schema_id = static_cast<std::uint16_t>(r.uint(2));
-      c.topic = r.string();
-      c.message_encoding = r.string();
-      Fields m(r.view(r.uint(4)));
-      while (!r.bad() && !m.bad() && !m.done()) {
-        std::string k = m.string();
-        c.metadata[k] = m.string();
-      }
-      if (r.bad() || m.bad() || (c.schema_id != 0 && schemas_.count(c.schema_id) == 0)) {
-        return Error{"a malformed channel record"};
-      }
-      channels_[c.id] = std::move(c);
-    } else if (op == kMessage) {
-      io::McapMessage m;
-      m.channel_id = static_cast<std::uint16_t>(r.uint(2));
-      m.sequence = static_cast<std::uint32_t>(r.uint(4));
-      m.log_time_ns = r.uint(8);
-      m.publish_time_ns = r.uint(8);
-      m.data = std::string(r.rest());
-      m.offset = at;
-      const auto ch = channels_.find(m.channel_id);
-      if (r.bad() || ch == channels_.end()) {
-        return Error{"a malformed message record (or one on an unknown channel)"};
-      }
-      ++summary_.messages;
-      if (Status st = on_(ch->second, m); !st) {
-        error_ = true;
-        return st;
-      }
-    } else if (op == kChunk) {
-      return chunk(r, at);
-    }
-    // Other records (statistics, attachments, metadata, ...) are skipped.
-    return {};
-  }
-
-  /// A chunk: checked whole (its CRC) before any of its messages is given.
-  Status chunk(Fields& r, std::uint64_t at) {
-    (void)r.uint(8);  // start time
-    (void)r.uint(8);  // end time
-    const std::uint64_t size = r.uint(8);
-    const auto want_crc = static_cast<std::uint32_t>(r.uint(4));
-    const std::string compression = r.string();
-    const std::string_view stored = r.view(r.uint(8));
-    if (r.bad()) return Error{"a malformed chunk record"};
-    if (size > kMaxChunkBytes) return Error{"a chunk of " + std::to_string(size) + " bytes (damaged)"};
-    std::string_view records;
-    if (compression.empty()) {
-      if (stored.size() != size) return Error{"a chunk whose size does not match (damaged)"};
-      records = stored;
-    } else if (compression == "zstd") {
-      plain_.resize(size);
-      const size_t n = ZSTD_decompress(plain_.data(), plain_.size(), stored.data(), stored.size());
-      if (ZSTD_isError(n) != 0 || n != size) {
-        return Error{"a chunk that does not decompress (damaged): " +
-                     std::string(ZSTD_isError(n) != 0 ? ZSTD_getErrorName(n) : "wrong size")};
-      }
-      records = plain_;
-    } else {
-      return Error{"a chunk compressed with \"" + compression + "\", which colav does not read"};
-    }
-    if (want_crc != 0 && crc(0, records) != want_crc) return Error{"a chunk whose CRC does not match (damaged)"};
-    ++summary_.chunks;
-    // The records inside: whole, or the chunk is damaged. The messages are given after the
-    // whole chunk was parsed, so that a damaged chunk gives none.
-    std::vector<io::McapMessage> messages;
-    size_t pos = 0;
-    while (pos < records.size()) {
-      if (records.size() - pos < 9) return Error{"a chunk's record cut short (damaged)"};
-      Fields h(records.substr(pos, 9));
-      const auto op = static_cast<std::uint8_t>(h.uint(1));
-      const std::uint64_t len = h.uint(8);
-      if (len > records.size() - pos - 9) return Error{"a chunk's record cut short (damaged)"};
-      const std::string_view content = records.substr(pos + 9, len);
-      pos += 9 + len;
-      if (op == kSchema || op == kChannel) {
-        if (Status st = record(op, content, at); !st) return st;
-      } else if (op == kMessage) {
-        Fields m(content);
-        io::McapMessage msg;
-        msg.channel_id = static_cast<std::uint16_t>(m.uint(2));
-        msg.sequence = static_cast<std::uint32_t>(m.uint(4));
-        msg.log_time_ns = m.uint(8);
-        msg.publish_time_ns = m.uint(8);
-        msg.data = std::string(m.rest());
-        msg.offset = at;
-        if (m.bad() || channels_.count(msg.channel_id) == 0) {
-          return Error{"a malformed message record in a chunk (or one on an unknown channel)"};
-        }
-        messages.push_back(std::move(msg));
-      } else {
-        return Error{"a record of type " + std::to_string(op) + " in a chunk"};
-      }
-    }
-    for (const io::McapMessage& m : messages) {
-      ++summary_.messages;
-      if (Status st = on_(channels_.at(m.channel_id), m); !st) {
-        error_ = true;
-        return st;
-      }
-    }
-    return {};
-  }
-
   std::ifstream& in_;
   std::uint64_t size_;
-  std::string name_;
-  const OnMessage& on_;
-  std::map<std::uint16_t, io::McapSchema> schemas_;
-  std::map<std::uint16_t, io::McapChannel> channels_;
-  McapReadSummary summary_;
-  std::string plain_;
-  std::uint64_t at_ = 0;
-  bool in_summary_ = false, error_ = false;
+  std::string buffer_;
 };
+
+Status openChunk(const std::string& compression, std::string_view stored, std::uint64_t size,
+                 std::string& plain) {
+  if (compression != "zstd") {
+    return Error{"a chunk compressed with \"" + compression + "\", which colav does not read"};
+  }
+  plain.resize(size);
+  const size_t n = ZSTD_decompress(plain.data(), plain.size(), stored.data(), stored.size());
+  if (ZSTD_isError(n) != 0 || n != size) {
+    return Error{"a chunk that does not decompress (damaged): " +
+                 std::string(ZSTD_isError(n) != 0 ? ZSTD_getErrorName(n) : "wrong size")};
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -473,18 +316,11 @@ Result<McapReadSummary> readMcapChunked(
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path.string() + ": cannot read"};
-  char head[sizeof kMagic] = {};
-  in.read(head, sizeof head);
-  const std::string_view magic(head, static_cast<size_t>(in.gcount()));
-  int damaged = -1;
-  if (!io::looksLikeMcap(magic, damaged)) {
-    return Error{path.string() + (size == 0 ? ": empty file" : ": not an MCAP file (no magic)")};
-  }
-  if (damaged >= 0) {
-    return Error{path.string() + ": at byte " + std::to_string(damaged) +
-                 ": the MCAP magic is damaged (a damaged recording)"};
-  }
-  return ChunkedReader(in, size, path.string(), on_message).read();
+  FileBytes bytes(in, size);
+  io::McapReadOptions options;
+  options.max_record_bytes = kMaxChunkBytes;
+  options.open_chunk = openChunk;
+  return io::readMcapRecords(bytes, path.string(), on_message, options);
 }
 
 }  // namespace colav::sim

@@ -130,8 +130,8 @@ expect(times.length > 0 && times.every((t, i) => i === 0 || t >= times[i - 1]), 
 // with the wall clock after setting up, and left out.
 const latencies = scans.map((s) => s.arrival - (stampZero + s.log_time_ns / 1e6)).slice(5).sort((a, b) => a - b);
 const q = (p) => latencies[Math.min(latencies.length - 1, Math.floor(p * latencies.length))];
-const latency = { median_ms: q(0.5), p90_ms: q(0.9), max_ms: latencies.at(-1), n: latencies.length };
-console.log(`latency scan stamp -> client: median ${latency.median_ms.toFixed(2)} ms, p90 ${latency.p90_ms.toFixed(2)} ms, max ${latency.max_ms.toFixed(2)} ms (${latency.n} scans)`);
+const latency = { median_ms: q(0.5), p95_ms: q(0.95), max_ms: latencies.at(-1), n: latencies.length };
+console.log(`latency scan stamp -> client: median ${latency.median_ms.toFixed(2)} ms, p95 ${latency.p95_ms.toFixed(2)} ms, max ${latency.max_ms.toFixed(2)} ms (${latency.n} scans)`);
 expect(Number.isFinite(latency.median_ms) && latency.median_ms > -5 && latency.median_ms < 500,
   `scans arrive ${latency.median_ms} ms after their stamp: not live`);
 

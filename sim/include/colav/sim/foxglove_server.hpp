@@ -39,7 +39,9 @@ class FoxgloveServer {
  public:
   /// Most messages waiting for the server's thread; beyond, the oldest are dropped.
   static constexpr std::size_t kQueueLength = 256;
-  /// Most bytes waiting to go to one client; a message for a client past it is dropped.
+  /// Most bytes waiting to go to one client; a message for a client past it is dropped (a
+  /// client that reads slowly or not at all costs at most this, plus one message, in memory,
+  /// and never holds up publish() or the other clients).
   static constexpr std::size_t kClientBacklogBytes = 8u << 20;
 
   /// Listens on host:port (port 0: any free one) and serves `channels` until destroyed. With
@@ -61,6 +63,9 @@ class FoxgloveServer {
   [[nodiscard]] std::uint64_t droppedQueued() const;
   [[nodiscard]] std::uint64_t droppedSlowClient() const;
   [[nodiscard]] std::uint64_t sent() const;
+  /// The most bytes that ever waited to go to one client (at most kClientBacklogBytes and the
+  /// largest message).
+  [[nodiscard]] std::uint64_t peakClientBacklogBytes() const;
 
   struct Impl;
 

@@ -90,17 +90,14 @@ class ChunkedMcapWriter {
 };
 
 /// What readMcapChunked found besides the messages it gave.
-struct McapReadSummary {
-  bool complete = false;  ///< a footer and the closing magic: the file was closed
-  std::string problem;    ///< why reading stopped early (cut short, damaged)
-  std::uint64_t messages = 0, chunks = 0;
-};
+using McapReadSummary = io::McapReadSummary;
 
-/// Reads `path`, chunked or not, giving each message in file order to `on_message` (its
+/// Reads `path`, chunked (zstd or stored) or not, from disk a record at a time, through colav's
+/// one MCAP record loop (io::readMcapRecords): each message in file order to `on_message` (its
 /// channel known; `offset` is the byte where its record, or its chunk, starts). Not an MCAP
 /// file (empty, no magic, a damaged magic) is an error; so is an error `on_message` returns.
 /// A file cut short or damaged gives the messages of its whole, intact records and chunks, and
-/// `problem` says where it stopped.
+/// `problem` says where it stopped. No record or chunk over 128 MiB is read (damaged).
 [[nodiscard]] Result<McapReadSummary> readMcapChunked(
     const std::filesystem::path& path,
     const std::function<Status(const io::McapChannel&, const io::McapMessage&)>& on_message);

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <span>
@@ -84,6 +86,51 @@ struct McapFile {
   bool complete = false;  ///< a footer and the closing magic: the file was closed
   std::string problem;    ///< why reading stopped early (a truncated or corrupted file)
 };
+
+/// What a read of a file's records found besides the messages it gave.
+struct McapReadSummary {
+  bool complete = false;  ///< a footer and the closing magic: the file was closed
+  std::string problem;    ///< why reading stopped early (cut short, damaged)
+  std::uint64_t messages = 0, chunks = 0;
+  std::map<std::uint16_t, McapSchema> schemas;    ///< every one it met
+  std::map<std::uint16_t, McapChannel> channels;  ///< every one it met
+};
+
+/// The bytes of a file being read, in memory or on disk.
+class McapBytes {
+ public:
+  virtual ~McapBytes() = default;
+  [[nodiscard]] virtual std::uint64_t size() const = 0;
+  /// `n` bytes from `pos` (within size()), valid until the next call; none when unreadable.
+  virtual std::optional<std::string_view> read(std::uint64_t pos, std::uint64_t n) = 0;
+};
+
+/// Unpacks a compressed chunk: `stored` bytes, compressed with `compression`, into `plain`
+/// (`size` bytes); an error says why not (damaged, or a compression it does not know).
+using McapChunkOpener = std::function<Status(const std::string& compression, std::string_view stored,
+                                             std::uint64_t size, std::string& plain)>;
+
+struct McapReadOptions {
+  /// A record (or a chunk's records) longer than this is damaged, and nothing is allocated
+  /// for it.
+  std::uint64_t max_record_bytes = std::numeric_limits<std::uint64_t>::max();
+  /// Chunks: none, skipped (the unchunked reader); else read, their CRC checked, compressed
+  /// ones through this.
+  McapChunkOpener open_chunk;
+};
+
+/// The record loop of every MCAP reader of colav's (readMcap, parseMcap and the simulator's
+/// readMcapChunked): the magic, then record by record to the footer, keeping the schemas and
+/// channels it met and giving each message in file order to `on_message` (its channel known;
+/// `offset` the byte where its record, or its chunk, starts). A chunk is checked whole (size,
+/// CRC, every record inside) before any of its messages is given. Not an MCAP file (empty, no
+/// magic, a damaged magic) is an error; so is an error `on_message` returns. A file cut short or
+/// damaged gives the messages of its whole, intact records and chunks, and `problem` says where
+/// it stopped ("NAME: at byte N: why").
+[[nodiscard]] Result<McapReadSummary> readMcapRecords(
+    McapBytes& bytes, const std::string& name,
+    const std::function<Status(const McapChannel&, const McapMessage&)>& on_message,
+    const McapReadOptions& options = {});
 
 /// Reads `path` (a regular file of at most io::kMaxRecordingBytes). Not an MCAP file at all (no
 /// magic, empty) is an error, and so is a magic with a damaged byte (named with its offset); a
