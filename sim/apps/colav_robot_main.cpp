@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
     auto early = std::make_shared<std::vector<Early>>();  // before the server is up
     auto slot = std::make_shared<colav::sim::FoxgloveServer*>(nullptr);
     std::ifstream text_in(o.scenario_file);
-    const std::string text((std::istreambuf_iterator<char>(text_in)), std::istreambuf_iterator<char>());
+    const std::string text((std::istreambuf_iterator<char>(text_in)),
+                           std::istreambuf_iterator<char>());
     auto r = colav::sim::Recorder::create(
         {}, scenario->name, text, "colav-robot",
         [slot, early](std::uint16_t channel, std::uint64_t t, const std::string& data) {

@@ -72,7 +72,8 @@ struct FoxgloveServer::Impl {
   /// Sends `payload` to `h` unless the bytes waiting for that client are past
   /// kClientBacklogBytes (a client that does not read): then it is dropped, and counted when
   /// `count`. False when not sent.
-  bool sendBounded(Handle h, const std::string& payload, websocketpp::frame::opcode::value op, bool count) {
+  bool sendBounded(Handle h, const std::string& payload, websocketpp::frame::opcode::value op,
+                   bool count) {
     std::error_code ec;
     const WsServer::connection_ptr con = ws.get_con_from_hdl(h, ec);
     if (ec) return false;
@@ -96,7 +97,8 @@ struct FoxgloveServer::Impl {
     open_clients = clients.size();
     json info{{"op", "serverInfo"},
               {"name", name},
-              {"capabilities", on_client_message ? json::array({"time", "clientPublish"}) : json::array({"time"})},
+              {"capabilities",
+               on_client_message ? json::array({"time", "clientPublish"}) : json::array({"time"})},
               {"supportedEncodings", on_client_message ? json::array({"json"}) : json::array()},
               {"metadata", {{"stamp_zero_unix_ns", std::to_string(stamp_zero_unix_ns)}}}};
     json list = json::array();
@@ -107,7 +109,9 @@ struct FoxgloveServer::Impl {
     }
     std::error_code ec;
     ws.send(h, info.dump(), websocketpp::frame::opcode::text, ec);
-    if (!ec) ws.send(h, json{{"op", "advertise"}, {"channels", list}}.dump(), websocketpp::frame::opcode::text, ec);
+    if (!ec)
+      ws.send(h, json{{"op", "advertise"}, {"channels", list}}.dump(),
+              websocketpp::frame::opcode::text, ec);
   }
 
   void onClose(Handle h) {
@@ -136,7 +140,8 @@ struct FoxgloveServer::Impl {
         return;
       }
       std::uint32_t id = 0;
-      for (int i = 0; i < 4; ++i) id |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(b[1 + i])) << (8 * i);
+      for (int i = 0; i < 4; ++i)
+        id |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(b[1 + i])) << (8 * i);
       const auto c = it->second.advertised.find(id);
       if (c == it->second.advertised.end()) {
         status(h, 2, "client message data on channel " + std::to_string(id) + ", never advertised");
@@ -167,11 +172,14 @@ struct FoxgloveServer::Impl {
         // only when they change, and a late subscriber still gets them.
         if (const auto l = last.find(channel); l != last.end()) send(h, id, l->second);
       }
-    } else if (op == "unsubscribe" && j.contains("subscriptionIds") && j["subscriptionIds"].is_array()) {
+    } else if (op == "unsubscribe" && j.contains("subscriptionIds") &&
+               j["subscriptionIds"].is_array()) {
       for (const json& id : j["subscriptionIds"]) {
-        if (id.is_number_unsigned()) it->second.subscriptions.erase(static_cast<std::uint32_t>(id.get<std::uint64_t>()));
+        if (id.is_number_unsigned())
+          it->second.subscriptions.erase(static_cast<std::uint32_t>(id.get<std::uint64_t>()));
       }
-    } else if (op == "advertise" && on_client_message && j.contains("channels") && j["channels"].is_array()) {
+    } else if (op == "advertise" && on_client_message && j.contains("channels") &&
+               j["channels"].is_array()) {
       for (const json& c : j["channels"]) {
         if (!c.is_object() || !c.contains("id") || !c["id"].is_number_unsigned() ||
             !c.contains("topic") || !c["topic"].is_string() || !c.contains("encoding") ||
@@ -179,14 +187,16 @@ struct FoxgloveServer::Impl {
           status(h, 2, "advertise: a channel without id and topic, or not JSON: " + c.dump());
           continue;
         }
-        const std::string schema_name =
-            c.contains("schemaName") && c["schemaName"].is_string() ? c["schemaName"].get<std::string>() : "";
+        const std::string schema_name = c.contains("schemaName") && c["schemaName"].is_string()
+                                            ? c["schemaName"].get<std::string>()
+                                            : "";
         it->second.advertised[static_cast<std::uint32_t>(c["id"].get<std::uint64_t>())] = {
             c["topic"].get<std::string>(), schema_name};
       }
     } else if (op == "unadvertise" && j.contains("channelIds") && j["channelIds"].is_array()) {
       for (const json& id : j["channelIds"]) {
-        if (id.is_number_unsigned()) it->second.advertised.erase(static_cast<std::uint32_t>(id.get<std::uint64_t>()));
+        if (id.is_number_unsigned())
+          it->second.advertised.erase(static_cast<std::uint32_t>(id.get<std::uint64_t>()));
       }
     } else {
       status(h, 1, "unsupported operation: " + op);
@@ -304,7 +314,8 @@ FoxgloveServer::~FoxgloveServer() {
   if (s->thread.joinable()) s->thread.join();
 }
 
-void FoxgloveServer::publish(std::uint16_t channel, std::uint64_t log_time_ns, const std::string& json) {
+void FoxgloveServer::publish(std::uint16_t channel, std::uint64_t log_time_ns,
+                             const std::string& json) {
   Impl* s = impl_.get();
   std::lock_guard<std::mutex> lock(s->mutex);
   if (s->queue.size() >= kQueueLength) {

@@ -147,11 +147,11 @@ void ChunkedMcapWriter::closeChunk() {
       zstd_ = {ZSTD_createCCtx(), [](void* c) { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(c)); }};
     }
     compressed_.resize(ZSTD_compressBound(chunk_.size()));
-    const size_t n =
-        zstd_ ? ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_.get()), compressed_.data(),
-                                  compressed_.size(), chunk_.data(), chunk_.size(), options_.zstd_level)
-              : ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(),
-                              options_.zstd_level);
+    const size_t n = zstd_ ? ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_.get()),
+                                               compressed_.data(), compressed_.size(),
+                                               chunk_.data(), chunk_.size(), options_.zstd_level)
+                           : ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(),
+                                           chunk_.size(), options_.zstd_level);
     if (ZSTD_isError(n) == 0) {
       stored = std::string_view(compressed_.data(), n);
       compression = "zstd";

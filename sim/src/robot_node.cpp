@@ -43,7 +43,8 @@ RobotNode::RobotNode(const Scenario& scenario, const RobotNodeOptions& options,
       origin_s_(transport.now()),
       params_(scenario.params),
       teleop_guard_(linkConfig(scenario, options).guard) {
-  target_.pose = {scenario.goal.position.x(), scenario.goal.position.y(), scenario.goal.yaw.value_or(0.0)};
+  target_.pose = {scenario.goal.position.x(), scenario.goal.position.y(),
+                  scenario.goal.yaw.value_or(0.0)};
   target_.has_heading = scenario.goal.yaw.has_value();
 }
 
@@ -135,7 +136,8 @@ link::Twist RobotNode::teleopStep(double t, const SensorFrame* frame, const link
   } else if (fresh || teleop_driving_) {
     // The person's set-point through the guard's limits and ramps: braking at full
     // deceleration once the Twists stop, until at rest.
-    (void)teleop_guard_.command(kTeleopSession, {teleop_limited_.v, teleop_limited_.vy, teleop_limited_.omega},
+    (void)teleop_guard_.command(kTeleopSession,
+                                {teleop_limited_.v, teleop_limited_.vy, teleop_limited_.omega},
                                 true, false, t);
     set = teleop_guard_.update(t, robot_.stepSeconds());
     teleop_driving_ = fresh || !set.isZero();
@@ -143,7 +145,8 @@ link::Twist RobotNode::teleopStep(double t, const SensorFrame* frame, const link
   if (res != nullptr && on_cycle_) {
     // What the robot was told: the person's capped Twist (zero once they stopped) while a
     // person drives, else the link guard's set-point.
-    const core::Command sent = teleop_driving_ ? teleop_limited_ : core::Command{set.v, set.vy, set.omega};
+    const core::Command sent =
+        teleop_driving_ ? teleop_limited_ : core::Command{set.v, set.vy, set.omega};
     std::optional<core::Command> wanted;
     if (fresh) wanted = teleop_wanted_;
     on_cycle_(

@@ -160,7 +160,8 @@ std::uint32_t crc32Of(std::string_view bytes) {
 class RecordLoop {
  public:
   using OnMessage = std::function<Status(const McapChannel&, const McapMessage&)>;
-  RecordLoop(McapBytes& bytes, const std::string& name, const OnMessage& on, const McapReadOptions& options)
+  RecordLoop(McapBytes& bytes, const std::string& name, const OnMessage& on,
+             const McapReadOptions& options)
       : bytes_(bytes), size_(bytes.size()), name_(name), on_(on), options_(options) {}
 
   Result<McapReadSummary> read() {
@@ -188,7 +189,8 @@ class RecordLoop {
       const auto content = bytes_.read(at_ + 9, len);
       if (!content) return stop("cannot read the file");
       if (op == kFooter) {
-        const auto magic = size_ - pos == sizeof kMagic ? bytes_.read(pos, sizeof kMagic) : std::nullopt;
+        const auto magic =
+            size_ - pos == sizeof kMagic ? bytes_.read(pos, sizeof kMagic) : std::nullopt;
         if (magic && magic->compare(0, sizeof kMagic, kMagic, sizeof kMagic) == 0) {
           summary_.complete = true;
           return std::move(summary_);
@@ -273,7 +275,8 @@ class RecordLoop {
     if (op == kChannel) return channel(content);
     if (op == kMessage) {
       McapMessage m;
-      if (!message(content, at, m)) return Error{"a malformed message record (or one on an unknown channel)"};
+      if (!message(content, at, m))
+        return Error{"a malformed message record (or one on an unknown channel)"};
       return give(m);
     }
     if (op == kChunk) return chunk(content, at);
@@ -290,7 +293,8 @@ class RecordLoop {
     const std::string compression = r.string();
     const std::string_view stored = r.view(r.uint(8));
     if (r.bad()) return Error{"a malformed chunk record"};
-    if (size > options_.max_record_bytes) return Error{"a chunk of " + std::to_string(size) + " bytes (damaged)"};
+    if (size > options_.max_record_bytes)
+      return Error{"a chunk of " + std::to_string(size) + " bytes (damaged)"};
     std::string_view records;
     if (compression.empty()) {
       if (stored.size() != size) return Error{"a chunk whose size does not match (damaged)"};
@@ -299,7 +303,8 @@ class RecordLoop {
       if (Status st = options_.open_chunk(compression, stored, size, plain_); !st) return st;
       records = plain_;
     }
-    if (want_crc != 0 && crc32Of(records) != want_crc) return Error{"a chunk whose CRC does not match (damaged)"};
+    if (want_crc != 0 && crc32Of(records) != want_crc)
+      return Error{"a chunk whose CRC does not match (damaged)"};
     ++summary_.chunks;
     // The records inside: whole, or the chunk is damaged. The messages are given after the
     // whole chunk was parsed, so that a damaged chunk gives none.
@@ -384,10 +389,11 @@ Result<McapFile> readMcap(const std::filesystem::path& path) {
 Result<McapFile> parseMcap(std::string_view all, const std::string& name) {
   McapFile f;
   MemoryBytes bytes(all);
-  auto read = readMcapRecords(bytes, name, [&f](const McapChannel&, const McapMessage& m) -> Status {
-    f.messages.push_back(m);
-    return {};
-  });
+  auto read =
+      readMcapRecords(bytes, name, [&f](const McapChannel&, const McapMessage& m) -> Status {
+        f.messages.push_back(m);
+        return {};
+      });
   if (!read) return read.error();
   f.schemas = std::move(read->schemas);
   f.channels = std::move(read->channels);

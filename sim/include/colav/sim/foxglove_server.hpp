@@ -32,8 +32,8 @@ struct LiveChannel {
 
 /// A message a client published (clientPublish): its channel's topic and schema name, and the
 /// JSON text. Called on the server's thread.
-using ClientMessageHandler =
-    std::function<void(const std::string& topic, const std::string& schema_name, const std::string& json)>;
+using ClientMessageHandler = std::function<void(
+    const std::string& topic, const std::string& schema_name, const std::string& json)>;
 
 class FoxgloveServer {
  public:

@@ -37,7 +37,8 @@ class ChunkedMcapWriter {
  public:
   /// Creates (or truncates) `path` and writes the magic and the header.
   [[nodiscard]] static Result<std::unique_ptr<ChunkedMcapWriter>> create(
-      const std::filesystem::path& path, const std::string& library, McapWriterOptions options = {});
+      const std::filesystem::path& path, const std::string& library,
+      McapWriterOptions options = {});
   ~ChunkedMcapWriter();
   ChunkedMcapWriter(const ChunkedMcapWriter&) = delete;
   ChunkedMcapWriter& operator=(const ChunkedMcapWriter&) = delete;

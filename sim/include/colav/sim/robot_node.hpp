@@ -68,7 +68,8 @@ class RobotNode {
   [[nodiscard]] link::RobotReport report() const;
   /// With watch(): the scan `frame` of this step (null: none) through the planner, told to
   /// on_cycle; and the set-point to apply, the link's `link_set` or a person's Twist's.
-  [[nodiscard]] link::Twist teleopStep(double t, const SensorFrame* frame, const link::Twist& link_set);
+  [[nodiscard]] link::Twist teleopStep(double t, const SensorFrame* frame,
+                                       const link::Twist& link_set);
   /// The teleop guard's one operator (a person's Twists all come as one).
   static constexpr std::uint64_t kTeleopSession = 1;
 

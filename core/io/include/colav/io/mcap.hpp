@@ -107,8 +107,9 @@ class McapBytes {
 
 /// Unpacks a compressed chunk: `stored` bytes, compressed with `compression`, into `plain`
 /// (`size` bytes); an error says why not (damaged, or a compression it does not know).
-using McapChunkOpener = std::function<Status(const std::string& compression, std::string_view stored,
-                                             std::uint64_t size, std::string& plain)>;
+using McapChunkOpener =
+    std::function<Status(const std::string& compression, std::string_view stored,
+                         std::uint64_t size, std::string& plain)>;
 
 struct McapReadOptions {
   /// A record (or a chunk's records) longer than this is damaged, and nothing is allocated
