@@ -164,6 +164,9 @@ TEST(Protocol, BadDatagramsAreRefusedWithTheirReason) {
   EXPECT_TRUE(encode(message(VelocityCommand{NAN, 0, 0, 0, 1}), nullptr).empty());
   Message m = message(VelocityCommand{1, 0, 0, 0, 1});
   auto bytes = encode(m, nullptr);
+  // (Checked before it is written into: GCC 12 under ASan saw the resize below underflow on an
+  // empty datagram, -Wstringop-overflow.)
+  ASSERT_GE(bytes.size(), kHeaderBytes + 4 + kCrcBytes);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(&bytes[kHeaderBytes], &nan, 4);  // this machine is little-endian too
   bytes.resize(bytes.size() - kCrcBytes);
