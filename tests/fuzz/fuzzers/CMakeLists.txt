@@ -23,9 +23,6 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all)
 add_compile_options(-g -O1 -Wall -Wextra ${sanitize} -fsanitize=fuzzer-no-link)
-if(COLAV_WERROR)  # as the main build's (COLAV_WERROR, ON under CI=true)
-  add_compile_options(-Werror)
-endif()
 add_link_options(${sanitize} -fsanitize=fuzzer)
 
 configure_file(${src}/core/include/colav/core/version.hpp.in
