@@ -10,6 +10,7 @@ add_library(colav_io
   src/param_reference.cpp
   src/read_file.cpp
   src/yaml_document.cpp
+  src/yaml_reader.cpp
 )
 add_library(colav::io ALIAS colav_io)
 target_include_directories(colav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

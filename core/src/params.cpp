@@ -1,5 +1,6 @@
 #include "colav/core/params.hpp"
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <type_traits>
@@ -172,6 +173,20 @@ std::optional<double> parseNumber(std::string_view text) {
 }
 
 }  // namespace
+
+RobotLimits robotOf(const Params& p) {
+  RobotLimits r;
+  r.drive = p.drive;
+  r.radius_m = p.radius_m;
+  r.length_m = p.radius_m > 0 ? 2.0 * p.radius_m : p.length_m;
+  r.width_m = p.radius_m > 0 ? 2.0 * p.radius_m : p.width_m;
+  r.track_width_m = p.track_width_m;
+  r.max_v_mps = std::max(p.max_v_mps, p.max_vy_mps);
+  r.max_omega_radps = p.max_omega_radps;
+  r.max_acc_v_mps2 = p.max_acc_v_mps2;
+  r.max_acc_omega_radps2 = p.max_acc_omega_radps2;
+  return r;
+}
 
 std::string_view toString(DriveType drive) { return kDriveNames[static_cast<int>(drive)]; }
 std::string_view toString(Heuristic heuristic) {

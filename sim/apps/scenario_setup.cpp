@@ -6,22 +6,23 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "colav/io/yaml_reader.hpp"
 #include "colav/sim/report.hpp"
 
 namespace colav::sim {
 namespace {
 
-/// The line (from 1) of the key `name` in the parameter file, or 0 when it has none.
-int keyLine(const std::filesystem::path& file, const std::string& name) {
+/// Where the key `name` is in the parameter file, or a null mark when it has none.
+YAML::Mark keyMark(const std::filesystem::path& file, const std::string& name) {
   try {
     const YAML::Node root = YAML::LoadFile(file.string());
-    if (!root.IsMap()) return 0;
+    if (!root.IsMap()) return YAML::Mark::null_mark();
     for (const auto& kv : root) {
-      if (kv.first.IsScalar() && kv.first.Scalar() == name) return kv.first.Mark().line + 1;
+      if (kv.first.IsScalar() && kv.first.Scalar() == name) return kv.first.Mark();
     }
   } catch (const YAML::Exception&) {  // read once already; a second reading that fails blames none
   }
-  return 0;
+  return YAML::Mark::null_mark();
 }
 
 /// `problem` (a parameter that loosens one of the robot's limits: "parameter 'max_v' (2 m/s)
@@ -37,9 +38,11 @@ std::string blameRobotLimit(const std::string& problem, const std::filesystem::p
     if (set->starts_with(name + "=")) return "--set " + *set + ": " + problem;
   }
   if (!name.empty() && !options.file.empty()) {
-    if (const int line = keyLine(options.file, name); line > 0) {
-      return options.file.string() + ":" + std::to_string(line) + ": " + problem +
-             " (the robot of " + scenario_file.string() + ")";
+    if (const YAML::Mark mark = keyMark(options.file, name); !mark.is_null()) {
+      // The one format of YAML errors (FILE:LINE:COL: key: what).
+      return io::yamlError(options.file.string(), mark, name,
+                           problem + " (the robot of " + scenario_file.string() + ")")
+          .message;
     }
   }
   return scenario_file.string() + ": " + problem;

@@ -32,16 +32,8 @@ Scenario replayScenario(const Recording& rec) {
   if (s.name.empty()) s.name = rec.scenario_name;
   const core::Params p = rec.params.empty() ? core::Params{} : rec.params.front();
   if (rec.scenario_text.empty()) {
-    s.robot.drive = p.drive;
     // The body the parameters describe: the circle of a round robot, else the parameters' box.
-    s.robot.radius_m = p.radius_m;
-    s.robot.length_m = p.radius_m > 0 ? 2.0 * p.radius_m : p.length_m;
-    s.robot.width_m = p.radius_m > 0 ? 2.0 * p.radius_m : p.width_m;
-    s.robot.track_width_m = p.track_width_m;
-    s.robot.max_v_mps = std::max(p.max_v_mps, p.max_vy_mps);
-    s.robot.max_omega_radps = p.max_omega_radps;
-    s.robot.max_acc_v_mps2 = p.max_acc_v_mps2;
-    s.robot.max_acc_omega_radps2 = p.max_acc_omega_radps2;
+    static_cast<core::RobotLimits&>(s.robot) = core::robotOf(p);
     s.params = p;
     if (!rec.cycles.empty()) {
       const core::Target& t = rec.cycles.back().target;

@@ -19,128 +19,173 @@
 
 #include "colav/io/params_yaml.hpp"
 #include "colav/io/read_file.hpp"
+#include "colav/io/yaml_reader.hpp"
 #include "map_image.hpp"
 
 namespace colav::sim {
 namespace {
 
 using core::Params;
+using io::YamlBound;
+using io::YamlEntry;
+using io::YamlField;
+using io::YamlMap;
+using io::YamlSchema;
+using io::YamlSign;
+using io::YamlType;
 
 constexpr double kRadPerDeg = M_PI / 180.0;
 
-using Keys = std::span<const std::string_view>;
+/// The largest magnitudes of numbers, and what the limit is, for messages.
+constexpr YamlBound kExtent{kMaxScenarioMagnitude,
+                            "the limit of a scenario's coordinates and sizes"};
+constexpr YamlBound kDuration{kMaxDuration_s, "the longest drive a scenario may ask for (a day)"};
+constexpr YamlBound kPathLength{100 * kMaxScenarioMagnitude,
+                                "the longest path a scenario may name"};
+constexpr YamlBound kRate{kMaxLaserRate_hz, "a laser's highest rate (the simulator's 10 ms step)"};
+constexpr YamlBound kScenarioMay{0.0, "a scenario may have"};
 
-constexpr std::array<std::string_view, 12> kTopKeys{"version",
-                                                    "name",
-                                                    "duration_s",
-                                                    "seed",
-                                                    "world",
-                                                    "robot",
-                                                    "laser",
-                                                    "goal",
-                                                    "params",
-                                                    "expect",
-                                                    "reference_path_length_m",
-                                                    "stuck_after_s"};
-constexpr std::array<std::string_view, 2> kWorldKeys{"obstacles", "map"};
-constexpr std::array<std::string_view, 6> kCylinderKeys{"type",   "x",           "y",
-                                                        "radius", "appear_at_s", "motion"};
-constexpr std::array<std::string_view, 8> kBoxKeys{"type",   "x",      "y",           "yaw",
-                                                   "size_x", "size_y", "appear_at_s", "motion"};
-constexpr std::array<std::string_view, 5> kWallKeys{"type", "points", "thickness", "appear_at_s",
-                                                    "motion"};
-constexpr std::array<std::string_view, 4> kMotionKeys{"waypoints", "speed", "start_s", "loop"};
-constexpr std::array<std::string_view, 4> kMapKeys{"image", "resolution", "origin",
-                                                   "occupied_thresh"};
-constexpr std::array<std::string_view, 11> kRobotKeys{
-    "drive",         "length",      "width", "max_v", "max_omega", "max_acc_v",
-    "max_acc_omega", "track_width", "start", "shape", "radius"};
-constexpr std::array<std::string_view, 3> kStartKeys{"x", "y", "yaw"};
-constexpr std::array<std::string_view, 7> kLaserKeys{
-    "beams", "fov_deg", "max_range", "rate_hz", "noise_std", "offset", "blind_sectors_deg"};
-constexpr std::array<std::string_view, 4> kGoalKeys{"x", "y", "tolerance", "yaw"};
+// --- the schema: every key of a scenario file, its type, range and whether it is required ------
+
+// Built field by field: GCC 12 warns (-Wmissing-field-initializers) on designated initializers.
+constexpr YamlField field(std::string_view name, YamlType type,
+                          std::string_view description = {}) {
+  YamlField f;
+  f.name = name;
+  f.type = type;
+  f.description = description;
+  return f;
+}
+constexpr YamlField numberField(std::string_view name, YamlSign sign = YamlSign::kAny) {
+  YamlField f = field(name, YamlType::kNumber);
+  f.sign = sign;
+  return f;
+}
+constexpr YamlField required(YamlField f) {
+  f.required = true;
+  return f;
+}
+constexpr YamlField bounded(YamlField f, YamlBound bound) {
+  f.bound = bound;
+  return f;
+}
+/// A value the reader reads itself (a map, a list, a pair), described for messages.
+constexpr YamlField valueField(std::string_view name, std::string_view description = {}) {
+  return field(name, YamlType::kAny, description);
+}
+constexpr YamlField choiceField(std::string_view name, std::span<const std::string_view> choices) {
+  YamlField f = field(name, YamlType::kChoice);
+  f.choices = choices;
+  return f;
+}
+/// A whole number in [min, max], written as digits.
+constexpr YamlField wholeField(std::string_view name, std::string_view description,
+                               std::uint64_t min, std::uint64_t max) {
+  YamlField f = field(name, YamlType::kWholeNumber, description);
+  f.min_whole = min;
+  f.max_whole = max;
+  f.bound = kScenarioMay;
+  return f;
+}
+constexpr YamlSchema schemaOf(std::span<const YamlField> fields) {
+  YamlSchema schema;
+  schema.fields = fields;
+  schema.bound = kExtent;
+  return schema;
+}
+
+constexpr YamlSign kPositive = YamlSign::kPositive;
+constexpr YamlSign kNonNegative = YamlSign::kNonNegative;
+
+constexpr std::array<std::string_view, 2> kExpectations{"reached", "stuck"};
+constexpr std::array kTopFields{
+    valueField("version", "version: 1"),
+    field("name", YamlType::kText, "a name (text)"),
+    bounded(numberField("duration_s", kPositive), kDuration),
+    wholeField("seed", "a whole number >= 0", 0, UINT64_MAX),
+    valueField("world"),
+    valueField("robot"),
+    valueField("laser"),
+    required(valueField("goal", "a map {x, y, tolerance, yaw}")),
+    valueField("params"),
+    choiceField("expect", kExpectations),
+    bounded(numberField("reference_path_length_m", kPositive), kPathLength),
+    bounded(numberField("stuck_after_s", kPositive), kDuration)};
+constexpr std::array kWorldFields{valueField("obstacles"), valueField("map")};
+
+constexpr std::array<std::string_view, 3> kTypes{"cylinder", "box", "wall"};
+constexpr YamlField kTypeField = required(choiceField("type", kTypes));
+constexpr std::array kCylinderFields{kTypeField,
+                                     required(numberField("x")),
+                                     required(numberField("y")),
+                                     required(numberField("radius", kPositive)),
+                                     numberField("appear_at_s", kNonNegative),
+                                     valueField("motion")};
+constexpr std::array kBoxFields{kTypeField,
+                                required(numberField("x")),
+                                required(numberField("y")),
+                                numberField("yaw"),
+                                required(numberField("size_x", kPositive)),
+                                required(numberField("size_y", kPositive)),
+                                numberField("appear_at_s", kNonNegative),
+                                valueField("motion")};
+constexpr std::array kWallFields{
+    kTypeField, required(valueField("points", "a list of at least 2 [x, y] points")),
+    numberField("thickness", kPositive), numberField("appear_at_s", kNonNegative),
+    valueField("motion")};
+constexpr std::array kMotionFields{
+    required(valueField("waypoints", "a list of one or more [x, y] points")),
+    required(numberField("speed", kPositive)), numberField("start_s", kNonNegative),
+    field("loop", YamlType::kBool)};
+constexpr std::array kMapFields{
+    required(field("image", YamlType::kText, "the path of a PGM or PNG image")),
+    required(numberField("resolution", kPositive)), valueField("origin", "an [x, y, yaw] list"),
+    numberField("occupied_thresh")};
+constexpr std::array<std::string_view, 2> kDrives{"differential", "omni"};
+constexpr std::array<std::string_view, 2> kShapes{"box", "circle"};
+constexpr std::array kRobotFields{choiceField("drive", kDrives),
+                                  numberField("length", kPositive),
+                                  numberField("width", kPositive),
+                                  numberField("max_v", kPositive),
+                                  numberField("max_omega", kPositive),
+                                  numberField("max_acc_v", kPositive),
+                                  numberField("max_acc_omega", kPositive),
+                                  numberField("track_width", kNonNegative),
+                                  required(valueField("start", "a map {x, y, yaw}")),
+                                  choiceField("shape", kShapes),
+                                  numberField("radius", kPositive)};
+constexpr std::array kStartFields{required(numberField("x")), required(numberField("y")),
+                                  numberField("yaw")};
+constexpr std::array kLaserFields{
+    wholeField("beams", "a whole number of beams >= 1", 1, kMaxLaserBeams),
+    numberField("fov_deg", kPositive),
+    numberField("max_range", kPositive),
+    bounded(numberField("rate_hz", kPositive), kRate),
+    numberField("noise_std", kNonNegative),
+    valueField("offset", "an [x, y, yaw] list"),
+    valueField("blind_sectors_deg", "a list of [from, to] pairs of degrees")};
+constexpr std::array kGoalFields{required(numberField("x")), required(numberField("y")),
+                                 numberField("tolerance", kPositive), numberField("yaw")};
+
+constexpr YamlSchema kTopSchema = schemaOf(kTopFields);
+constexpr YamlSchema kWorldSchema = schemaOf(kWorldFields);
+constexpr YamlSchema kCylinderSchema = schemaOf(kCylinderFields);
+constexpr YamlSchema kBoxSchema = schemaOf(kBoxFields);
+constexpr YamlSchema kWallSchema = schemaOf(kWallFields);
+constexpr YamlSchema kMotionSchema = schemaOf(kMotionFields);
+constexpr YamlSchema kMapSchema = schemaOf(kMapFields);
+constexpr YamlSchema kRobotSchema = schemaOf(kRobotFields);
+constexpr YamlSchema kStartSchema = schemaOf(kStartFields);
+constexpr YamlSchema kLaserSchema = schemaOf(kLaserFields);
+constexpr YamlSchema kGoalSchema = schemaOf(kGoalFields);
+/// A coordinate, an item of an [x, y] pair or an [x, y, yaw] list.
+constexpr YamlField kCoordinate = numberField("");
 
 /// A number as messages show it: short, and as a person would write it.
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
-}
-
-std::string joined(Keys keys) {
-  std::string out;
-  for (const auto k : keys) out += (out.empty() ? "" : ", ") + std::string(k);
-  return out;
-}
-
-/// What a node is, for "got ...": a number as written, other text quoted, else its kind.
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Scalar: {
-      const std::string& text = node.Scalar();
-      if (io::parseNumber(text)) return text;
-      return "'" + text + "'";
-    }
-    case YAML::NodeType::Sequence:
-      return node.size() == 0 ? "an empty list"
-                              : "a list of " + std::to_string(node.size()) +
-                                    (node.size() == 1 ? " item" : " items");
-    case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined:
-      break;
-  }
-  return "nothing";
-}
-
-/// One `key: value` of a map.
-struct Entry {
-  YAML::Node key;
-  YAML::Node value;
-  /// Where the value is, or the key when the value is empty.
-  [[nodiscard]] YAML::Mark mark() const { return value.IsNull() ? key.Mark() : value.Mark(); }
-};
-
-/// The entries of one YAML map and where it is; an absent map has none.
-struct Fields {
-  std::string path;  ///< "robot", "world.obstacles[3]"; empty at the top level
-  YAML::Mark mark;   ///< the map's position (its key's, or the parent's when absent)
-  std::vector<std::pair<std::string, Entry>> entries;
-
-  [[nodiscard]] const Entry* find(std::string_view name) const {
-    for (const auto& [k, e] : entries) {
-      if (k == name) return &e;
-    }
-    return nullptr;
-  }
-  [[nodiscard]] std::string pathOf(std::string_view name) const {
-    return path.empty() ? std::string(name) : path + "." + std::string(name);
-  }
-};
-
-enum class Sign { kAny, kPositive, kNonNegative };
-
-/// The largest magnitude a number may have, and what the limit is, for messages.
-struct Bound {
-  double max;
-  std::string_view why;
-};
-constexpr Bound kExtent{kMaxScenarioMagnitude, "the limit of a scenario's coordinates and sizes"};
-constexpr Bound kDuration{kMaxDuration_s, "the longest drive a scenario may ask for (a day)"};
-constexpr Bound kPathLength{100 * kMaxScenarioMagnitude, "the longest path a scenario may name"};
-constexpr Bound kRate{kMaxLaserRate_hz, "a laser's highest rate (the simulator's 10 ms step)"};
-
-std::string expectedNumber(Sign sign) {
-  switch (sign) {
-    case Sign::kPositive:
-      return "a positive number";
-    case Sign::kNonNegative:
-      return "a number >= 0";
-    case Sign::kAny:
-      break;
-  }
-  return "a finite number";
 }
 
 class Reader {
@@ -151,106 +196,25 @@ class Reader {
   Result<Scenario> read(std::string_view text);
 
  private:
-  // --- messages ---------------------------------------------------------------------------
+  /// "file:line" of a node, for an obstacle's `where` (contacts and reports name it).
   [[nodiscard]] std::string where(const YAML::Mark& mark) const {
     return source_ + ":" + std::to_string(mark.is_null() ? 1 : mark.line + 1);
   }
   [[nodiscard]] Error fail(const YAML::Mark& mark, const std::string& path,
                            const std::string& what) const {
-    return Error{where(mark) + ": " + (path.empty() ? "" : path + ": ") + what};
-  }
-  [[nodiscard]] Error missing(const Fields& f, std::string_view key,
-                              const std::string& expected) const {
-    return fail(f.mark, f.pathOf(key), "required key missing (expected " + expected + ")");
+    return io::yamlError(source_, mark, path, what);
   }
 
-  // --- maps -------------------------------------------------------------------------------
-  /// The entries of `node` (a map, or empty): keys must be names, each given once.
-  Result<Fields> fields(const YAML::Node& node, const YAML::Mark& mark, std::string path) const {
-    Fields f{std::move(path), mark, {}};
-    if (!node.IsDefined() || node.IsNull()) return f;
-    if (!node.IsMap()) {
-      return fail(mark, f.path, "expected a map of 'key: value' entries, got " + describe(node));
+  /// The map under `key` of `parent`, read with `schema` (empty, placed at the parent, when
+  /// absent; placed at its key when given, so a missing entry is reported on the line that names
+  /// the map).
+  Result<YamlMap> section(const YamlMap& parent, std::string_view key, const YamlSchema& schema,
+                          const std::string& context) const {
+    const YamlEntry* e = parent.find(key);
+    if (e == nullptr) {
+      return YamlMap::read(source_, YAML::Node(), parent.mark(), parent.pathOf(key), &schema);
     }
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) {
-        return fail(kv.first.Mark(), f.path, "expected a key name, got " + describe(kv.first));
-      }
-      const std::string name = kv.first.Scalar();
-      if (const Entry* first = f.find(name); first != nullptr) {
-        return fail(kv.first.Mark(), f.pathOf(name),
-                    "key '" + name + "' is given twice (first on line " +
-                        std::to_string(first->key.Mark().line + 1) + ")");
-      }
-      f.entries.emplace_back(name, Entry{kv.first, kv.second});
-    }
-    return f;
-  }
-
-  /// The map under `key` of `parent` (empty, placed at the parent, when absent).
-  Result<Fields> section(const Fields& parent, std::string_view key, Keys allowed,
-                         const std::string& what) const {
-    const Entry* e = parent.find(key);
-    if (e == nullptr) return Fields{parent.pathOf(key), parent.mark, {}};
-    // Placed at its key: a missing entry is reported on the line that names the map.
-    Result<Fields> f = fields(e->value, e->key.Mark(), parent.pathOf(key));
-    if (!f) return f;
-    if (Status st = checkKeys(f.value(), allowed, what); !st) return st.error();
-    return f;
-  }
-
-  /// Every key of `f` must be one of `allowed`; `what` names the map ("in robot").
-  Status checkKeys(const Fields& f, Keys allowed, const std::string& what) const {
-    for (const auto& [name, e] : f.entries) {
-      bool known = false;
-      for (const auto k : allowed) known = known || k == name;
-      if (!known) {
-        return fail(
-            e.key.Mark(), f.pathOf(name),
-            "unknown key '" + name + "' " + what + " (expected one of: " + joined(allowed) + ")");
-      }
-    }
-    return {};
-  }
-
-  // --- values -----------------------------------------------------------------------------
-  Result<double> toNumber(const YAML::Node& v, const YAML::Mark& mark, const std::string& path,
-                          Sign sign, Bound bound = kExtent) const {
-    const auto d = v.IsScalar() ? io::parseNumber(v.Scalar()) : std::nullopt;
-    const bool ok = d && std::isfinite(*d) && (sign != Sign::kPositive || *d > 0.0) &&
-                    (sign != Sign::kNonNegative || *d >= 0.0);
-    if (!ok) return fail(mark, path, "expected " + expectedNumber(sign) + ", got " + describe(v));
-    if (std::abs(*d) > bound.max) {
-      return fail(mark, path,
-                  describe(v) + " is beyond " + (sign == Sign::kAny ? "+-" : "") +
-                      num(bound.max) + ", " + std::string(bound.why));
-    }
-    return *d;
-  }
-
-  /// Reads `key` into `out` when present (else `out` keeps its default).
-  Status number(const Fields& f, std::string_view key, Sign sign, double& out,
-                Bound bound = kExtent) const {
-    const Entry* e = f.find(key);
-    if (e == nullptr) return {};
-    Result<double> d = toNumber(e->value, e->mark(), f.pathOf(key), sign, bound);
-    if (!d) return d.error();
-    out = d.value();
-    return {};
-  }
-
-  Status requiredNumber(const Fields& f, std::string_view key, Sign sign, double& out) const {
-    if (f.find(key) == nullptr) return missing(f, key, expectedNumber(sign));
-    return number(f, key, sign, out);
-  }
-
-  Status optionalNumber(const Fields& f, std::string_view key, Sign sign,
-                        std::optional<double>& out, Bound bound = kExtent) const {
-    if (f.find(key) == nullptr) return {};
-    double v = 0.0;
-    if (Status st = number(f, key, sign, v, bound); !st) return st;
-    out = v;
-    return {};
+    return YamlMap::read(source_, e->value, e->key.Mark(), parent.pathOf(key), &schema, context);
   }
 
   /// At most `max` items in the list `v` (checked before any is read).
@@ -262,149 +226,72 @@ class Reader {
                     std::to_string(max) + " a scenario may have");
   }
 
-  /// A whole number in [min, max], written as digits.
-  Status integer(const Fields& f, std::string_view key, std::uint64_t min, std::uint64_t max,
-                 const std::string& expected, std::uint64_t& out) const {
-    const Entry* e = f.find(key);
-    if (e == nullptr) return {};
-    std::uint64_t v = 0;
-    bool ok = e->value.IsScalar();
-    if (ok) {
-      std::string_view text = e->value.Scalar();
-      if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-      const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-      ok = !text.empty() && ec == std::errc{} && ptr == text.data() + text.size() && v >= min;
-    }
-    if (ok && v > max) {
-      return fail(e->mark(), f.pathOf(key),
-                  describe(e->value) + " is more than the " + std::to_string(max) +
-                      " a scenario may have");
-    }
-    if (!ok) {
-      return fail(e->mark(), f.pathOf(key), "expected " + expected + ", got " + describe(e->value));
-    }
-    out = v;
-    return {};
-  }
-
-  /// A non-empty text.
-  Status text(const Fields& f, std::string_view key, const std::string& expected,
-              std::string& out) const {
-    const Entry* e = f.find(key);
-    if (e == nullptr) return {};
-    if (!e->value.IsScalar() || e->value.Scalar().empty()) {
-      return fail(e->mark(), f.pathOf(key), "expected " + expected + ", got " + describe(e->value));
-    }
-    out = e->value.Scalar();
-    return {};
-  }
-
-  /// One of `choices`, as its index.
-  Status choice(const Fields& f, std::string_view key, Keys choices, int& out) const {
-    const Entry* e = f.find(key);
-    if (e == nullptr) return {};
-    if (e->value.IsScalar()) {
-      for (size_t i = 0; i < choices.size(); ++i) {
-        if (choices[i] == e->value.Scalar()) {
-          out = static_cast<int>(i);
-          return {};
-        }
-      }
-    }
-    std::string names;
-    for (size_t i = 0; i < choices.size(); ++i) {
-      names += (i == 0 ? "" : (i + 1 == choices.size() ? " or " : ", ")) + std::string(choices[i]);
-    }
-    return fail(e->mark(), f.pathOf(key), "expected " + names + ", got " + describe(e->value));
-  }
-
-  Status boolean(const Fields& f, std::string_view key, bool& out) const {
-    const Entry* e = f.find(key);
-    if (e == nullptr) return {};
-    static constexpr std::array<std::string_view, 3> kTrue{"true", "True", "TRUE"};
-    static constexpr std::array<std::string_view, 3> kFalse{"false", "False", "FALSE"};
-    if (e->value.IsScalar()) {
-      for (const auto t : kTrue) {
-        if (t == e->value.Scalar()) {
-          out = true;
-          return {};
-        }
-      }
-      for (const auto t : kFalse) {
-        if (t == e->value.Scalar()) {
-          out = false;
-          return {};
-        }
-      }
-    }
-    return fail(e->mark(), f.pathOf(key), "expected true or false, got " + describe(e->value));
-  }
-
   /// A list of exactly `n` finite numbers ([x, y] or [x, y, yaw]).
-  Result<std::vector<double>> tuple(const YAML::Node& v, const YAML::Mark& mark,
+  Result<std::vector<double>> tuple(const YamlMap& f, const YAML::Node& v, const YAML::Mark& mark,
                                     const std::string& path, size_t n,
                                     const std::string& expected) const {
     if (!v.IsSequence() || v.size() != n) {
-      return fail(mark, path, "expected " + expected + ", got " + describe(v));
+      return fail(mark, path, "expected " + expected + ", got " + io::describeYaml(v));
     }
     std::vector<double> out;
     for (size_t i = 0; i < n; ++i) {
       const YAML::Node item = v[i];
       Result<double> d =
-          toNumber(item, item.Mark(), path + "[" + std::to_string(i) + "]", Sign::kAny);
+          f.toNumber(item, item.Mark(), path + "[" + std::to_string(i) + "]", kCoordinate);
       if (!d) return d.error();
       out.push_back(d.value());
     }
     return out;
   }
 
-  Result<Vec2> point(const YAML::Node& v, const YAML::Mark& mark, const std::string& path) const {
-    Result<std::vector<double>> t = tuple(v, mark, path, 2, "an [x, y] pair");
+  Result<Vec2> point(const YamlMap& f, const YAML::Node& v, const YAML::Mark& mark,
+                     const std::string& path) const {
+    Result<std::vector<double>> t = tuple(f, v, mark, path, 2, "an [x, y] pair");
     if (!t) return t.error();
     return Vec2(t.value()[0], t.value()[1]);
   }
 
   /// A list of at least `min` [x, y] points.
-  Result<std::vector<Vec2>> points(const Fields& f, std::string_view key, size_t min,
+  Result<std::vector<Vec2>> points(const YamlMap& f, std::string_view key, size_t min,
                                    size_t max) const {
-    const Entry* e = f.find(key);
+    const YamlEntry* e = f.find(key);
     const std::string what = min == 1
                                  ? std::string("a list of one or more [x, y] points")
                                  : "a list of at least " + std::to_string(min) + " [x, y] points";
-    if (e == nullptr) return missing(f, key, what);
+    if (e == nullptr) return f.missing(key, what);
     const std::string path = f.pathOf(key);
     if (!e->value.IsSequence() || e->value.size() < min) {
-      return fail(e->mark(), path, "expected " + what + ", got " + describe(e->value));
+      return fail(e->mark(), path, "expected " + what + ", got " + io::describeYaml(e->value));
     }
     if (Status st = atMost(e->value, e->mark(), path, max, "points"); !st) return st.error();
     std::vector<Vec2> out;
     for (size_t i = 0; i < e->value.size(); ++i) {
       const YAML::Node item = e->value[i];
-      Result<Vec2> p = point(item, item.Mark(), path + "[" + std::to_string(i) + "]");
+      Result<Vec2> p = point(f, item, item.Mark(), path + "[" + std::to_string(i) + "]");
       if (!p) return p.error();
       out.push_back(p.value());
     }
     return out;
   }
 
-  Result<core::Pose2> pose(const Fields& f, std::string_view key, core::Pose2 fallback) const {
-    const Entry* e = f.find(key);
+  Result<core::Pose2> pose(const YamlMap& f, std::string_view key, core::Pose2 fallback) const {
+    const YamlEntry* e = f.find(key);
     if (e == nullptr) return fallback;
     Result<std::vector<double>> t =
-        tuple(e->value, e->mark(), f.pathOf(key), 3, "an [x, y, yaw] list");
+        tuple(f, e->value, e->mark(), f.pathOf(key), 3, "an [x, y, yaw] list");
     if (!t) return t.error();
     return core::Pose2{t.value()[0], t.value()[1], t.value()[2]};
   }
 
   // --- sections ---------------------------------------------------------------------------
-  Status readWorld(const Fields& top, Scenario& s) const;
+  Status readWorld(const YamlMap& top, Scenario& s) const;
   Status readObstacle(const YAML::Node& node, const std::string& path, Obstacle& out) const;
-  Status readMotion(const Fields& obstacle, Obstacle& out) const;
-  Status readMap(const Fields& world, Scenario& s, std::size_t shapes) const;
-  Status readRobot(const Fields& top, RobotSpec& robot, Fields& robot_fields) const;
-  Status readLaser(const Fields& top, LaserSpec& laser) const;
-  Status readGoal(const Fields& top, GoalSpec& goal, Fields& goal_fields) const;
-  Status readParams(const Fields& top, const Fields& robot_fields, const Fields& goal_fields,
+  Status readMotion(const YamlMap& obstacle, Obstacle& out) const;
+  Status readMap(const YamlMap& world, Scenario& s, std::size_t shapes) const;
+  Status readRobot(const YamlMap& top, RobotSpec& robot, YamlMap& robot_fields) const;
+  Status readLaser(const YamlMap& top, LaserSpec& laser) const;
+  Status readGoal(const YamlMap& top, GoalSpec& goal, YamlMap& goal_fields) const;
+  Status readParams(const YamlMap& top, const YamlMap& robot_fields, const YamlMap& goal_fields,
                     Scenario& s) const;
 
   std::string source_;
@@ -412,21 +299,18 @@ class Reader {
 };
 
 Status Reader::readObstacle(const YAML::Node& node, const std::string& path, Obstacle& out) const {
-  Result<Fields> fr = fields(node, node.Mark(), path);
+  Result<YamlMap> fr = YamlMap::read(source_, node, node.Mark(), path);
   if (!fr) return fr.error();
-  const Fields& f = fr.value();
+  YamlMap& f = fr.value();
   if (!node.IsMap()) {
     return fail(node.Mark(), path,
-                "expected a map {type: cylinder|box|wall, ...}, got " + describe(node));
+                "expected a map {type: cylinder|box|wall, ...}, got " + io::describeYaml(node));
   }
-  static constexpr std::array<std::string_view, 3> kTypes{"cylinder", "box", "wall"};
-  if (f.find("type") == nullptr) return missing(f, "type", "cylinder, box or wall");
+  f.readWith(kCylinderSchema);  // the type first: it says which keys the others may be
   int type = 0;
-  if (Status st = choice(f, "type", kTypes, type); !st) return st;
-  const Keys allowed = type == 0   ? Keys(kCylinderKeys)
-                       : type == 1 ? Keys(kBoxKeys)
-                                   : Keys(kWallKeys);
-  if (Status st = checkKeys(f, allowed, "in " + path + ", a " + std::string(kTypes[type])); !st) {
+  if (Status st = f.choice("type", type); !st) return st;
+  const YamlSchema& schema = type == 0 ? kCylinderSchema : type == 1 ? kBoxSchema : kWallSchema;
+  if (Status st = f.checkKeys(schema, "in " + path + ", a " + std::string(kTypes[type])); !st) {
     return st;
   }
   out.where = where(node.Mark());
@@ -434,18 +318,18 @@ Status Reader::readObstacle(const YAML::Node& node, const std::string& path, Obs
   if (type == 0 || type == 1) {
     Shape shape;
     double x = 0.0, y = 0.0;
-    if (Status st = requiredNumber(f, "x", Sign::kAny, x); !st) return st;
-    if (Status st = requiredNumber(f, "y", Sign::kAny, y); !st) return st;
+    if (Status st = f.number("x", x); !st) return st;
+    if (Status st = f.number("y", y); !st) return st;
     shape.center = Vec2(x, y);
     if (type == 0) {
       shape.kind = Shape::Kind::kCircle;
-      if (Status st = requiredNumber(f, "radius", Sign::kPositive, shape.radius); !st) return st;
+      if (Status st = f.number("radius", shape.radius); !st) return st;
     } else {
       shape.kind = Shape::Kind::kBox;
       double sx = 0.0, sy = 0.0;
-      if (Status st = number(f, "yaw", Sign::kAny, shape.yaw); !st) return st;
-      if (Status st = requiredNumber(f, "size_x", Sign::kPositive, sx); !st) return st;
-      if (Status st = requiredNumber(f, "size_y", Sign::kPositive, sy); !st) return st;
+      if (Status st = f.number("yaw", shape.yaw); !st) return st;
+      if (Status st = f.number("size_x", sx); !st) return st;
+      if (Status st = f.number("size_y", sy); !st) return st;
       shape.half = Vec2(0.5 * sx, 0.5 * sy);
     }
     out.shapes.push_back(shape);
@@ -454,7 +338,7 @@ Status Reader::readObstacle(const YAML::Node& node, const std::string& path, Obs
     Result<std::vector<Vec2>> pts = points(f, "points", 2, kMaxWallPoints);
     if (!pts) return pts.error();
     double thickness = 0.1;
-    if (Status st = number(f, "thickness", Sign::kPositive, thickness); !st) return st;
+    if (Status st = f.number("thickness", thickness); !st) return st;
     const std::vector<Vec2>& p = pts.value();
     for (size_t i = 1; i < p.size(); ++i) {
       const Vec2 d = p[i] - p[i - 1];
@@ -476,61 +360,62 @@ Status Reader::readObstacle(const YAML::Node& node, const std::string& path, Obs
     out.anchor = p.front();
   }
 
-  if (Status st = optionalNumber(f, "appear_at_s", Sign::kNonNegative, out.appear_at_s); !st) {
+  if (Status st = f.number("appear_at_s", out.appear_at_s); !st) {
     return st;
   }
   return readMotion(f, out);
 }
 
-Status Reader::readMotion(const Fields& obstacle, Obstacle& out) const {
+Status Reader::readMotion(const YamlMap& obstacle, Obstacle& out) const {
   if (obstacle.find("motion") == nullptr) return {};
-  Result<Fields> fr = section(obstacle, "motion", kMotionKeys, "in " + obstacle.pathOf("motion"));
+  Result<YamlMap> fr =
+      section(obstacle, "motion", kMotionSchema, "in " + obstacle.pathOf("motion"));
   if (!fr) return fr.error();
-  const Fields& f = fr.value();
-  const Entry* e = obstacle.find("motion");
+  const YamlMap& f = fr.value();
+  const YamlEntry* e = obstacle.find("motion");
   if (!e->value.IsMap()) {
-    return fail(e->mark(), f.path,
-                "expected a map {waypoints, speed, start_s, loop}, got " + describe(e->value));
+    return fail(
+        e->mark(), f.path(),
+        "expected a map {waypoints, speed, start_s, loop}, got " + io::describeYaml(e->value));
   }
   Motion m;
   Result<std::vector<Vec2>> wps = points(f, "waypoints", 1, kMaxWaypoints);
   if (!wps) return wps.error();
   m.waypoints = std::move(wps.value());
-  if (Status st = requiredNumber(f, "speed", Sign::kPositive, m.speed_mps); !st) return st;
-  if (Status st = number(f, "start_s", Sign::kNonNegative, m.start_s); !st) return st;
-  if (Status st = boolean(f, "loop", m.loop); !st) return st;
+  if (Status st = f.number("speed", m.speed_mps); !st) return st;
+  if (Status st = f.number("start_s", m.start_s); !st) return st;
+  if (Status st = f.boolean("loop", m.loop); !st) return st;
   out.motion = std::move(m);
   return {};
 }
 
-Status Reader::readMap(const Fields& world, Scenario& s, std::size_t shapes) const {
-  const Entry* e = world.find("map");
+Status Reader::readMap(const YamlMap& world, Scenario& s, std::size_t shapes) const {
+  const YamlEntry* e = world.find("map");
   if (e == nullptr) return {};
-  Result<Fields> fr = section(world, "map", kMapKeys, "in world.map");
+  Result<YamlMap> fr = section(world, "map", kMapSchema, "in world.map");
   if (!fr) return fr.error();
-  const Fields& f = fr.value();
+  const YamlMap& f = fr.value();
   if (!e->value.IsMap()) {
-    return fail(
-        e->mark(), f.path,
-        "expected a map {image, resolution, origin, occupied_thresh}, got " + describe(e->value));
+    return fail(e->mark(), f.path(),
+                "expected a map {image, resolution, origin, occupied_thresh}, got " +
+                    io::describeYaml(e->value));
   }
   std::string image;
-  if (f.find("image") == nullptr) return missing(f, "image", "the path of a PGM or PNG image");
-  if (Status st = text(f, "image", "the path of a PGM or PNG image", image); !st) return st;
+  if (Status st = f.text("image", image); !st) return st;
   MapPlacement placement;
-  if (Status st = requiredNumber(f, "resolution", Sign::kPositive, placement.resolution_m); !st) {
+  if (Status st = f.number("resolution", placement.resolution_m); !st) {
     return st;
   }
   Result<core::Pose2> origin = pose(f, "origin", core::Pose2{});
   if (!origin) return origin.error();
   placement.origin = origin.value();
-  if (Status st = number(f, "occupied_thresh", Sign::kAny, placement.occupied_thresh); !st) {
+  if (Status st = f.number("occupied_thresh", placement.occupied_thresh); !st) {
     return st;
   }
   if (!(placement.occupied_thresh > 0.0 && placement.occupied_thresh < 1.0)) {
-    const Entry* t = f.find("occupied_thresh");
+    const YamlEntry* t = f.find("occupied_thresh");
     return fail(t->mark(), f.pathOf("occupied_thresh"),
-                "expected a number in (0, 1), got " + describe(t->value));
+                "expected a number in (0, 1), got " + io::describeYaml(t->value));
   }
   std::filesystem::path path(image);
   if (path.is_relative() && !base_dir_.empty()) path = base_dir_ / path;
@@ -560,15 +445,15 @@ Status Reader::readMap(const Fields& world, Scenario& s, std::size_t shapes) con
   return {};
 }
 
-Status Reader::readWorld(const Fields& top, Scenario& s) const {
-  Result<Fields> fr = section(top, "world", kWorldKeys, "in world");
+Status Reader::readWorld(const YamlMap& top, Scenario& s) const {
+  Result<YamlMap> fr = section(top, "world", kWorldSchema, "in world");
   if (!fr) return fr.error();
-  const Fields& world = fr.value();
+  const YamlMap& world = fr.value();
   std::size_t shapes = 0;  // circles and boxes so far
-  if (const Entry* e = world.find("obstacles"); e != nullptr && !e->value.IsNull()) {
+  if (const YamlEntry* e = world.find("obstacles"); e != nullptr && !e->value.IsNull()) {
     if (!e->value.IsSequence()) {
       return fail(e->mark(), "world.obstacles",
-                  "expected a list of obstacles, got " + describe(e->value));
+                  "expected a list of obstacles, got " + io::describeYaml(e->value));
     }
     if (Status st = atMost(e->value, e->mark(), "world.obstacles", kMaxObstacles, "obstacles");
         !st) {
@@ -591,103 +476,100 @@ Status Reader::readWorld(const Fields& top, Scenario& s) const {
   return readMap(world, s, shapes);
 }
 
-Status Reader::readRobot(const Fields& top, RobotSpec& robot, Fields& robot_fields) const {
-  Result<Fields> fr = section(top, "robot", kRobotKeys, "in robot");
+Status Reader::readRobot(const YamlMap& top, RobotSpec& robot, YamlMap& robot_fields) const {
+  Result<YamlMap> fr = section(top, "robot", kRobotSchema, "in robot");
   if (!fr) return fr.error();
-  const Fields& f = fr.value();
-  static constexpr std::array<std::string_view, 2> kDrives{"differential", "omni"};
+  const YamlMap& f = fr.value();
   int drive = static_cast<int>(robot.drive);
-  if (Status st = choice(f, "drive", kDrives, drive); !st) return st;
+  if (Status st = f.choice("drive", drive); !st) return st;
   robot.drive = static_cast<core::DriveType>(drive);
-  static constexpr std::array<std::string_view, 2> kShapes{"box", "circle"};
   int shape = 0;
-  if (Status st = choice(f, "shape", kShapes, shape); !st) return st;
+  if (Status st = f.choice("shape", shape); !st) return st;
   if (shape == 1) {
     // A round robot has a radius and no length or width (the seed's B21: 0.26 m).
     for (const std::string_view key : {"length", "width"}) {
-      if (const Entry* e = f.find(key); e != nullptr) {
+      if (const YamlEntry* e = f.find(key); e != nullptr) {
         return fail(e->key.Mark(), f.pathOf(key),
                     "a round robot (shape: circle) has a radius, not a " + std::string(key));
       }
     }
-    if (Status st = requiredNumber(f, "radius", Sign::kPositive, robot.radius_m); !st) return st;
+    if (Status st = f.require("radius"); !st) return st;
+    if (Status st = f.number("radius", robot.radius_m); !st) return st;
     // The planner's footprint bound (its 'radius' parameter): a diameter of at most 3 m.
     if (robot.radius_m > 1.5) {
-      const Entry* e = f.find("radius");
+      const YamlEntry* e = f.find("radius");
       return fail(e->mark(), f.pathOf("radius"),
                   "expected a radius of at most 1.5 m (the planner's largest footprint), got " +
-                      describe(e->value));
+                      io::describeYaml(e->value));
     }
     robot.length_m = robot.width_m = 2.0 * robot.radius_m;
   } else {
-    if (const Entry* e = f.find("radius"); e != nullptr) {
+    if (const YamlEntry* e = f.find("radius"); e != nullptr) {
       return fail(e->key.Mark(), f.pathOf("radius"),
                   "a radius applies to a round robot only (add shape: circle); a box robot has a "
                   "length and a width");
     }
-    if (Status st = number(f, "length", Sign::kPositive, robot.length_m); !st) return st;
-    if (Status st = number(f, "width", Sign::kPositive, robot.width_m); !st) return st;
+    if (Status st = f.number("length", robot.length_m); !st) return st;
+    if (Status st = f.number("width", robot.width_m); !st) return st;
   }
-  if (Status st = number(f, "max_v", Sign::kPositive, robot.max_v_mps); !st) return st;
-  if (Status st = number(f, "max_omega", Sign::kPositive, robot.max_omega_radps); !st) return st;
-  if (Status st = number(f, "max_acc_v", Sign::kPositive, robot.max_acc_v_mps2); !st) return st;
-  if (Status st = number(f, "max_acc_omega", Sign::kPositive, robot.max_acc_omega_radps2); !st) {
+  if (Status st = f.number("max_v", robot.max_v_mps); !st) return st;
+  if (Status st = f.number("max_omega", robot.max_omega_radps); !st) return st;
+  if (Status st = f.number("max_acc_v", robot.max_acc_v_mps2); !st) return st;
+  if (Status st = f.number("max_acc_omega", robot.max_acc_omega_radps2); !st) {
     return st;
   }
-  if (Status st = number(f, "track_width", Sign::kNonNegative, robot.track_width_m); !st) {
+  if (Status st = f.number("track_width", robot.track_width_m); !st) {
     return st;
   }
   if (robot.drive == core::DriveType::kOmni && robot.track_width_m > 0.0) {
-    const Entry* e = f.find("track_width");
+    const YamlEntry* e = f.find("track_width");
     return fail(e->mark(), f.pathOf("track_width"),
                 "a wheel track applies to a differential drive only, not to an omni base");
   }
 
-  const Entry* start = f.find("start");
-  if (start == nullptr) return missing(f, "start", "a map {x, y, yaw}");
-  Result<Fields> sr = section(f, "start", kStartKeys, "in robot.start");
+  const YamlEntry* start = f.find("start");
+  if (start == nullptr) return f.missing("start", "a map {x, y, yaw}");
+  Result<YamlMap> sr = section(f, "start", kStartSchema, "in robot.start");
   if (!sr) return sr.error();
   if (!start->value.IsMap()) {
     return fail(start->mark(), "robot.start",
-                "expected a map {x, y, yaw}, got " + describe(start->value));
+                "expected a map {x, y, yaw}, got " + io::describeYaml(start->value));
   }
-  if (Status st = requiredNumber(sr.value(), "x", Sign::kAny, robot.start.x); !st) return st;
-  if (Status st = requiredNumber(sr.value(), "y", Sign::kAny, robot.start.y); !st) return st;
-  if (Status st = number(sr.value(), "yaw", Sign::kAny, robot.start.theta); !st) return st;
+  if (Status st = sr.value().number("x", robot.start.x); !st) return st;
+  if (Status st = sr.value().number("y", robot.start.y); !st) return st;
+  if (Status st = sr.value().number("yaw", robot.start.theta); !st) return st;
   robot_fields = f;
   return {};
 }
 
-Status Reader::readLaser(const Fields& top, LaserSpec& laser) const {
-  Result<Fields> fr = section(top, "laser", kLaserKeys, "in laser");
+Status Reader::readLaser(const YamlMap& top, LaserSpec& laser) const {
+  Result<YamlMap> fr = section(top, "laser", kLaserSchema, "in laser");
   if (!fr) return fr.error();
-  const Fields& f = fr.value();
+  const YamlMap& f = fr.value();
   std::uint64_t beams = static_cast<std::uint64_t>(laser.beams);
-  if (Status st = integer(f, "beams", 1, kMaxLaserBeams, "a whole number of beams >= 1", beams);
-      !st) {
-    return st;
-  }
+  if (Status st = f.wholeNumber("beams", beams); !st) return st;
   laser.beams = static_cast<int>(beams);
   double fov_deg = laser.fov_rad / kRadPerDeg;
-  if (Status st = number(f, "fov_deg", Sign::kPositive, fov_deg); !st) return st;
+  if (Status st = f.number("fov_deg", fov_deg); !st) return st;
   if (fov_deg > 360.0) {
-    const Entry* e = f.find("fov_deg");
+    const YamlEntry* e = f.find("fov_deg");
     return fail(e->mark(), f.pathOf("fov_deg"),
-                "expected a number of degrees in (0, 360], got " + describe(e->value));
+                "expected a number of degrees in (0, 360], got " + io::describeYaml(e->value));
   }
   laser.fov_rad = f.find("fov_deg") == nullptr ? laser.fov_rad : fov_deg * kRadPerDeg;
-  if (Status st = number(f, "max_range", Sign::kPositive, laser.max_range_m); !st) return st;
-  if (Status st = number(f, "rate_hz", Sign::kPositive, laser.rate_hz, kRate); !st) return st;
-  if (Status st = number(f, "noise_std", Sign::kNonNegative, laser.noise_std_m); !st) return st;
+  if (Status st = f.number("max_range", laser.max_range_m); !st) return st;
+  if (Status st = f.number("rate_hz", laser.rate_hz); !st) return st;
+  if (Status st = f.number("noise_std", laser.noise_std_m); !st) return st;
   Result<core::Pose2> offset = pose(f, "offset", laser.offset);
   if (!offset) return offset.error();
   laser.offset = offset.value();
 
-  if (const Entry* e = f.find("blind_sectors_deg"); e != nullptr && !e->value.IsNull()) {
+  if (const YamlEntry* e = f.find("blind_sectors_deg"); e != nullptr && !e->value.IsNull()) {
     const std::string path = f.pathOf("blind_sectors_deg");
     if (!e->value.IsSequence()) {
-      return fail(e->mark(), path,
-                  "expected a list of [from, to] pairs of degrees, got " + describe(e->value));
+      return fail(
+          e->mark(), path,
+          "expected a list of [from, to] pairs of degrees, got " + io::describeYaml(e->value));
     }
     if (Status st = atMost(e->value, e->mark(), path, kMaxBlindSectors, "sectors"); !st) {
       return st;
@@ -697,7 +579,7 @@ Status Reader::readLaser(const Fields& top, LaserSpec& laser) const {
       const YAML::Node item = e->value[i];
       const std::string item_path = path + "[" + std::to_string(i) + "]";
       Result<std::vector<double>> t =
-          tuple(item, item.Mark(), item_path, 2, "a [from, to] pair of degrees");
+          tuple(f, item, item.Mark(), item_path, 2, "a [from, to] pair of degrees");
       if (!t) return t.error();
       const double from = t.value()[0];
       const double to = t.value()[1];
@@ -717,22 +599,22 @@ Status Reader::readLaser(const Fields& top, LaserSpec& laser) const {
   return {};
 }
 
-Status Reader::readGoal(const Fields& top, GoalSpec& goal, Fields& goal_fields) const {
-  const Entry* e = top.find("goal");
-  if (e == nullptr) return missing(top, "goal", "a map {x, y, tolerance, yaw}");
-  Result<Fields> fr = section(top, "goal", kGoalKeys, "in goal");
+Status Reader::readGoal(const YamlMap& top, GoalSpec& goal, YamlMap& goal_fields) const {
+  const YamlEntry* e = top.find("goal");
+  if (e == nullptr) return top.missing("goal", "a map {x, y, tolerance, yaw}");
+  Result<YamlMap> fr = section(top, "goal", kGoalSchema, "in goal");
   if (!fr) return fr.error();
-  const Fields& f = fr.value();
+  const YamlMap& f = fr.value();
   if (!e->value.IsMap()) {
     return fail(e->mark(), "goal",
-                "expected a map {x, y, tolerance, yaw}, got " + describe(e->value));
+                "expected a map {x, y, tolerance, yaw}, got " + io::describeYaml(e->value));
   }
   double x = 0.0, y = 0.0;
-  if (Status st = requiredNumber(f, "x", Sign::kAny, x); !st) return st;
-  if (Status st = requiredNumber(f, "y", Sign::kAny, y); !st) return st;
+  if (Status st = f.number("x", x); !st) return st;
+  if (Status st = f.number("y", y); !st) return st;
   goal.position = Vec2(x, y);
-  if (Status st = number(f, "tolerance", Sign::kPositive, goal.tolerance_m); !st) return st;
-  if (Status st = optionalNumber(f, "yaw", Sign::kAny, goal.yaw); !st) return st;
+  if (Status st = f.number("tolerance", goal.tolerance_m); !st) return st;
+  if (Status st = f.number("yaw", goal.yaw); !st) return st;
   goal_fields = f;
   return {};
 }
@@ -806,17 +688,17 @@ std::optional<std::pair<std::string_view, std::string>> robotLimitViolation(
   return std::nullopt;
 }
 
-Status Reader::readParams(const Fields& top, const Fields& robot_fields, const Fields& goal_fields,
-                          Scenario& s) const {
+Status Reader::readParams(const YamlMap& top, const YamlMap& robot_fields,
+                          const YamlMap& goal_fields, Scenario& s) const {
   Params p;
   const RobotSpec& r = s.robot;
   // The robot's own values; one out of the planner's range is reported at its key.
-  auto set = [&](const Fields& f, std::string_view key, std::string_view param,
+  auto set = [&](const YamlMap& f, std::string_view key, std::string_view param,
                  double value) -> Status {
     const core::ParamSpec* spec = core::findParam(param);
     if (Status st = core::setParamValue(p, *spec, value); !st) {
-      const Entry* e = f.find(key);
-      return fail(e != nullptr ? e->mark() : f.mark, f.pathOf(key), st.error().message);
+      const YamlEntry* e = f.find(key);
+      return fail(e != nullptr ? e->mark() : f.mark(), f.pathOf(key), st.error().message);
     }
     return {};
   };
@@ -852,7 +734,7 @@ Status Reader::readParams(const Fields& top, const Fields& robot_fields, const F
     p.blind_sectors.push_back({b.from_rad + s.laser.offset.theta, b.to_rad + s.laser.offset.theta});
   }
 
-  const Entry* e = top.find("params");
+  const YamlEntry* e = top.find("params");
   if (e != nullptr) {
     Result<Params> applied = io::parseParamsNode(e->value, source_, p, "params");
     if (!applied) return applied.error();
@@ -861,7 +743,7 @@ Status Reader::readParams(const Fields& top, const Fields& robot_fields, const F
 
   if (const auto bad = robotLimitViolation(p, r)) {
     // Only the file's params: can loosen a limit; point at the line that does.
-    YAML::Mark mark = e != nullptr ? e->key.Mark() : top.mark;
+    YAML::Mark mark = e != nullptr ? e->key.Mark() : top.mark();
     if (e != nullptr && e->value.IsMap()) {
       for (const auto& kv : e->value) {
         if (kv.first.IsScalar() && kv.first.Scalar() == bad->first) mark = kv.first.Mark();
@@ -870,10 +752,10 @@ Status Reader::readParams(const Fields& top, const Fields& robot_fields, const F
     return fail(mark, "params." + std::string(bad->first), bad->second);
   }
   if (Status st = core::validate(p); !st) {
-    const Entry* robot = top.find("robot");
+    const YamlEntry* robot = top.find("robot");
     if (e != nullptr) return fail(e->key.Mark(), "params", st.error().message);
     if (robot != nullptr) return fail(robot->key.Mark(), "robot", st.error().message);
-    return fail(top.mark, "params", st.error().message);
+    return fail(top.mark(), "params", st.error().message);
   }
   s.params = std::move(p);
   return {};
@@ -889,51 +771,44 @@ Result<Scenario> Reader::read(std::string_view yaml_text) {
                   "the file is empty; expected a scenario map starting with 'version: 1'");
     }
     if (!root.IsMap()) {
-      return fail(root.Mark(), "",
-                  "expected a map of 'key: value' entries at the top level, got " + describe(root));
+      return fail(
+          root.Mark(), "",
+          "expected a map of 'key: value' entries at the top level, got " + io::describeYaml(root));
     }
-    Result<Fields> fr = fields(root, root.Mark(), "");
+    Result<YamlMap> fr = YamlMap::read(source_, root, root.Mark(), "");
     if (!fr) return fr.error();
-    const Fields& top = fr.value();
+    YamlMap& top = fr.value();
 
     // The version first: a file of another version may well have other keys.
-    const Entry* version = top.find("version");
-    if (version == nullptr) return missing(top, "version", "version: 1");
+    const YamlEntry* version = top.find("version");
+    if (version == nullptr) return top.missing("version", "version: 1");
     const auto v =
         version->value.IsScalar() ? io::parseNumber(version->value.Scalar()) : std::nullopt;
-    if (!v) return fail(version->mark(), "version", "expected 1, got " + describe(version->value));
+    if (!v)
+      return fail(version->mark(), "version",
+                  "expected 1, got " + io::describeYaml(version->value));
     if (*v != 1.0) {
       return fail(
           version->mark(), "version",
           "unsupported version " + version->value.Scalar() + " (this reader reads version 1)");
     }
-    if (Status st = checkKeys(top, kTopKeys, "at the top level"); !st) return st.error();
+    if (Status st = top.checkKeys(kTopSchema, "at the top level"); !st) return st.error();
 
     Scenario s;
     s.name = std::filesystem::path(source_).stem().string();
-    if (Status st = text(top, "name", "a name (text)", s.name); !st) return st.error();
-    if (Status st = number(top, "duration_s", Sign::kPositive, s.duration_s, kDuration); !st) {
-      return st.error();
-    }
-    if (Status st = integer(top, "seed", 0, UINT64_MAX, "a whole number >= 0", s.seed); !st) {
-      return st.error();
-    }
-    static constexpr std::array<std::string_view, 2> kExpectations{"reached", "stuck"};
+    if (Status st = top.text("name", s.name); !st) return st.error();
+    if (Status st = top.number("duration_s", s.duration_s); !st) return st.error();
+    if (Status st = top.wholeNumber("seed", s.seed); !st) return st.error();
     int expect = static_cast<int>(s.expect);
-    if (Status st = choice(top, "expect", kExpectations, expect); !st) return st.error();
+    if (Status st = top.choice("expect", expect); !st) return st.error();
     s.expect = static_cast<Expectation>(expect);
-    if (Status st = optionalNumber(top, "reference_path_length_m", Sign::kPositive,
-                                   s.reference_path_length_m, kPathLength);
-        !st) {
+    if (Status st = top.number("reference_path_length_m", s.reference_path_length_m); !st) {
       return st.error();
     }
-    if (Status st = number(top, "stuck_after_s", Sign::kPositive, s.stuck_after_s, kDuration);
-        !st) {
-      return st.error();
-    }
+    if (Status st = top.number("stuck_after_s", s.stuck_after_s); !st) return st.error();
 
-    Fields robot_fields{"robot", top.mark, {}};
-    Fields goal_fields{"goal", top.mark, {}};
+    YamlMap robot_fields = YamlMap::read(source_, YAML::Node(), top.mark(), "robot").value();
+    YamlMap goal_fields = YamlMap::read(source_, YAML::Node(), top.mark(), "goal").value();
     if (Status st = readWorld(top, s); !st) return st.error();
     if (Status st = readRobot(top, s.robot, robot_fields); !st) return st.error();
     if (Status st = readLaser(top, s.laser); !st) return st.error();
@@ -943,7 +818,7 @@ Result<Scenario> Reader::read(std::string_view yaml_text) {
   } catch (const YAML::Exception& e) {  // not expected: every access above is checked
     return fail(e.mark, "", std::string("YAML error: ") + e.what());
   } catch (const std::exception& e) {  // bad_alloc and the like: an error, never an abort
-    return Error{source_ + ": cannot read the scenario: " + e.what()};
+    return fail(YAML::Mark::null_mark(), "", std::string("cannot read the scenario: ") + e.what());
   }
 }
 

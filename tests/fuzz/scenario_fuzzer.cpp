@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const double a = i * M_PI / 4;
     (void)world.castRay(start.position(), {std::cos(a), std::sin(a)}, s->laser.max_range_m);
   }
-  const colav::core::Footprint fp{0.5 * s->robot.length_m, 0.5 * s->robot.width_m, 0.0};
+  const colav::core::Footprint fp = s->robot.footprint();
   (void)world.clearance(fp, start, 1.0);
   world.setTime(s->duration_s);
   (void)world.contains(start.position());

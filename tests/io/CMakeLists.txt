@@ -10,6 +10,7 @@ add_executable(colav_io_tests
   param_reference_test.cpp
   mcap_test.cpp
   bad_input_test.cpp
+  yaml_reader_test.cpp
 )
 target_link_libraries(colav_io_tests PRIVATE colav_io colav_core colav_test_fixtures ZLIB::ZLIB
                       GTest::gtest_main colav_warnings)

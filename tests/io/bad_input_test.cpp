@@ -97,7 +97,7 @@ TEST(BadInput, AQuoteTheFileEndsInsideIsMalformed) {
   for (const std::string text : {"max_v: 1\ndrive: \"omni\n", "max_v: 1\ndrive: 'omni\n"}) {
     const auto p = parseParams(text, "q.yaml");
     ASSERT_FALSE(p.ok()) << text;
-    EXPECT_TRUE(has(p.error().message, "q.yaml:2: malformed YAML: the text quoted with"))
+    EXPECT_TRUE(has(p.error().message, "q.yaml:2:8: malformed YAML: the text quoted with"))
         << p.error().message;
     EXPECT_TRUE(has(p.error().message, "not closed before the end of the file"))
         << p.error().message;
@@ -111,7 +111,7 @@ TEST(BadInput, AQuoteTheFileEndsInsideIsMalformed) {
 TEST(BadInput, ASecondYamlDocumentIsMalformed) {
   const auto p = parseParams("max_v: 1\n---\nmax_v: 2\n", "two.yaml");
   ASSERT_FALSE(p.ok());
-  EXPECT_TRUE(has(p.error().message, "two.yaml:3: malformed YAML: a second YAML document"))
+  EXPECT_TRUE(has(p.error().message, "two.yaml:3:1: malformed YAML: a second YAML document"))
       << p.error().message;
 }
 
@@ -133,7 +133,8 @@ TEST(BadInput, DeepYamlSaysItNestsTooDeeply) {
   for (const int depth : {kMaxYamlDepth + 1, 5000}) {
     const auto p = parseParams(nested(depth), "deep.yaml");
     ASSERT_FALSE(p.ok());
-    EXPECT_TRUE(has(p.error().message, "deep.yaml:1: malformed YAML: lists and maps nest"))
+    EXPECT_TRUE(has(p.error().message, "deep.yaml:1:")) << p.error().message;  // the column varies
+    EXPECT_TRUE(has(p.error().message, ": malformed YAML: lists and maps nest"))
         << p.error().message;
     EXPECT_FALSE(has(p.error().message, "bad file")) << p.error().message;
   }

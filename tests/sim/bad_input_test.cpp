@@ -100,7 +100,7 @@ TEST(BadInput, ScenarioNumbersBeyondTheirLimitsAreRefusedNamingTheLimit) {
   const Case cases[] = {
       // Bullet's single-precision tree overflowed beyond about 1e19 m and corrupted the heap.
       {kHead + "world:\n  obstacles:\n    - {type: cylinder, x: 1e20, y: 0, radius: 1}\n",
-       "bad.yaml:7: world.obstacles[0].x: 1e20 is beyond +-100000"},
+       "bad.yaml:7:27: world.obstacles[0].x: 1e20 is beyond +-100000"},
       {kHead + "world:\n  obstacles:\n    - {type: box, x: 0, y: 0, size_x: 3e5, size_y: 1}\n",
        "world.obstacles[0].size_x: 3e5 is beyond 100000"},
       {kHead + "world:\n  obstacles:\n    - {type: wall, points: [[0, 0], [1e6, 0]]}\n",
@@ -108,10 +108,10 @@ TEST(BadInput, ScenarioNumbersBeyondTheirLimitsAreRefusedNamingTheLimit) {
       {kHead + "goal_unused: 1\n", "unknown key"},
       // rate_hz 1e308 never ended; 1e5 took 12 s for 2 m.
       {kHead + "laser: {rate_hz: 1e308}\n",
-       "bad.yaml:5: laser.rate_hz: 1e308 is beyond 100, a laser's highest rate"},
+       "bad.yaml:5:18: laser.rate_hz: 1e308 is beyond 100, a laser's highest rate"},
       {kHead + "laser: {rate_hz: 101}\n", "laser.rate_hz: 101 is beyond 100"},
       // duration_s 1e9 reserved without bound.
-      {kHead + "duration_s: 1e9\n", "bad.yaml:5: duration_s: 1e9 is beyond 86400"},
+      {kHead + "duration_s: 1e9\n", "bad.yaml:5:13: duration_s: 1e9 is beyond 86400"},
       {kHead + "stuck_after_s: 1e7\n", "stuck_after_s: 1e7 is beyond 86400"},
       {kHead + "laser: {beams: 100001}\n",
        "laser.beams: 100001 is more than the 100000 a scenario may have"},
@@ -164,10 +164,10 @@ TEST(BadInput, AScenarioMustBeARegularFile) {
 
 TEST(BadInput, ScenarioYamlThatYamlCppLetsPassIsMalformed) {
   const std::string quote = scenarioError(kHead + "name: \"unterminated\n");
-  EXPECT_TRUE(has(quote, "bad.yaml:5: malformed YAML: the text quoted with \" here is not closed"))
+  EXPECT_TRUE(has(quote, "bad.yaml:5:7: malformed YAML: the text quoted with \" here is not closed"))
       << quote;
   const std::string second = scenarioError(kHead + "---\n" + kHead);
-  EXPECT_TRUE(has(second, "bad.yaml:6: malformed YAML: a second YAML document")) << second;
+  EXPECT_TRUE(has(second, "bad.yaml:6:1: malformed YAML: a second YAML document")) << second;
   const std::string deep = scenarioError(kHead + "name: " + std::string(3000, '[') +
                                          std::string(3000, ']') + "\n");
   EXPECT_TRUE(has(deep, "malformed YAML: lists and maps nest too deeply")) << deep;

@@ -386,7 +386,7 @@ TEST(CliNumbers, AParameterFileThatLoosensTheRobotsLimitIsNamedWithItsLine) {
   const test::ProgramRun r = run(COLAV_SIM_EXE, "run " + shellQuoted(doorway()) + " --params " +
                                                     shellQuoted(params.string()));
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_TRUE(has(r.out, params.string() + ":3: parameter 'max_v'")) << r.out;
+  EXPECT_TRUE(has(r.out, params.string() + ":3:1: max_v: parameter 'max_v'")) << r.out;
   // A --set that does it is named itself.
   const test::ProgramRun set =
       run(COLAV_SIM_EXE, "run " + shellQuoted(doorway()) + " --set max_v=4");

@@ -341,7 +341,7 @@ TEST(Scenario, MapThresholdAndSixteenBitPgm) {
   EXPECT_EQ(r->obstacles[0].shapes[0].half, Vec2(1.5, 0.5));
 
   const std::string bad = errorOf(head + "occupied_thresh: 1.5}\n", dir);
-  EXPECT_TRUE(has(bad, "bad.yaml:5: world.map.occupied_thresh: expected a number in (0, 1)"))
+  EXPECT_TRUE(has(bad, "bad.yaml:5:58: world.map.occupied_thresh: expected a number in (0, 1)"))
       << bad;
   {
     std::ofstream out(dir / "short.pgm", std::ios::binary);
@@ -349,7 +349,7 @@ TEST(Scenario, MapThresholdAndSixteenBitPgm) {
   }
   const std::string truncated =
       errorOf(kHead + "world:\n  map: {image: short.pgm, resolution: 1}\n", dir);
-  EXPECT_TRUE(has(truncated, "bad.yaml:5: world.map.image: ")) << truncated;
+  EXPECT_TRUE(has(truncated, "bad.yaml:5:16: world.map.image: ")) << truncated;
   EXPECT_TRUE(has(truncated, "short.pgm: the pixel data ends after 4 of 6 pixels")) << truncated;
   fs::remove_all(dir);
 }
@@ -474,27 +474,27 @@ TEST(Scenario, ARoundRobotIsItsCircleForTheSimulatorAndThePlanner) {
   const std::string e = errorOf(
       "version: 1\nrobot:\n  shape: circle\n  radius: 0.26\n  start: {x: 0, y: 0}\n"
       "goal: {x: 5, y: 0}\nparams:\n  radius: 0.2\n");
-  EXPECT_TRUE(has(e, "bad.yaml:8: params.radius: parameter 'radius' (0.2 m) must not be smaller"))
+  EXPECT_TRUE(has(e, "bad.yaml:8:3: params.radius: parameter 'radius' (0.2 m) must not be smaller"))
       << e;
 }
 
 TEST(ScenarioErrors, ARoundRobotHasARadiusAndNothingElse) {
   const std::string head = "version: 1\ngoal: {x: 5, y: 0}\nrobot:\n  start: {x: 0, y: 0}\n";
   std::string e = errorOf(head + "  shape: circle\n");
-  EXPECT_TRUE(has(e, "bad.yaml:3: robot.radius: required key missing (expected a positive number)"))
+  EXPECT_TRUE(has(e, "bad.yaml:3:1: robot.radius: required key missing (expected a positive number)"))
       << e;
   e = errorOf(head + "  shape: circle\n  radius: -0.2\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6: robot.radius: expected a positive number, got -0.2")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:11: robot.radius: expected a positive number, got -0.2")) << e;
   e = errorOf(head + "  shape: circle\n  radius: 2\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6: robot.radius: expected a radius of at most 1.5 m")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:11: robot.radius: expected a radius of at most 1.5 m")) << e;
   e = errorOf(head + "  shape: circle\n  radius: 0.3\n  length: 0.5\n");
-  EXPECT_TRUE(has(e, "bad.yaml:7: robot.length: a round robot (shape: circle) has a radius, "
+  EXPECT_TRUE(has(e, "bad.yaml:7:3: robot.length: a round robot (shape: circle) has a radius, "
                      "not a length"))
       << e;
   e = errorOf(head + "  radius: 0.3\n");
-  EXPECT_TRUE(has(e, "bad.yaml:5: robot.radius: a radius applies to a round robot only")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:5:3: robot.radius: a radius applies to a round robot only")) << e;
   e = errorOf(head + "  shape: round\n  radius: 0.3\n");
-  EXPECT_TRUE(has(e, "bad.yaml:5: robot.shape: expected box or circle, got 'round'")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:5:10: robot.shape: expected box or circle, got 'round'")) << e;
 }
 
 TEST(ScenarioErrors, FileNotFound) {
@@ -509,26 +509,26 @@ TEST(ScenarioErrors, MalformedYaml) {
   EXPECT_TRUE(has(e, "bad.yaml:")) << e;
   EXPECT_TRUE(has(e, "malformed YAML")) << e;
   const std::string tab = errorOf("version: 1\nrobot:\n  start: {x: 0, y: 0}\n   max_v: 1\n");
-  EXPECT_TRUE(has(tab, "bad.yaml:4: malformed YAML")) << tab;
+  EXPECT_TRUE(has(tab, "bad.yaml:4:4: malformed YAML")) << tab;
 }
 
 TEST(ScenarioErrors, EmptyOrNotAMap) {
-  EXPECT_TRUE(has(errorOf(""), "bad.yaml:1: the file is empty"));
-  EXPECT_TRUE(has(errorOf("- 1\n- 2\n"), "bad.yaml:1: expected a map"));
+  EXPECT_TRUE(has(errorOf(""), "bad.yaml:1:1: the file is empty"));
+  EXPECT_TRUE(has(errorOf("- 1\n- 2\n"), "bad.yaml:1:1: expected a map"));
 }
 
 TEST(ScenarioErrors, Version) {
   std::string e = errorOf("robot: {start: {x: 0, y: 0}}\ngoal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:1: version: required key missing")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:1:1: version: required key missing")) << e;
   e = errorOf("goal: {x: 5, y: 0}\nversion: 2\nrobot: {start: {x: 0, y: 0}}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:2: version: unsupported version 2")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:2:10: version: unsupported version 2")) << e;
   e = errorOf("version: one\nrobot: {start: {x: 0, y: 0}}\ngoal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:1: version: expected 1, got 'one'")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:1:10: version: expected 1, got 'one'")) << e;
 }
 
 TEST(ScenarioErrors, UnknownKeyAtTheTopLevel) {
   const std::string e = errorOf(kHead + "duration: 60\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: duration: unknown key 'duration' at the top level")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:1: duration: unknown key 'duration' at the top level")) << e;
   EXPECT_TRUE(has(e, "duration_s")) << e;  // among the expected keys
 }
 
@@ -536,12 +536,12 @@ TEST(ScenarioErrors, UnknownKeyInRobot) {
   const std::string e =
       errorOf("version: 1\nrobot:\n  start: {x: 0, y: 0}\n  max_speed: 2\ngoal: {x: 5, y: 0}\n");
   EXPECT_TRUE(has(e,
-                  "bad.yaml:4: robot.max_speed: unknown key 'max_speed' in robot "
+                  "bad.yaml:4:3: robot.max_speed: unknown key 'max_speed' in robot "
                   "(expected one of: drive, length, width, max_v,"))
       << e;
   const std::string start =
       errorOf("version: 1\nrobot:\n  start: {x: 0, y: 0, z: 1}\ngoal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(start, "bad.yaml:3: robot.start.z: unknown key 'z' in robot.start")) << start;
+  EXPECT_TRUE(has(start, "bad.yaml:3:23: robot.start.z: unknown key 'z' in robot.start")) << start;
 }
 
 TEST(ScenarioErrors, UnknownKeyInAnObstacle) {
@@ -551,7 +551,7 @@ TEST(ScenarioErrors, UnknownKeyInAnObstacle) {
                                 "    - {type: cylinder, x: 1, y: 2, radius: 0.1}\n"
                                 "    - {type: cylinder, x: 1, y: 2, radius: 0.1, size_x: 3}\n");
   EXPECT_TRUE(has(e,
-                  "bad.yaml:7: world.obstacles[1].size_x: unknown key 'size_x' in "
+                  "bad.yaml:7:49: world.obstacles[1].size_x: unknown key 'size_x' in "
                   "world.obstacles[1], a cylinder (expected one of: type, x, y, radius"))
       << e;
   const std::string motion =
@@ -559,80 +559,80 @@ TEST(ScenarioErrors, UnknownKeyInAnObstacle) {
               "world:\n  obstacles:\n    - type: box\n      x: 1\n      y: 1\n"
               "      size_x: 1\n      size_y: 1\n      motion:\n        speed: 1\n"
               "        waypoints: [[0, 0]]\n        repeat: true\n");
-  EXPECT_TRUE(has(motion, "bad.yaml:14: world.obstacles[0].motion.repeat: unknown key")) << motion;
+  EXPECT_TRUE(has(motion, "bad.yaml:14:9: world.obstacles[0].motion.repeat: unknown key")) << motion;
 }
 
 TEST(ScenarioErrors, WrongTypes) {
   std::string e = errorOf(
       "version: 1\nrobot:\n  max_v: fast\n  start: {x: 0, y: 0}\n"
       "goal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:3: robot.max_v: expected a positive number, got 'fast'")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:3:10: robot.max_v: expected a positive number, got 'fast'")) << e;
   e = errorOf(kHead + "laser:\n  beams: 7.5\n");
-  EXPECT_TRUE(has(e, "bad.yaml:5: laser.beams: expected a whole number of beams >= 1, got 7.5"))
+  EXPECT_TRUE(has(e, "bad.yaml:5:10: laser.beams: expected a whole number of beams >= 1, got 7.5"))
       << e;
   e = errorOf(kHead + "seed: -1\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: seed: expected a whole number >= 0, got -1")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:7: seed: expected a whole number >= 0, got -1")) << e;
   e = errorOf(kHead + "duration_s: nan\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: duration_s: expected a positive number, got nan")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:13: duration_s: expected a positive number, got nan")) << e;
   e = errorOf("version: 1\nrobot: {start: {x: inf, y: 0}}\ngoal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:2: robot.start.x: expected a finite number, got inf")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:2:20: robot.start.x: expected a finite number, got inf")) << e;
   e = errorOf(kHead + "laser: {offset: [0, 0]}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: laser.offset: expected an [x, y, yaw] list, got a list of 2"))
+  EXPECT_TRUE(has(e, "bad.yaml:4:17: laser.offset: expected an [x, y, yaw] list, got a list of 2"))
       << e;
   e = errorOf(kHead + "robot2: 1\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: robot2: unknown key")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:1: robot2: unknown key")) << e;
   e = errorOf("version: 1\nrobot: {drive: tank, start: {x: 0, y: 0}}\ngoal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:2: robot.drive: expected differential or omni, got 'tank'")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:2:16: robot.drive: expected differential or omni, got 'tank'")) << e;
   e = errorOf(kHead + "expect: success\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: expect: expected reached or stuck, got 'success'")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:9: expect: expected reached or stuck, got 'success'")) << e;
   e = errorOf(kHead + "laser: {fov_deg: 400}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: laser.fov_deg: expected a number of degrees in (0, 360]")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:18: laser.fov_deg: expected a number of degrees in (0, 360]")) << e;
   e = errorOf(kHead + "laser: {blind_sectors_deg: [[10, 20], [190, 170]]}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: laser.blind_sectors_deg[1]: expected from < to")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:39: laser.blind_sectors_deg[1]: expected from < to")) << e;
   e = errorOf(kHead +
               "world:\n  obstacles:\n    - {type: cylinder, x: 1, y: 1, radius: 1,\n"
               "       motion: {waypoints: [[1, 1]], speed: 1, loop: yes}}\n");
   EXPECT_TRUE(has(e,
-                  "bad.yaml:7: world.obstacles[0].motion.loop: expected true or false, got "
+                  "bad.yaml:7:54: world.obstacles[0].motion.loop: expected true or false, got "
                   "'yes'"))
       << e;
   e = errorOf(kHead + "world:\n  obstacles: {type: cylinder}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:5: world.obstacles: expected a list of obstacles, got a map")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:5:14: world.obstacles: expected a list of obstacles, got a map")) << e;
   e = errorOf(kHead + "world:\n  obstacles:\n    - {type: wall, points: [[0, 0]]}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6: world.obstacles[0].points: expected a list of at least 2")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:28: world.obstacles[0].points: expected a list of at least 2")) << e;
   e = errorOf(kHead + "world:\n  obstacles:\n    - {type: wall, points: [[0, 0], [0, 0]]}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6: world.obstacles[0].points[1]:")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:37: world.obstacles[0].points[1]:")) << e;
   e = errorOf(kHead + "name: x\nname: y\n");
-  EXPECT_TRUE(has(e, "bad.yaml:5: name: key 'name' is given twice (first on line 4)")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:5:1: name: key 'name' is given twice (first on line 4)")) << e;
   e = errorOf(kHead +
               "world:\n  obstacles:\n    - {type: cylinder, x: 1, y: 1, radius: 1, "
               "appear_at_s: -2}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6: world.obstacles[0].appear_at_s: expected a number >= 0, got -2"))
+  EXPECT_TRUE(has(e, "bad.yaml:6:60: world.obstacles[0].appear_at_s: expected a number >= 0, got -2"))
       << e;
 }
 
 TEST(ScenarioErrors, MissingGoal) {
   const std::string e = errorOf("version: 1\nrobot: {start: {x: 0, y: 0}}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:1: goal: required key missing")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:1:1: goal: required key missing")) << e;
   const std::string y = errorOf("version: 1\nrobot: {start: {x: 0, y: 0}}\ngoal: {x: 1}\n");
-  EXPECT_TRUE(has(y, "bad.yaml:3: goal.y: required key missing")) << y;
+  EXPECT_TRUE(has(y, "bad.yaml:3:1: goal.y: required key missing")) << y;
 }
 
 TEST(ScenarioErrors, MissingRobotStart) {
   std::string e = errorOf("version: 1\nrobot:\n  max_v: 1\ngoal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:2: robot.start: required key missing")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:2:1: robot.start: required key missing")) << e;
   e = errorOf("version: 1\ngoal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:1: robot.start: required key missing")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:1:1: robot.start: required key missing")) << e;
 }
 
 TEST(ScenarioErrors, BadObstacleType) {
   std::string e = errorOf(kHead + "world:\n  obstacles:\n    - {type: sphere, x: 1, y: 1}\n");
   EXPECT_TRUE(has(e,
-                  "bad.yaml:6: world.obstacles[0].type: expected cylinder, box or wall, got "
+                  "bad.yaml:6:14: world.obstacles[0].type: expected cylinder, box or wall, got "
                   "'sphere'"))
       << e;
   e = errorOf(kHead + "world:\n  obstacles:\n    - {x: 1, y: 1}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6: world.obstacles[0].type: required key missing")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:7: world.obstacles[0].type: required key missing")) << e;
 }
 
 TEST(ScenarioErrors, NegativeRadius) {
@@ -644,11 +644,11 @@ TEST(ScenarioErrors, NegativeRadius) {
                                 "    - {type: wall, points: [[0, 0], [1, 0]]}\n"
                                 "    - {type: cylinder, x: 0, y: 1,\n"
                                 "       radius: -1}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:10: world.obstacles[3].radius: expected a positive number, got -1"))
+  EXPECT_TRUE(has(e, "bad.yaml:10:16: world.obstacles[3].radius: expected a positive number, got -1"))
       << e;
   const std::string size = errorOf(
       kHead + "world:\n  obstacles:\n    - {type: box, x: 0, y: 1, size_x: 0, size_y: 2}\n");
-  EXPECT_TRUE(has(size, "bad.yaml:6: world.obstacles[0].size_x: expected a positive number, got 0"))
+  EXPECT_TRUE(has(size, "bad.yaml:6:39: world.obstacles[0].size_x: expected a positive number, got 0"))
       << size;
 }
 
@@ -657,16 +657,16 @@ TEST(ScenarioErrors, UnknownParameterInParams) {
                                 "params:\n"
                                 "  l_sec: 0.1\n"
                                 "  max_speed: 3\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6: params.max_speed: unknown parameter 'max_speed'")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:3: params.max_speed: unknown parameter 'max_speed'")) << e;
   const std::string typo = errorOf(kHead + "params: {l_secc: 0.1}\n");
   EXPECT_TRUE(has(typo,
-                  "bad.yaml:4: params.l_secc: unknown parameter 'l_secc' (did you mean "
+                  "bad.yaml:4:10: params.l_secc: unknown parameter 'l_secc' (did you mean "
                   "'l_sec'?)"))
       << typo;
   const std::string range = errorOf(kHead + "params:\n  cell_size: 7\n");
-  EXPECT_TRUE(has(range, "bad.yaml:5: params.cell_size: parameter 'cell_size'")) << range;
+  EXPECT_TRUE(has(range, "bad.yaml:5:14: params.cell_size: parameter 'cell_size'")) << range;
   const std::string list = errorOf(kHead + "params: [1, 2]\n");
-  EXPECT_TRUE(has(list, "bad.yaml:4: params: expected a map")) << list;
+  EXPECT_TRUE(has(list, "bad.yaml:4:9: params: expected a map")) << list;
 }
 
 TEST(ScenarioErrors, ParamsMayNotRaiseTheRobotsLimits) {
@@ -675,33 +675,33 @@ TEST(ScenarioErrors, ParamsMayNotRaiseTheRobotsLimits) {
                                 "  l_sec: 0.1\n"
                                 "  max_v: 2.5\n");
   EXPECT_TRUE(has(e,
-                  "bad.yaml:6: params.max_v: parameter 'max_v' (2.5 m/s) must not exceed "
+                  "bad.yaml:6:3: params.max_v: parameter 'max_v' (2.5 m/s) must not exceed "
                   "the robot's max_v (2 m/s)"))
       << e;
   const std::string length = errorOf(kHead + "params: {length: 0.3}\n");
   EXPECT_TRUE(has(length,
-                  "bad.yaml:4: params.length: parameter 'length' (0.3 m) must not be "
+                  "bad.yaml:4:10: params.length: parameter 'length' (0.3 m) must not be "
                   "smaller than the robot's length (0.508 m)"))
       << length;
   const std::string drive = errorOf(kHead + "params: {drive: omni}\n");
-  EXPECT_TRUE(has(drive, "bad.yaml:4: params.drive:")) << drive;
+  EXPECT_TRUE(has(drive, "bad.yaml:4:10: params.drive:")) << drive;
 }
 
 TEST(ScenarioErrors, RobotOutsideThePlannersRangesOrRules) {
   std::string e = errorOf(
       "version: 1\nrobot:\n  max_v: 6\n  start: {x: 0, y: 0}\n"
       "goal: {x: 5, y: 0}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:3: robot.max_v: parameter 'max_v': 6 is outside its range")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:3:10: robot.max_v: parameter 'max_v': 6 is outside its range")) << e;
   // A slow robot needs a slower escape speed than the planner's default.
   const std::string slow =
       "version: 1\nrobot: {max_v: 0.1, start: {x: 0, y: 0}}\n"
       "goal: {x: 5, y: 0}\n";
   e = errorOf(slow);
-  EXPECT_TRUE(has(e, "bad.yaml:2: robot: parameter 'escape_v' must not exceed 'max_v'")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:2:1: robot: parameter 'escape_v' must not exceed 'max_v'")) << e;
   const Result<Scenario> ok = parseScenario(slow + "params: {escape_v: 0.05}\n", "slow.yaml");
   EXPECT_TRUE(ok.ok()) << ok.error().message;
   e = errorOf(kHead + "goal2: 1\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4: goal2: unknown key")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:1: goal2: unknown key")) << e;
 }
 
 TEST(ScenarioErrors, MissingMapImage) {
@@ -711,15 +711,15 @@ TEST(ScenarioErrors, MissingMapImage) {
                                     "    image: maps/nothing_here.pgm\n"
                                     "    resolution: 0.05\n",
                                 kData);
-  EXPECT_TRUE(has(e, "bad.yaml:6: world.map.image: ")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:12: world.map.image: ")) << e;
   EXPECT_TRUE(has(e, "maps/nothing_here.pgm: cannot open the map image: No such file or directory"))
       << e;
   const std::string not_image =
       errorOf(kHead + "world:\n  map: {image: minimal.yaml, resolution: 0.05}\n", kData);
-  EXPECT_TRUE(has(not_image, "bad.yaml:5: world.map.image: ")) << not_image;
+  EXPECT_TRUE(has(not_image, "bad.yaml:5:16: world.map.image: ")) << not_image;
   EXPECT_TRUE(has(not_image, "minimal.yaml: not a PGM (P2 or P5) or PNG image")) << not_image;
   const std::string no_res = errorOf(kHead + "world:\n  map: {image: tiny.pgm}\n", kData);
-  EXPECT_TRUE(has(no_res, "bad.yaml:5: world.map.resolution: required key missing")) << no_res;
+  EXPECT_TRUE(has(no_res, "bad.yaml:5:3: world.map.resolution: required key missing")) << no_res;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "colav/io/params_yaml.hpp"
 #include "colav/io/read_file.hpp"
+#include "colav/io/yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -48,39 +49,51 @@ double degreesFor(double rad) {
   return deg;
 }
 
-/// Levenshtein distance, for "did you mean" on unknown keys.
-size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
+/// The schema of a parameter file: the parameter table's names, kinds and descriptions. Values
+/// are read by core::setParamFromString, the table's own reading (ranges, choices, sectors), which
+/// --set and the studio share, so a file and a --set refuse the same values with the same words.
+const YamlSchema& paramsSchema() {
+  static const std::vector<YamlField> fields = [] {
+    std::vector<YamlField> out;
+    for (const ParamSpec& spec : core::parameterTable()) {
+      YamlField f;
+      f.name = spec.name;
+      f.description = spec.description;
+      switch (spec.kind) {
+        case ParamKind::kReal:
+          f.type = YamlType::kNumber;
+          break;
+        case ParamKind::kInt:
+          f.type = YamlType::kWholeNumber;
+          break;
+        case ParamKind::kEnum:
+          f.type = YamlType::kChoice;
+          f.choices = spec.choices;
+          break;
+        case ParamKind::kSectors:
+          f.type = YamlType::kAny;
+          break;
+      }
+      out.push_back(f);
     }
-  }
-  return row[b.size()];
+    return out;
+  }();
+  static const YamlSchema schema{
+      fields, "parameter", false,
+      "a name from the parameter table, e.g. 'l_sec', 'max_v', 'heuristic'", {}};
+  return schema;
 }
 
-std::string unknownKeyMessage(const std::string& name) {
-  std::string msg = "unknown parameter '" + name + "'";
-  const ParamSpec* best = nullptr;
-  size_t best_d = 3;  // suggest only names within two edits
-  for (const auto& spec : core::parameterTable()) {
-    const size_t d = editDistance(name, spec.name);
-    if (d < best_d) {
-      best_d = d;
-      best = &spec;
-    }
+/// The names quoted in `text` ("parameter 'escape_v' must not exceed 'max_v'"), in order.
+std::vector<std::string> quotedNames(std::string_view text) {
+  std::vector<std::string> names;
+  for (size_t at = text.find('\''); at != std::string_view::npos;) {
+    const size_t end = text.find('\'', at + 1);
+    if (end == std::string_view::npos) break;
+    names.emplace_back(text.substr(at + 1, end - at - 1));
+    at = text.find('\'', end + 1);
   }
-  if (best != nullptr) {
-    msg += " (did you mean '" + std::string(best->name) + "'?)";
-  } else {
-    msg += " (expected a name from the parameter table, e.g. 'l_sec', 'max_v', 'heuristic')";
-  }
-  return msg;
+  return names;
 }
 
 class Parser {
@@ -88,30 +101,14 @@ class Parser {
   Parser(std::string_view source, std::string_view key_path)
       : source_(source), key_path_(key_path) {}
 
-  /// "file:line: what", with the key path ("params.max_v: ") after the line when one is set.
+  /// The one format: "file:line:col: path: what", the path the parameter's ("params.max_v").
   [[nodiscard]] Error at(const YAML::Mark& mark, const std::string& what,
                          const std::string& name = {}) const {
-    std::string msg = source_;
-    if (!mark.is_null()) msg += ":" + std::to_string(mark.line + 1);
-    msg += ": ";
-    if (!key_path_.empty()) msg += key_path_ + (name.empty() ? "" : "." + name) + ": ";
-    return Error{msg + what};
+    return yamlError(source_, mark, name.empty() ? key_path_ : pathOf(name), what);
   }
 
-  static std::string kindOf(const YAML::Node& node) {
-    switch (node.Type()) {
-      case YAML::NodeType::Null:
-        return "nothing";
-      case YAML::NodeType::Scalar:
-        return "'" + node.Scalar() + "'";
-      case YAML::NodeType::Sequence:
-        return "a list";
-      case YAML::NodeType::Map:
-        return "a map";
-      case YAML::NodeType::Undefined:
-        break;
-    }
-    return "nothing";
+  [[nodiscard]] std::string pathOf(const std::string& name) const {
+    return key_path_.empty() ? name : key_path_ + "." + name;
   }
 
   Status setSectors(Params& params, const std::string& name, const YAML::Node& value,
@@ -120,14 +117,13 @@ class Parser {
     std::string text;  // the "a:b,c:d" form setParamFromString reads
     if (!value.IsNull()) {
       if (!value.IsSequence()) {
-        return at(where, "parameter '" + name + "': " + expected + ", got " + kindOf(value),
+        return at(where, "parameter '" + name + "': " + expected + ", got " + describeYaml(value),
                   name);
       }
       for (const auto& item : value) {
         if (!item.IsSequence() || item.size() != 2) {
           return at(item.Mark(),
-                    "parameter '" + name + "': " + expected + ", got " + kindOf(item) +
-                        (item.IsSequence() ? " of " + std::to_string(item.size()) + " items" : ""),
+                    "parameter '" + name + "': " + expected + ", got " + describeYaml(item),
                     name);
         }
         std::string pair;
@@ -136,12 +132,14 @@ class Parser {
           if (!v || !std::isfinite(*v)) {
             return at(bound.Mark(), "parameter '" + name +
                                         "': expected a finite number of degrees, got " +
-                                        kindOf(bound),
+                                        describeYaml(bound),
                       name);
           }
-          pair += (pair.empty() ? "" : ":") + shortest(*v);
+          if (!pair.empty()) pair += ':';  // appended: GCC 12 warns wrongly (-Wrestrict) on +
+          pair += shortest(*v);
         }
-        text += (text.empty() ? "" : ",") + pair;
+        if (!text.empty()) text += ',';
+        text += pair;
       }
     }
     const Status st = core::setParamFromString(params, name, text);
@@ -162,7 +160,8 @@ class Parser {
           expected += (i == 0 ? " " : ", ") + std::string(spec.choices[i]);
         }
       }
-      return at(where, "parameter '" + name + "': expected " + expected + ", got " + kindOf(value),
+      return at(where,
+                "parameter '" + name + "': expected " + expected + ", got " + describeYaml(value),
                 name);
     }
     const Status st = core::setParamFromString(params, name, value.Scalar());
@@ -175,41 +174,31 @@ class Parser {
     if (!doc) return doc.error();
     const YAML::Node& root = doc.value();
     if (root.IsDefined() && !root.IsNull() && !root.IsMap()) {
-      return at(root.Mark(),
-                "expected a map of 'name: value' lines at the top level, got " + kindOf(root));
+      return at(root.Mark(), "expected a map of 'parameter: value' entries at the top level, got " +
+                                 describeYaml(root));
     }
-    Result<Params> applied = apply(root, std::move(params));
+    Result<YamlMap> map = read(root);
+    if (!map) return map.error();
+    Result<Params> applied = apply(map.value(), std::move(params));
     if (!applied) return applied.error();
-    return finish(applied.value());
+    return finish(map.value(), root, applied.value());
   }
 
-  /// Applies the map `node` (null: nothing) over `params`, without validating.
-  Result<Params> apply(const YAML::Node& node, Params params) const {
-    if (!node.IsDefined() || node.IsNull()) return params;  // an empty map changes nothing
-    if (!node.IsMap()) {
-      return at(node.Mark(), "expected a map of 'name: value' lines, got " + kindOf(node));
-    }
-    std::map<std::string, int> seen;  // name -> line of its first occurrence
+  /// The map `node` (null: empty): its keys parameter names, each given once.
+  [[nodiscard]] Result<YamlMap> read(const YAML::Node& node) const {
     try {
-      for (const auto& kv : node) {
-        const YAML::Node& key = kv.first;
-        const YAML::Node& value = kv.second;
-        if (!key.IsScalar()) {
-          return at(key.Mark(), "expected a parameter name as key, got " + kindOf(key));
-        }
-        const std::string name = key.Scalar();
-        const int line = key.Mark().line + 1;
-        if (const auto it = seen.find(name); it != seen.end()) {
-          return at(key.Mark(),
-                    "parameter '" + name + "' is given twice (first on line " +
-                        std::to_string(it->second) + ")",
-                    name);
-        }
-        seen.emplace(name, line);
+      return YamlMap::read(source_, node, node.Mark(), key_path_, &paramsSchema());
+    } catch (const YAML::Exception& e) {  // not expected: the accessors do not throw
+      return at(e.mark, std::string("YAML error: ") + e.what());
+    }
+  }
+
+  /// Applies `map`'s values over `params`, in the file's order, without validating.
+  Result<Params> apply(const YamlMap& map, Params params) const {
+    try {
+      for (const auto& [name, e] : map.entries()) {
         const ParamSpec* spec = core::findParam(name);
-        if (spec == nullptr) return at(key.Mark(), unknownKeyMessage(name), name);
-        const YAML::Mark where = value.IsNull() ? key.Mark() : value.Mark();
-        if (Status st = setOne(params, *spec, name, value, where); !st) return st.error();
+        if (Status st = setOne(params, *spec, name, e.value, e.mark()); !st) return st.error();
       }
     } catch (const YAML::Exception& e) {  // not expected: the accessors above do not throw
       return at(e.mark, std::string("YAML error: ") + e.what());
@@ -218,9 +207,15 @@ class Parser {
   }
 
  private:
-  Result<Params> finish(const Params& params) const {
+  /// The rules that tie parameters together; a broken one is placed at the first parameter it
+  /// names that the file gives ("parameter 'escape_v' must not exceed 'max_v'"), else the file.
+  Result<Params> finish(const YamlMap& map, const YAML::Node& root, const Params& params) const {
     if (Status st = core::validate(params); !st) {
-      return Error{source_ + ": " + st.error().message};
+      const std::string& what = st.error().message;
+      for (const std::string& name : quotedNames(what)) {
+        if (const YamlEntry* e = map.find(name)) return at(e->key.Mark(), what, name);
+      }
+      return at(root.IsDefined() ? root.Mark() : YAML::Mark::null_mark(), what);
     }
     return params;
   }
@@ -244,7 +239,10 @@ std::optional<double> parseNumber(std::string_view text) {
 
 Result<core::Params> parseParamsNode(const YAML::Node& map, std::string_view source_name,
                                      core::Params base, std::string_view key_path) {
-  return Parser(source_name, key_path).apply(map, std::move(base));
+  const Parser parser(source_name, key_path);
+  Result<YamlMap> fields = parser.read(map);
+  if (!fields) return fields.error();
+  return parser.apply(fields.value(), std::move(base));
 }
 
 Result<core::Params> parseParams(std::string_view yaml_text, std::string_view source_name,

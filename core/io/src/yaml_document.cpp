@@ -6,19 +6,13 @@
 #include <string>
 
 #include "colav/io/params_yaml.hpp"
+#include "colav/io/yaml_reader.hpp"
 
 namespace colav::io {
 namespace {
 
 Error malformed(std::string_view source, const YAML::Mark& mark, const std::string& what) {
-  std::string msg(source);
-  if (!mark.is_null()) {
-    msg += ':';
-    msg += std::to_string(mark.line + 1);
-  }
-  msg += ": malformed YAML: ";
-  msg += what;
-  return Error{msg};
+  return yamlError(source, mark, {}, "malformed YAML: " + what);
 }
 
 /// Whether the quoted scalar whose opening quote is at `pos` closes before the end of `text`

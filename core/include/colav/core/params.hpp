@@ -21,8 +21,24 @@ struct AngleSector {
   friend bool operator==(const AngleSector&, const AngleSector&) = default;
 };
 
+/// A robot's body and what it can do: the limits the planner must stay within. The defaults are
+/// the seed's robot (a 0.508 m by 0.430 m box, 2 m/s, 3 rad/s), written here only: a scenario's
+/// robot (sim::RobotSpec) is one of these, and the planner's robot parameters start from it.
+struct RobotLimits {
+  DriveType drive = DriveType::kDifferential;
+  double length_m = 0.508;  ///< a round robot: its diameter
+  double width_m = 0.430;   ///< a round robot: its diameter
+  double radius_m = 0.0;    ///< > 0: a round robot of this radius
+  double max_v_mps = 2.0;
+  double max_omega_radps = 3.0;
+  double max_acc_v_mps2 = 2.0;
+  double max_acc_omega_radps2 = 4.0;
+  double track_width_m = 0.0;  ///< > 0: wheel speed |v| + |omega| * b / 2 <= max_v
+};
+
 /// Every parameter of the planner. The in-class initialisers are the defaults, the only place
-/// they are written; parameterTable() adds a range, a unit and a description to each.
+/// they are written (the robot's: RobotLimits); parameterTable() adds a range, a unit and a
+/// description to each.
 struct Params {
   // Security distance, velocity gains and grid shift: the ones a tuner reaches for first.
   double l_sec_m = 0.05;
@@ -33,16 +49,16 @@ struct Params {
   double shift_max = 0.5;
 
   // Robot.
-  DriveType drive = DriveType::kDifferential;
-  double length_m = 0.508;
-  double width_m = 0.430;
-  double radius_m = 0.0;
-  double track_width_m = 0.0;
-  double max_v_mps = 2.0;
+  DriveType drive = RobotLimits{}.drive;
+  double length_m = RobotLimits{}.length_m;
+  double width_m = RobotLimits{}.width_m;
+  double radius_m = RobotLimits{}.radius_m;
+  double track_width_m = RobotLimits{}.track_width_m;
+  double max_v_mps = RobotLimits{}.max_v_mps;
   double max_vy_mps = 1.0;
-  double max_omega_radps = 3.0;
-  double max_acc_v_mps2 = 2.0;
-  double max_acc_omega_radps2 = 4.0;
+  double max_omega_radps = RobotLimits{}.max_omega_radps;
+  double max_acc_v_mps2 = RobotLimits{}.max_acc_v_mps2;
+  double max_acc_omega_radps2 = RobotLimits{}.max_acc_omega_radps2;
   double escape_v_mps = 0.2;
   double escape_omega_radps = 0.8;
 
@@ -124,6 +140,11 @@ Status setParamFromString(Params& params, std::string_view name, std::string_vie
 [[nodiscard]] std::string formatParam(const Params& params, const ParamSpec& spec);
 /// Checks every range and the rules that tie parameters together.
 Status validate(const Params& params);
+
+/// The robot a parameter set describes (a log replayed without its scenario): its drive, outline
+/// (a radius: the circle, its length and width the diameter), track and limits (max_v: the larger
+/// of max_v and max_vy).
+[[nodiscard]] RobotLimits robotOf(const Params& params);
 
 /// Names of the enum values, for parsing and display.
 [[nodiscard]] std::string_view toString(DriveType drive);

@@ -47,19 +47,14 @@ struct Obstacle {
   std::string where;  ///< "file:line" of its entry, for messages
 };
 
-struct RobotSpec {
-  core::DriveType drive = core::DriveType::kDifferential;
-  double length_m = 0.508;  ///< a round robot: its diameter
-  double width_m = 0.430;   ///< a round robot: its diameter
-  double radius_m = 0.0;    ///< > 0: a round robot (`shape: circle`) of this radius
-  double max_v_mps = 2.0;
-  double max_omega_radps = 3.0;
-  double max_acc_v_mps2 = 2.0;
-  double max_acc_omega_radps2 = 4.0;
-  double track_width_m = 0.0;  ///< > 0: wheel speed |v| + |omega| * b / 2 <= max_v
+/// The simulated robot: its body and limits (core::RobotLimits, where they and their defaults
+/// live; a round robot, `shape: circle`, has a radius) and where it starts.
+struct RobotSpec : core::RobotLimits {
   core::Pose2 start;
 
-  /// The robot's outline: the circle of a round robot, else the length-by-width rectangle.
+  /// The robot's outline, the one footprint of the drive (the runner's judge, the simulated
+  /// robot's contacts, the studio's drawing): the circle of a round robot, else the
+  /// length-by-width rectangle.
   [[nodiscard]] core::Footprint footprint() const {
     return {0.5 * length_m, 0.5 * width_m, radius_m};
   }
@@ -115,8 +110,9 @@ inline constexpr std::size_t kMaxBlindSectors = 64;
 /// Circles and boxes of the whole world, a map image's boxes (merged runs of pixels) included.
 inline constexpr std::size_t kMaxShapes = 1000000;
 
-/// Reads and checks a scenario file. Errors name the file, the line, the key and what was
-/// expected ("barn_000.yaml:12: world.obstacles[3].radius: expected a positive number, got -1");
+/// Reads and checks a scenario file, against its schema (scenario.cpp), with colav_io's one YAML
+/// reader. Errors name the file, the line and column, the key and what was expected
+/// ("barn_000.yaml:12:17: world.obstacles[3].radius: expected a positive number, got -1");
 /// an unknown key is an error. Required: `version: 1`, robot.start {x, y} and goal {x, y}, an
 /// obstacle's own geometry (x, y, radius / size_x, size_y / points) and a map's image and
 /// resolution; everything else has the default of the structs above. A map image's path is

@@ -14,7 +14,9 @@ namespace colav::io {
 ///
 /// Names are those of core::parameterTable(); enums are given by name (`drive: omni`) and
 /// `blind_sectors` as a list of [from_deg, to_deg] pairs (`[[-100, -80], [80, 100]]`). Keys that
-/// are absent keep their value from `base`. Errors name the file, the line and what was expected.
+/// are absent keep their value from `base`. Errors name the file, the line and column, the
+/// parameter and what was expected ("slow.yaml:3:8: max_v: parameter 'max_v': 7 is outside its
+/// range [0.05, 5] m/s"), in the one format of yaml_reader.hpp.
 [[nodiscard]] Result<core::Params> loadParams(const std::filesystem::path& path,
                                               core::Params base = {});
 
