@@ -164,12 +164,12 @@ TEST(Protocol, BadDatagramsAreRefusedWithTheirReason) {
   EXPECT_TRUE(encode(message(VelocityCommand{NAN, 0, 0, 0, 1}), nullptr).empty());
   Message m = message(VelocityCommand{1, 0, 0, 0, 1});
   auto bytes = encode(m, nullptr);
-  // (Checked before it is written into: GCC 12 under ASan saw the resize below underflow on an
-  // empty datagram, -Wstringop-overflow.)
-  ASSERT_GE(bytes.size(), kHeaderBytes + 4 + kCrcBytes);
+  ASSERT_GE(bytes.size(), kHeaderBytes + 4 + kCrcBytes);  // before it is written into
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(&bytes[kHeaderBytes], &nan, 4);  // this machine is little-endian too
-  bytes.resize(bytes.size() - kCrcBytes);
+  // The checksum off (erase, not resize: under ASan GCC 12 sees resize's growing branch with
+  // size() - 4 wrapped round, -Wstringop-overflow, whatever the assertion above says).
+  bytes.erase(bytes.end() - kCrcBytes, bytes.end());
   const std::uint32_t c =
       static_cast<std::uint32_t>(crc32(0, bytes.data(), static_cast<unsigned>(bytes.size())));
   for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(c >> (8 * i)));
