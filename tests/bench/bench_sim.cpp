@@ -144,6 +144,7 @@ struct CapturedCycle {
   core::StepResult result;
   core::Command sent;
   core::Params params;
+  std::uint64_t params_version = 0;
   std::optional<core::Command> teleop_wanted;
 };
 
@@ -152,7 +153,8 @@ std::vector<CapturedCycle> captureCycles(const Field& f) {
   std::vector<CapturedCycle> cycles;
   sim::RunHooks hooks;
   hooks.on_command = [&](const sim::CycleRecord& c) {
-    cycles.push_back({c.frame, c.target, c.result, c.sent, c.params, c.teleop_wanted});
+    cycles.push_back(
+        {c.frame, c.target, c.result, c.sent, c.params, c.params_version, c.teleop_wanted});
   };
   (void)sim::runScenario(f.scenario, f.params, hooks);
   return cycles;
@@ -174,7 +176,8 @@ void recordCycles(benchmark::State& state, const std::string& name) {
       return;
     }
     for (const CapturedCycle& c : cycles) {
-      rec.value()->cycle(c.frame, c.target, c.result, c.sent, c.params, c.teleop_wanted);
+      rec.value()->cycle(c.frame, c.target, c.result, c.sent, c.params, c.params_version,
+                         c.teleop_wanted);
     }
     (void)rec.value()->close(nullptr);
     bytes = rec.value()->bytes();
@@ -235,7 +238,8 @@ void recordCyclesUnchunked(benchmark::State& state, const std::string& name) {
     }
     for (const Early& e : early) out->write(ids[e.channel], e.t, e.data);
     for (const CapturedCycle& c : cycles) {
-      rec.value()->cycle(c.frame, c.target, c.result, c.sent, c.params, c.teleop_wanted);
+      rec.value()->cycle(c.frame, c.target, c.result, c.sent, c.params, c.params_version,
+                         c.teleop_wanted);
       out->flush();
     }
     (void)rec.value()->close(nullptr);

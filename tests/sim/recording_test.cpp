@@ -172,9 +172,15 @@ TEST(Recording, AParameterSetIsWrittenWhenThePlannersParametersChangeOnly) {
   int n = 0;
   while (drive.cycle()) {
     ++n;
-    if (n == 5 || n == 6) EXPECT_TRUE(drive.setParams(s->params).ok());  // the same values
-    if (n == 10) EXPECT_TRUE(drive.setParams(changed).ok());
-    if (n == 15) EXPECT_TRUE(drive.setParams(s->params).ok());  // and back
+    if (n == 5 || n == 6) {
+      EXPECT_TRUE(drive.setParams(s->params).ok());  // the same values
+    }
+    if (n == 10) {
+      EXPECT_TRUE(drive.setParams(changed).ok());
+    }
+    if (n == 15) {
+      EXPECT_TRUE(drive.setParams(s->params).ok());  // and back
+    }
   }
   ASSERT_GT(n, 16);
   ASSERT_TRUE(rec.value()->close(nullptr).ok());
