@@ -9,29 +9,18 @@
 // Usage: node check_studio_ws.mjs COLAV_STUDIO SCENARIO. Exit 0: passed; 1: failed (why on
 // stderr); 77: node_modules missing (skipped, unless CI=true).
 import { spawn } from "node:child_process";
-import { existsSync, mkdtempSync, rmSync, writeFileSync, chmodSync } from "node:fs";
-import { createRequire } from "node:module";
+import { mkdtempSync, rmSync, writeFileSync, chmodSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { dirname, join } from "node:path";
-import { fileURLToPath } from "node:url";
+import { join } from "node:path";
+import { loadClient, publishTurn, requireModules, sleep } from "../mcap/ws_common.mjs";
 
-const here = dirname(fileURLToPath(import.meta.url));
-const modules = join(here, "..", "mcap", "node_modules");
-for (const p of ["@foxglove/ws-protocol", "ws"]) {
-  if (!existsSync(join(modules, p))) {
-    console.error(`check_studio_ws: tests/mcap/node_modules/${p} missing (bash .ci/setup installs it)`);
-    process.exit(process.env.CI === "true" ? 1 : 77);
-  }
-}
-const require = createRequire(join(modules, "..", "package.json"));
-const { FoxgloveClient } = require("@foxglove/ws-protocol");
-const { WebSocket } = require("ws");
+requireModules("check_studio_ws", ["@foxglove/ws-protocol", "ws"]);
+const { FoxgloveClient, WebSocket } = await loadClient();
 
 const [studio, scenario] = process.argv.slice(2);
 const problems = [];
 const expect = (ok, what) => { if (!ok) problems.push(what); };
 const now = () => performance.now();
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 const work = mkdtempSync(join(tmpdir(), "colav-studio-ws-"));
 const runtime = join(work, "xdg");
@@ -106,15 +95,7 @@ const scan = scans.at(-1)?.message;
 expect(scan?.frame_id === "laser" && scan?.ranges?.length > 0, "a scan without its frame or ranges");
 
 // Teleop: a Twist turning in place for 1.5 s, then none.
-const teleop = client.advertise({ topic: "/cmd_vel", encoding: "json", schemaName: "geometry_msgs/Twist" });
-const twist = new TextEncoder().encode(JSON.stringify({ linear: { x: 0, y: 0, z: 0 }, angular: { x: 0, y: 0, z: 1.0 } }));
-const first = now();
-let last = first;
-while (now() - first < 1500) {
-  client.sendMessage(teleop, twist);
-  last = now();
-  await sleep(50);
-}
+const { first, last } = await publishTurn(client, now);
 await sleep(1200);
 client.close();
 

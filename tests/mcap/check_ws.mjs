@@ -8,20 +8,10 @@
 // Usage: node check_ws.mjs COLAV_SIM SCENARIO. Exit 0: passed; 1: failed (why on stderr);
 // 77: node_modules missing (skipped, unless CI=true).
 import { spawn } from "node:child_process";
-import { existsSync } from "node:fs";
-import { dirname, join } from "node:path";
-import { fileURLToPath } from "node:url";
+import { loadClient, requireModules } from "./ws_common.mjs";
 
-const here = dirname(fileURLToPath(import.meta.url));
-for (const p of ["@foxglove/ws-protocol", "ws", "ajv", "@foxglove/schemas"]) {
-  if (!existsSync(join(here, "node_modules", p))) {
-    console.error(`check_ws: tests/mcap/node_modules/${p} missing (bash .ci/setup installs it)`);
-    process.exit(process.env.CI === "true" ? 1 : 77);
-  }
-}
-const protocol = await import("@foxglove/ws-protocol");  // CommonJS: its exports on default
-const FoxgloveClient = protocol.FoxgloveClient ?? protocol.default.FoxgloveClient;
-const { WebSocket } = await import("ws");
+requireModules("check_ws", ["@foxglove/ws-protocol", "ws", "ajv", "@foxglove/schemas"]);
+const { FoxgloveClient, WebSocket } = await loadClient();
 const Ajv = (await import("ajv")).default;
 const official = (await import("@foxglove/schemas/jsonschema.js")).default;
 

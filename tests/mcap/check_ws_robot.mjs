@@ -11,20 +11,10 @@
 // Usage: node check_ws_robot.mjs COLAV_ROBOT SCENARIO. Exit 0: passed; 1: failed (why on stderr);
 // 77: node_modules missing (skipped, unless CI=true).
 import { spawn } from "node:child_process";
-import { existsSync } from "node:fs";
-import { dirname, join } from "node:path";
-import { fileURLToPath } from "node:url";
+import { loadClient, publishTurn, requireModules, sleep } from "./ws_common.mjs";
 
-const here = dirname(fileURLToPath(import.meta.url));
-for (const p of ["@foxglove/ws-protocol", "ws", "ajv", "@foxglove/schemas"]) {
-  if (!existsSync(join(here, "node_modules", p))) {
-    console.error(`check_ws_robot: tests/mcap/node_modules/${p} missing (bash .ci/setup installs it)`);
-    process.exit(process.env.CI === "true" ? 1 : 77);
-  }
-}
-const protocol = await import("@foxglove/ws-protocol");  // CommonJS: its exports on default
-const FoxgloveClient = protocol.FoxgloveClient ?? protocol.default.FoxgloveClient;
-const { WebSocket } = await import("ws");
+requireModules("check_ws_robot", ["@foxglove/ws-protocol", "ws", "ajv", "@foxglove/schemas"]);
+const { FoxgloveClient, WebSocket } = await loadClient();
 const Ajv = (await import("ajv")).default;
 const official = (await import("@foxglove/schemas/jsonschema.js")).default;
 
@@ -32,7 +22,6 @@ const [colavRobot, scenario] = process.argv.slice(2);
 const problems = [];
 const expect = (ok, what) => { if (!ok) problems.push(what); };
 const now = () => performance.timeOrigin + performance.now();  // ms since the epoch
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 const sortKeys = (v) => Array.isArray(v) ? v.map(sortKeys)
   : v && typeof v === "object" ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, sortKeys(v[k])])) : v;
 const sameJson = (a, b) => JSON.stringify(sortKeys(a)) === JSON.stringify(sortKeys(b));
@@ -114,15 +103,7 @@ console.log(`latency scan stamp -> client: median ${q(0.5)?.toFixed(2)} ms, p95 
 expect(Number.isFinite(q(0.5)) && q(0.5) > -5 && q(0.5) < 2000, `scans arrive ${q(0.5)} ms after their stamp: not live`);
 
 // Teleop: turn in place at 1 rad/s for 1.5 s, then nothing.
-const teleop = client.advertise({ topic: "/cmd_vel", encoding: "json", schemaName: "geometry_msgs/Twist" });
-const twist = new TextEncoder().encode(JSON.stringify({ linear: { x: 0, y: 0, z: 0 }, angular: { x: 0, y: 0, z: 1.0 } }));
-const first = now();
-let last = first;
-while (now() - first < 1500) {
-  client.sendMessage(teleop, twist);
-  last = now();
-  await sleep(50);
-}
+const { first, last } = await publishTurn(client, now);
 await sleep(1500);
 client.close();
 robot.kill("SIGTERM");

@@ -5,26 +5,15 @@
 // place, and every command after 0.5 s without a Twist zero, the robot standing.
 // Usage: node check_ws_teleop.mjs COLAV_SIM SCENARIO. Exit 0: passed; 1: failed; 77: skipped.
 import { spawn } from "node:child_process";
-import { existsSync } from "node:fs";
-import { dirname, join } from "node:path";
-import { fileURLToPath } from "node:url";
+import { loadClient, publishTurn, requireModules, sleep } from "./ws_common.mjs";
 
-const here = dirname(fileURLToPath(import.meta.url));
-for (const p of ["@foxglove/ws-protocol", "ws"]) {
-  if (!existsSync(join(here, "node_modules", p))) {
-    console.error(`check_ws_teleop: tests/mcap/node_modules/${p} missing (bash .ci/setup installs it)`);
-    process.exit(process.env.CI === "true" ? 1 : 77);
-  }
-}
-const protocol = await import("@foxglove/ws-protocol");  // CommonJS: its exports on default
-const FoxgloveClient = protocol.FoxgloveClient ?? protocol.default.FoxgloveClient;
-const { WebSocket } = await import("ws");
+requireModules("check_ws_teleop", ["@foxglove/ws-protocol", "ws"]);
+const { FoxgloveClient, WebSocket } = await loadClient();
 
 const [colavSim, scenario] = process.argv.slice(2);
 const problems = [];
 const expect = (ok, what) => { if (!ok) problems.push(what); };
 const now = () => performance.timeOrigin + performance.now();
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 const sim = spawn(colavSim, ["run", scenario, "--foxglove", "0"], { stdio: ["ignore", "pipe", "pipe"] });
 let stderr = "";
@@ -49,15 +38,7 @@ expect(info?.supportedEncodings?.includes("json"), "serverInfo without the json 
 const stampZero = Number(info.metadata.stamp_zero_unix_ns) / 1e6;
 client.subscribe(channels.find((c) => c.topic === "/colav/cycle").id);
 
-const teleop = client.advertise({ topic: "/cmd_vel", encoding: "json", schemaName: "geometry_msgs/Twist" });
-const twist = new TextEncoder().encode(JSON.stringify({ linear: { x: 0, y: 0, z: 0 }, angular: { x: 0, y: 0, z: 1.0 } }));
-const first = now();
-let last = first;
-while (now() - first < 1500) {
-  client.sendMessage(teleop, twist);
-  last = now();
-  await sleep(50);
-}
+const { first, last } = await publishTurn(client, now);
 await sleep(1200);
 client.close();
 sim.kill();
