@@ -24,3 +24,7 @@ if(COLAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 add_subdirectory(packaging)
+
+# The format check (.ci/format): no C++ line over .clang-format's 100 columns.
+add_test(NAME format.line_length COMMAND bash ${PROJECT_SOURCE_DIR}/.ci/format)
+set_tests_properties(format.line_length PROPERTIES LABELS format)

@@ -271,8 +271,10 @@ Status setParamFromString(Params& params, std::string_view name, std::string_vie
       const std::string_view item = rest.substr(0, comma);
       rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
       const size_t colon = item.find(':');
-      auto from = colon == std::string_view::npos ? std::nullopt : parseNumber(item.substr(0, colon));
-      auto to = colon == std::string_view::npos ? std::nullopt : parseNumber(item.substr(colon + 1));
+      auto from =
+          colon == std::string_view::npos ? std::nullopt : parseNumber(item.substr(0, colon));
+      auto to =
+          colon == std::string_view::npos ? std::nullopt : parseNumber(item.substr(colon + 1));
       if (!from || !to || !std::isfinite(*from) || !std::isfinite(*to)) {
         return Error{"parameter 'blind_sectors': '" + std::string(item) +
                      "' is not a from:to pair of degrees"};

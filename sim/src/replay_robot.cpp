@@ -27,7 +27,8 @@ const RecordedCycle* ReplayRobot::current() const {
 Scenario replayScenario(const Recording& rec) {
   Scenario s;
   if (!rec.scenario_text.empty()) {
-    if (auto parsed = parseScenario(rec.scenario_text, rec.scenario_name + " (recorded)")) s = parsed.value();
+    if (auto parsed = parseScenario(rec.scenario_text, rec.scenario_name + " (recorded)"))
+      s = parsed.value();
   }
   if (s.name.empty()) s.name = rec.scenario_name;
   const core::Params p = rec.params.empty() ? core::Params{} : rec.params.front();

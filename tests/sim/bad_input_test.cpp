@@ -164,7 +164,8 @@ TEST(BadInput, AScenarioMustBeARegularFile) {
 
 TEST(BadInput, ScenarioYamlThatYamlCppLetsPassIsMalformed) {
   const std::string quote = scenarioError(kHead + "name: \"unterminated\n");
-  EXPECT_TRUE(has(quote, "bad.yaml:5:7: malformed YAML: the text quoted with \" here is not closed"))
+  EXPECT_TRUE(
+      has(quote, "bad.yaml:5:7: malformed YAML: the text quoted with \" here is not closed"))
       << quote;
   const std::string second = scenarioError(kHead + "---\n" + kHead);
   EXPECT_TRUE(has(second, "bad.yaml:6:1: malformed YAML: a second YAML document")) << second;

@@ -74,7 +74,8 @@ TEST(FoxgloveServer, AClientThatNeverReadsIsDroppedForAndHoldsUpNeitherTheDriveN
   std::unique_ptr<FoxgloveServer> server = std::move(started.value());
   const int fd = connectRaw(server->port(), 4096);
   ASSERT_GE(fd, 0) << "the handshake failed";
-  const std::string subscribe = clientFrame(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1}]})");
+  const std::string subscribe =
+      clientFrame(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1}]})");
   ASSERT_EQ(write(fd, subscribe.data(), subscribe.size()), static_cast<ssize_t>(subscribe.size()));
   // Subscribed once a message goes out to it (the server's thread handles the subscribe).
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -105,17 +106,20 @@ TEST(FoxgloveServer, AClientThatNeverReadsIsDroppedForAndHoldsUpNeitherTheDriveN
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   const std::uint64_t sent = server->sent(), dropped = server->droppedSlowClient();
-  std::printf("sent %llu, dropped (client too slow) %llu, dropped (queue) %llu, peak backlog %llu bytes\n",
-              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(dropped),
-              static_cast<unsigned long long>(server->droppedQueued()),
-              static_cast<unsigned long long>(server->peakClientBacklogBytes()));
+  std::printf(
+      "sent %llu, dropped (client too slow) %llu, dropped (queue) %llu, peak backlog %llu bytes\n",
+      static_cast<unsigned long long>(sent), static_cast<unsigned long long>(dropped),
+      static_cast<unsigned long long>(server->droppedQueued()),
+      static_cast<unsigned long long>(server->peakClientBacklogBytes()));
   EXPECT_EQ(handled(), published);
   // Most of it dropped for the client, counted; what waited for it bounded by the backlog cap
   // and one message (with its 13 bytes of header and the frame's).
   EXPECT_GT(dropped, static_cast<std::uint64_t>(kMessages) / 2);
   EXPECT_LT(sent, static_cast<std::uint64_t>(kMessages) / 2);
-  EXPECT_LE(server->peakClientBacklogBytes(), FoxgloveServer::kClientBacklogBytes + message.size() + 64);
-  EXPECT_GT(server->peakClientBacklogBytes(), FoxgloveServer::kClientBacklogBytes / 2);  // it did back up
+  EXPECT_LE(server->peakClientBacklogBytes(),
+            FoxgloveServer::kClientBacklogBytes + message.size() + 64);
+  EXPECT_GT(server->peakClientBacklogBytes(),
+            FoxgloveServer::kClientBacklogBytes / 2);  // it did back up
   server.reset();  // and it still ends (its destructor gives the closing handshakes a second)
   close(fd);
 }

@@ -12,7 +12,8 @@
 namespace colav::sim {
 namespace {
 
-const std::filesystem::path kScenarios = std::filesystem::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
+const std::filesystem::path kScenarios =
+    std::filesystem::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
 
 /// No network: the node is stepped by the test.
 class NoNetwork final : public Transport {
@@ -121,10 +122,11 @@ TEST(RobotTeleop, AnOperatorInControlOnTheLinkHasThePriority) {
     if (std::lround(t * 100) % 5 == 0) {
       // Echoing the robot's clock now: a command that echoes an old stamp is refused as late.
       const auto t_ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
-      node.receive({op.make(link::VelocityCommand{0.0, 0, 0, link::kCmdDeadman, node.link().session(), t_ns},
-                            t_ns + 1),
-                    1},
-                   t);
+      node.receive(
+          {op.make(link::VelocityCommand{0.0, 0, 0, link::kCmdDeadman, node.link().session(), t_ns},
+                   t_ns + 1),
+           1},
+          t);
       node.teleop({2.0, 0.0, 0.0});
     }
     node.step();

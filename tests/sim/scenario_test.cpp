@@ -481,7 +481,8 @@ TEST(Scenario, ARoundRobotIsItsCircleForTheSimulatorAndThePlanner) {
 TEST(ScenarioErrors, ARoundRobotHasARadiusAndNothingElse) {
   const std::string head = "version: 1\ngoal: {x: 5, y: 0}\nrobot:\n  start: {x: 0, y: 0}\n";
   std::string e = errorOf(head + "  shape: circle\n");
-  EXPECT_TRUE(has(e, "bad.yaml:3:1: robot.radius: required key missing (expected a positive number)"))
+  EXPECT_TRUE(
+      has(e, "bad.yaml:3:1: robot.radius: required key missing (expected a positive number)"))
       << e;
   e = errorOf(head + "  shape: circle\n  radius: -0.2\n");
   EXPECT_TRUE(has(e, "bad.yaml:6:11: robot.radius: expected a positive number, got -0.2")) << e;
@@ -559,7 +560,8 @@ TEST(ScenarioErrors, UnknownKeyInAnObstacle) {
               "world:\n  obstacles:\n    - type: box\n      x: 1\n      y: 1\n"
               "      size_x: 1\n      size_y: 1\n      motion:\n        speed: 1\n"
               "        waypoints: [[0, 0]]\n        repeat: true\n");
-  EXPECT_TRUE(has(motion, "bad.yaml:14:9: world.obstacles[0].motion.repeat: unknown key")) << motion;
+  EXPECT_TRUE(has(motion, "bad.yaml:14:9: world.obstacles[0].motion.repeat: unknown key"))
+      << motion;
 }
 
 TEST(ScenarioErrors, WrongTypes) {
@@ -586,7 +588,8 @@ TEST(ScenarioErrors, WrongTypes) {
   e = errorOf(kHead + "expect: success\n");
   EXPECT_TRUE(has(e, "bad.yaml:4:9: expect: expected reached or stuck, got 'success'")) << e;
   e = errorOf(kHead + "laser: {fov_deg: 400}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:4:18: laser.fov_deg: expected a number of degrees in (0, 360]")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:4:18: laser.fov_deg: expected a number of degrees in (0, 360]"))
+      << e;
   e = errorOf(kHead + "laser: {blind_sectors_deg: [[10, 20], [190, 170]]}\n");
   EXPECT_TRUE(has(e, "bad.yaml:4:39: laser.blind_sectors_deg[1]: expected from < to")) << e;
   e = errorOf(kHead +
@@ -597,9 +600,11 @@ TEST(ScenarioErrors, WrongTypes) {
                   "'yes'"))
       << e;
   e = errorOf(kHead + "world:\n  obstacles: {type: cylinder}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:5:14: world.obstacles: expected a list of obstacles, got a map")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:5:14: world.obstacles: expected a list of obstacles, got a map"))
+      << e;
   e = errorOf(kHead + "world:\n  obstacles:\n    - {type: wall, points: [[0, 0]]}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6:28: world.obstacles[0].points: expected a list of at least 2")) << e;
+  EXPECT_TRUE(has(e, "bad.yaml:6:28: world.obstacles[0].points: expected a list of at least 2"))
+      << e;
   e = errorOf(kHead + "world:\n  obstacles:\n    - {type: wall, points: [[0, 0], [0, 0]]}\n");
   EXPECT_TRUE(has(e, "bad.yaml:6:37: world.obstacles[0].points[1]:")) << e;
   e = errorOf(kHead + "name: x\nname: y\n");
@@ -607,7 +612,8 @@ TEST(ScenarioErrors, WrongTypes) {
   e = errorOf(kHead +
               "world:\n  obstacles:\n    - {type: cylinder, x: 1, y: 1, radius: 1, "
               "appear_at_s: -2}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:6:60: world.obstacles[0].appear_at_s: expected a number >= 0, got -2"))
+  EXPECT_TRUE(
+      has(e, "bad.yaml:6:60: world.obstacles[0].appear_at_s: expected a number >= 0, got -2"))
       << e;
 }
 
@@ -644,11 +650,13 @@ TEST(ScenarioErrors, NegativeRadius) {
                                 "    - {type: wall, points: [[0, 0], [1, 0]]}\n"
                                 "    - {type: cylinder, x: 0, y: 1,\n"
                                 "       radius: -1}\n");
-  EXPECT_TRUE(has(e, "bad.yaml:10:16: world.obstacles[3].radius: expected a positive number, got -1"))
+  EXPECT_TRUE(
+      has(e, "bad.yaml:10:16: world.obstacles[3].radius: expected a positive number, got -1"))
       << e;
   const std::string size = errorOf(
       kHead + "world:\n  obstacles:\n    - {type: box, x: 0, y: 1, size_x: 0, size_y: 2}\n");
-  EXPECT_TRUE(has(size, "bad.yaml:6:39: world.obstacles[0].size_x: expected a positive number, got 0"))
+  EXPECT_TRUE(
+      has(size, "bad.yaml:6:39: world.obstacles[0].size_x: expected a positive number, got 0"))
       << size;
 }
 

@@ -28,7 +28,8 @@ namespace {
 
 using nlohmann::json;
 
-const std::filesystem::path kScenarios = std::filesystem::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
+const std::filesystem::path kScenarios =
+    std::filesystem::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
 
 /// A rigid transform in 3D: a translation and a unit quaternion (x, y, z, w).
 struct Rigid {
@@ -40,7 +41,8 @@ struct Rigid {
     // v + 2 w (u x v) + 2 u x (u x v), u the quaternion's vector part.
     const std::array<double, 3> c{y * v[2] - z * v[1], z * v[0] - x * v[2], x * v[1] - y * v[0]};
     const std::array<double, 3> cc{y * c[2] - z * c[1], z * c[0] - x * c[2], x * c[1] - y * c[0]};
-    return {v[0] + 2 * (w * c[0] + cc[0]), v[1] + 2 * (w * c[1] + cc[1]), v[2] + 2 * (w * c[2] + cc[2])};
+    return {v[0] + 2 * (w * c[0] + cc[0]), v[1] + 2 * (w * c[1] + cc[1]),
+            v[2] + 2 * (w * c[2] + cc[2])};
   }
   [[nodiscard]] std::array<double, 3> apply(const std::array<double, 3>& v) const {
     const auto r = rotate(v);
@@ -58,8 +60,8 @@ struct Rigid {
 Rigid fromPose(const json& position, const json& orientation) {
   Rigid r;
   r.t = {position["x"].get<double>(), position["y"].get<double>(), position["z"].get<double>()};
-  r.q = {orientation["x"].get<double>(), orientation["y"].get<double>(), orientation["z"].get<double>(),
-         orientation["w"].get<double>()};
+  r.q = {orientation["x"].get<double>(), orientation["y"].get<double>(),
+         orientation["z"].get<double>(), orientation["w"].get<double>()};
   return r;
 }
 
@@ -104,12 +106,13 @@ TEST(TfGeometry, EveryScanEndPointThroughTfLandsOnAHitCellOfTheSameCyclesGrid) {
   // doorway: walls at many angles and distances, the robot turning on its way.
   record(kScenarios / "doorway.yaml", file);
   std::map<std::uint64_t, json> scans, tfs, grids;  // by log time: one cycle's
-  auto read = readMcapChunked(file, [&](const io::McapChannel& c, const io::McapMessage& m) -> Status {
-    if (c.topic == "/scan") scans[m.log_time_ns] = json::parse(m.data);
-    if (c.topic == "/tf") tfs[m.log_time_ns] = json::parse(m.data);
-    if (c.topic == "/grid") grids[m.log_time_ns] = json::parse(m.data);
-    return {};
-  });
+  auto read =
+      readMcapChunked(file, [&](const io::McapChannel& c, const io::McapMessage& m) -> Status {
+        if (c.topic == "/scan") scans[m.log_time_ns] = json::parse(m.data);
+        if (c.topic == "/tf") tfs[m.log_time_ns] = json::parse(m.data);
+        if (c.topic == "/grid") grids[m.log_time_ns] = json::parse(m.data);
+        return {};
+      });
   ASSERT_TRUE(read.ok()) << read.error().message;
   ASSERT_TRUE(read->complete) << read->problem;
   ASSERT_GE(grids.size(), 5u);  // once a second
@@ -137,14 +140,18 @@ TEST(TfGeometry, EveryScanEndPointThroughTfLandsOnAHitCellOfTheSameCyclesGrid) {
     }
     ASSERT_EQ(found, 2) << "a /tf without odom->base_link and base_link->laser at " << t;
     const Rigid laser_pose = fromPose(scan["pose"]["position"], scan["pose"]["orientation"]);
-    const Rigid grid_inv = fromPose(grid["pose"]["position"], grid["pose"]["orientation"]).inverse();
+    const Rigid grid_inv =
+        fromPose(grid["pose"]["position"], grid["pose"]["orientation"]).inverse();
     const std::string cells = unbase64(grid["data"].get<std::string>());
     const int columns = grid["column_count"].get<int>();
-    const double cell_x = grid["cell_size"]["x"].get<double>(), cell_y = grid["cell_size"]["y"].get<double>();
-    const int row_stride = grid["row_stride"].get<int>(), cell_stride = grid["cell_stride"].get<int>();
+    const double cell_x = grid["cell_size"]["x"].get<double>(),
+                 cell_y = grid["cell_size"]["y"].get<double>();
+    const int row_stride = grid["row_stride"].get<int>(),
+              cell_stride = grid["cell_stride"].get<int>();
     const int rows = static_cast<int>(cells.size()) / row_stride;
     const auto at = [&](int col, int row) {
-      return static_cast<std::uint8_t>(cells[static_cast<std::size_t>(row * row_stride + col * cell_stride)]);
+      return static_cast<std::uint8_t>(
+          cells[static_cast<std::size_t>(row * row_stride + col * cell_stride)]);
     };
     const auto& ranges = scan["ranges"];
     const double a0 = scan["start_angle"].get<double>(), a1 = scan["end_angle"].get<double>();
@@ -155,8 +162,10 @@ TEST(TfGeometry, EveryScanEndPointThroughTfLandsOnAHitCellOfTheSameCyclesGrid) {
       const double r = ranges[i].get<double>();
       if (!(r > 0.0 && r <= 10.0)) continue;  // no return (doorway's laser reaches 10 m)
       const double a = a0 + (a1 - a0) * static_cast<double>(i) / static_cast<double>(n - 1);
-      const auto p = grid_inv.apply(odom_base.apply(base_laser.apply(laser_pose.apply({r * std::cos(a), r * std::sin(a), 0.0}))));
-      const int col = static_cast<int>(std::floor(p[0] / cell_x)), row = static_cast<int>(std::floor(p[1] / cell_y));
+      const auto p = grid_inv.apply(odom_base.apply(
+          base_laser.apply(laser_pose.apply({r * std::cos(a), r * std::sin(a), 0.0}))));
+      const int col = static_cast<int>(std::floor(p[0] / cell_x)),
+                row = static_cast<int>(std::floor(p[1] / cell_y));
       if (col < 1 || row < 1 || col >= columns - 1 || row >= rows - 1) {
         ++outside;  // beyond the grid (or on its border): nothing to compare with
         continue;
@@ -170,12 +179,14 @@ TEST(TfGeometry, EveryScanEndPointThroughTfLandsOnAHitCellOfTheSameCyclesGrid) {
         ++on_hit;
       } else if (first_miss.empty()) {
         first_miss = "t " + std::to_string(t) + " ns, beam " + std::to_string(i) + " (range " +
-                     std::to_string(r) + " m) at cell " + std::to_string(col) + "," + std::to_string(row);
+                     std::to_string(r) + " m) at cell " + std::to_string(col) + "," +
+                     std::to_string(row);
       }
     }
   }
-  std::printf("%zu grids, %zu scan end points inside them (%zu outside), %zu on or next to a hit cell\n",
-              cycles, points, outside, on_hit);
+  std::printf(
+      "%zu grids, %zu scan end points inside them (%zu outside), %zu on or next to a hit cell\n",
+      cycles, points, outside, on_hit);
   EXPECT_GT(points, 1000u);
   EXPECT_EQ(on_hit, points) << "first end point off every hit cell: " << first_miss;
   std::filesystem::remove(file);
