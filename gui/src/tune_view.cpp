@@ -157,7 +157,8 @@ TuneView::TuneView(QWidget* parent) : QWidget(parent) {
   summary_->setWordWrap(true);
   chart_ = new QChart;
   chart_->setMargins(QMargins(4, 4, 4, 4));
-  chart_->legend()->setAlignment(Qt::AlignBottom);
+  // Beside the plot, not under it: the panel is low, and the y axis's title needs its height.
+  chart_->legend()->setAlignment(Qt::AlignRight);
   feasible_ = new QScatterSeries;
   feasible_->setName(tr("evaluation"));
   feasible_->setMarkerShape(QScatterSeries::MarkerShapeCircle);
@@ -165,7 +166,8 @@ TuneView::TuneView(QWidget* parent) : QWidget(parent) {
   feasible_->setColor(QColor(0x1f, 0x77, 0xb4));
   feasible_->setBorderColor(QColor(0x1f, 0x77, 0xb4));
   infeasible_ = new QScatterSeries;
-  infeasible_->setName(tr("infeasible (a run not as expected, or a collision)"));
+  // Short, so the legend stays narrow; the summary line above says what feasible means.
+  infeasible_->setName(tr("infeasible"));
   infeasible_->setMarkerShape(QScatterSeries::MarkerShapeStar);
   infeasible_->setMarkerSize(11.0);
   infeasible_->setColor(QColor(0xd6, 0x27, 0x28));
@@ -246,12 +248,12 @@ void TuneView::setTune(const TuneOutput& tune) {
   y_->setTickInterval(step);
   y_->setLabelFormat(QStringLiteral("%.%1f").arg(stepDecimals(step)));
   y_->setTitleText(objectiveTitle(tune.objective));
-  QString summary = tr("%1: %2 evaluations, %3 feasible")
+  QString summary = tr("%1: %2 evaluations, %3 feasible (every run as expected, no collision)")
                         .arg(QString::fromStdString(tune.folder.string()))
                         .arg(n)
                         .arg(feasible);
-  if (const QString way = betterWay(tune.objective); !way.isEmpty()) summary += " (" + way + ")";
   if (not_driven > 0) summary += tr(", %1 not driven (parameters refused)").arg(not_driven);
+  if (const QString way = betterWay(tune.objective); !way.isEmpty()) summary += "; " + way;
   const TuneEvaluation& final = tune.evaluations.back();
   if (const auto it = by_index.find(final.best_evaluation); it != by_index.end()) {
     summary +=

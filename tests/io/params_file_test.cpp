@@ -158,9 +158,9 @@ TEST(ParamsFile, OutOfRangeNamesParameterRangeAndLine) {
   const auto p = parseParams("k_v: 0.5\nl_sec: 0.7\n", "range.yaml");
   ASSERT_FALSE(p.ok());
   const std::string& msg = p.error().message;
-  EXPECT_TRUE(has(msg, "range.yaml:2:")) << msg;
-  EXPECT_TRUE(has(msg, "'l_sec'")) << msg;
-  EXPECT_TRUE(has(msg, "[0, 0.5]")) << msg;
+  // The parameter is named once, as the error's field, with its value and range.
+  EXPECT_TRUE(has(msg, "range.yaml:2:8: l_sec: 0.7 is outside its range [0, 0.5] m")) << msg;
+  EXPECT_FALSE(has(msg, "'l_sec'")) << msg;
 
   const auto q = parseParams("grid_width: 5\n", "range.yaml");
   ASSERT_FALSE(q.ok());

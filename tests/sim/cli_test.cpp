@@ -410,15 +410,25 @@ TEST(ColavRobot, ARunnerKilledMidDriveLeavesARecordingThatStillReads) {
                                                  "udp://127.0.0.1:" + std::to_string(port),
                                                  "--record", log.string()});
   ASSERT_TRUE(runner.started());
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // a real-time drive under way
+  const auto moved = [](const Recording& r) {
+    return r.cycles.empty() ? 0.0 : r.cycles.back().frame.pose.x - r.cycles.front().frame.pose.x;
+  };
+  // Killed once the real-time drive is under way, as the recording read so far shows it (polled:
+  // how soon a drive gets going depends on the machine, and on a sanitizer's build).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  bool under_way = false;
+  while (!under_way && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const auto partial = readRecording(log);
+    under_way = partial.ok() && partial->cycles.size() >= 10 && moved(*partial) > 0.5;
+  }
   runner.stop(SIGKILL);
+  ASSERT_TRUE(under_way) << "the drive did not get under way in 30 s";
   auto rec = readRecording(log);
   ASSERT_TRUE(rec.ok()) << rec.error().message;
   EXPECT_FALSE(rec->complete);  // no footer: it was killed
   EXPECT_GE(rec->cycles.size(), 10u) << rec->problem;
-  EXPECT_LE(rec->cycles.size(), 30u);
-  const double moved = rec->cycles.back().frame.pose.x - rec->cycles.front().frame.pose.x;
-  EXPECT_GT(moved, 0.5);  // the recorded drive went somewhere
+  EXPECT_GT(moved(*rec), 0.5);  // the recorded drive went somewhere, and all of it reads
   robot.stop();
 }
 

@@ -672,7 +672,7 @@ TEST(ScenarioErrors, UnknownParameterInParams) {
                   "'l_sec'?)"))
       << typo;
   const std::string range = errorOf(kHead + "params:\n  cell_size: 7\n");
-  EXPECT_TRUE(has(range, "bad.yaml:5:14: params.cell_size: parameter 'cell_size'")) << range;
+  EXPECT_TRUE(has(range, "bad.yaml:5:14: params.cell_size: 7 is outside its range")) << range;
   const std::string list = errorOf(kHead + "params: [1, 2]\n");
   EXPECT_TRUE(has(list, "bad.yaml:4:9: params: expected a map")) << list;
 }

@@ -96,6 +96,13 @@ std::vector<std::string> quotedNames(std::string_view text) {
   return names;
 }
 
+/// The table's message without its leading "parameter 'NAME': ", which the file's error already
+/// gives as its field ("p.yaml:3:8: max_v: 7 is outside its range ...").
+std::string withoutName(const std::string& message, const std::string& name) {
+  const std::string prefix = "parameter '" + name + "': ";
+  return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+}
+
 class Parser {
  public:
   Parser(std::string_view source, std::string_view key_path)
@@ -143,7 +150,7 @@ class Parser {
       }
     }
     const Status st = core::setParamFromString(params, name, text);
-    if (!st) return at(where, st.error().message, name);
+    if (!st) return at(where, withoutName(st.error().message, name), name);
     return {};
   }
 
@@ -160,12 +167,10 @@ class Parser {
           expected += (i == 0 ? " " : ", ") + std::string(spec.choices[i]);
         }
       }
-      return at(where,
-                "parameter '" + name + "': expected " + expected + ", got " + describeYaml(value),
-                name);
+      return at(where, "expected " + expected + ", got " + describeYaml(value), name);
     }
     const Status st = core::setParamFromString(params, name, value.Scalar());
-    if (!st) return at(where, st.error().message, name);
+    if (!st) return at(where, withoutName(st.error().message, name), name);
     return {};
   }
 
