@@ -29,13 +29,16 @@ void GridAStar::prepare(const OccupancyGrid& grid) {
     width_ = w;
     height_ = h;
     passable_.assign(n, 0);
-    cells_.assign(n, CellData{});
+    state_.assign(n, 0);
+    g_.assign(n, 0.0);
     generation_ = 0;
-    heap_.reserve(2 * n);  // lazy deletion pushes a cell more than once; rarely over twice
+    heap_.reserve(n);
+    pool_.reserve(n);
+    pool_next_.reserve(n);
     fast_.reserve(n);
   }
-  if (++generation_ >= (1u << 31)) {  // the stamps 2g and 2g+1 would wrap: start over
-    for (CellData& c : cells_) c.state = 0;
+  if (++generation_ >= (1u << (31 - kMoveBits))) {  // the stamps would wrap: start over
+    std::fill(state_.begin(), state_.end(), 0u);
     generation_ = 1;
   }
   // Locals, so that the compiler knows the stores cannot change them and vectorises the copy.
@@ -48,10 +51,63 @@ void GridAStar::prepare(const OccupancyGrid& grid) {
     for (int x = 0; x < gw; ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
   }
   heap_.clear();
+  pool_.clear();
+  pool_next_.clear();
+  pool_free_ = -1;
+  for (int& head : ring_head_) head = -1;
+  ring_count_ = 0;
+}
+
+void GridAStar::push(Node n) {
+  const std::int64_t b = bucketOf(n.f);
+  if (b <= bucket_) {
+    heapPush(n);
+  } else {  // b - bucket_ < kRing: see kRing
+    const int slot = static_cast<int>(b & (kRing - 1));
+    int e = pool_free_;
+    if (e >= 0) {
+      pool_free_ = pool_next_[static_cast<size_t>(e)];
+      pool_[static_cast<size_t>(e)] = n;
+      pool_next_[static_cast<size_t>(e)] = ring_head_[slot];
+    } else {
+      e = static_cast<int>(pool_.size());
+      pool_.push_back(n);
+      pool_next_.push_back(ring_head_[slot]);
+    }
+    ring_head_[slot] = e;
+    ++ring_count_;
+  }
+}
+
+// Moves a later bucket's list into the heap, leaving out cells closed since it was pushed.
+void GridAStar::takeBucket(int slot) {
+  const std::uint32_t* state = state_.data();
+  for (int e = ring_head_[slot]; e >= 0;) {
+    const size_t k = static_cast<size_t>(e);
+    const Node& n = pool_[k];
+    if (n.index < 0 || (state[n.index] >> kMoveBits) != closed_) heap_.push_back(n);
+    const int next = pool_next_[k];
+    pool_next_[k] = pool_free_;
+    pool_free_ = e;
+    e = next;
+    --ring_count_;
+  }
+  ring_head_[slot] = -1;
+}
+
+bool GridAStar::pop(Node& n) {
+  while (heap_.empty()) {
+    if (ring_count_ == 0) return false;
+    ++bucket_;
+    takeBucket(static_cast<int>(bucket_ & (kRing - 1)));
+    heapify();
+  }
+  n = heapPop();
+  return true;
 }
 
 // A 4-ary heap: half the depth of a binary one, and the four children share a cache line.
-void GridAStar::push(Node n) {
+void GridAStar::heapPush(Node n) {
   heap_.push_back(n);
   size_t i = heap_.size() - 1;
   while (i > 0) {
@@ -63,7 +119,29 @@ void GridAStar::push(Node n) {
   heap_[i] = n;
 }
 
-GridAStar::Node GridAStar::pop() {
+void GridAStar::heapify() {
+  const size_t n = heap_.size();
+  if (n < 2) return;
+  for (size_t top = (n - 2) / 4 + 1; top-- > 0;) {
+    const Node x = heap_[top];
+    size_t i = top;
+    while (true) {
+      const size_t first = 4 * i + 1;
+      if (first >= n) break;
+      size_t c = first;
+      const size_t end = std::min(first + 4, n);
+      for (size_t k = first + 1; k < end; ++k) {
+        if (before(heap_[k].f, heap_[k].h, heap_[c].f, heap_[c].h)) c = k;
+      }
+      if (!before(heap_[c].f, heap_[c].h, x.f, x.h)) break;
+      heap_[i] = heap_[c];
+      i = c;
+    }
+    heap_[i] = x;
+  }
+}
+
+GridAStar::Node GridAStar::heapPop() {
   const Node top = heap_.front();
   const Node last = heap_.back();
   heap_.pop_back();
@@ -87,7 +165,7 @@ GridAStar::Node GridAStar::pop() {
 }
 
 AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
-                              Heuristic heuristic, std::vector<Cell>& path) {
+                              Heuristic heuristic, std::vector<Cell>& path, double max_total) {
   AStarResult result;
   path.clear();
   if (!grid.contains(start) || grid.width() == 0) return result;
@@ -99,15 +177,20 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   const int t = goal_inside ? padded(goal) : -1;
   const int gx = goal.x + 1, gy = goal.y + 1;
   auto h_at = [&](int x, int y) { return gridHeuristic(heuristic, x - gx, y - gy); };
-  const std::uint32_t open = 2 * generation_, closed = open + 1;
+  // A cell's state: its stamp (2 * generation_ open, + 1 closed) above the move that reached it.
+  const std::uint32_t open = (2 * generation_) << kMoveBits, closed = open + (1u << kMoveBits);
+  closed_ = closed >> kMoveBits;
 
   // The start is a passable cell for this search wherever the robot stands.
   const std::uint8_t start_passable = passable_[s];
   passable_[s] = 1;
 
-  CellData* cell = cells_.data();
-  cell[s] = {0.0, -1, open};
+  std::uint32_t* state = state_.data();
+  double* g = g_.data();
+  state[s] = open | kNoMove;
+  g[s] = 0.0;
   const double hs = h_at(start.x + 1, start.y + 1);
+  bucket_ = bucketOf(hs);
   push({hs, static_cast<float>(hs), s});
   // The reachable cell nearest the goal, for when the goal cannot be reached.
   auto dist2 = [&](int x, int y) {
@@ -128,13 +211,18 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   // goal) would come off the heap next anyway: they wait on a stack instead, sparing the heap.
   // Among nodes of equal f the order does not change the optimal cost.
   fast_.clear();
-  while (!fast_.empty() || !heap_.empty()) {
+  const double bound = heuristic == Heuristic::kOctile ? max_total
+                                                       : std::numeric_limits<double>::infinity();
+  while (true) {
     Node n;
     if (!fast_.empty()) {
       n = fast_.back();
       fast_.pop_back();
-    } else {
-      n = pop();
+    } else if (!pop(n)) {
+      break;
+    } else if (n.f > bound) {  // the heap's least f: every way left costs more (f never falls)
+      result.gave_up = true;
+      break;
     }
     if (n.index < 0) {  // the way out of the grid towards a goal outside it: done
       best = -n.index - 2;
@@ -143,8 +231,8 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
       break;
     }
     const int u = n.index;
-    if (cell[u].state == closed) continue;
-    cell[u].state = closed;
+    if (state[u] >= closed) continue;  // stamps of earlier searches are all below `open`
+    state[u] += 1u << kMoveBits;
     ++result.expansions;
     if (u == t) {
       best = u;
@@ -152,7 +240,7 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
       break;
     }
     const int uy = u / w, ux = u - uy * w;
-    const double gu = cell[u].g;
+    const double gu = g[u];
     const std::int64_t dist = dist2(ux, uy);
     if (dist < best_dist || (dist == best_dist && gu < best_g)) {
       best = u;
@@ -176,11 +264,12 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
     for (int k = 0; k < 8; ++k) {
       if (!ok[k]) continue;
       const int v = u + off[k];
-      CellData& cv = cell[v];
-      if (cv.state == closed) continue;
+      const std::uint32_t sv = state[v];
+      if (sv >= closed) continue;
       const double gv = gu + (k < 4 ? 1.0 : kSqrt2);
-      if (cv.state == open && cv.g <= gv) continue;
-      cv = {gv, u, open};
+      if (sv >= open && g[v] <= gv) continue;
+      state[v] = open | static_cast<std::uint32_t>(k);
+      g[v] = gv;
       const double hv = h_at(ux + kDx[k], uy + kDy[k]);
       const double fv = gv + hv;
       if (fv <= n.f) {
@@ -193,10 +282,15 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
   passable_[s] = start_passable;
 
   result.found = true;
-  result.cost = cells_[best].g;
+  result.cost = g[best];
   result.left_grid = exited;
   result.total = exited ? result.cost + h_at(best % w, best / w) : result.cost;
-  for (int v = best; v != -1; v = cells_[v].parent) path.push_back({v % w - 1, v / w - 1});
+  for (int v = best;;) {
+    path.push_back({v % w - 1, v / w - 1});
+    const std::uint32_t move = state[v] & kMoveMask;
+    if (move == kNoMove) break;
+    v -= off[move];
+  }
   std::reverse(path.begin(), path.end());
   result.end = path.back();
   return result;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "colav/core/grid_lines.hpp"
@@ -280,8 +281,8 @@ bool Planner::relocateTarget(const OccupancyGrid& grid, Vec2& target) const {
 
 Planner::PathSearch Planner::planPath(const PathQuery& q, std::vector<Vec2>& path) {
   OccupancyGrid& grid = *q.grid;
-  const AStarResult r =
-      astar_.search(grid, q.robot_cell, grid.cellAt(q.aim), params_.heuristic, cells_);
+  const AStarResult r = astar_.search(grid, q.robot_cell, grid.cellAt(q.aim), params_.heuristic,
+                                      cells_, q.max_total_m / grid.cellSize());
   result_.diagnostics.astar_expansions += r.expansions;
   PathSearch out;
   out.reached = r.reached_goal;
@@ -368,8 +369,12 @@ Planner::PathChoice Planner::selectPath(double stamp, const Pose2& pose, const V
                               (aim - narrow_failed_.aim).norm() < 0.25;
   if (wantsNarrowRetry(first.reached, first.total_m, straight) && !retried_lately) {
     if (!narrow_built) buildGrid(narrow_grid_, bare, pose, travel, 0.0, nullptr, &narrow_cell);
+    // Only a way shorter by a metre than the first is taken (narrowPathBetter): the search
+    // gives up once none is left, which is the same answer without the full grid's work.
+    const double worth = first.reached ? first.total_m - 1.0 + 1e-6 * params_.cell_size_m
+                                       : std::numeric_limits<double>::infinity();
     const PathSearch second =
-        planPath({&narrow_grid_, narrow_cell, robot, aim, in_grid}, path_scratch_);
+        planPath({&narrow_grid_, narrow_cell, robot, aim, in_grid, worth}, path_scratch_);
     const bool better = second.found && narrowPathBetter(second.reached, second.total_m,
                                                          first.reached, first.total_m);
     narrow_failed_ = {!better, stamp, robot, aim};

@@ -112,6 +112,51 @@ TEST(GridAStar, LeavesAnOccupiedStart) {
   EXPECT_EQ(g.at(2, 2), kOccupied);  // the grid is untouched
 }
 
+// The bound that the planner's narrow-passage retry uses: a way within it is found exactly as
+// without it (the same path), and without one the search gives up having expanded less.
+TEST(GridAStar, ABoundGivesUpOnlyWhenNoWayWithinItIsLeft) {
+  std::mt19937 rng(7);
+  GridAStar astar;
+  std::vector<Cell> free_path, bounded_path;
+  int checked = 0, outside = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = 20 + static_cast<int>(rng() % 40), h = 20 + static_cast<int>(rng() % 40);
+    OccupancyGrid g = randomGrid(rng, w, h, 0.1 + 0.25 * (trial % 5) / 4.0);
+    const Cell s{static_cast<int>(rng() % w), static_cast<int>(rng() % h)};
+    // Every fourth goal lies outside the grid: then the bound is on the total.
+    const Cell t = trial % 4 == 0 ? Cell{w + 5, static_cast<int>(rng() % h)}
+                                  : Cell{static_cast<int>(rng() % w), static_cast<int>(rng() % h)};
+    g.set(s, kFree);
+    if (g.contains(t)) g.set(t, kFree);
+    const AStarResult r = astar.search(g, s, t, Heuristic::kOctile, free_path);
+    if (!r.reached_goal || r.total < 2.0) continue;
+    ++checked;
+    outside += r.left_grid;
+    EXPECT_FALSE(r.gave_up);
+    const AStarResult within =
+        astar.search(g, s, t, Heuristic::kOctile, bounded_path, r.total + 1e-9);
+    EXPECT_TRUE(within.reached_goal) << "trial " << trial;
+    EXPECT_FALSE(within.gave_up) << "trial " << trial;
+    EXPECT_EQ(within.total, r.total) << "trial " << trial;
+    EXPECT_EQ(within.expansions, r.expansions) << "trial " << trial;
+    EXPECT_EQ(bounded_path, free_path) << "trial " << trial;
+    const AStarResult short_of =
+        astar.search(g, s, t, Heuristic::kOctile, bounded_path, r.total - 0.5);
+    EXPECT_FALSE(short_of.reached_goal) << "trial " << trial;
+    EXPECT_TRUE(short_of.gave_up) << "trial " << trial;
+    EXPECT_LE(short_of.expansions, r.expansions) << "trial " << trial;
+    ASSERT_FALSE(bounded_path.empty());
+    EXPECT_EQ(bounded_path.front(), s);
+    // Manhattan is not consistent: no bound is applied to it.
+    const AStarResult m = astar.search(g, s, t, Heuristic::kManhattan, free_path);
+    const AStarResult mb = astar.search(g, s, t, Heuristic::kManhattan, bounded_path, 0.0);
+    EXPECT_EQ(mb.reached_goal, m.reached_goal);
+    EXPECT_FALSE(mb.gave_up);
+  }
+  EXPECT_GT(checked, 60);
+  EXPECT_GT(outside, 10);
+}
+
 TEST(GridAStar, RandomGridsMatchDijkstraAndStayConnectedAndFree) {
   std::mt19937 rng(42);
   GridAStar astar;

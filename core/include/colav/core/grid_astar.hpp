@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "colav/core/occupancy_grid.hpp"
@@ -17,6 +18,7 @@ struct AStarResult {
   double cost = 0.0;          ///< path length in cells (1 per straight step, sqrt(2) diagonal)
   double total = 0.0;         ///< cost plus, on leaving the grid, the heuristic rest to the goal
   int expansions = 0;         ///< cells taken off the open list
+  bool gave_up = false;       ///< stopped at the search's max_total
 };
 
 /// The A* heuristic in cells from (dx, dy) away: octile (admissible) or Manhattan (the seed's).
@@ -33,9 +35,14 @@ struct AStarResult {
 /// from there to the goal: the best way out towards it, not a fixed projection.
 class GridAStar {
  public:
-  /// Searches from `start` to `goal`; the path, start first, goes into `path`.
+  /// Searches from `start` to `goal`; the path, start first, goes into `path`. With the octile
+  /// heuristic and a finite `max_total` (cells), the search gives up as soon as every way left
+  /// would have a `total` above it: the goal counts as not reached, the path leads to the
+  /// nearest cell so far, and a way of total <= max_total is found as without the bound. (With
+  /// Manhattan, which is not consistent, the bound is not applied.)
   AStarResult search(const OccupancyGrid& grid, Cell start, Cell goal, Heuristic heuristic,
-                     std::vector<Cell>& path);
+                     std::vector<Cell>& path,
+                     double max_total = std::numeric_limits<double>::infinity());
 
  private:
   struct Node {
@@ -43,21 +50,46 @@ class GridAStar {
     float h;    // only breaks ties
     int index;  // a padded cell, or -(cell + 2) for leaving the grid from that cell
   };
+  // The open list is exact on (f, h): f is cut into buckets of 1/kBucketsPerCell cell. The heap
+  // holds every node of the current bucket and below; each later bucket is an unsorted list in
+  // a ring. A bucket becomes the heap when the heap runs empty, so the heap stays small and most
+  // nodes are pushed in O(1). A node is pushed by one just taken off the open list (whose bucket
+  // is at most the current one) and one step raises f by at most the step plus the change of
+  // h, sqrt(2) + 2 with either heuristic: the ring reaches every bucket a push can go to.
+  static constexpr int kBucketsPerCell = 16;
+  static constexpr int kRing = 64;
+  static_assert(kRing > kBucketsPerCell * 3.5 + 1 && (kRing & (kRing - 1)) == 0);
   void prepare(const OccupancyGrid& grid);
   void push(Node n);
-  Node pop();
+  bool pop(Node& n);  // false when the open list is empty
+  void heapPush(Node n);
+  Node heapPop();
+  void heapify();
+  void takeBucket(int slot);
+  [[nodiscard]] static std::int64_t bucketOf(double f) {
+    return static_cast<std::int64_t>(f * kBucketsPerCell);
+  }
 
   int width_ = 0;   // padded
   int height_ = 0;  // padded
   std::vector<std::uint8_t> passable_;  // padded by a blocked border of one cell
-  struct CellData {   // what A* knows of a cell, in one cache-friendly record
-    double g = 0.0;
-    int parent = -1;
-    std::uint32_t state = 0;  // 2*generation_: open (g, parent set); 2*generation_ + 1: closed
-  };
-  std::vector<CellData> cells_;
+  // What A* knows of a cell: its state (the stamp of the search that reached it, 2*generation_
+  // open or 2*generation_ + 1 closed, above the move from its parent, kNoMove at the start) and,
+  // this search's stamp on it, its g. Stamps mean nothing is cleared between searches; the
+  // states are 4 bytes a cell, so that the test for closed neighbours stays in cache.
+  static constexpr int kMoveBits = 4;
+  static constexpr std::uint32_t kMoveMask = (1u << kMoveBits) - 1, kNoMove = 8;
+  std::vector<std::uint32_t> state_;
+  std::vector<double> g_;
   std::uint32_t generation_ = 0;
-  std::vector<Node> heap_;
+  std::uint32_t closed_ = 0;  // this search's closed stamp (without the move)
+  std::vector<Node> heap_;    // the current bucket (and below): a 4-ary heap
+  std::int64_t bucket_ = 0;   // the current bucket
+  int ring_head_[kRing];      // per later bucket, its first entry in pool_ (-1: none)
+  int ring_count_ = 0;        // nodes in the ring
+  std::vector<Node> pool_;    // the ring's entries...
+  std::vector<int> pool_next_;  // ...each with the next of its bucket (or of the free list)
+  int pool_free_ = -1;
   std::vector<Node> fast_;  // successors of equal f, expanded before the heap is touched
 };
 

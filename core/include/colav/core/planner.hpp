@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -145,6 +146,8 @@ class Planner {
     Vec2 robot = Vec2::Zero();
     Vec2 aim = Vec2::Zero();
     bool aim_in_grid = false;  ///< the aim is the target itself, in the grid
+    /// A way of a longer total would not be taken: the search may give up beyond it.
+    double max_total_m = std::numeric_limits<double>::infinity();
   };
   struct PathSearch {
     bool found = false;    ///< a path of at least two points
