@@ -14,6 +14,7 @@ add_library(colav_core
   src/motion_search.cpp
   src/footprint_check.cpp
   src/escape.cpp
+  src/wedge_guard.cpp
   src/input_check.cpp
   src/safety_filter.cpp
   src/prediction.cpp

@@ -121,6 +121,14 @@ const std::array kTable{
     ParamSpec{"escape_hold_cycles", "velocities", "cycles",
               "Cycles held still by the footprint check before escaping", ParamKind::kInt, 1,
               1000, &P::escape_hold_cycles, {}},
+    ParamSpec{"backout_memory", "velocities", "s",
+              "A robot whose laser does not see behind it may back up where its sweep stays "
+              "inside the space its own footprint covered this recently; 0: never blind",
+              ParamKind::kReal, 0.0, 600.0, &P::backout_memory_s, {}},
+    ParamSpec{"narrow_lineup", "velocities", "",
+              "1: in a narrow passage, head only for way-points the robot's body reaches "
+              "straight past every hit (lines it up with a door before entering)",
+              ParamKind::kInt, 0, 1, &P::narrow_lineup, {}},
 
     ParamSpec{"tracking", "people", "",
               "1: track obstacles from the laser and plan around where moving ones will be "

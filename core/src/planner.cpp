@@ -82,6 +82,7 @@ void Planner::reset() {
   last_command_ = {};
   held_cycles_ = 0;
   progress_.reset();
+  track_.reset(4.0);
   tracker_.reset();
   movers_.clear();
   movers_.reserve(static_cast<size_t>(std::max(tracker_.params().max_tracks, 0)));
@@ -414,7 +415,11 @@ Command Planner::driveCommand(const OccupancyGrid& grid, const Pose2& pose, cons
     const Vec2 to_w = probe.visible - robot;
     if (to_w.norm() > 1e-6) heading = std::atan2(to_w.y(), to_w.x());
   }
-  d.has_triangle = buildTriangle(grid, robot, heading, path, d.triangle);
+  // In a narrow passage, head only where the body fits straight: a door is lined up first.
+  const size_t reach = narrow && params_.narrow_lineup != 0
+                           ? lastStraightReach(points_, robot, path, footprint_, params_.margin_m)
+                           : static_cast<size_t>(-1);
+  d.has_triangle = buildTriangle(grid, robot, heading, path, d.triangle, reach);
   const CollisionTriangle& tri = d.triangle;
 
   // Rotation: towards p_w (differential), or to face the direction of travel (omni).
@@ -474,6 +479,10 @@ SafetyInput Planner::safetyInput(const Pose2& pose, const Velocity& vel) const {
   in.points_robot = points_robot_;
   in.back_seen = seen(M_PI);
   in.movers = movers_;
+  if (params_.backout_memory_s > 0.0 && !track_.empty()) {
+    in.track = &track_;
+    in.track_since = last_stamp_ - params_.backout_memory_s;
+  }
   return in;
 }
 
@@ -486,10 +495,12 @@ Command Planner::limit(const Pose2& pose, const Velocity& vel, const Command& wa
                ? std::clamp(w.vy, -params_.max_vy_mps, params_.max_vy_mps)
                : 0.0;
     w.omega = std::clamp(w.omega, -params_.max_omega_radps, params_.max_omega_radps);
-    // Backwards only where the laser sees: the checks know nothing of an unseen sector.
-    if (w.v < 0.0 && !seen(M_PI)) w.v = 0.0;
+    // Backwards only where the laser sees, or along the space the robot came through: the checks
+    // know nothing of an unseen sector.
+    const SafetyInput in = safetyInput(pose, vel);
+    if (!SafetyFilter::backAllowed(in, w)) w.v = 0.0;
     SafetyVerdict v;
-    if (safety_.limit(safetyInput(pose, vel), w, &v)) result_.diagnostics.sweep = v.sweep;
+    if (safety_.limit(in, w, &v)) result_.diagnostics.sweep = v.sweep;
     cmd = v.command;
   }
   last_command_ = cmd;
@@ -515,10 +526,10 @@ SafetyVerdict Planner::escapeNow(const SafetyInput& in) {
   const double ways[2] = {d.escape.backward ? -1.0 : 1.0, d.escape.backward ? 1.0 : -1.0};
   SafetyVerdict creep;
   for (const double way : ways) {
-    if (way < 0.0 && !in.back_seen) continue;
     for (const double frac : {0.5, 0.25, 0.0}) {
       creep.command = {way * ev, 0.0, bend * frac * we};
       if (safety_.creepFits(in, creep.command.v) &&
+          SafetyFilter::backAllowed(in, creep.command) &&
           safety_.passes(in, creep.command, &creep.sweep)) {
         return creep;
       }
@@ -590,6 +601,8 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
   // one: that damps the brake-open-accelerate oscillation).
   auto t0 = Clock::now();
   integrateScan(stamp, scan, pose);
+  // The free space the robot came through, for backing out where the laser does not see.
+  if (params_.backout_memory_s > 0.0 && !seen(M_PI)) track_.add(footprint_, pose, stamp);
   // Tracking: which obstacles move, and where they will be (nothing in a still world).
   if (params_.tracking != 0 && params_.predict_horizon_s > 0.0) {
     tracker_.update(stamp, scan, pose);

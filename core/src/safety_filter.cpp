@@ -6,8 +6,9 @@
 #include "colav/core/motion_search.hpp"
 
 namespace colav::core {
+namespace {
 
-bool SafetyFilter::passes(const SafetyInput& in, const Command& c, SweepResult* sweep) {
+SweepSettings sweepSettings(const SafetyInput& in) {
   const Params& p = *in.params;
   SweepSettings s;
   s.hold_s = p.reactionTime();
@@ -18,6 +19,21 @@ bool SafetyFilter::passes(const SafetyInput& in, const Command& c, SweepResult* 
   // act that long first, and the new one that long beyond its cycle (both, to be safe).
   s.previous = in.in_flight;
   s.latency_s = p.reaction_time_s;
+  return s;
+}
+
+}  // namespace
+
+bool SafetyFilter::backAllowed(const SafetyInput& in, const Command& c) {
+  if (c.v >= 0.0 || in.back_seen) return true;
+  return in.track != nullptr &&
+         in.track->coversSweep(in.footprint, in.pose, in.velocity, c, sweepSettings(in),
+                               in.track_since);
+}
+
+bool SafetyFilter::passes(const SafetyInput& in, const Command& c, SweepResult* sweep) {
+  const Params& p = *in.params;
+  const SweepSettings s = sweepSettings(in);
   *sweep = checker_.sweep(in.footprint, in.pose, in.velocity, c, s, in.points, in.movers);
   return c.isZero() || sweepPasses(*sweep, p.margin_m);
 }
@@ -39,10 +55,10 @@ bool SafetyFilter::creepAway(const SafetyInput& in, bool only_when_wedged, Safet
   const double ev = in.params->escape_v_mps;
   double best = -1.0;
   SweepResult r;
-  for (const double way : {1.0, -1.0}) {  // forwards, or backwards where the laser sees
-    if (way < 0.0 && !in.back_seen) continue;
+  // Forwards, or backwards where the laser sees or along the remembered track.
+  for (const double way : {1.0, -1.0}) {
     const Command c{way * ev, 0.0, 0.0};
-    if (!creepFits(in, c.v) || !passes(in, c, &r)) continue;
+    if (!creepFits(in, c.v) || !backAllowed(in, c) || !passes(in, c, &r)) continue;
     if (only_when_wedged && r.clearance_now >= in.params->margin_m) return false;
     if (r.final_clearance > r.clearance_now + 1e-3 && r.final_clearance > best) {
       best = r.final_clearance;
@@ -78,7 +94,7 @@ SafetyVerdict SafetyFilter::check(const SafetyInput& in, const Command& wanted) 
   const bool turn_only = w != 0.0 && wanted.v == 0.0 && wanted.vy == 0.0;
   for (const Command& c : candidates) {
     const bool creep = c.v == ev || c.v == -ev;
-    if (creep && (!turn_only || (c.v < 0.0 && !in.back_seen) || !creepFits(in, c.v))) continue;
+    if (creep && (!turn_only || !creepFits(in, c.v) || !backAllowed(in, c))) continue;
     if (c.isZero() && turn_only && p.drive != DriveType::kOmni) break;
     if (passes(in, c, &out.sweep)) {
       out.command = c;

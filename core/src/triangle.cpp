@@ -41,7 +41,7 @@ bool triangleFree(const OccupancyGrid& grid, const Vec2& a, const Vec2& b, const
 }
 
 bool buildTriangle(const OccupancyGrid& grid, const Vec2& robot, double heading,
-                   const std::vector<Vec2>& path, CollisionTriangle& out) {
+                   const std::vector<Vec2>& path, CollisionTriangle& out, size_t max_visible) {
   out = CollisionTriangle{};
   out.robot = robot;
   if (path.size() < 2) return false;
@@ -52,7 +52,7 @@ bool buildTriangle(const OccupancyGrid& grid, const Vec2& robot, double heading,
 
   // p_w: the way-point before the first one the robot cannot see in a straight line.
   out.visible_index = 0;
-  for (size_t i = 1; i < path.size(); ++i) {
+  for (size_t i = 1; i < path.size() && i <= std::max<size_t>(max_visible, 1); ++i) {
     if (!segmentFree(grid, robot, path[i])) break;
     out.visible_index = static_cast<int>(i);
   }

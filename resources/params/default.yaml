@@ -47,6 +47,8 @@ margin: 0.03                      # m, in [0, 0.5]. Clearance kept in the brakin
 horizon: 3                        # s, in [0.3, 10]. Look-ahead of the acceleration searches
 search_max_nodes: 4000            # nodes, whole number in [50, 2e+05]. Node budget of each acceleration search (bounds the cycle time)
 escape_hold_cycles: 5             # cycles, whole number in [1, 1000]. Cycles held still by the footprint check before escaping
+backout_memory: 30                # s, in [0, 600]. A robot whose laser does not see behind it may back up where its sweep stays inside the space its own footprint covered this recently; 0: never blind
+narrow_lineup: 1                  # whole number in [0, 1]. 1: in a narrow passage, head only for way-points the robot's body reaches straight past every hit (lines it up with a door before entering)
 
 # --- people ---
 tracking: 1                       # whole number in [0, 1]. 1: track obstacles from the laser and plan around where moving ones will be (a still world plans as with 0)

@@ -15,6 +15,7 @@ add_executable(colav_sim_tests
   tf_geometry_test.cpp
   bad_input_test.cpp
   dynamic_test.cpp
+  door_test.cpp
 )
 find_package(ZLIB REQUIRED)
 # bad_input_test.cpp tests the map image reader, private to colav_sim (sim/src/map_image.hpp).

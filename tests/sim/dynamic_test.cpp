@@ -86,7 +86,8 @@ constexpr int kDynabarnReachedBaseline[3] = {9, 10, 6};  // easy, medium, hard; 
 constexpr int kDynabarnAtFaultBaseline = 1;              // of the 30
 constexpr int kPeopleReachedBaseline = 0;                // of the 2 in people/
 constexpr int kPeopleAtFaultBaseline = 0;
-constexpr int kHardReachedBaseline = 0;                  // doorway_oblique: stuck at the post
+// hard/ is empty since doorway_oblique, lined up before the door, joined the suite (door_test.cpp).
+constexpr int kHardReachedBaseline = 0;
 
 const fs::path kScenarios = fs::path(COLAV_SOURCE_DIR) / "resources" / "scenarios";
 
@@ -311,7 +312,8 @@ TEST(DynaBarnSuite, ThirtyWorldsDriveAndDoNoWorseThanTheBaseline) {
 // is the target.
 TEST(PeopleAndDoors, TheScenariosStillFailingDriveAndDoNoWorseThanTheBaseline) {
   const std::vector<fs::path> people = yamlIn(kScenarios / "people");
-  const std::vector<fs::path> hard = yamlIn(kScenarios / "hard");
+  const std::vector<fs::path> hard =
+      fs::exists(kScenarios / "hard") ? yamlIn(kScenarios / "hard") : std::vector<fs::path>{};
   ASSERT_EQ(people.size(), 2u);
   std::vector<fs::path> all = people;
   all.insert(all.end(), hard.begin(), hard.end());

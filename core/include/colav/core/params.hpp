@@ -88,6 +88,8 @@ struct Params {
   double horizon_s = 3.0;
   int search_max_nodes = 4000;
   int escape_hold_cycles = 5;
+  double backout_memory_s = 30.0;  ///< the swept track backed out along blind; 0: never blind
+  int narrow_lineup = 1;           ///< 1: in a narrow passage, aim only where the body fits
 
   // People: tracking moving obstacles and predicting where they will be.
   int tracking = 1;                  ///< 1: track obstacles and plan around where they will be

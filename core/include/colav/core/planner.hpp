@@ -195,6 +195,7 @@ class Planner {
   RotationSearch rotation_;
   TranslationSearch translation_;
   SafetyFilter safety_;
+  SweptTrack track_;  // the free space the robot came through (wedge_guard.hpp)
   Footprint footprint_;
 
   LaserScan sanitized_;

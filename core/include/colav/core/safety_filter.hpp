@@ -6,6 +6,7 @@
 #include "colav/core/geometry.hpp"
 #include "colav/core/params.hpp"
 #include "colav/core/types.hpp"
+#include "colav/core/wedge_guard.hpp"
 
 namespace colav::core {
 
@@ -20,6 +21,11 @@ struct SafetyInput {
   std::span<const Vec2> points_robot;  ///< the same in the robot frame
   bool back_seen = false;              ///< the laser sees straight behind the robot
   std::span<const MovingDisc> movers;  ///< tracked moving obstacles, checked in space and time
+  /// The free space the robot came through, or none: where the laser does not see behind, a
+  /// backward command is allowed when its whole sweep stays inside the part swept at or after
+  /// `track_since` (docs/algorithm.md §12.4).
+  const SweptTrack* track = nullptr;
+  double track_since = 0.0;
 };
 
 /// The command the filter lets through, and the footprint sweep that proves it.
@@ -41,6 +47,9 @@ class SafetyFilter {
   /// Whether a straight creep at `v` (sign: forwards or backwards) can brake in the free band
   /// ahead of it (behind it), as every forward command must.
   [[nodiscard]] bool creepFits(const SafetyInput& in, double v) const;
+  /// Whether `command` may back up: the laser sees behind, or the whole motion of the footprint
+  /// check's model stays inside the remembered swept track. True for a command that does not.
+  [[nodiscard]] static bool backAllowed(const SafetyInput& in, const Command& command);
   /// A straight creep at escape_v (forwards, or backwards where the laser sees) that leaves more
   /// room than the robot has now and passes, into `*out` with its sweep; with
   /// `only_when_wedged`, only when the robot is closer than the margin to something.

@@ -33,9 +33,11 @@ bool forEachCellInTriangle(const OccupancyGrid& grid, const Vec2& a, const Vec2&
                                 const Vec2& c);
 
 /// Builds the triangle for a robot at `robot` heading along `heading` (radians) and a path
-/// starting at the robot. Returns false when the path has fewer than two points.
+/// starting at the robot. p_w lies at most `max_visible` way-points along (the line-up before a
+/// narrow passage caps it). Returns false when the path has fewer than two points.
 bool buildTriangle(const OccupancyGrid& grid, const Vec2& robot, double heading,
-                   const std::vector<Vec2>& path, CollisionTriangle& out);
+                   const std::vector<Vec2>& path, CollisionTriangle& out,
+                   size_t max_visible = static_cast<size_t>(-1));
 
 // ---- implementation of the template ----
 

@@ -1,14 +1,16 @@
 # doorway_oblique: the narrowest door, approached from well off its axis.
-# KNOWN TO FAIL today (stuck in the door): kept out of the suite test as a target for the
-# planner; run it by hand with colav-sim run.
+# Until the line-up of docs/algorithm.md §12.3 (narrow_lineup) it ended stuck in the door's mouth,
+# facing the post 3 cm away, unable to turn in place or back up blind; now it is reached.
 # A wall across a 7 m x 8 m room with one opening of 0.63 m = 2*l2 + 2*l_sec + 2 cells
 # (l2 = 0.215 half width of the 0.430 m robot, l_sec = 0.05 default, cell 0.05 m), i.e.
 # 0.10 m of room on each side of the robot. Same room as doorway.yaml, but the robot starts
 # 1.5 m off the door's axis, only 2.5 m in front of the wall, so it must turn towards the
 # door and line up with it before entering: a robot that cuts the corner diagonally
 # jams its front corner against the door post. Checks the approach, not just the
-# passage: the smoothed path must meet the door square, and the escape must back out and
-# retry rather than turn in place against the post. As in doorway.yaml, checks that
+# passage: in the narrow passage the robot heads only for way-points its body reaches
+# straight and from which it can go on (a place in front of the door where it can turn, then
+# through along the axis), and the laser does not see behind (270 degrees), so any backing up
+# is along the track it came (backout_memory). As in doorway.yaml, checks that
 # the obstacle ellipses with the default security distance still leave the door open in
 # the grid (raise l_sec above ~0.1 and it closes), or that the narrow-passage fallback
 # (l_sec_min) finds it, and that the robot slows down and passes without touching.

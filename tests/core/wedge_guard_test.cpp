@@ -1,0 +1,181 @@
+// The wedge guard of docs/algorithm.md §12.3-12.4: the swept-track memory a robot that does not
+// see behind backs out along, and the line-up before a narrow passage.
+#include "colav/core/wedge_guard.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "colav/core/safety_filter.hpp"
+
+namespace colav::core {
+namespace {
+
+Footprint jackal() {
+  Footprint fp;
+  fp.half_length = 0.254;
+  fp.half_width = 0.215;
+  return fp;
+}
+
+// Drives the track forwards along +x from x0 to x1 at heading 0, a pose every 2 cm (10 Hz at
+// 0.2 m/s), stamped from t0.
+double driveStraight(SweptTrack& track, const Footprint& fp, double x0, double x1, double t0) {
+  double t = t0;
+  for (double x = x0; x <= x1 + 1e-9; x += 0.02, t += 0.1) track.add(fp, {x, 0.0, 0.0}, t);
+  return t;
+}
+
+TEST(SweptTrack, CoversWhereTheFootprintWasAndNothingBeyond) {
+  SweptTrack track;
+  track.reset(4.0);
+  EXPECT_TRUE(track.empty());
+  EXPECT_FALSE(track.covers(jackal(), {0, 0, 0}, -1e9));  // an empty track covers nothing
+  const double t = driveStraight(track, jackal(), 0.0, 1.0, 0.0);
+  EXPECT_FALSE(track.empty());
+  // Every pose driven through, and the footprint back 0.5 m along the way it came.
+  EXPECT_TRUE(track.covers(jackal(), {1.0, 0.0, 0.0}, 0.0));
+  EXPECT_TRUE(track.covers(jackal(), {0.5, 0.0, 0.0}, 0.0));
+  EXPECT_TRUE(track.covers(jackal(), {0.0, 0.0, 0.0}, 0.0));
+  // Behind where it started, beside the track and turned across it: never swept.
+  EXPECT_FALSE(track.covers(jackal(), {-0.05, 0.0, 0.0}, 0.0));
+  EXPECT_FALSE(track.covers(jackal(), {0.5, 0.05, 0.0}, 0.0));
+  EXPECT_FALSE(track.covers(jackal(), {0.5, 0.0, M_PI_2}, 0.0));
+  // A space swept long ago does not count: only what was swept at or after `since`.
+  EXPECT_FALSE(track.covers(jackal(), {0.0, 0.0, 0.0}, t - 1.0));
+  EXPECT_TRUE(track.covers(jackal(), {1.0, 0.0, 0.0}, t - 1.0));
+}
+
+TEST(SweptTrack, ATurnInPlaceSweepsItsDiscAndAJumpIsNotFilledIn) {
+  SweptTrack track;
+  track.reset(4.0);
+  // A half turn on the spot, in steps of 0.1 rad: the footprint at every angle in between.
+  for (int k = 0; k <= 31; ++k) track.add(jackal(), {0.0, 0.0, 0.1 * k}, 0.1 * k);
+  EXPECT_TRUE(track.covers(jackal(), {0.0, 0.0, M_PI_4}, 0.0));
+  EXPECT_TRUE(track.covers(jackal(), {0.0, 0.0, 1.23}, 0.0));
+  // A teleport (odometry reset) 2 m away: its end is marked, the 2 m between are not.
+  track.add(jackal(), {2.0, 0.0, M_PI}, 4.0);
+  EXPECT_TRUE(track.covers(jackal(), {2.0, 0.0, M_PI}, 0.0));
+  EXPECT_FALSE(track.covers(jackal(), {1.0, 0.0, M_PI}, 0.0));
+}
+
+TEST(SweptTrack, FollowsTheRobotInABoundedWindowAndForgetsWhatFallsOut) {
+  SweptTrack track;
+  track.reset(4.0);  // the robot stays in the middle half: at least 1 m of track behind it
+  const double t = driveStraight(track, jackal(), 0.0, 5.0, 0.0);
+  EXPECT_TRUE(track.covers(jackal(), {5.0, 0.0, 0.0}, 0.0));
+  EXPECT_TRUE(track.covers(jackal(), {4.0, 0.0, 0.0}, 0.0));
+  EXPECT_FALSE(track.covers(jackal(), {0.5, 0.0, 0.0}, 0.0));  // out of the window: forgotten
+  (void)t;
+}
+
+TEST(SweptTrack, AReversedSweepInsideTheTrackIsCoveredOneLeavingItIsNot) {
+  SweptTrack track;
+  track.reset(4.0);
+  driveStraight(track, jackal(), 0.0, 1.0, 0.0);
+  SweepSettings s;  // 0.15 s hold, 2 m/s^2
+  const Pose2 here{1.0, 0.0, 0.0};
+  // Backing up at 0.2 m/s: 3 cm of hold and 1 cm of braking, inside the 1 m driven.
+  EXPECT_TRUE(track.coversSweep(jackal(), here, {}, {-0.2, 0.0, 0.0}, s, 0.0));
+  // Backing while turning swings the rear corners off the straight track.
+  EXPECT_FALSE(track.coversSweep(jackal(), here, {}, {-0.2, 0.0, 1.0}, s, 0.0));
+  // At the track's start the sweep leaves it by 4 cm (two of its cells).
+  const Pose2 start{0.0, 0.0, 0.0};
+  EXPECT_FALSE(track.coversSweep(jackal(), start, {}, {-0.2, 0.0, 0.0}, s, 0.0));
+  // Forgotten space: none of it is there to back into.
+  EXPECT_FALSE(track.coversSweep(jackal(), here, {}, {-0.2, 0.0, 0.0}, s, 100.0));
+}
+
+TEST(SweptTrack, BackingUpBlindIsAllowedOnlyAlongTheTrack) {
+  Params p;
+  SweptTrack track;
+  track.reset(4.0);
+  driveStraight(track, jackal(), 0.0, 1.0, 0.0);
+  SafetyInput in;
+  in.params = &p;
+  in.footprint = jackal();
+  in.pose = {1.0, 0.0, 0.0};
+  in.back_seen = false;
+  const Command back{-0.2, 0.0, 0.0};
+  EXPECT_FALSE(SafetyFilter::backAllowed(in, back));  // no track: never blind
+  in.track = &track;
+  in.track_since = 0.0;
+  EXPECT_TRUE(SafetyFilter::backAllowed(in, back));
+  EXPECT_TRUE(SafetyFilter::backAllowed(in, {0.2, 0.0, 0.0}));  // forwards: not its business
+  in.pose = {0.5, 0.3, 0.0};  // beside the track
+  EXPECT_FALSE(SafetyFilter::backAllowed(in, back));
+  in.back_seen = true;  // a laser that sees behind needs no track
+  EXPECT_TRUE(SafetyFilter::backAllowed(in, back));
+  // With the track allowed, the filter's creep away backs out of a wedge it could not before:
+  // the front 1.5 cm from a wall, no room to turn, a turn wanted.
+  in.back_seen = false;
+  in.pose = {1.0, 0.0, 0.0};
+  std::vector<Vec2> wall, wall_robot;
+  for (double y = -1.0; y <= 1.0; y += 0.01) {
+    wall.push_back({1.0 + 0.254 + 0.015, y});
+    wall_robot.push_back({0.254 + 0.015, y});
+  }
+  in.points = wall;
+  in.points_robot = wall_robot;
+  SafetyFilter filter;
+  const SafetyVerdict with_track = filter.check(in, {0.0, 0.0, 1.0});
+  EXPECT_LT(with_track.command.v, 0.0);
+  in.track = nullptr;
+  const SafetyVerdict blind = filter.check(in, {0.0, 0.0, 1.0});
+  EXPECT_TRUE(blind.command.isZero());
+}
+
+TEST(TurnInPlace, FitsInTheOpenAndNotWithAPostBesideACorner) {
+  const Footprint fp = jackal();
+  EXPECT_TRUE(canTurnInPlace({}, fp, {0, 0}, 0.0, M_PI, 0.03));
+  // A post ahead, a little left: inside the circumradius (0.333 m), 4.6 cm from the front.
+  const std::vector<Vec2> post{{0.30, 0.12}};
+  EXPECT_GT(fp.distanceTo({0, 0, 0}, post[0]), 0.03);
+  // Turning left brings it in front of the bumper; turning right swings the front-left corner
+  // through it.
+  EXPECT_TRUE(canTurnInPlace(post, fp, {0, 0}, 0.0, 0.3, 0.03));
+  EXPECT_FALSE(canTurnInPlace(post, fp, {0, 0}, 0.0, -1.0, 0.03));
+}
+
+// A wall across x = 3.5 with a 0.63 m door centred on y = 0 (doorway_oblique's), as hits every
+// 1 cm on both faces.
+std::vector<Vec2> doorWall() {
+  std::vector<Vec2> pts;
+  for (double y = -3.0; y <= 3.0; y += 0.01) {
+    if (std::abs(y) < 0.315) continue;
+    pts.push_back({3.45, y});
+    pts.push_back({3.55, y});
+  }
+  for (double x = 3.45; x <= 3.55; x += 0.01) {
+    pts.push_back({x, 0.315});
+    pts.push_back({x, -0.315});
+  }
+  return pts;
+}
+
+TEST(LineUp, AnOffAxisApproachAimsInFrontOfTheDoorNotThroughItsPost) {
+  const std::vector<Vec2> wall = doorWall();
+  // The path of an A* on the bare grid: diagonally to the door, a point in front of it on the
+  // axis, a point in the door's mouth 9 cm off the axis, then through.
+  const std::vector<Vec2> path{{1.2, -1.4}, {2.0, -0.9}, {2.6, -0.3}, {2.95, 0.05},
+                               {3.27, -0.09}, {3.48, -0.09}, {3.7, 0.0}, {4.1, 0.0}, {5.8, 1.2}};
+  // From the start the body reaches the mouth point straight, by a hair; there it could neither
+  // turn in place nor drive on into the door straight (its side would touch the post): the
+  // point in front of the door, where it can turn, is the aim.
+  const size_t from_start = lastStraightReach(wall, path[0], path, jackal(), 0.03);
+  EXPECT_EQ(path[from_start], path[3]) << from_start;
+  // Lined up on the axis in front of the door: straight through to the far side.
+  const std::vector<Vec2> on_axis{{2.95, 0.0}, {3.48, 0.0}, {3.7, 0.0}, {4.1, 0.0}, {5.8, 1.2}};
+  const size_t lined_up = lastStraightReach(wall, on_axis[0], on_axis, jackal(), 0.03);
+  EXPECT_GE(lined_up, 3u);
+  // In the open nothing is capped: the path's end.
+  EXPECT_EQ(lastStraightReach({}, path[0], path, jackal(), 0.03), path.size() - 1);
+  // A round robot of the same width lines up the same way (its strip is its diameter).
+  Footprint round;
+  round.radius = 0.26;
+  EXPECT_LT(lastStraightReach(wall, path[0], path, round, 0.03), 5u);
+}
+
+}  // namespace
+}  // namespace colav::core
