@@ -169,14 +169,18 @@ void SweptTrack::add(const Footprint& fp, const Pose2& pose, double stamp) {
   if (!has_last_) base_ = stamp;
   recenter(pose.position());
   const float t = static_cast<float>(stamp - base_);
-  // The motion since the last pose, in steps that move no point of the footprint more than half
-  // a cell. A jump (a teleport, a reset odometry) is not filled in: only its end is marked.
+  // The motion since the last pose, in steps that translate the footprint by no more than half
+  // its smaller side (footprints so placed overlap: their union covers all but slivers at the
+  // corners of a sideways or turning motion, which stay unmarked, the safe way) and turn no
+  // point of it more than half a cell. A jump (a teleport, a reset odometry) is not filled in:
+  // only its end is marked.
   if (has_last_) {
     const double dist = (pose.position() - last_.position()).norm();
     const double turn = wrapAngle(pose.theta - last_.theta);
-    const double moved = dist + std::abs(turn) * fp.circumradius();
-    if (moved <= 0.5) {
-      const int steps = static_cast<int>(std::ceil(moved / (0.5 * kCell)));
+    const double side = fp.isCircle() ? fp.radius : std::min(fp.half_length, fp.half_width);
+    if (dist + std::abs(turn) * fp.circumradius() <= 0.5) {
+      const int steps = static_cast<int>(std::max(
+          std::ceil(dist / side), std::ceil(std::abs(turn) * fp.circumradius() / (0.5 * kCell))));
       for (int k = 1; k < steps; ++k) {
         const double f = static_cast<double>(k) / steps;
         const Pose2 p{last_.x + f * (pose.x - last_.x), last_.y + f * (pose.y - last_.y),
