@@ -7,7 +7,9 @@
 #include <cmath>
 #include <vector>
 
+#include "colav/core/planner.hpp"
 #include "colav/core/safety_filter.hpp"
+#include "fixtures/synthetic_world.hpp"
 
 namespace colav::core {
 namespace {
@@ -175,6 +177,37 @@ TEST(LineUp, AnOffAxisApproachAimsInFrontOfTheDoorNotThroughItsPost) {
   Footprint round;
   round.radius = 0.26;
   EXPECT_LT(lastStraightReach(wall, path[0], path, round, 0.03), 5u);
+}
+
+// The planner's own wiring: a robot with a 270 degree laser drives 1 m down a corridor; a person
+// backing it up is let through along the track it came, and refused without the track, or 0.3 m
+// beside it (nothing there was ever swept).
+TEST(SweptTrack, ThePlannerLetsABlindRobotBackUpAlongTheWayItCame) {
+  for (const double memory : {30.0, 0.0}) {
+    Params p;
+    p.backout_memory_s = memory;
+    test::SyntheticWorld w;
+    w.addWall({-2.0, 0.6}, {4.0, 0.6});
+    w.addWall({-2.0, -0.6}, {4.0, -0.6});
+    Planner planner(p);
+    LaserScan scan = LaserScan::uniform(720, 1.5 * M_PI, 10.0);  // the rear unseen
+    const Target goal{{3.5, 0.0, 0.0}, false};
+    w.scan({0, 0, 0}, scan);
+    planner.step(0.0, scan, {0, 0, 0}, {}, goal);
+    double t = 0.0;
+    for (double x = 0.02; x <= 1.0 + 1e-9; x += 0.02) {
+      t += 0.1;
+      w.scan({x, 0, 0}, scan);
+      planner.step(t, scan, {x, 0, 0}, {0.2, 0.0, 0.0}, goal);
+    }
+    EXPECT_EQ(planner.limit({1.0, 0.3, 0}, {}, {-0.2, 0.0, 0.0}).v, 0.0) << "beside the track";
+    const Command back = planner.limit({1.0, 0, 0}, {}, {-0.2, 0.0, 0.0});
+    if (memory > 0.0) {
+      EXPECT_LT(back.v, 0.0) << "along the track";
+    } else {
+      EXPECT_EQ(back.v, 0.0) << "never blind";
+    }
+  }
 }
 
 }  // namespace
