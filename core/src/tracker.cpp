@@ -156,7 +156,10 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
     cl.cut_first = cut(b0, b0.point - b1.point, first - 1, !wraps && b0.index == 0);
     cl.cut_last =
         cut(b1, b1.point - b0.point, first + count, !wraps && b1.index == static_cast<int>(n) - 1);
-    if (count == m) cl.cut_first = cl.cut_last = !full;
+    // A cluster of every hit of a full turn closes on itself: it has no ends. One of every hit
+    // of a partial scan has its own (the only thing in view, say), cut only where they touch
+    // the field of view's edges, as above.
+    if (count == m && full) cl.cut_first = cl.cut_last = false;
     cl.occluded = cl.cut_first || cl.cut_last;
     clusters_.push_back(cl);
   };

@@ -377,6 +377,22 @@ TEST(Tracker, CylindersOnCurvesInAnOpenField) {
   EXPECT_EQ(f.false_moving, 0);
 }
 
+// The only thing in view of a 270 degree laser (dynabarn_hard_000: a cylinder coming head-on
+// across an open field): its cluster holds every hit of the scan, yet its ends are its own, not
+// the field of view's. It was once taken for cut at both ends, never confirmed, and driven into.
+TEST(Tracker, TheOnlyThingInViewOfAPartialLaserIsTracked) {
+  for (const double speed : {0.6, 1.1, 1.5}) {
+    Scene sc;
+    sc.beams = 720;
+    sc.fov = 1.5 * M_PI;
+    sc.robot = driving({0.0, 0.0, 0.0}, 1.0, 0.0);
+    sc.walkers.push_back({{8.0, -0.8}, {-speed, 0.1}, 0.5});
+    sc.duration_s = 2.4;  // until 2 m apart at the fastest
+    sc.noise_m = 0.01;
+    expectCrossing(sc, "alone in view " + std::to_string(speed).substr(0, 3), speed);
+  }
+}
+
 TEST(Tracker, HeadOn) {
   Scene sc;
   addRoom(sc.world);
