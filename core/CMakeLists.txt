@@ -17,6 +17,7 @@ add_library(colav_core
   src/input_check.cpp
   src/safety_filter.cpp
   src/prediction.cpp
+  src/evasion.cpp
   src/progress_watch.cpp
   src/tracker.cpp
   src/planner.cpp

@@ -151,6 +151,7 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
   if (!finished) worst = -std::numeric_limits<double>::infinity();  // not swept to the end
   out.min_clearance = worst;
   out.stop_pose = pose;
+  out.stop_time_s = t;
   out.final_clearance = last_clearance;
   return out;
 }

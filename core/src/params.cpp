@@ -133,6 +133,10 @@ const std::array kTable{
     ParamSpec{"predict_margin", "people", "m",
               "Added to a moving obstacle's radius (its velocity's uncertainty grows it further)",
               ParamKind::kReal, 0.0, 1.0, &P::predict_margin_m, {}},
+    ParamSpec{"evade", "people", "",
+              "1: when the command would leave the robot at rest where a moving obstacle is "
+              "predicted to reach it, drive out of its way instead (with tracking)",
+              ParamKind::kInt, 0, 1, &P::evade, {}},
 
     ParamSpec{"goal_tolerance", "goal", "m", "The goal is reached within this distance",
               ParamKind::kReal, 0.01, 5.0, &P::goal_tolerance_m, {}},

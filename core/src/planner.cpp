@@ -559,7 +559,7 @@ void Planner::clearDiagnostics(double stamp) {
   d.beams = d.invalid_beams = d.blind_beams = d.hits = d.remembered_hits = 0;
   d.moving_tracks = 0;
   d.astar_expansions = d.rotation_expansions = d.translation_expansions = 0;
-  d.has_triangle = d.path_reused = d.command_replaced = false;
+  d.has_triangle = d.path_reused = d.command_replaced = d.evading = false;
   d.target_in_grid = d.target_relocated = d.target_reachable = false;
   d.reuse = ReuseVerdict::kNoPath;
   d.planned = {};
@@ -614,7 +614,16 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
 
   // Every command leaves through the safety filter; its sweep is the diagnostics'.
   const SafetyInput safety = safetyInput(pose, vel);
-  auto finish = [&](Outcome outcome, const SafetyVerdict& v) -> const StepResult& {
+  const Vec2 goal_now = target.pose.position();
+  auto finish = [&](Outcome outcome, SafetyVerdict v) -> const StepResult& {
+    // Out of a moving obstacle's way rather than waiting in it (§4.2).
+    if (params_.evade != 0 && !movers_.empty()) {
+      SafetyVerdict away;
+      if (evasion_.evade(safety, safety_, goal_now, v, &away)) {
+        v = away;
+        d.evading = true;
+      }
+    }
     r.outcome = outcome;
     r.command = v.command;
     d.sweep = v.sweep;

@@ -52,6 +52,7 @@ escape_hold_cycles: 5             # cycles, whole number in [1, 1000]. Cycles he
 tracking: 1                       # whole number in [0, 1]. 1: track obstacles from the laser and plan around where moving ones will be (a still world plans as with 0)
 predict_horizon: 2                # s, in [0, 6]. How far ahead a moving obstacle's way is kept clear in the grid and checked in the braking sweep
 predict_margin: 0.1               # m, in [0, 1]. Added to a moving obstacle's radius (its velocity's uncertainty grows it further)
+evade: 1                          # whole number in [0, 1]. 1: when the command would leave the robot at rest where a moving obstacle is predicted to reach it, drive out of its way instead (with tracking)
 
 # --- goal ---
 goal_tolerance: 0.1               # m, in [0.01, 5]. The goal is reached within this distance

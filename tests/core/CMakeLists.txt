@@ -13,6 +13,7 @@ add_executable(colav_core_tests
   planner_drive_test.cpp
   planner_parts_test.cpp
   prediction_test.cpp
+  evasion_test.cpp
   alloc_test.cpp
 )
 target_link_libraries(colav_core_tests PRIVATE colav_core colav_test_fixtures GTest::gtest_main

@@ -77,14 +77,16 @@ std::vector<nlohmann::json> readLines(const fs::path& file) {
 // The figures of the planner with the tracker's prediction (measured 2026-12-17 on these
 // files, default parameters): the tests below fail when a change does worse. Without
 // prediction they were easy/medium/hard 10/6/5 reached and 9 collisions of the robot's fault
-// (0.8-2.2 m/s); with it 9/10/6 and 1 (dynabarn_hard_000), and 4 hits while standing (among
-// them dynabarn_easy_009, which no longer counts as reached). In people/, the 6 that failed
-// then all at fault: 5 now pass and are in the suite; the 2 left (one came down from the
-// suite) end hit while standing. Tighten them as the planner passes more (the targets: every
-// one reached, no collision of the robot's fault).
-constexpr int kDynabarnReachedBaseline[3] = {9, 10, 6};  // easy, medium, hard; of 10 each
-constexpr int kDynabarnAtFaultBaseline = 1;              // of the 30
-constexpr int kPeopleReachedBaseline = 0;                // of the 2 in people/
+// (0.8-2.2 m/s); with it 9/10/6 and 1 (dynabarn_hard_000: its cylinder, the only thing in the
+// 270 degree laser's view, was never tracked), and 4 hits while standing. With that tracker
+// fixed and evasion (docs/algorithm.md 4.2): 10/10/9 and 0 at fault; dynabarn_hard_005 is hit
+// standing by a cylinder on a curve. In people/, of the 7 that failed then, all at fault, 5
+// passed with prediction and 1 more with evasion, and are in the suite; the one left
+// (people_group_crossing) ends hit while standing. Tighten them as the planner passes more
+// (the targets: every one reached, no collision of the robot's fault).
+constexpr int kDynabarnReachedBaseline[3] = {10, 10, 9};  // easy, medium, hard; of 10 each
+constexpr int kDynabarnAtFaultBaseline = 0;               // of the 30
+constexpr int kPeopleReachedBaseline = 0;                 // of the 1 in people/
 constexpr int kPeopleAtFaultBaseline = 0;
 constexpr int kHardReachedBaseline = 0;                  // doorway_oblique: stuck at the post
 
@@ -306,13 +308,35 @@ TEST(DynaBarnSuite, ThirtyWorldsDriveAndDoNoWorseThanTheBaseline) {
   EXPECT_LE(all.at_fault, kDynabarnAtFaultBaseline);
 }
 
+// Evasion (docs/algorithm.md 4.2) on the scenario it was built for: a person crossing from the
+// right walks into the robot that braked and waits in their way; with evasion the robot drives
+// out of the predicted disc's way and reaches the goal without a collision.
+TEST(Evasion, ThePersonWhoWalkedIntoTheWaitingRobotIsEvaded) {
+  const fs::path dir = tempDir();
+  const fs::path file = kScenarios / "people_cross_right_v10_t30.yaml";
+  auto drive = [&](const std::string& set, const char* name) {
+    const fs::path report = dir / name;
+    const auto run = sim("run " + shellQuoted(file.string()) + set + " --quiet --report " +
+                         shellQuoted(report.string()));
+    EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.out;
+    return nlohmann::json::parse(slurp(report));
+  };
+  const auto waiting = drive(" --set evade=0", "waiting.json");
+  EXPECT_TRUE(waiting["collided"].get<bool>()) << waiting.dump();
+  EXPECT_FALSE(waiting["at_fault_collision"].get<bool>()) << waiting.dump();  // hit standing
+  const auto evading = drive("", "evading.json");
+  EXPECT_EQ(evading["outcome"], "reached") << evading.dump();
+  EXPECT_FALSE(evading["collided"].get<bool>()) << evading.dump();
+  EXPECT_TRUE(evading["met_expectation"].get<bool>()) << evading.dump();
+}
+
 // People, and the door, that today's planner does not pass (those that pass are in the suite
 // itself, resources/scenarios/*.yaml): resources/scenarios/people and hard. Each file's expect:
 // is the target.
 TEST(PeopleAndDoors, TheScenariosStillFailingDriveAndDoNoWorseThanTheBaseline) {
   const std::vector<fs::path> people = yamlIn(kScenarios / "people");
   const std::vector<fs::path> hard = yamlIn(kScenarios / "hard");
-  ASSERT_EQ(people.size(), 2u);
+  ASSERT_EQ(people.size(), 1u);
   std::vector<fs::path> all = people;
   all.insert(all.end(), hard.begin(), hard.end());
   const auto lines = batch(all);

@@ -48,6 +48,7 @@ struct SweepResult {
   double min_clearance = 0.0;  ///< a lower bound over the whole motion (Lipschitz in the samples)
   double final_clearance = 0.0;  ///< where the robot comes to rest
   Pose2 stop_pose;             ///< where the robot comes to rest
+  double stop_time_s = 0.0;    ///< ...and when, from now
   int samples = 0;
 };
 

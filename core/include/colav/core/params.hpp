@@ -93,6 +93,7 @@ struct Params {
   int tracking = 1;                  ///< 1: track obstacles and plan around where they will be
   double predict_horizon_s = 2.0;
   double predict_margin_m = 0.1;
+  int evade = 1;  ///< 1: step aside or back off when standing in a moving obstacle's way
 
   // Goal.
   double goal_tolerance_m = 0.1;

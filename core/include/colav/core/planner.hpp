@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "colav/core/escape.hpp"
+#include "colav/core/evasion.hpp"
 #include "colav/core/footprint_check.hpp"
 #include "colav/core/grid_astar.hpp"
 #include "colav/core/grid_builder.hpp"
@@ -72,6 +73,7 @@ struct Diagnostics {
 
   Command planned;        ///< what the searches chose, before the footprint check
   bool command_replaced = false;
+  bool evading = false;   ///< the command steps out of a moving obstacle's way (§4.2)
   SweepResult sweep;      ///< the footprint check of the command sent
   EscapeDecision escape;  ///< valid when escaping
   StageTimes times;
@@ -195,6 +197,7 @@ class Planner {
   RotationSearch rotation_;
   TranslationSearch translation_;
   SafetyFilter safety_;
+  Evasion evasion_;
   Footprint footprint_;
 
   LaserScan sanitized_;

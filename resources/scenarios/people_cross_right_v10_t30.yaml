@@ -1,9 +1,7 @@
 # people_cross_right_v10_t30: a person crosses the robot's way from its right at 1 m/s.
-# KNOWN TO FAIL with the planner of 2026-12-17 (with prediction): the robot stops in the
-# person's way and the person walks into it at 6.7 s, the robot standing (not its fault, but a
-# careful driver would have given way or backed off). The target is its expect:; kept out of
-# the suite test until the planner passes it (tests/sim/dynamic_test.cpp drives it and reports
-# it; move it to resources/scenarios/ when it passes).
+# Failed until the planner learnt to evade (docs/algorithm.md §4.2): it stopped in the
+# person's way and the person walked into it at 6.7 s, the robot standing; now, with
+# `evade` (the default), it drives out of the way of the predicted disc and reaches the goal.
 # An open 16 m x 12 m hall; the robot drives 12 m along y = 0 (x 0 -> 12). A person (a
 # cylinder of radius 0.25 m) walks along x = 6 from y = -3 to y = 5.5 at 1 m/s from
 # t = 0 s, reaching the robot's line at t = 3 s, and stands by the far wall. Checks

@@ -1,0 +1,157 @@
+#include "colav/core/evasion.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace colav::core {
+namespace {
+
+double approach(double from, double to, double max_delta) {
+  return from + std::clamp(to - from, -max_delta, max_delta);
+}
+
+// The clearance to the movers where each will be at `t`.
+double moverClearance(const Footprint& fp, const Pose2& pose, double t,
+                      std::span<const MovingDisc> movers) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const MovingDisc& m : movers) {
+    best = std::min(best, fp.distanceTo(pose, m.at(t)) - m.radiusAt(t));
+  }
+  return best;
+}
+
+}  // namespace
+
+double restingClearance(const Footprint& footprint, const Pose2& pose, double from_s,
+                        std::span<const MovingDisc> movers, double step_s, double to_s) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const MovingDisc& m : movers) {
+    const double end = std::max(from_s, std::min(m.horizon_s, to_s));
+    for (double t = from_s;; t = std::min(t + step_s, end)) {
+      best = std::min(best, footprint.distanceTo(pose, m.at(t)) - m.radiusAt(t));
+      if (t >= end) break;
+    }
+  }
+  return best;
+}
+
+bool Evasion::threatened(const SafetyInput& in, const SweepResult& chosen, double need_m) {
+  if (in.movers.empty()) return false;
+  return restingClearance(in.footprint, chosen.stop_pose, chosen.stop_time_s, in.movers) < need_m;
+}
+
+EvasionOption Evasion::judge(const SafetyInput& in, const Command& command, double hold_s,
+                             const Vec2& goal) {
+  // A judgement, not the proof (the exact sweeps in evade are): the command in flight for the
+  // latency, `command` for `hold_s`, then braking, in steps of 50 ms, against the movers only,
+  // then resting where it stops until their horizon.
+  const Params& p = *in.params;
+  constexpr double kStep = 0.05;
+  const double latency = p.reaction_time_s, hold_end = latency + hold_s;
+  Pose2 pose = in.pose;
+  Velocity vel = in.velocity;
+  double worst = moverClearance(in.footprint, pose, 0.0, in.movers);
+  double t = 0.0;
+  for (int guard = 0; guard < 1000; ++guard) {
+    const bool holding = t < hold_end;
+    if (!holding && vel.isZero()) break;
+    const Velocity want = t < latency ? in.in_flight : (holding ? command : Velocity{});
+    double dt = kStep;
+    if (t < latency) dt = std::min(dt, latency - t);
+    else if (holding) dt = std::min(dt, hold_end - t);
+    const double dv = p.max_acc_v_mps2 * dt, dw = p.max_acc_omega_radps2 * dt;
+    const Velocity next{approach(vel.v, want.v, dv), approach(vel.vy, want.vy, dv),
+                        approach(vel.omega, want.omega, dw)};
+    pose = integrate(pose, {0.5 * (vel.v + next.v), 0.5 * (vel.vy + next.vy),
+                            0.5 * (vel.omega + next.omega)}, dt);
+    vel = next;
+    t += dt;
+    worst = std::min(worst, moverClearance(in.footprint, pose, t, in.movers));
+  }
+  // At rest from then on, to the movers' horizon.
+  worst = std::min(worst, restingClearance(in.footprint, pose, t, in.movers, kStep));
+  EvasionOption o;
+  o.command = command;
+  o.score = worst;
+  o.to_goal_m = (goal - pose.position()).norm();
+  return o;
+}
+
+SweepResult Evasion::sweep(const SafetyInput& in, const Command& c, double hold_s,
+                           bool with_movers) {
+  const Params& p = *in.params;
+  SweepSettings s;
+  s.hold_s = hold_s;
+  s.acc_v = p.max_acc_v_mps2;
+  s.acc_omega = p.max_acc_omega_radps2;
+  s.margin_m = p.margin_m;
+  s.previous = in.in_flight;
+  s.latency_s = p.reaction_time_s;
+  return checker_.sweep(in.footprint, in.pose, in.velocity, c, s, in.points,
+                        with_movers ? in.movers : std::span<const MovingDisc>{});
+}
+
+bool Evasion::evade(const SafetyInput& in, SafetyFilter& filter, const Vec2& goal,
+                    const SafetyVerdict& chosen, SafetyVerdict* out) {
+  if (in.movers.empty() || !threatened(in, chosen.sweep, kNeedM)) return false;
+  const Params& p = *in.params;
+  const double base = judge(in, chosen.command, kHoldS, goal).score;
+  // Drives forwards (backwards where the laser sees) at a quarter and three quarters of the
+  // top speed (an evasion at full speed takes longest to brake from when the mover turns), each
+  // straight and on arcs bending either way; an omni base also sideways.
+  constexpr std::array<double, 2> kSpeeds{0.25, 0.75};
+  constexpr std::array<double, 7> kTurns{0.0, 0.25, -0.25, 0.5, -0.5, 1.0, -1.0};
+  size_t n = 0;
+  for (const double way : {1.0, -1.0}) {
+    if (way < 0.0 && !in.back_seen) continue;
+    for (const double sv : kSpeeds) {
+      for (const double sw : kTurns) {
+        const Command c{way * sv * p.max_v_mps, 0.0, sw * p.max_omega_radps};
+        options_[n++] = judge(in, c, kHoldS, goal);
+      }
+    }
+  }
+  if (p.drive == DriveType::kOmni) {
+    for (const double sv : kSpeeds) {
+      for (const double side : {1.0, -1.0}) {
+        options_[n++] = judge(in, {0.0, side * sv * p.max_vy_mps, 0.0}, kHoldS, goal);
+      }
+    }
+  }
+  // The most room first (in bins of 2 cm); within a bin, the one nearer the goal.
+  std::sort(options_.begin(), options_.begin() + static_cast<long>(n),
+            [](const EvasionOption& a, const EvasionOption& b) {
+              const double ba = std::floor(a.score / 0.02), bb = std::floor(b.score / 0.02);
+              if (ba != bb) return ba > bb;
+              return a.to_goal_m < b.to_goal_m;
+            });
+  // The one-cycle sweep of what the planner chose, against the hits and the movers: a way out
+  // must come no nearer to them than it.
+  const SweepResult chosen_full = sweep(in, chosen.command, p.reactionTime(), true);
+  int tried = 0;
+  for (size_t i = 0; i < n && tried < kMaxTried; ++i) {
+    const EvasionOption& o = options_[i];
+    if (!(o.score > base + kGainM)) break;
+    ++tried;
+    // Held as judged, it must not drive into a hit (it is judged again each cycle, but a way
+    // out that ends in a wall is none).
+    if (!sweepPasses(sweep(in, o.command, kHoldS, false), p.margin_m)) continue;
+    // This cycle's command: it passes the safety filter as any command does, or, when even
+    // braking cannot keep the margin to a mover (one comes at the robot), it keeps the margin
+    // to every hit and comes no nearer to the movers than braking would.
+    SweepResult one;
+    if (!filter.passes(in, o.command, &one)) {
+      if (!sweepPasses(sweep(in, o.command, p.reactionTime(), false), p.margin_m)) continue;
+      if (one.min_clearance < chosen_full.min_clearance) continue;
+    }
+    out->command = o.command;
+    out->sweep = one;
+    out->replaced = true;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace colav::core
