@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "colav/core/escape.hpp"
+#include "colav/core/evasion.hpp"
 #include "colav/core/footprint_check.hpp"
 #include "colav/core/grid_astar.hpp"
 #include "colav/core/grid_builder.hpp"
@@ -73,6 +74,7 @@ struct Diagnostics {
 
   Command planned;        ///< what the searches chose, before the footprint check
   bool command_replaced = false;
+  bool evading = false;   ///< the command steps out of a moving obstacle's way (§4.2)
   SweepResult sweep;      ///< the footprint check of the command sent
   EscapeDecision escape;  ///< valid when escaping
   StageTimes times;
@@ -199,6 +201,7 @@ class Planner {
   TranslationSearch translation_;
   SafetyFilter safety_;
   SweptTrack track_;  // the free space the robot came through (wedge_guard.hpp)
+  Evasion evasion_;
   Footprint footprint_;
 
   LaserScan sanitized_;
