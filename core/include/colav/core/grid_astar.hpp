@@ -85,7 +85,7 @@ class GridAStar {
   std::uint32_t closed_ = 0;  // this search's closed stamp (without the move)
   std::vector<Node> heap_;    // the current bucket (and below): a 4-ary heap
   std::int64_t bucket_ = 0;   // the current bucket
-  int ring_head_[kRing];      // per later bucket, its first entry in pool_ (-1: none)
+  int ring_head_[kRing] = {};  // per later bucket, its first entry in pool_ (-1: none)
   int ring_count_ = 0;        // nodes in the ring
   std::vector<Node> pool_;    // the ring's entries...
   std::vector<int> pool_next_;  // ...each with the next of its bucket (or of the free list)
