@@ -12,13 +12,21 @@ double approach(double from, double to, double max_delta) {
   return from + std::clamp(to - from, -max_delta, max_delta);
 }
 
+// The clearance to a mover at `t`: to where it will be on its straight way, and, when it
+// turns, also to where it will be if it keeps turning (whichever is nearer: a mover on a curve
+// may straighten or keep to it).
+double discClearance(const Footprint& fp, const Pose2& pose, double t, const MovingDisc& m) {
+  const double r = m.radiusAt(t);
+  double d = fp.distanceTo(pose, m.at(t)) - r;
+  if (m.turn_radps != 0.0) d = std::min(d, fp.distanceTo(pose, m.curvedAt(t)) - r);
+  return d;
+}
+
 // The clearance to the movers where each will be at `t`.
 double moverClearance(const Footprint& fp, const Pose2& pose, double t,
                       std::span<const MovingDisc> movers) {
   double best = std::numeric_limits<double>::infinity();
-  for (const MovingDisc& m : movers) {
-    best = std::min(best, fp.distanceTo(pose, m.at(t)) - m.radiusAt(t));
-  }
+  for (const MovingDisc& m : movers) best = std::min(best, discClearance(fp, pose, t, m));
   return best;
 }
 
@@ -30,7 +38,7 @@ double restingClearance(const Footprint& footprint, const Pose2& pose, double fr
   for (const MovingDisc& m : movers) {
     const double end = std::max(from_s, std::min(m.horizon_s, to_s));
     for (double t = from_s;; t = std::min(t + step_s, end)) {
-      best = std::min(best, footprint.distanceTo(pose, m.at(t)) - m.radiusAt(t));
+      best = std::min(best, discClearance(footprint, pose, t, m));
       if (t >= end) break;
     }
   }

@@ -22,6 +22,7 @@ void movingDiscs(const Params& params, std::span<const Track> tracks,
     d.radius = std::max(t.radius, 0.0) + params.predict_margin_m;
     d.growth_mps = std::isfinite(sigma) ? std::min(sigma, 1.0) : 1.0;
     d.horizon_s = params.predict_horizon_s;
+    d.turn_radps = std::isfinite(t.turn_rate_radps) ? t.turn_rate_radps : 0.0;
     out.push_back(d);
   }
 }

@@ -283,6 +283,33 @@ void Tracker::correct(State& s, const Vec2& z, double sigma, bool position_only)
   s.P = IKH * s.P * IKH.transpose() + K * K.transpose() * (sigma * sigma);
 }
 
+void Tracker::turnRate(State& s, double stamp) const {
+  // The heading's change between updates, smoothed lightly (time constant kTauS: the filter's
+  // velocity already lags a curve, a slower average lags it more), on a track that moves fast
+  // enough for its heading to mean something; no turn harder than the lateral acceleration
+  // max_accel_mps2 allows at its speed. A track that slows forgets it; one that coasts keeps it.
+  constexpr double kTauS = 0.1;
+  Track& t = s.track;
+  const double speed = t.velocity.norm();
+  if (!t.moving || speed < 2.0 * params_.moving_speed_mps) {
+    t.turn_rate_radps = 0.0;
+    s.heading_stamp = -1e300;
+    return;
+  }
+  if (s.last_update != stamp) return;  // coasting: the heading is the prediction's
+  const double heading = std::atan2(t.velocity.y(), t.velocity.x());
+  const double dt = stamp - s.heading_stamp;
+  if (dt > 0.0 && dt < 0.5) {
+    const double cap = params_.max_accel_mps2 / speed;
+    const double raw = std::clamp(wrapAngle(heading - s.heading) / dt, -cap, cap);
+    t.turn_rate_radps += dt / (dt + kTauS) * (raw - t.turn_rate_radps);
+  } else {
+    t.turn_rate_radps = 0.0;
+  }
+  s.heading = heading;
+  s.heading_stamp = stamp;
+}
+
 void Tracker::classify(State& s) const {
   Track& t = s.track;
   const Vec2 v = s.x.tail<2>();
@@ -573,6 +600,7 @@ void Tracker::update(double stamp, const LaserScan& scan, const Pose2& pose) {
     t.velocity_covariance = st.P.bottomRightCorner<2, 2>();
     t.age_s = stamp - st.first_stamp;
     t.coasting_s = stamp - st.last_update;
+    turnRate(st, stamp);
     if (st.confirmed) out_.push_back(t);
   }
 }

@@ -86,6 +86,39 @@ TEST(Evasion, ThreatenedOnlyByADiscThatReachesTheRobotAtRest) {
   EXPECT_FALSE(Evasion::threatened(f.input(), f.standing().sweep, Evasion::kNeedM));
 }
 
+// A mover on a curve (the track's turn rate, docs/tracking.md): where it gets if it keeps
+// turning, a quarter of a circle of 1 m from (-1, 1) heading +x to the robot at the origin.
+TEST(MovingDisc, KeepsTurningAtTheTracksTurnRateToItsHorizon) {
+  MovingDisc d = walker({-1.0, 1.0}, {1.2, 0.0});
+  const double quarter = 0.5 * M_PI / 1.2;
+  EXPECT_NEAR((d.curvedAt(quarter) - d.at(quarter)).norm(), 0.0, 1e-12);  // not turning: at()
+  d.turn_radps = -1.2;  // clockwise, a circle of 1 m round (-1, 0)
+  EXPECT_NEAR(d.curvedAt(quarter).x(), 0.0, 1e-9);
+  EXPECT_NEAR(d.curvedAt(quarter).y(), 0.0, 1e-9);
+  EXPECT_NEAR((d.curvedAt(0.3) - Vec2(-1.0, 0.0)).norm(), 1.0, 1e-9);  // on the circle
+  EXPECT_NEAR((d.curvedAt(9.0) - d.curvedAt(d.horizon_s)).norm(), 0.0, 1e-12);
+}
+
+// dynabarn_hard_005: a cylinder curving round towards where the robot stands. Its straight way
+// passes 1 m to the side; kept to its curve, it comes onto the robot within the horizon. Evasion
+// counts the nearer of the two, so the robot is threatened, and a way out scores against both.
+TEST(Evasion, ThreatenedByAMoverThatKeepsTurningTowardsTheRobot) {
+  Field f;
+  f.movers = {walker({-1.0, 1.0}, {1.2, 0.0})};
+  EXPECT_FALSE(Evasion::threatened(f.input(), f.standing().sweep, Evasion::kNeedM));
+  f.movers[0].turn_radps = 1.2;  // turning away (left): no threat either
+  EXPECT_FALSE(Evasion::threatened(f.input(), f.standing().sweep, Evasion::kNeedM));
+  f.movers[0].turn_radps = -1.2;  // turning right, onto the robot
+  EXPECT_TRUE(Evasion::threatened(f.input(), f.standing().sweep, Evasion::kNeedM));
+  const Footprint fp = footprintOf(f.params);
+  EXPECT_LT(restingClearance(fp, {}, 0.0, f.movers), 0.0);
+  Evasion e;
+  SafetyVerdict out;
+  ASSERT_TRUE(e.evade(f.input(), f.filter, {10, 0}, f.standing(), &out));
+  EXPECT_GT(e.judge(f.input(), out.command, Evasion::kHoldS, {10, 0}).score,
+            e.judge(f.input(), {}, Evasion::kHoldS, {10, 0}).score + Evasion::kGainM);
+}
+
 TEST(Evasion, NothingToDoWithoutAMoverOrAThreat) {
   Field f;
   Evasion e;

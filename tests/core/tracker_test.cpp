@@ -377,6 +377,54 @@ TEST(Tracker, CylindersOnCurvesInAnOpenField) {
   EXPECT_EQ(f.false_moving, 0);
 }
 
+// The turn rate (Track::turn_rate_radps) of a cylinder on a circle, beside one going straight,
+// seen by a still robot: from 1 s after the first scan, the turning one's is near its turn and
+// the straight one's near zero. The evasion predicts a curving mover along it.
+TEST(Tracker, TurnRateOfACylinderOnACircleAndOfOneGoingStraight) {
+  for (const double turn : {0.6, 1.2, -1.2}) {
+    Scene sc;
+    sc.noise_m = 0.01;
+    sc.walkers.push_back({{4.0, -1.0}, {0.0, 1.3}, 0.5, std::numeric_limits<double>::infinity(),
+                          turn});
+    sc.walkers.push_back({{-4.0, 3.0}, {0.2, -1.3}, 0.5});
+    Tracker tracker;
+    LaserScan scan = LaserScan::uniform(sc.beams, sc.fov, sc.max_range);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, sc.noise_m);
+    std::vector<double> err_turning, err_straight;
+    for (int k = 0; k <= 40; ++k) {
+      const double t = k * kDt;
+      test::SyntheticWorld w = sc.world;
+      for (const auto& wk : sc.walkers) w.circles.push_back({wk.at(t), wk.radius});
+      w.scan(Pose2{}, scan);
+      for (double& r : scan.ranges) {
+        if (std::isfinite(r)) r += noise(rng);
+      }
+      tracker.update(100.0 + t, scan, Pose2{});
+      if (t < 1.0) continue;
+      for (const Track& tr : tracker.tracks()) {
+        for (size_t i = 0; i < sc.walkers.size(); ++i) {
+          if ((tr.position - sc.walkers[i].at(t)).norm() > 0.5) continue;
+          (i == 0 ? err_turning : err_straight)
+              .push_back(std::abs(tr.turn_rate_radps - sc.walkers[i].turn));
+        }
+      }
+    }
+    ASSERT_GE(err_turning.size(), 25u);
+    ASSERT_GE(err_straight.size(), 25u);
+    auto median = [](std::vector<double> e) {
+      std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+      return e[e.size() / 2];
+    };
+    const double mt = median(err_turning), ms = median(err_straight);
+    std::printf("turn rate %.1f rad/s: error median %.3f max %.3f; straight %.3f max %.3f\n",
+                turn, mt, *std::max_element(err_turning.begin(), err_turning.end()), ms,
+                *std::max_element(err_straight.begin(), err_straight.end()));
+    EXPECT_LT(mt, 0.25 * std::abs(turn) + 0.1);
+    EXPECT_LT(ms, 0.15);
+  }
+}
+
 // The only thing in view of a 270 degree laser (dynabarn_hard_000: a cylinder coming head-on
 // across an open field): its cluster holds every hit of the scan, yet its ends are its own, not
 // the field of view's. It was once taken for cut at both ends, never confirmed, and driven into.

@@ -82,11 +82,13 @@ std::vector<nlohmann::json> readLines(const fs::path& file) {
 // fixed and evasion (docs/algorithm.md 4.2): 10/10/9 and 0 at fault; dynabarn_hard_005 is hit
 // standing by a cylinder on a curve. In people/, of the 7 that failed then, all at fault, 5
 // passed with prediction and 1 more with evasion, and are in the suite; the one left
-// (people_group_crossing) ends hit while standing. Tighten them as the planner passes more
+// (people_group_crossing) ends hit while standing. With evasion judging against a turning
+// track's curve as well (the tracker's turn rate): 10/10/10 and people_group_crossing reached,
+// 0 at fault, 0 hit standing. Tighten them as the planner passes more
 // (the targets: every one reached, no collision of the robot's fault).
-constexpr int kDynabarnReachedBaseline[3] = {10, 10, 9};  // easy, medium, hard; of 10 each
+constexpr int kDynabarnReachedBaseline[3] = {10, 10, 10};  // easy, medium, hard; of 10 each
 constexpr int kDynabarnAtFaultBaseline = 0;               // of the 30
-constexpr int kPeopleReachedBaseline = 0;                 // of the 1 in people/
+constexpr int kPeopleReachedBaseline = 1;                 // of the 1 in people/
 constexpr int kPeopleAtFaultBaseline = 0;
 // hard/ is empty since doorway_oblique, lined up before the door, joined the suite (door_test.cpp).
 constexpr int kHardReachedBaseline = 0;

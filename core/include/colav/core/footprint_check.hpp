@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -33,8 +34,20 @@ struct MovingDisc {
   double radius = 0.0;           ///< m, now
   double growth_mps = 0.0;
   double horizon_s = 0.0;
+  /// rad/s (counter-clockwise positive): the track's turn rate, for curvedAt only.
+  double turn_radps = 0.0;
 
   [[nodiscard]] Vec2 at(double t) const { return position + velocity * std::min(t, horizon_s); }
+  /// Where it will be if it keeps turning at `turn_radps` at its speed (constant turn rate and
+  /// velocity); at() when it does not turn.
+  [[nodiscard]] Vec2 curvedAt(double t) const {
+    const double tau = std::min(t, horizon_s), w = turn_radps;
+    if (std::abs(w) < 1e-3) return at(t);
+    const double c = std::cos(w * tau), s = std::sin(w * tau);
+    // The velocity turning at w, integrated over tau.
+    return position + Vec2{s * velocity.x() - (1.0 - c) * velocity.y(),
+                           s * velocity.y() + (1.0 - c) * velocity.x()} / w;
+  }
   [[nodiscard]] double radiusAt(double t) const {
     return radius + growth_mps * std::min(t, horizon_s);
   }

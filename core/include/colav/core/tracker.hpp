@@ -20,6 +20,9 @@ struct Track {
   int updates = 0;                 ///< scans whose cluster updated it (occluded ones do not)
   Eigen::Matrix2d position_covariance = Eigen::Matrix2d::Identity();  ///< m^2
   double coasting_s = 0.0;  ///< since the last scan that updated it (0: this scan)
+  /// rad/s, counter-clockwise positive: how fast the velocity's heading turns (smoothed over
+  /// the scans that updated a moving track; 0 for a still or slow one). A track on a curve.
+  double turn_rate_radps = 0.0;
 };
 
 /// Parameters of the tracker. Defaults suit a 0.25-1 degree laser at 10-40 Hz among people.
@@ -116,6 +119,8 @@ class Tracker {
     double last_seen = 0.0;         // ...or that associated a cluster with it (merged too)
     double last_evidence = -1e300;  // the last scan whose cluster lay where a past scan saw free
     bool confirmed = false;
+    double heading = 0.0;  // the velocity's, at heading_stamp (for the turn rate)
+    double heading_stamp = -1e300;
   };
   struct PastScan {  // an earlier scan, to tell where the laser saw free space
     double stamp = 0.0;
@@ -139,6 +144,7 @@ class Tracker {
   void predict(State& s, double dt) const;
   void correct(State& s, const Vec2& z, double sigma, bool position_only = false) const;
   void classify(State& s) const;
+  void turnRate(State& s, double stamp) const;
   /// Where `cl` puts the centre of its obstacle, and how noisily (for gating).
   [[nodiscard]] Vec2 measurement(const Cluster& cl, double* sigma) const;
   /// Hits of `cl` that lie where `past` saw free space (its beams went farther, or returned
