@@ -50,6 +50,11 @@ if(COLAV_WERROR AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # executor and warns that they may be used uninitialised; they are not.
     target_compile_options(colav_warnings INTERFACE -Wno-error=maybe-uninitialized)
   endif()
+  if(COLAV_SANITIZE STREQUAL "thread")
+    # GCC says ThreadSanitizer does not model std::atomic_thread_fence, which standalone Asio's
+    # fenced blocks use (the live view's server): a note on TSan's reach, not on our code.
+    target_compile_options(colav_warnings INTERFACE -Wno-error=tsan)
+  endif()
 endif()
 
 if(COLAV_SANITIZE STREQUAL "thread")

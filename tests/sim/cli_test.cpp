@@ -420,7 +420,7 @@ TEST(ColavRobot, ARunnerKilledMidDriveLeavesARecordingThatStillReads) {
   while (!under_way && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const auto partial = readRecording(log);
-    under_way = partial.ok() && partial->cycles.size() >= 10 && moved(*partial) > 0.5;
+    under_way = partial.ok() && partial->cycles.size() >= 10 && moved(partial.value()) > 0.5;
   }
   runner.stop(SIGKILL);
   ASSERT_TRUE(under_way) << "the drive did not get under way in 30 s";
@@ -428,7 +428,7 @@ TEST(ColavRobot, ARunnerKilledMidDriveLeavesARecordingThatStillReads) {
   ASSERT_TRUE(rec.ok()) << rec.error().message;
   EXPECT_FALSE(rec->complete);  // no footer: it was killed
   EXPECT_GE(rec->cycles.size(), 10u) << rec->problem;
-  EXPECT_GT(moved(*rec), 0.5);  // the recorded drive went somewhere, and all of it reads
+  EXPECT_GT(moved(rec.value()), 0.5);  // the recorded drive went somewhere, and all of it reads
   robot.stop();
 }
 

@@ -23,6 +23,12 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all)
 add_compile_options(-g -O1 -Wall -Wextra ${sanitize} -fsanitize=fuzzer-no-link)
+# The main build's COLAV_WERROR (on in CI) holds here too: clang's warnings on our sources are
+# errors, as GCC's are in the main build.
+option(COLAV_WERROR "Treat warnings as errors" OFF)
+if(COLAV_WERROR)
+  add_compile_options(-Werror)
+endif()
 add_link_options(${sanitize} -fsanitize=fuzzer)
 
 configure_file(${src}/core/include/colav/core/version.hpp.in
