@@ -503,6 +503,7 @@ Command Planner::limit(const Pose2& pose, const Velocity& vel, const Command& wa
     // Backwards only where the laser sees, or along the space the robot came through: the checks
     // know nothing of an unseen sector.
     const SafetyInput in = safetyInput(pose, vel);
+    if (!in.back_seen) w.v = std::max(w.v, -params_.escape_v_mps);  // blind: slowly only
     if (!SafetyFilter::backAllowed(in, w)) w.v = 0.0;
     SafetyVerdict v;
     if (safety_.limit(in, w, &v)) result_.diagnostics.sweep = v.sweep;
@@ -606,14 +607,18 @@ const StepResult& Planner::step(double stamp, const LaserScan& scan, const Pose2
   // one: that damps the brake-open-accelerate oscillation).
   auto t0 = Clock::now();
   integrateScan(stamp, scan, pose);
-  // The free space the robot came through, for backing out where the laser does not see.
-  if (params_.backout_memory_s > 0.0 && !seen(M_PI)) track_.add(footprint_, pose, stamp);
   // Tracking: which obstacles move, and where they will be (nothing in a still world).
   if (params_.tracking != 0 && params_.predict_horizon_s > 0.0) {
     tracker_.update(stamp, scan, pose);
     movingDiscs(params_, tracker_.tracks(), movers_);
   } else {
     movers_.clear();
+  }
+  // The free space the robot came through, for backing out where the laser does not see; less
+  // whatever it has since seen there (hits, movers), then where it stands now.
+  if (params_.backout_memory_s > 0.0) {
+    track_.forgetSeen(points_, movers_);
+    if (!seen(M_PI)) track_.add(footprint_, pose, stamp);
   }
   d.moving_tracks = static_cast<int>(movers_.size());
   d.inflation = {std::min(std::hypot(vel.v, vel.vy), std::hypot(last_command_.v, last_command_.vy)),

@@ -26,6 +26,8 @@ SweepSettings sweepSettings(const SafetyInput& in) {
 
 bool SafetyFilter::backAllowed(const SafetyInput& in, const Command& c) {
   if (c.v >= 0.0 || in.back_seen) return true;
+  // Blind, slowly only: the track is a memory, not a sight (docs/algorithm.md §12.4).
+  if (c.v < -in.params->escape_v_mps - 1e-9) return false;
   return in.track != nullptr &&
          in.track->coversSweep(in.footprint, in.pose, in.velocity, c, sweepSettings(in),
                                in.track_since);
@@ -35,7 +37,10 @@ bool SafetyFilter::passes(const SafetyInput& in, const Command& c, SweepResult* 
   const Params& p = *in.params;
   const SweepSettings s = sweepSettings(in);
   *sweep = checker_.sweep(in.footprint, in.pose, in.velocity, c, s, in.points, in.movers);
-  return c.isZero() || sweepPasses(*sweep, p.margin_m);
+  if (c.isZero()) return true;
+  // Every backward candidate of every path (the planner's, a person's, the creeps, the escape,
+  // an evasion) keeps the swept-track rule where the laser does not see behind.
+  return sweepPasses(*sweep, p.margin_m) && backAllowed(in, c);
 }
 
 bool SafetyFilter::creepFits(const SafetyInput& in, double v) const {

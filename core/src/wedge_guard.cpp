@@ -194,6 +194,41 @@ void SweptTrack::add(const Footprint& fp, const Pose2& pose, double stamp) {
   has_last_ = true;
 }
 
+void SweptTrack::clearDisc(const Vec2& centre, double radius) {
+  if (!has_last_ || !(radius >= 0.0) || !centre.allFinite()) return;
+  const auto cell = [](double v) { return static_cast<int>(std::floor(v / kCell)); };
+  const int x0 = std::max(0, cell(centre.x() - radius) - origin_x_);
+  const int x1 = std::min(size_ - 1, cell(centre.x() + radius) - origin_x_);
+  const int y0 = std::max(0, cell(centre.y() - radius) - origin_y_);
+  const int y1 = std::min(size_ - 1, cell(centre.y() + radius) - origin_y_);
+  const double r2 = radius * radius;
+  for (int y = y0; y <= y1; ++y) {
+    const double dy = (y + origin_y_ + 0.5) * kCell - centre.y();
+    for (int x = x0; x <= x1; ++x) {
+      const double dx = (x + origin_x_ + 0.5) * kCell - centre.x();
+      if (dx * dx + dy * dy > r2) continue;
+      stamp_[static_cast<size_t>(y) * static_cast<size_t>(size_) + static_cast<size_t>(x)] =
+          -std::numeric_limits<float>::infinity();
+    }
+  }
+}
+
+void SweptTrack::clearNear(std::span<const Vec2> points, double radius) {
+  for (const Vec2& p : points) clearDisc(p, radius);
+}
+
+void SweptTrack::forgetSeen(std::span<const Vec2> points, std::span<const MovingDisc> movers) {
+  if (!has_last_) return;
+  clearNear(points, kHitClear);
+  for (const MovingDisc& m : movers) {
+    const double end = std::isfinite(m.horizon_s) ? std::clamp(m.horizon_s, 0.0, 10.0) : 0.0;
+    for (double t = 0.0;; t = std::min(t + 0.25, end)) {
+      clearDisc(m.at(t), m.radiusAt(t) + kHitClear);
+      if (t >= end) break;
+    }
+  }
+}
+
 bool SweptTrack::covers(const Footprint& fp, const Pose2& pose, double since) const {
   if (!has_last_) return false;
   const float t = static_cast<float>(since - base_);

@@ -128,6 +128,70 @@ TEST(SweptTrack, BackingUpBlindIsAllowedOnlyAlongTheTrack) {
   EXPECT_TRUE(blind.command.isZero());
 }
 
+TEST(SweptTrack, ForgetsWhereItHasSinceSeenAHitOrAMover) {
+  // Review finding 1: the track outlived every hit and mover seen in it since.
+  SweptTrack track;
+  track.reset(4.0);
+  driveStraight(track, jackal(), 0.0, 1.0, 0.0);
+  ASSERT_TRUE(track.covers(jackal(), {0.5, 0.0, 0.0}, 0.0));
+  ASSERT_TRUE(track.covers(jackal(), {0.15, 0.0, 0.0}, 0.0));
+  const std::vector<Vec2> hit{{0.5, 0.1}};
+  track.forgetSeen(hit, {});
+  EXPECT_FALSE(track.covers(jackal(), {0.5, 0.0, 0.0}, 0.0));
+  EXPECT_TRUE(track.covers(jackal(), {1.0, 0.0, 0.0}, 0.0));  // far from it: still swept
+  // No pose the track still covers reaches the hit (the cells cleared reach far enough).
+  for (double x = 0.1; x <= 0.9; x += 0.003) {
+    for (double y = -0.2; y <= 0.2; y += 0.007) {
+      for (const double th : {0.0, 0.05, -0.05}) {
+        const Pose2 pose{x, y, th};
+        if (track.covers(jackal(), pose, 0.0)) {
+          EXPECT_GT(jackal().distanceTo(pose, hit[0]), 0.0) << x << " " << y;
+        }
+      }
+    }
+  }
+  // A mover's disc now and where it is predicted.
+  MovingDisc m;
+  m.position = {0.9, 0.6};
+  m.velocity = {0.0, -0.5};
+  m.radius = 0.2;
+  m.horizon_s = 1.2;  // reaches (0.9, 0.0)
+  track.forgetSeen({}, std::span<const MovingDisc>(&m, 1));
+  EXPECT_FALSE(track.covers(jackal(), {1.0, 0.0, 0.0}, 0.0));
+  EXPECT_TRUE(track.covers(jackal(), {0.15, 0.0, 0.0}, 0.0));
+}
+
+TEST(SafetyFilter, EveryBackwardCandidateKeepsTheTrackRuleWhenBlind) {
+  // Review finding 2: the filter's fallbacks ({v, 0}, {v/3, 0}, creeps) skipped the track rule.
+  Params p;
+  SweptTrack track;
+  track.reset(4.0);
+  driveStraight(track, jackal(), 0.0, 1.0, 0.0);
+  SafetyInput in;
+  in.params = &p;
+  in.footprint = jackal();
+  in.pose = {1.0, 0.0, 0.0};
+  in.back_seen = false;
+  SafetyFilter filter;
+  SweepResult r;
+  SafetyVerdict v;
+  // No track: nothing backwards passes, whatever the path.
+  EXPECT_FALSE(filter.passes(in, {-0.2, 0.0, 0.0}, &r));
+  EXPECT_TRUE(filter.limit(in, {-0.2, 0.0, 0.8}, &v));
+  EXPECT_GE(v.command.v, 0.0);
+  EXPECT_GE(filter.check(in, {-0.2, 0.0, 0.0}).command.v, 0.0);
+  // Along the track straight: allowed, but blind only at escape_v at most.
+  in.track = &track;
+  EXPECT_TRUE(filter.passes(in, {-p.escape_v_mps, 0.0, 0.0}, &r));
+  EXPECT_FALSE(filter.passes(in, {-0.5, 0.0, 0.0}, &r));
+  EXPECT_FALSE(SafetyFilter::backAllowed(in, {-0.5, 0.0, 0.0}));
+  // A backward curve off the straight track: its straight fallback may go, the curve may not.
+  ASSERT_TRUE(filter.limit(in, {-p.escape_v_mps, 0.0, 1.0}, &v));
+  EXPECT_TRUE(v.command.v >= 0.0 || v.command.omega == 0.0) << v.command.omega;
+  in.back_seen = true;  // seeing behind: the track is not needed
+  EXPECT_TRUE(filter.passes(in, {-0.5, 0.0, 0.0}, &r));
+}
+
 TEST(TurnInPlace, FitsInTheOpenAndNotWithAPostBesideACorner) {
   const Footprint fp = jackal();
   EXPECT_TRUE(canTurnInPlace({}, fp, {0, 0}, 0.0, M_PI, 0.03));

@@ -56,6 +56,18 @@ class SweptTrack {
   [[nodiscard]] bool coversSweep(const Footprint& footprint, const Pose2& start,
                                  const Velocity& velocity, const Command& command,
                                  const SweepSettings& settings, double since) const;
+  /// Forgets every cell whose centre lies within `radius` of `centre`: the robot has since seen
+  /// something there (a hit, a moving obstacle), so its having stood there proves nothing now.
+  void clearDisc(const Vec2& centre, double radius);
+  /// clearDisc around each of `points` (odometry frame).
+  void clearNear(std::span<const Vec2> points, double radius);
+  /// Each cycle, before add: forgets the cells near every hit (fresh or remembered) and near
+  /// every moving obstacle's disc now and where it is predicted, so that the track never claims
+  /// free what the robot has since seen occupied. The cells cleared around a hit reach
+  /// kHitClear past it: a footprint all of whose covered cell centres lie farther (sampled a
+  /// half cell apart) cannot reach the hit.
+  void forgetSeen(std::span<const Vec2> points, std::span<const MovingDisc> movers);
+  static constexpr double kHitClear = 3.0 * kCell;
   [[nodiscard]] bool empty() const { return !has_last_; }
 
  private:
