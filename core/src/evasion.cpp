@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "colav/core/planner.hpp"
+
 namespace colav::core {
 namespace {
 
@@ -93,6 +95,26 @@ SweepResult Evasion::sweep(const SafetyInput& in, const Command& c, double hold_
                         with_movers ? in.movers : std::span<const MovingDisc>{});
 }
 
+bool Evasion::perDiscNoNearer(const SafetyInput& in, const Command& c, const Command& braking) {
+  const Params& p = *in.params;
+  SweepSettings s;
+  s.hold_s = p.reactionTime();
+  s.acc_v = p.max_acc_v_mps2;
+  s.acc_omega = p.max_acc_omega_radps2;
+  s.margin_m = p.margin_m;
+  s.previous = in.in_flight;
+  s.latency_s = p.reaction_time_s;
+  for (const MovingDisc& m : in.movers) {
+    const std::span<const MovingDisc> one(&m, 1);
+    const SweepResult mine = checker_.sweep(in.footprint, in.pose, in.velocity, c, s, {}, one);
+    const SweepResult base =
+        checker_.sweep(in.footprint, in.pose, in.velocity, braking, s, {}, one);
+    if (mine.min_clearance < base.min_clearance) return false;
+    if (base.clearance_now < p.margin_m && mine.min_clearance < base.clearance_now) return false;
+  }
+  return true;
+}
+
 bool Evasion::evade(const SafetyInput& in, SafetyFilter& filter, const Vec2& goal,
                     const SafetyVerdict& chosen, SafetyVerdict* out) {
   if (in.movers.empty() || !threatened(in, chosen.sweep, kNeedM)) return false;
@@ -100,23 +122,44 @@ bool Evasion::evade(const SafetyInput& in, SafetyFilter& filter, const Vec2& goa
   const double base = judge(in, chosen.command, kHoldS, goal).score;
   // Drives forwards (backwards where the laser sees) at a quarter and three quarters of the
   // top speed (an evasion at full speed takes longest to brake from when the mover turns), each
-  // straight and on arcs bending either way; an omni base also sideways.
+  // straight and on arcs bending either way; an omni base also sideways. The planner's limits
+  // (a narrow passage's speeds, the wheels' top speed), and only where the laser sees: the
+  // bearings from here of the places it drives through over the whole hold (an arc's chord
+  // turns by half its heading's turn).
+  const MotionLimits lim = motionLimits(p, in.narrow);
+  const double vy_max = in.narrow ? std::min(p.max_vy_mps, p.escape_v_mps) : p.max_vy_mps;
+  const double hold_end = p.reaction_time_s + kHoldS;
+  const auto seen_along = [&](double bearing, double omega) {
+    const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(omega) * hold_end / 0.1)));
+    for (int k = 0; k <= steps; ++k) {
+      if (!in.seesBearing(bearing + 0.5 * omega * hold_end * k / steps)) return false;
+    }
+    return true;
+  };
   constexpr std::array<double, 2> kSpeeds{0.25, 0.75};
   constexpr std::array<double, 7> kTurns{0.0, 0.25, -0.25, 0.5, -0.5, 1.0, -1.0};
+  static_assert(kMaxOptions >= 2 * kSpeeds.size() * kTurns.size() + 2 * kSpeeds.size());
   size_t n = 0;
   for (const double way : {1.0, -1.0}) {
     if (way < 0.0 && !in.back_seen) continue;
     for (const double sv : kSpeeds) {
       for (const double sw : kTurns) {
-        const Command c{way * sv * p.max_v_mps, 0.0, sw * p.max_omega_radps};
-        options_[n++] = judge(in, c, kHoldS, goal);
+        const double v = sv * lim.max_v;
+        double w = sw * lim.max_omega;
+        if (lim.wheel_half_track > 0.0) {  // a wheel at most at its top speed: a wider arc
+          w = std::clamp(w, -(lim.wheel_max_v - v) / lim.wheel_half_track,
+                         (lim.wheel_max_v - v) / lim.wheel_half_track);
+        }
+        if (!seen_along(way > 0.0 ? 0.0 : M_PI, w)) continue;
+        options_[n++] = judge(in, {way * v, 0.0, w}, kHoldS, goal);
       }
     }
   }
   if (p.drive == DriveType::kOmni) {
     for (const double sv : kSpeeds) {
       for (const double side : {1.0, -1.0}) {
-        options_[n++] = judge(in, {0.0, side * sv * p.max_vy_mps, 0.0}, kHoldS, goal);
+        if (!in.seesBearing(side * M_PI_2)) continue;
+        options_[n++] = judge(in, {0.0, side * sv * vy_max, 0.0}, kHoldS, goal);
       }
     }
   }
@@ -127,9 +170,6 @@ bool Evasion::evade(const SafetyInput& in, SafetyFilter& filter, const Vec2& goa
               if (ba != bb) return ba > bb;
               return a.to_goal_m < b.to_goal_m;
             });
-  // The one-cycle sweep of what the planner chose, against the hits and the movers: a way out
-  // must come no nearer to them than it.
-  const SweepResult chosen_full = sweep(in, chosen.command, p.reactionTime(), true);
   int tried = 0;
   for (size_t i = 0; i < n && tried < kMaxTried; ++i) {
     const EvasionOption& o = options_[i];
@@ -142,11 +182,22 @@ bool Evasion::evade(const SafetyInput& in, SafetyFilter& filter, const Vec2& goa
     // braking cannot keep the margin to a mover (one comes at the robot), it keeps the margin
     // to every hit and comes no nearer to the movers than braking would.
     SweepResult one;
-    if (!filter.passes(in, o.command, &one)) {
-      if (!sweepPasses(sweep(in, o.command, p.reactionTime(), false), p.margin_m)) continue;
-      if (one.min_clearance < chosen_full.min_clearance) continue;
+    Command c = o.command;
+    if (!filter.passes(in, c, &one)) {
+      // Then slowly only (at escape_v at most: the robot may still move when it meets the
+      // mover), keeping the margin to every hit, and no disc nearer than braking brings it nor,
+      // one already within the margin, nearer than now.
+      const double speed = std::max(std::abs(c.v), std::abs(c.vy));
+      if (speed > p.escape_v_mps) {
+        const double f = p.escape_v_mps / speed;
+        c = {c.v * f, c.vy * f, c.omega * f};
+      }
+      if (!SafetyFilter::backAllowed(in, c)) continue;
+      if (!sweepPasses(sweep(in, c, p.reactionTime(), false), p.margin_m)) continue;
+      if (!perDiscNoNearer(in, c, chosen.command)) continue;
+      one = sweep(in, c, p.reactionTime(), true);
     }
-    out->command = o.command;
+    out->command = c;
     out->sweep = one;
     out->replaced = true;
     return true;

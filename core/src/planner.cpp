@@ -483,6 +483,9 @@ SafetyInput Planner::safetyInput(const Pose2& pose, const Velocity& vel) const {
   in.points = points_;
   in.points_robot = points_robot_;
   in.back_seen = seen(M_PI);
+  in.sees = [](const void* self, double a) { return static_cast<const Planner*>(self)->seen(a); };
+  in.sees_context = this;
+  in.narrow = previous_narrow_;
   in.movers = movers_;
   if (params_.backout_memory_s > 0.0 && !track_.empty()) {
     in.track = &track_;

@@ -152,5 +152,74 @@ TEST(Evasion, NeverDrivesIntoAHitToGetAway) {
   }
 }
 
+// Review finding 3: when even braking cannot keep the margin to a mover, a way out is taken
+// only slowly (escape_v at most), and comes no nearer to any one disc than braking would.
+TEST(Evasion, ALooserWayOutIsSlowAndNoNearerToAnyDisc) {
+  Field f;
+  f.back_seen = true;
+  Evasion e;
+  int loose = 0;
+  for (double x = -0.6; x <= 0.61; x += 0.1) {
+    for (double y = 0.6; y <= 1.01; y += 0.05) {
+      f.movers = {walker({x, y}, {0.0, -1.5})};
+      const SafetyInput here = f.input();
+      SafetyVerdict out;
+      if (!e.evade(here, f.filter, {10, 0}, f.standing(), &out)) continue;
+      SweepResult r;
+      if (f.filter.passes(here, out.command, &r)) continue;
+      ++loose;
+      EXPECT_LE(std::max(std::abs(out.command.v), std::abs(out.command.vy)),
+                f.params.escape_v_mps + 1e-9) << x << " " << y;
+    }
+  }
+  EXPECT_GT(loose, 0) << "loose";  // the case is exercised
+}
+
+// Review finding 4: no way out drives or swings into a bearing the laser does not see.
+TEST(Evasion, NeverTurnsIntoABearingTheLaserDoesNotSee) {
+  Field f;
+  const double wall = footprintOf(f.params).half_length + 0.6;
+  for (double y = -3.0; y <= 3.0; y += 0.02) f.points.push_back({wall, y});
+  f.movers = {walker({-0.3, 2.0}, {0.0, -1.2})};
+  Evasion e;
+  for (const int side : {1, -1}) {
+    SafetyInput in = f.input();
+    // Blind from 0.4 rad to 2.5 rad on one side (e.g. a mast), seen elsewhere ahead.
+    static int blind_side;
+    blind_side = side;
+    in.sees = [](const void*, double a) {
+      const double b = wrapAngle(a) * blind_side;
+      return !(b > 0.4 && b < 2.5) && std::abs(wrapAngle(a)) < 2.4;
+    };
+    SafetyVerdict out;
+    if (!e.evade(in, f.filter, {10, 0}, f.standing(), &out)) continue;
+    const double hold_end = f.params.reaction_time_s + Evasion::kHoldS;
+    for (int k = 0; k <= 20; ++k) {
+      const double way = out.command.v < 0 ? M_PI : 0.0;
+      const double bearing = way + out.command.omega * hold_end * k / 20;
+      EXPECT_TRUE(in.sees(nullptr, bearing)) << side << " " << out.command.omega;
+    }
+  }
+}
+
+// Review finding 5: a way out obeys the planner's limits: the wheels' top speed of a
+// differential robot, and escape_v in a narrow passage.
+TEST(Evasion, KeepsTheWheelLimitAndTheNarrowPassageSpeed) {
+  Field f;
+  f.params.track_width_m = 0.5;
+  f.movers = {walker({0.0, 2.0}, {0.0, -1.2})};
+  Evasion e;
+  SafetyInput in = f.input();
+  SafetyVerdict out;
+  ASSERT_TRUE(e.evade(in, f.filter, {10, 0}, f.standing(), &out));
+  EXPECT_LE(std::abs(out.command.v) + std::abs(out.command.omega) * 0.25,
+            f.params.max_v_mps + 1e-9);
+  in.narrow = true;
+  if (e.evade(in, f.filter, {10, 0}, f.standing(), &out)) {
+    EXPECT_LE(std::abs(out.command.v), f.params.escape_v_mps + 1e-9);
+    EXPECT_LE(std::abs(out.command.omega), f.params.escape_omega_radps + 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace colav::core

@@ -62,9 +62,14 @@ class Evasion {
  private:
   /// The exact footprint sweep of `c` held for `hold_s`, against the hits (and the movers).
   SweepResult sweep(const SafetyInput& in, const Command& c, double hold_s, bool with_movers);
+  /// Whether `c`'s one-cycle sweep comes no nearer to each mover, disc by disc, than
+  /// `braking`'s, nor, to a disc already within the margin, nearer than now.
+  bool perDiscNoNearer(const SafetyInput& in, const Command& c, const Command& braking);
+
+  static constexpr size_t kMaxOptions = 32;
 
   FootprintChecker checker_;
-  std::array<EvasionOption, 32> options_;
+  std::array<EvasionOption, kMaxOptions> options_;
 };
 
 }  // namespace colav::core

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <span>
 
 #include "colav/core/footprint_check.hpp"
@@ -26,6 +27,16 @@ struct SafetyInput {
   /// `track_since` (docs/algorithm.md §12.4).
   const SweptTrack* track = nullptr;
   double track_since = 0.0;
+  /// Whether the laser sees along a bearing of the robot frame (rad), with `sees_context`; none:
+  /// only `back_seen` is known (the front half counts as seen, the back half as `back_seen`).
+  bool (*sees)(const void* context, double bearing) = nullptr;
+  const void* sees_context = nullptr;
+  bool narrow = false;  ///< in a narrow passage (the planner drives at escape_v there)
+
+  [[nodiscard]] bool seesBearing(double bearing) const {
+    if (sees != nullptr) return sees(sees_context, bearing);
+    return std::abs(wrapAngle(bearing)) < M_PI_2 || back_seen;
+  }
 };
 
 /// The command the filter lets through, and the footprint sweep that proves it.
