@@ -29,11 +29,21 @@ double moverClearance(const Footprint& fp, const Pose2& pose, double t,
 double restingClearance(const Footprint& footprint, const Pose2& pose, double from_s,
                         std::span<const MovingDisc> movers, double step_s, double to_s) {
   double best = std::numeric_limits<double>::infinity();
+  // Guarded: a step that is not positive or too small to advance, or ends that are not finite
+  // (sampled then as far as kMaxSamples steps reach), end the loop.
+  const double step = step_s > 1e-6 ? step_s : 0.05;
+  constexpr int kMaxSamples = 10000;
   for (const MovingDisc& m : movers) {
-    const double end = std::max(from_s, std::min(m.horizon_s, to_s));
-    for (double t = from_s;; t = std::min(t + step_s, end)) {
-      best = std::min(best, footprint.distanceTo(pose, m.at(t)) - m.radiusAt(t));
+    const double from = std::isfinite(from_s) ? from_s : 0.0;
+    double end = std::min(m.horizon_s, to_s);
+    if (!std::isfinite(end)) end = from + kMaxSamples * step;  // as far as the samples reach
+    end = std::max(from, end);
+    double t = from;
+    for (int k = 0; k < kMaxSamples; ++k) {
+      const double c = footprint.distanceTo(pose, m.at(t)) - m.radiusAt(t);
+      best = std::isnan(c) ? -std::numeric_limits<double>::infinity() : std::min(best, c);
       if (t >= end) break;
+      t = std::min(t + step, end);
     }
   }
   return best;
@@ -166,7 +176,12 @@ bool Evasion::evade(const SafetyInput& in, SafetyFilter& filter, const Vec2& goa
   // The most room first (in bins of 2 cm); within a bin, the one nearer the goal.
   std::sort(options_.begin(), options_.begin() + static_cast<long>(n),
             [](const EvasionOption& a, const EvasionOption& b) {
-              const double ba = std::floor(a.score / 0.02), bb = std::floor(b.score / 0.02);
+              // A NaN score ranks last (as -inf): std::sort needs a strict weak ordering.
+              const auto bin = [](double score) {
+                return std::isnan(score) ? -std::numeric_limits<double>::infinity()
+                                         : std::floor(score / 0.02);
+              };
+              const double ba = bin(a.score), bb = bin(b.score);
               if (ba != bb) return ba > bb;
               return a.to_goal_m < b.to_goal_m;
             });

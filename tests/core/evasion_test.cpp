@@ -74,6 +74,19 @@ TEST(RestingClearance, FollowsTheDiscToItsHorizonAndNoFurther) {
   EXPECT_NEAR(restingClearance(fp, {}, 0.0, away), 3.0 - front - 0.35, 1e-9);
 }
 
+// Review finding 10: a step that does not advance, or an endless horizon, ends (this hung).
+TEST(RestingClearance, EndsForAnyStepAndHorizon) {
+  const Footprint fp = footprintOf(Params{});
+  std::vector<MovingDisc> away{walker({3.0, 0.0}, {1.0, 0.0})};
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_NEAR(restingClearance(fp, {}, 0.0, away, 0.0), 3.0 - fp.half_length - 0.35, 1e-9);
+  EXPECT_NEAR(restingClearance(fp, {}, 0.0, away, -1.0), 3.0 - fp.half_length - 0.35, 1e-9);
+  away[0].horizon_s = inf;
+  EXPECT_TRUE(std::isfinite(restingClearance(fp, {}, 0.0, away, 0.05, inf)));
+  away[0].horizon_s = 1e12;
+  EXPECT_TRUE(std::isfinite(restingClearance(fp, {}, 1e12, away, 0.05, 2e12)));
+}
+
 TEST(Evasion, ThreatenedOnlyByADiscThatReachesTheRobotAtRest) {
   Field f;
   f.movers = {walker({2.0, 0.0}, {-1.5, 0.0})};  // head-on, on it within the horizon
