@@ -166,6 +166,12 @@ void SweptTrack::mark(const Footprint& fp, const Pose2& pose, float stamp) {
 
 void SweptTrack::add(const Footprint& fp, const Pose2& pose, double stamp) {
   if (size_ == 0) reset();
+  if (has_last_) {
+    const double gap = stamp - last_stamp_;
+    const double jump = (pose.position() - last_.position()).norm() +
+                        std::abs(wrapAngle(pose.theta - last_.theta)) * fp.circumradius();
+    if (!(gap >= 0.0 && gap <= kMaxGapS) || !(jump <= 0.5)) reset(size_ * kCell);
+  }
   if (!has_last_) base_ = stamp;
   recenter(pose.position());
   const float t = static_cast<float>(stamp - base_);
@@ -191,6 +197,7 @@ void SweptTrack::add(const Footprint& fp, const Pose2& pose, double stamp) {
   }
   mark(fp, pose, t);
   last_ = pose;
+  last_stamp_ = stamp;
   has_last_ = true;
 }
 

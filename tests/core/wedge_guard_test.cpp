@@ -161,6 +161,19 @@ TEST(SweptTrack, ForgetsWhereItHasSinceSeenAHitOrAMover) {
   EXPECT_TRUE(track.covers(jackal(), {0.15, 0.0, 0.0}, 0.0));
 }
 
+TEST(SweptTrack, AGapInTimeStartsItAfreshNothingInBetweenIsFilledIn) {
+  // Review finding 6: a displacement after missed cycles was filled in as if driven.
+  SweptTrack track;
+  track.reset(4.0);
+  const double t = driveStraight(track, jackal(), 0.0, 1.0, 0.0);
+  ASSERT_TRUE(track.covers(jackal(), {0.5, 0.0, 0.0}, 0.0));
+  // One second later, 0.3 m to the side (a localisation correction): not a sideways drive.
+  track.add(jackal(), {1.0, 0.3, 0.0}, t + 1.0);
+  EXPECT_TRUE(track.covers(jackal(), {1.0, 0.3, 0.0}, 0.0));
+  EXPECT_FALSE(track.covers(jackal(), {1.0, 0.15, 0.0}, 0.0));
+  EXPECT_FALSE(track.covers(jackal(), {0.5, 0.0, 0.0}, 0.0));  // the old frame: forgotten
+}
+
 TEST(SafetyFilter, EveryBackwardCandidateKeepsTheTrackRuleWhenBlind) {
   // Review finding 2: the filter's fallbacks ({v, 0}, {v/3, 0}, creeps) skipped the track rule.
   Params p;

@@ -41,6 +41,9 @@ namespace colav::core {
 class SweptTrack {
  public:
   static constexpr double kCell = 0.02;  ///< m: a reversed sweep may leave the track by < a cell
+  /// s: a pose later than this after the last (missed cycles, rejected scans), or earlier than
+  /// it, or a jump of more than 0.5 m, starts the track afresh: what lies between is unknown.
+  static constexpr double kMaxGapS = 0.3;
 
   /// Empties the track; the window holds `window_m` x `window_m` around the robot.
   void reset(double window_m = 6.0);
@@ -84,6 +87,7 @@ class SweptTrack {
   std::vector<float> scratch_;   // for recentring
   double base_ = 0.0;            // stamps are kept relative to the first one added
   Pose2 last_;
+  double last_stamp_ = 0.0;
   bool has_last_ = false;
 };
 
