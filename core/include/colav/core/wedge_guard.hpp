@@ -41,6 +41,9 @@ namespace colav::core {
 class SweptTrack {
  public:
   static constexpr double kCell = 0.02;  ///< m: a reversed sweep may leave the track by < a cell
+  /// s: a pose later than this after the last (missed cycles, rejected scans), or earlier than
+  /// it, or a jump of more than 0.5 m, starts the track afresh: what lies between is unknown.
+  static constexpr double kMaxGapS = 0.3;
 
   /// Empties the track; the window holds `window_m` x `window_m` around the robot.
   void reset(double window_m = 6.0);
@@ -56,6 +59,18 @@ class SweptTrack {
   [[nodiscard]] bool coversSweep(const Footprint& footprint, const Pose2& start,
                                  const Velocity& velocity, const Command& command,
                                  const SweepSettings& settings, double since) const;
+  /// Forgets every cell whose centre lies within `radius` of `centre`: the robot has since seen
+  /// something there (a hit, a moving obstacle), so its having stood there proves nothing now.
+  void clearDisc(const Vec2& centre, double radius);
+  /// clearDisc around each of `points` (odometry frame).
+  void clearNear(std::span<const Vec2> points, double radius);
+  /// Each cycle, before add: forgets the cells near every hit (fresh or remembered) and near
+  /// every moving obstacle's disc now and where it is predicted, so that the track never claims
+  /// free what the robot has since seen occupied. The cells cleared around a hit reach
+  /// kHitClear past it: a footprint all of whose covered cell centres lie farther (sampled a
+  /// half cell apart) cannot reach the hit.
+  void forgetSeen(std::span<const Vec2> points, std::span<const MovingDisc> movers);
+  static constexpr double kHitClear = 3.0 * kCell;
   [[nodiscard]] bool empty() const { return !has_last_; }
 
  private:
@@ -72,6 +87,7 @@ class SweptTrack {
   std::vector<float> scratch_;   // for recentring
   double base_ = 0.0;            // stamps are kept relative to the first one added
   Pose2 last_;
+  double last_stamp_ = 0.0;
   bool has_last_ = false;
 };
 
