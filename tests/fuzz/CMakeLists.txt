@@ -30,7 +30,8 @@ if(COLAV_CLANGXX AND COLAV_BUILD_FUZZERS)
   set(res ${PROJECT_SOURCE_DIR}/resources)
   set(simdata ${PROJECT_SOURCE_DIR}/tests/sim/data)
   # name, largest input, seed files and folders
-  set(fuzz_scenario 8192 ${res}/scenarios ${res}/scenarios/hard ${simdata}/example.yaml
+  set(fuzz_scenario 8192 ${res}/scenarios ${res}/scenarios/people ${res}/scenarios/dynabarn
+      ${simdata}/example.yaml
       ${simdata}/minimal.yaml)
   set(fuzz_params 8192 ${res}/params)
   set(fuzz_map_image 32768 ${res}/scenarios/maps ${simdata}/tiny.pgm ${simdata}/tiny.png

@@ -84,9 +84,12 @@ std::vector<nlohmann::json> readLines(const fs::path& file) {
 // passed with prediction and 1 more with evasion, and are in the suite; the one left
 // (people_group_crossing) ends hit while standing. With evasion judging against a turning
 // track's curve as well (the tracker's turn rate): 10/10/10 and people_group_crossing reached,
-// 0 at fault, 0 hit standing. Tighten them as the planner passes more
-// (the targets: every one reached, no collision of the robot's fault).
-constexpr int kDynabarnReachedBaseline[3] = {10, 10, 10};  // easy, medium, hard; of 10 each
+// 0 at fault, 0 hit standing. The safety review's fixes then cost one (easy_009, hit standing
+// by a walker, not at fault): a way out that cannot keep the margin to a mover even by braking
+// is slowed to escape_v and may come no nearer any disc than braking would. Safety first: 9/10/10.
+// Tighten them as the planner passes more (the targets: every one reached, no collision of the
+// robot's fault).
+constexpr int kDynabarnReachedBaseline[3] = {9, 10, 10};  // easy, medium, hard; of 10 each
 constexpr int kDynabarnAtFaultBaseline = 0;               // of the 30
 constexpr int kPeopleReachedBaseline = 1;                 // of the 1 in people/
 constexpr int kPeopleAtFaultBaseline = 0;
