@@ -262,7 +262,12 @@ TEST(Recording, CutShortOrDamagedItGivesItsWholeCyclesAndNeverCrashes) {
     }
     ASSERT_TRUE(rec.ok()) << fraction << ": " << rec.error().message;
     EXPECT_FALSE(rec->complete);
-    EXPECT_NE(rec->problem.find("cut short"), std::string::npos) << rec->problem;
+    // Cut inside a record it is "cut short"; cut exactly between two records (where the cut
+    // falls depends on the file's size, so on the paths it names) nothing is cut, but the
+    // footer is missing.
+    EXPECT_TRUE(rec->problem.find("cut short") != std::string::npos ||
+                rec->problem.find("no footer") != std::string::npos)
+        << rec->problem;
     EXPECT_LE(rec->cycles.size(), seen.frames.size());
     EXPECT_GE(rec->cycles.size(), previous);
     previous = rec->cycles.size();
