@@ -32,6 +32,19 @@ double moverClearance(const Footprint& fp, const Pose2& pose, double t,
   return best;
 }
 
+// The safety filter's sweep settings (safety_filter.cpp), with a hold of its own.
+SweepSettings sweepSettings(const SafetyInput& in, double hold_s) {
+  const Params& p = *in.params;
+  SweepSettings s;
+  s.hold_s = hold_s;
+  s.acc_v = p.max_acc_v_mps2;
+  s.acc_omega = p.max_acc_omega_radps2;
+  s.margin_m = p.margin_m;
+  s.previous = in.in_flight;
+  s.latency_s = p.reaction_time_s;
+  return s;
+}
+
 }  // namespace
 
 double restingClearance(const Footprint& footprint, const Pose2& pose, double from_s,
@@ -101,27 +114,14 @@ EvasionOption Evasion::judge(const SafetyInput& in, const Command& command, doub
 
 SweepResult Evasion::sweep(const SafetyInput& in, const Command& c, double hold_s,
                            bool with_movers) {
-  const Params& p = *in.params;
-  SweepSettings s;
-  s.hold_s = hold_s;
-  s.acc_v = p.max_acc_v_mps2;
-  s.acc_omega = p.max_acc_omega_radps2;
-  s.margin_m = p.margin_m;
-  s.previous = in.in_flight;
-  s.latency_s = p.reaction_time_s;
+  const SweepSettings s = sweepSettings(in, hold_s);
   return checker_.sweep(in.footprint, in.pose, in.velocity, c, s, in.points,
                         with_movers ? in.movers : std::span<const MovingDisc>{});
 }
 
 bool Evasion::perDiscNoNearer(const SafetyInput& in, const Command& c, const Command& braking) {
   const Params& p = *in.params;
-  SweepSettings s;
-  s.hold_s = p.reactionTime();
-  s.acc_v = p.max_acc_v_mps2;
-  s.acc_omega = p.max_acc_omega_radps2;
-  s.margin_m = p.margin_m;
-  s.previous = in.in_flight;
-  s.latency_s = p.reaction_time_s;
+  const SweepSettings s = sweepSettings(in, p.reactionTime());
   for (const MovingDisc& m : in.movers) {
     const std::span<const MovingDisc> one(&m, 1);
     const SweepResult mine = checker_.sweep(in.footprint, in.pose, in.velocity, c, s, {}, one);
