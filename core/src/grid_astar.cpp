@@ -12,6 +12,26 @@ constexpr double kSqrt2 = 1.4142135623730951;
 inline bool before(double fa, float ha, double fb, float hb) {
   return fa < fb || (fa == fb && ha < hb);
 }
+
+/// Moves `x` down the 4-ary heap from slot `i` to where it belongs (the heap's order on
+/// (f, h)), the one sift-down of heapify and pop.
+template <class Heap, class Node>
+inline void siftDown(Heap& heap, size_t i, const Node x) {
+  const size_t n = heap.size();
+  while (true) {
+    const size_t first = 4 * i + 1;
+    if (first >= n) break;
+    size_t c = first;
+    const size_t end = std::min(first + 4, n);
+    for (size_t k = first + 1; k < end; ++k) {
+      if (before(heap[k].f, heap[k].h, heap[c].f, heap[c].h)) c = k;
+    }
+    if (!before(heap[c].f, heap[c].h, x.f, x.h)) break;
+    heap[i] = heap[c];
+    i = c;
+  }
+  heap[i] = x;
+}
 }  // namespace
 
 double gridHeuristic(Heuristic h, int dx, int dy) {
@@ -122,45 +142,14 @@ void GridAStar::heapPush(Node n) {
 void GridAStar::heapify() {
   const size_t n = heap_.size();
   if (n < 2) return;
-  for (size_t top = (n - 2) / 4 + 1; top-- > 0;) {
-    const Node x = heap_[top];
-    size_t i = top;
-    while (true) {
-      const size_t first = 4 * i + 1;
-      if (first >= n) break;
-      size_t c = first;
-      const size_t end = std::min(first + 4, n);
-      for (size_t k = first + 1; k < end; ++k) {
-        if (before(heap_[k].f, heap_[k].h, heap_[c].f, heap_[c].h)) c = k;
-      }
-      if (!before(heap_[c].f, heap_[c].h, x.f, x.h)) break;
-      heap_[i] = heap_[c];
-      i = c;
-    }
-    heap_[i] = x;
-  }
+  for (size_t top = (n - 2) / 4 + 1; top-- > 0;) siftDown(heap_, top, heap_[top]);
 }
 
 GridAStar::Node GridAStar::heapPop() {
   const Node top = heap_.front();
   const Node last = heap_.back();
   heap_.pop_back();
-  const size_t n = heap_.size();
-  if (n == 0) return top;
-  size_t i = 0;
-  while (true) {
-    const size_t first = 4 * i + 1;
-    if (first >= n) break;
-    size_t c = first;
-    const size_t end = std::min(first + 4, n);
-    for (size_t k = first + 1; k < end; ++k) {
-      if (before(heap_[k].f, heap_[k].h, heap_[c].f, heap_[c].h)) c = k;
-    }
-    if (!before(heap_[c].f, heap_[c].h, last.f, last.h)) break;
-    heap_[i] = heap_[c];
-    i = c;
-  }
-  heap_[i] = last;
+  if (!heap_.empty()) siftDown(heap_, 0, last);
   return top;
 }
 
