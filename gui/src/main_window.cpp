@@ -37,6 +37,7 @@
 #include "colav/sim/resources.hpp"
 #include "connection_panel.hpp"
 #include "drive_status.hpp"
+#include "thread_handover.hpp"
 #include "timeline.hpp"
 #include "gamepad.hpp"
 #include "joystick_pad.hpp"
@@ -394,14 +395,20 @@ MainWindow::~MainWindow() {
   sim_thread_.wait();
 }
 
+// Every call to the controller's thread goes through these two, carried with the annotations that
+// let ThreadSanitizer see Qt's ordering of the handover (thread_handover.hpp).
 template <class F>
 void MainWindow::onController(F&& f) {
-  QMetaObject::invokeMethod(controller_, std::forward<F>(f), Qt::QueuedConnection);
+  QMetaObject::invokeMethod(controller_,
+                            handover::Carried<std::decay_t<F>>(controller_, std::forward<F>(f)),
+                            Qt::QueuedConnection);
 }
 
 template <class F>
 void MainWindow::onControllerAndWait(F&& f) {
-  QMetaObject::invokeMethod(controller_, std::forward<F>(f), Qt::BlockingQueuedConnection);
+  QMetaObject::invokeMethod(controller_,
+                            handover::Carried<std::decay_t<F>>(controller_, std::forward<F>(f)),
+                            Qt::BlockingQueuedConnection);
 }
 
 void MainWindow::buildActions() {
@@ -743,6 +750,8 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   static const std::set<int> kDriveKeys = {Qt::Key_Up,   Qt::Key_Down, Qt::Key_Left,
                                            Qt::Key_Right, Qt::Key_W,    Qt::Key_A,
                                            Qt::Key_S,     Qt::Key_D};
+  // A signal of the controller's delivered here (thread_handover.hpp).
+  if (handover::isQueuedCall(event)) handover::acquire(controller_);
   const QEvent::Type type = event->type();
   if (type == QEvent::KeyPress && isActiveWindow() &&
       static_cast<QKeyEvent*>(event)->key() == Qt::Key_Space) {

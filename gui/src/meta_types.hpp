@@ -8,6 +8,7 @@
 #include "colav/sim/recording.hpp"
 #include "colav/sim/scenario.hpp"
 #include "snapshot.hpp"
+#include "thread_handover.hpp"
 
 Q_DECLARE_METATYPE(colav::gui::SnapshotPtr)
 Q_DECLARE_METATYPE(colav::sim::Scenario)
@@ -24,7 +25,12 @@ struct RobotAddress {
 };
 using LinkRobotPtr = std::shared_ptr<sim::LinkRobot>;
 using RecordingPtr = std::shared_ptr<const sim::Recording>;
+// As the controller's signals carry them to the window (thread_handover.hpp).
+using HandedSnapshot = handover::Handed<SnapshotPtr>;
+using HandedLinkRobot = handover::Handed<LinkRobotPtr>;
 }  // namespace colav::gui
 Q_DECLARE_METATYPE(colav::gui::RobotAddress)
 Q_DECLARE_METATYPE(colav::gui::LinkRobotPtr)
 Q_DECLARE_METATYPE(colav::gui::RecordingPtr)
+Q_DECLARE_METATYPE(colav::gui::HandedSnapshot)
+Q_DECLARE_METATYPE(colav::gui::HandedLinkRobot)

@@ -1,4 +1,5 @@
 #include "sim_controller.hpp"
+#include "thread_handover.hpp"
 
 #include "colav/sim/foxglove_server.hpp"
 #include "colav/sim/replan.hpp"
@@ -54,6 +55,8 @@ SimController::SimController(QObject* parent) : QObject(parent), timer_(this), l
   qRegisterMetaType<RobotAddress>();
   qRegisterMetaType<LinkRobotPtr>();
   qRegisterMetaType<RecordingPtr>();
+  qRegisterMetaType<HandedSnapshot>();
+  qRegisterMetaType<HandedLinkRobot>();
   connect(&timer_, &QTimer::timeout, this, &SimController::tick);
   connect(&link_timer_, &QTimer::timeout, this, &SimController::serviceLink);
 }
@@ -98,6 +101,7 @@ void SimController::finishRecording() {
   if (!recorder_) return;
   const sim::RunReport report = session_ ? session_->report() : sim::RunReport{};
   if (Status st = recorder_->close(session_ ? &report : nullptr); !st) {
+    handover::release(this);
     emit problem(QString::fromStdString(st.error().message));
   }
   recorder_.reset();
@@ -165,6 +169,7 @@ void SimController::restart() {
       recording_file_ = file;
       sim::enforceRecordingCap(record_folder_, record_cap_, file);
     } else {
+      handover::release(this);
       emit problem(QString::fromStdString(rec.error().message + " (this drive is not recorded)"));
     }
   }
@@ -196,9 +201,11 @@ void SimController::play() {
   }
   if (!session_ || session_->ended()) {
     if (session_) {
+      handover::release(this);
       emit problem(tr("The drive has ended (%1): set a new goal to drive on, or reset (Ctrl+R)")
                        .arg(QString::fromUtf8(sim::toString(session_->report().outcome).data())));
     }
+    handover::release(this);
     emit playingChanged(false);  // the button follows what the drive does
     return;
   }
@@ -210,6 +217,7 @@ void SimController::play() {
   const bool real_time = session_->backend().traits().real_time;
   timer_.start(speed_ > 0 && !real_time ? static_cast<int>(std::lround(1000.0 * period_s / speed_))
                                          : 0);
+  handover::release(this);
   emit playingChanged(true);
 }
 
@@ -225,6 +233,7 @@ void SimController::halt() {
     playing_ = false;
     // A paused robot stands; the link goes on being serviced.
     if (link_) link_->stop();
+    handover::release(this);
     emit playingChanged(false);
   }
 }
@@ -244,6 +253,7 @@ void SimController::setSpeed(double factor) {
 void SimController::setParams(const core::Params& params) {
   if (!session_) return;
   if (Status st = session_->setParams(params); !st) {
+    handover::release(this);
     emit problem(QString::fromStdString(st.error().message));
     return;
   }
@@ -261,6 +271,7 @@ void SimController::setGoal(const sim::GoalSpec& goal) {
   if (session_ && session_->ended()) {
     // As rviz's goal tool: a goal after the end drives on from where the robot stands.
     if (Status st = session_->driveOn(goal); !st) {
+      handover::release(this);
       emit problem(QString::fromStdString(st.error().message));
     } else {
       preview_.reset();
@@ -315,7 +326,8 @@ void SimController::connectRobot(const RobotAddress& address) {
   auto robot = sim::LinkRobot::connectUdp(address.host, address.port, address.robot_id,
                                           address.key_file);
   if (!robot) {
-    emit robotConnected(nullptr, QString::fromStdString(robot.error().message));
+    handover::release(this);
+    emit robotConnected({nullptr, this}, QString::fromStdString(robot.error().message));
     return;
   }
   link_ = LinkRobotPtr(std::move(robot.value()));
@@ -326,7 +338,8 @@ void SimController::connectRobot(const RobotAddress& address) {
     return std::make_unique<SharedLinkRobot>(link);
   };
   reset();
-  emit robotConnected(link_, QString::fromStdString(std::string(link_->name())));
+  handover::release(this);
+  emit robotConnected({link_, this}, QString::fromStdString(std::string(link_->name())));
 }
 
 void SimController::openRecording(const RecordingPtr& recording, const std::string& name,
@@ -334,7 +347,8 @@ void SimController::openRecording(const RecordingPtr& recording, const std::stri
   halt();
   if (link_) {
     dropLink();
-    emit robotConnected(nullptr, tr("simulator"));
+    handover::release(this);
+    emit robotConnected({nullptr, this}, tr("simulator"));
   }
   replay_ = recording;
   scenario_ = sim::replayScenario(*recording);
@@ -372,7 +386,8 @@ void SimController::disconnectRobot() {
   backend_factory_ = {};
   dropLink();
   reset();
-  emit robotConnected(nullptr, tr("simulator"));
+  handover::release(this);
+  emit robotConnected({nullptr, this}, tr("simulator"));
 }
 
 void SimController::setEmergencyStop(bool latched) {
@@ -402,6 +417,7 @@ void SimController::startLiveDrive() {
         }
       });
   if (!rec) {
+    handover::release(this);
     emit problem(QString::fromStdString(rec.error().message + " (the live view shows no drive)"));
     return;
   }
@@ -419,6 +435,7 @@ void SimController::finishLiveDrive() {
 void SimController::startLive(int port) {
   stopLive();
   if (port < 0 || port > 65535) {
+    handover::release(this);
     emit liveChanged(false, 0, tr("the live view's port %1 is not 0 to 65535").arg(port));
     return;
   }
@@ -449,12 +466,14 @@ void SimController::startLive(int port) {
   if (!server) {
     live_early_.clear();
     live_recorder_.reset();
+    handover::release(this);
     emit liveChanged(false, 0, QString::fromStdString(server.error().message));
     return;
   }
   live_ = std::move(server.value());
   for (const EarlyMessage& m : live_early_) live_->publish(m.channel, m.t, m.data);
   live_early_.clear();
+  handover::release(this);
   emit liveChanged(true, live_->port(), {});
 }
 
@@ -464,6 +483,7 @@ void SimController::stopLive() {
   live_.reset();  // the clients told the drive ended
   if (live_driving_ && session_) session_->setTeleop({});  // a client gone drives no more
   live_driving_ = false;
+  handover::release(this);
   emit liveChanged(false, 0, {});
 }
 
@@ -477,6 +497,7 @@ void SimController::applyLiveTeleop() {
   if (mode_ != sim::DriveMode::kDirect) {
     mode_ = sim::DriveMode::kDirect;
     session_->setMode(mode_);
+    handover::release(this);
     emit modeTaken(mode_);
   }
   session_->setTeleop(*input);  // capped by Planner::limit, as every teleop command
@@ -611,7 +632,8 @@ void SimController::publish() {
     const sim::SensorFrame& f = session_->lastFrame();
     s->hits = f.scan.hitPoints(f.pose);
   }
-  emit snapshotReady(std::move(s));
+  handover::release(this);
+  emit snapshotReady({std::move(s), this});
 }
 
 }  // namespace colav::gui

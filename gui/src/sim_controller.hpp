@@ -121,12 +121,14 @@ class SimController : public QObject {
   void stopLive();
 
  signals:
-  void snapshotReady(colav::gui::SnapshotPtr snapshot);
+  // Each is emitted after handover::release(this), and the window acquires on delivery, so that
+  // ThreadSanitizer sees Qt's ordering of the handover (thread_handover.hpp).
+  void snapshotReady(colav::gui::HandedSnapshot snapshot);
   void playingChanged(bool playing);
   /// A parameter change or goal the drive refused, with why.
   void problem(QString message);
   /// The outcome of connectRobot: the robot (null on failure) and what happened.
-  void robotConnected(colav::gui::LinkRobotPtr robot, QString message);
+  void robotConnected(colav::gui::HandedLinkRobot robot, QString message);
   /// The live view serves on `port` now, or (`serving` false) does not, with why.
   void liveChanged(bool serving, int port, QString message);
   /// A live-view client took the drive (a Twist): direct mode from now on.

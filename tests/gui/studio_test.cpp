@@ -329,22 +329,24 @@ class StudioTest : public QObject {
     MainWindow w(nullptr, false);
     QVERIFY(showActive(w, kHallway, {1400, 900}));
     QVERIFY(w.connectRobot(a).ok());
+    // The robot's state comes back with its heartbeats (1 Hz): up to 8 s for each change, for a
+    // loaded machine or a sanitizer's (3 s was enough on a quiet one).
     w.emergencyStop();
-    QTRY_VERIFY_WITH_TIMEOUT(w.connectionPanel()->robot()->status().emergency_latched, 3000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.connectionPanel()->robot()->status().emergency_latched, 8000);
     w.disconnectRobot();
     w.releaseEmergency();  // the simulator's: the robot, no longer connected, stays latched
     w.sync();
     QVERIFY(!w.latest()->emergency);
     QVERIFY(w.connectRobot(a).ok());
     // The robot's latch is the drive's: shown, on the tool bar's stop too.
-    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->emergency, 3000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.latest()->emergency, 8000);
     auto* release = w.findChild<QToolButton*>("toolbar_release_emergency");
     QVERIFY(release->isEnabled());
     QTest::mouseClick(playButton(w), Qt::LeftButton);
     waitReal(1.0);
     QVERIFY2(w.latest()->velocity.v < 0.05, "latched: the robot stands");
     QTest::mouseClick(release, Qt::LeftButton);
-    QTRY_VERIFY_WITH_TIMEOUT(!w.connectionPanel()->robot()->status().emergency_latched, 3000);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.connectionPanel()->robot()->status().emergency_latched, 8000);
     QTRY_VERIFY_WITH_TIMEOUT(w.latest()->velocity.v > 0.3, 8000);
     QVERIFY2(!w.latest()->ended, w.latest()->report.message.c_str());
     QVERIFY(!w.latest()->emergency);
@@ -747,7 +749,9 @@ class StudioTest : public QObject {
     const colav::Status st = w.connectRobot(a);
     QVERIFY2(st.ok(), st.ok() ? "" : st.error().message.c_str());
     QVERIFY(QString::fromStdString(w.latest()->backend).startsWith("udp 127.0.0.1:"));
-    w.runFor(2.0);  // real seconds: the robot's clock
+    // Real seconds, the robot's clock: a loaded machine, or a sanitizer's, delays the link's
+    // first cycles, so the drive has up to 6 s to get going (2 s was enough on a quiet one).
+    for (int i = 0; i < 12 && !(w.latest()->velocity.v > 0.5); ++i) w.runFor(0.5);
     QVERIFY2(w.latest()->velocity.v > 0.5, "the planner drives the robot down the hallway");
     colav::gui::ConnectionPanel* panel = w.connectionPanel();
     QTest::qWait(150);  // the panel's status refreshes on its own timer
