@@ -8,8 +8,10 @@
 //   - release(key) where we hand over (after the call object is built, before a signal's emit);
 //   - acquire(key) where the other side takes it (when the call runs, when it is destroyed, when
 //     an event posted to the window is delivered).
-// Every acquire stands for a lock of Qt's that really orders it after the release; no access of
-// ours is hidden from ThreadSanitizer.
+// Every acquire stands for a lock of Qt's that really orders it after the release. One key per
+// controller serves both ways, so an acquire may also take releases that Qt orders only through
+// a later post; a race between the threads' own accesses is still reported (checked: a counter
+// both threads write unlocked is).
 #include <QEvent>
 
 #include <utility>
