@@ -32,19 +32,6 @@ double moverClearance(const Footprint& fp, const Pose2& pose, double t,
   return best;
 }
 
-// The safety filter's sweep settings (safety_filter.cpp), with a hold of its own.
-SweepSettings sweepSettings(const SafetyInput& in, double hold_s) {
-  const Params& p = *in.params;
-  SweepSettings s;
-  s.hold_s = hold_s;
-  s.acc_v = p.max_acc_v_mps2;
-  s.acc_omega = p.max_acc_omega_radps2;
-  s.margin_m = p.margin_m;
-  s.previous = in.in_flight;
-  s.latency_s = p.reaction_time_s;
-  return s;
-}
-
 }  // namespace
 
 double restingClearance(const Footprint& footprint, const Pose2& pose, double from_s,

@@ -6,12 +6,10 @@
 #include "colav/core/motion_search.hpp"
 
 namespace colav::core {
-namespace {
-
-SweepSettings sweepSettings(const SafetyInput& in) {
+SweepSettings sweepSettings(const SafetyInput& in, double hold_s) {
   const Params& p = *in.params;
   SweepSettings s;
-  s.hold_s = p.reactionTime();
+  s.hold_s = hold_s;
   s.acc_v = p.max_acc_v_mps2;
   s.acc_omega = p.max_acc_omega_radps2;
   s.margin_m = p.margin_m;
@@ -22,20 +20,18 @@ SweepSettings sweepSettings(const SafetyInput& in) {
   return s;
 }
 
-}  // namespace
-
 bool SafetyFilter::backAllowed(const SafetyInput& in, const Command& c) {
   if (c.v >= 0.0 || in.back_seen) return true;
   // Blind, slowly only: the track is a memory, not a sight (docs/algorithm.md §12.4).
   if (c.v < -in.params->escape_v_mps - 1e-9) return false;
   return in.track != nullptr &&
-         in.track->coversSweep(in.footprint, in.pose, in.velocity, c, sweepSettings(in),
+         in.track->coversSweep(in.footprint, in.pose, in.velocity, c, sweepSettings(in, in.params->reactionTime()),
                                in.track_since);
 }
 
 bool SafetyFilter::passes(const SafetyInput& in, const Command& c, SweepResult* sweep) {
   const Params& p = *in.params;
-  const SweepSettings s = sweepSettings(in);
+  const SweepSettings s = sweepSettings(in, in.params->reactionTime());
   *sweep = checker_.sweep(in.footprint, in.pose, in.velocity, c, s, in.points, in.movers);
   if (c.isZero()) return true;
   // Every backward candidate of every path (the planner's, a person's, the creeps, the escape,

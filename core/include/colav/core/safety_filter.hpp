@@ -46,6 +46,11 @@ struct SafetyVerdict {
   SweepResult sweep;      ///< the sweep of `command`
 };
 
+/// The sweep settings of a command judged in `in`: held `hold_s` (the filter holds a command for
+/// the reaction time; evasion's candidates for longer), then braked at the planner's limits, after
+/// the command in flight, with the margin to keep.
+[[nodiscard]] SweepSettings sweepSettings(const SafetyInput& in, double hold_s);
+
 /// The safety filter of docs/algorithm.md §12: the exact footprint sweep of a command and its
 /// braking stop against the hits, and the slower, turn-only, straight or creeping replacements
 /// when it fails. No side effects beyond its own scratch buffers: the same input gives the same
