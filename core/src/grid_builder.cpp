@@ -92,6 +92,15 @@ inline int floorToInt(double v) {
   return v < t ? t - 1 : t;
 }
 
+#if defined(__SSE2__)
+// floorToInt of two doubles, in the low two ints.
+inline __m128i floorToInt2(__m128d v) {
+  const __m128i t = _mm_cvttpd_epi32(v);  // towards zero
+  const __m128i below = _mm_castpd_si128(_mm_cmplt_pd(v, _mm_cvtepi32_pd(t)));
+  return _mm_add_epi32(t, _mm_shuffle_epi32(below, _MM_SHUFFLE(3, 1, 2, 0)));  // t - 1 there
+}
+#endif
+
 // Raises the n >= 1 cells from p on to at least kOccupied (a kHit stays one).
 inline void occupy(std::uint8_t* p, int n) {
 #if defined(__SSE2__)
@@ -166,8 +175,27 @@ void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
     } else {
       spans(e, edge + 1, rows, lo + 1, hi + 1);  // edge 0 is the last chunk's top edge
     }
-    // Each row's first and last cell (a loop without branches, so that it vectorises).
-    for (int k = 0; k < rows; ++k) {
+    // Each row's first and last cell.
+    int k = 0;
+#if defined(__SSE2__)
+    // Two rows at a time: the same operations as below (std::min(a, b) is b < a ? b : a, so
+    // MINPD(b, a); std::max(a, b) likewise MAXPD(b, a)), so the same cells.
+    const __m128d gx = _mm_set1_pd(g.x());
+    const __m128d y_left = _mm_set1_pd(e.y_at_left), y_right = _mm_set1_pd(-e.y_at_left);
+    const __m128d x_left = _mm_set1_pd(-e.ex), x_right = _mm_set1_pd(e.ex);
+    for (; k + 2 <= rows; k += 2) {
+      const __m128d b0 = _mm_loadu_pd(edge + k), b1 = _mm_loadu_pd(edge + k + 1);
+      __m128d l = _mm_min_pd(_mm_loadu_pd(lo + k + 1), _mm_loadu_pd(lo + k));
+      __m128d h = _mm_max_pd(_mm_loadu_pd(hi + k + 1), _mm_loadu_pd(hi + k));
+      const __m128d at_left = _mm_and_pd(_mm_cmple_pd(b0, y_left), _mm_cmple_pd(y_left, b1));
+      const __m128d at_right = _mm_and_pd(_mm_cmple_pd(b0, y_right), _mm_cmple_pd(y_right, b1));
+      l = _mm_or_pd(_mm_and_pd(at_left, x_left), _mm_andnot_pd(at_left, l));
+      h = _mm_or_pd(_mm_and_pd(at_right, x_right), _mm_andnot_pd(at_right, h));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(first + k), floorToInt2(_mm_add_pd(gx, l)));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(last + k), floorToInt2(_mm_add_pd(gx, h)));
+    }
+#endif
+    for (; k < rows; ++k) {
       const double b0 = edge[k], b1 = edge[k + 1];
       double l = std::min(lo[k], lo[k + 1]), h = std::max(hi[k], hi[k + 1]);
       l = e.y_at_left >= b0 && e.y_at_left <= b1 ? -e.ex : l;
@@ -175,7 +203,7 @@ void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
       first[k] = floorToInt(g.x() + l);
       last[k] = floorToInt(g.x() + h);
     }
-    for (int k = 0; k < rows; ++k) {
+    for (k = 0; k < rows; ++k) {
       if (edge[k] > edge[k + 1]) continue;
       const int x0 = std::max(0, first[k]), x1 = std::min(w - 1, last[k]);
       if (x0 <= x1) occupy(cells + static_cast<size_t>(ya + k) * w + x0, x1 - x0 + 1);

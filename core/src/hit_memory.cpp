@@ -1,6 +1,7 @@
 #include "colav/core/hit_memory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace colav::core {
@@ -18,6 +19,34 @@ inline long roundHalfAway(double x) {
   if (frac >= 0.5) ++k;
   if (frac <= -0.5) --k;
   return k;
+}
+
+// atan(j / 8) for j = 0..8, the anchors of atan2Near.
+const std::array<double, 9> kAtanEighths = [] {
+  std::array<double, 9> t{};
+  for (int j = 0; j <= 8; ++j) t[static_cast<size_t>(j)] = std::atan(j / 8.0);
+  return t;
+}();
+
+// atan2(y, x) for finite (x, y) not both near zero, within 1e-14 rad (std::atan2 is a libm call
+// that costs about ten times this). With t = min / max of |x|, |y| in [0, 1] and c = j / 8 the
+// nearest eighth, atan(t) = atan(c) + atan(u), u = (t - c) / (1 + t c), |u| <= 1/16; atan(u)'s
+// series to u^11 leaves less than u^13 / 13 < 1e-16; the rest are a few roundings of values
+// below 4.
+inline double atan2Near(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool steep = ay > ax;
+  const double t = steep ? ax / ay : ay / ax;
+  const int j = static_cast<int>(t * 8.0 + 0.5);
+  const double c = j * 0.125;
+  const double u = (t - c) / (1.0 + t * c), u2 = u * u;
+  const double series =
+      u * (1.0 + u2 * (-1.0 / 3 + u2 * (1.0 / 5 + u2 * (-1.0 / 7 +
+                                                           u2 * (1.0 / 9 + u2 * (-1.0 / 11))))));
+  double a = kAtanEighths[static_cast<size_t>(j)] + series;
+  if (steep) a = M_PI_2 - a;
+  if (x < 0) a = M_PI - a;
+  return y < 0 ? -a : a;
 }
 
 }  // namespace
@@ -49,6 +78,26 @@ bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserSc
   if (!beams.sorted || n < 2) return false;
   const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
   const double r = std::sqrt(dx * dx + dy * dy);
+  if (beams.fast && r > 1e-6 && r < 1e6) {
+    // The beam found without std::atan2 wherever that gives the exact path's beam. The bearing
+    // here is within 1e-13 rad of the exact one (atan2Near's error and a few roundings of
+    // values below 70), so within 1e-9 spacings (spacing >= 1e-4 rad) of the exact index.
+    // Farther than kMargin from a half-way point between beams, and from the wrap at +-pi, it
+    // rounds to the same beam, and that beam lies within 0.5 - kMargin + 1e-9 + 1e-6 spacings
+    // of the bearing (a uniform scan's beams are within 1e-6 spacings of their places): inside
+    // the half spacing the exact path checks. Elsewhere the exact path decides.
+    constexpr double kMargin = 1e-5;
+    double raw = atan2Near(dy, dx) - laser_pose.theta;
+    if (!(std::abs(raw) < M_PI)) raw -= 2.0 * M_PI * std::floor(raw * (0.5 / M_PI) + 0.5);
+    const double x = (raw - scan.angles.front()) / beams.spacing;
+    const double k = std::floor(x + 0.5);
+    if (std::abs(raw) < M_PI - 1e-9 && std::abs(x - k) < 0.5 - kMargin) {
+      if (k >= 0.0 && k < static_cast<double>(n)) {
+        return beyond(static_cast<size_t>(k), r, scan, beams);
+      }
+      if (!beams.full_circle) return false;  // outside the field of view
+    }
+  }
   const double bearing = wrapNear(std::atan2(dy, dx) - laser_pose.theta);
   size_t i = 0;
   if (beams.uniform) {
@@ -64,6 +113,10 @@ bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserSc
     if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
   }
   if (std::abs(wrapNear(scan.angles[i] - bearing)) > 0.5 * beams.spacing + 1e-9) return false;
+  return beyond(i, r, scan, beams);
+}
+
+bool HitMemory::beyond(size_t i, double r, const LaserScan& scan, const BeamIndex& beams) const {
   const double ri = scan.ranges[i];
   // Only a valid return farther away proves the space free; NaN, inf and blind beams do not.
   if (!std::isfinite(ri) || ri <= 0.0 || ri > scan.max_range_m) return false;
@@ -86,6 +139,8 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
                       1e-6 * beams.spacing;
     }
     beams.full_circle = beams.spacing * static_cast<double>(n) > 2.0 * M_PI - 1e-6;
+    beams.fast = beams.uniform && beams.spacing >= 1e-4 && beams.spacing <= 1.0 &&
+                 std::abs(laser_pose.theta) < 64.0 && std::abs(scan.angles.front()) < 64.0;
   }
   const double half = 0.5 * window_ * cell_ - cell_;
   auto in_window = [&](const Vec2& p) {

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
 namespace colav::core {
 
@@ -74,11 +76,23 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
                                ? std::min(params_.max_range_m, scan.max_range_m)
                                : scan.max_range_m;
   const double c = std::cos(laser.theta), s = std::sin(laser.theta);
+  // A laser's beam angles are the same scan after scan: their cos and sin are computed when
+  // they change (the same functions of the same doubles: the same values).
+  if (trig_angles_.size() != n ||
+      std::memcmp(trig_angles_.data(), scan.angles.data(), n * sizeof(double)) != 0) {
+    trig_angles_.assign(scan.angles.begin(), scan.angles.begin() + static_cast<std::ptrdiff_t>(n));
+    beam_cos_.resize(n);
+    beam_sin_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      beam_cos_[i] = std::cos(trig_angles_[i]);
+      beam_sin_[i] = std::sin(trig_angles_[i]);
+    }
+  }
   for (size_t i = 0; i < n; ++i) {
     const double r = scan.ranges[i];
     if (!validRange(r, max_range) || !std::isfinite(scan.angles[i])) continue;
     const double a = scan.angles[i];
-    const Vec2 local{r * std::cos(a), r * std::sin(a)};
+    const Vec2 local{r * beam_cos_[i], r * beam_sin_[i]};
     beams_.push_back(
         {Vec2{laser.x + c * local.x() - s * local.y(), laser.y + s * local.x() + c * local.y()}, r,
          a, static_cast<int>(i)});
@@ -91,6 +105,8 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
       std::abs(wrapAngle(scan.angles[n - 1] + (scan.angles[1] - scan.angles[0]) - scan.angles[0])) <
           1e-6;
   const double lambda = params_.breakpoint_lambda_rad;
+  // Neighbours of a uniform scan are the same angle apart: its sines are those of the last.
+  double last_dphi = std::nan(""), sin_dphi = 0.0, sin_rest = 0.0;
   auto joined = [&](const Beam& p, const Beam& q) {
     // At most one dropped beam between two neighbours of a cluster (dark clothing, say).
     int skipped = q.index - p.index - 1;
@@ -99,9 +115,14 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
     double dphi = std::abs(q.angle - p.angle);
     if (dphi > M_PI) dphi = std::abs(wrapAngle(dphi));
     if (dphi >= lambda) return false;
-    const double limit = std::max(
-        params_.min_gap_m, std::min(p.range, q.range) * std::sin(dphi) / std::sin(lambda - dphi) +
-                               3.0 * params_.range_sigma_m);
+    if (dphi != last_dphi) {
+      last_dphi = dphi;
+      sin_dphi = std::sin(dphi);
+      sin_rest = std::sin(lambda - dphi);
+    }
+    const double limit =
+        std::max(params_.min_gap_m,
+                 std::min(p.range, q.range) * sin_dphi / sin_rest + 3.0 * params_.range_sigma_m);
     return (q.point - p.point).squaredNorm() <= limit * limit;
   };
   // Start after a break so that no cluster straddles the scan's ends (unless none breaks).

@@ -65,6 +65,11 @@ class ReferenceMemory {
     slots_.assign(static_cast<size_t>(window) * static_cast<size_t>(window), Slot{});
   }
   const std::vector<Hit>& hits() const { return list_; }
+  void clear(double cell_m) {
+    cell_ = cell_m;
+    std::fill(slots_.begin(), slots_.end(), Slot{});
+    list_.clear();
+  }
 
   void update(double stamp, double duration_s, const Pose2& laser_pose, const LaserScan& scan,
               const std::vector<Hit>& fresh, const Vec2& window_center) {
@@ -205,6 +210,57 @@ TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) {
       }
     }
   }
+}
+
+
+TEST(HitMemory, HitsBetweenTwoBeamsAreJudgedByTheSameBeamAsBefore) {
+  // Hits at bearings half-way between two beams, and a hair either side, and around +-pi, from
+  // laser headings that need wrapping; beams alternate between seeing through (long) and not
+  // (short), so the beam a hit is judged by decides whether it stays. The beam is found
+  // without atan2 away from such points (issue 19): the held hits must be exactly the old ones.
+  const double offsets[] = {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6, 0.25};
+  const LaserScan protos[] = {LaserScan::uniform(360, 2 * M_PI, 8.0),
+                              LaserScan::uniform(181, M_PI, 8.0),
+                              LaserScan::uniform(1081, 1.5 * M_PI, 8.0)};
+  const double headings[] = {0.0, 0.3, -2.9, 7.3, -40.1};
+  size_t judged = 0, kept = 0;
+  HitMemory m;
+  ReferenceMemory want(320);
+  for (const LaserScan& proto : protos) {
+    const double spacing = proto.angles[1] - proto.angles[0];
+    LaserScan scan = proto;
+    for (size_t i = 0; i < scan.ranges.size(); ++i) scan.ranges[i] = i % 2 == 0 ? 7.5 : 0.5;
+    for (const double heading : headings) {
+      for (const double off : offsets) {
+        const Pose2 laser{0.3, -0.2, heading};
+        auto at = [&](double a) {
+          return Hit{{laser.x + 1.5 * std::cos(a), laser.y + 1.5 * std::sin(a)}, 0.0};
+        };
+        std::vector<Hit> fresh;
+        for (size_t i = 0; i + 1 < proto.angles.size(); i += 3) {
+          fresh.push_back(at(heading + proto.angles[i] + (0.5 + off) * spacing));
+        }
+        fresh.push_back(at(heading + M_PI + off));  // around the wrap at +-pi
+        fresh.push_back(at(heading - M_PI - off));
+        m.reset(320, 0.01);  // cells small enough for every hit to keep its own
+        want.clear(0.01);
+        m.update(0.0, 3.0, laser, fan(std::nan("")), fresh, laser.position());
+        want.update(0.0, 3.0, laser, fan(std::nan("")), fresh, laser.position());
+        ASSERT_EQ(m.hits().size(), want.hits().size());
+        m.update(0.1, 3.0, laser, scan, {}, laser.position());
+        want.update(0.1, 3.0, laser, scan, {}, laser.position());
+        ASSERT_EQ(m.hits().size(), want.hits().size()) << "heading " << heading << ", " << off;
+        for (size_t k = 0; k < want.hits().size(); ++k) {
+          ASSERT_EQ(m.hits()[k].point, want.hits()[k].point) << "heading " << heading << ", " << k;
+        }
+        judged += fresh.size();
+        kept += want.hits().size();
+      }
+    }
+  }
+  EXPECT_GT(judged, 10000u);
+  EXPECT_GT(kept, judged / 4);  // some stay, many go
+  EXPECT_LT(kept, judged * 3 / 4);
 }
 
 }  // namespace

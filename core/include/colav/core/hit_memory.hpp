@@ -47,10 +47,14 @@ class HitMemory {
     bool uniform = false;
     bool full_circle = false;
     double spacing = 0.0;
+    bool fast = false;  // uniform, with spacings and angles seenThrough's fast path may use
   };
   [[nodiscard]] std::int64_t keyOf(const Vec2& p, int* slot) const;
   [[nodiscard]] bool seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
                                  const BeamIndex& beams) const;
+  // Whether beam i's return lies beyond range r (past the hit, by a tolerance).
+  [[nodiscard]] bool beyond(size_t i, double r, const LaserScan& scan,
+                            const BeamIndex& beams) const;
 
   int window_ = 0;
   double cell_ = 0.05;

@@ -158,6 +158,9 @@ class Tracker {
   std::vector<State> states_;
   std::vector<Track> out_;
   std::vector<Beam> beams_;
+  // The cos and sin of each beam angle of the last scan layout (segment), kept while the
+  // angles stay the same bit for bit.
+  std::vector<double> trig_angles_, beam_cos_, beam_sin_;
   std::vector<Cluster> clusters_;
   std::vector<Pair> pairs_;
   std::vector<int> cluster_track_;
