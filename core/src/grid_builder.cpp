@@ -52,6 +52,7 @@ struct EllipseShape {
   double C;
   double nB;  // -B
   double A2;  // 2 * A
+  double inv_A2;  // 1 / A2, for the quick spans (spans' `quick`)
   double ex, ey;     // half extents
   double y_at_left;  // dy of the leftmost point; of the rightmost: -it
 };
@@ -65,25 +66,39 @@ inline void span(const EllipseShape& e, double dy, double* lo, double* hi) {
 }
 
 // span() at n heights: two at a time where SSE2 is there (the same IEEE operations, so the same
-// doubles: sqrt and division are correctly rounded in both, and nothing is fused).
-void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi) {
+// doubles: sqrt and division are correctly rounded in both, and nothing is fused). `quick`
+// multiplies by 1 / A2 instead of dividing by A2: within 3 units in the last place of the exact
+// span (below 1e-12 cells for ellipses under 1000 cells), which rowEnds checks.
+void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi, bool quick) {
   int i = 0;
 #if defined(__SSE2__)
   const __m128d bb = _mm_set1_pd(e.BB), a4 = _mm_set1_pd(e.A4), cc = _mm_set1_pd(e.C);
   const __m128d nb = _mm_set1_pd(e.nB), a2 = _mm_set1_pd(e.A2), one = _mm_set1_pd(1.0);
-  const __m128d zero = _mm_setzero_pd();
-  for (; i + 2 <= n; i += 2) {
-    const __m128d d = _mm_loadu_pd(dy + i);
+  const __m128d zero = _mm_setzero_pd(), inv_a2 = _mm_set1_pd(e.inv_A2);
+  auto roots = [&](__m128d d, __m128d* m) {
     const __m128d q = _mm_mul_pd(a4, _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(cc, d), d), one));
     // std::max(0.0, x) is x when 0 < x, else 0 (NaN too): MAXPD(x, 0) exactly.
     const __m128d disc = _mm_max_pd(_mm_sub_pd(_mm_mul_pd(_mm_mul_pd(bb, d), d), q), zero);
-    const __m128d root = _mm_sqrt_pd(disc);
-    const __m128d m = _mm_mul_pd(nb, d);
-    _mm_storeu_pd(lo + i, _mm_div_pd(_mm_sub_pd(m, root), a2));
-    _mm_storeu_pd(hi + i, _mm_div_pd(_mm_add_pd(m, root), a2));
+    *m = _mm_mul_pd(nb, d);
+    return _mm_sqrt_pd(disc);
+  };
+  if (quick) {
+    for (; i + 2 <= n; i += 2) {
+      __m128d m;
+      const __m128d root = roots(_mm_loadu_pd(dy + i), &m);
+      _mm_storeu_pd(lo + i, _mm_mul_pd(_mm_sub_pd(m, root), inv_a2));
+      _mm_storeu_pd(hi + i, _mm_mul_pd(_mm_add_pd(m, root), inv_a2));
+    }
+  } else {
+    for (; i + 2 <= n; i += 2) {
+      __m128d m;
+      const __m128d root = roots(_mm_loadu_pd(dy + i), &m);
+      _mm_storeu_pd(lo + i, _mm_div_pd(_mm_sub_pd(m, root), a2));
+      _mm_storeu_pd(hi + i, _mm_div_pd(_mm_add_pd(m, root), a2));
+    }
   }
 #endif
-  for (; i < n; ++i) span(e, dy[i], lo + i, hi + i);
+  for (; i < n; ++i) span(e, dy[i], lo + i, hi + i);  // exact
 }
 
 // floor(v) as an int, for |v| well inside int's range (a cell index near the grid).
@@ -137,21 +152,97 @@ constexpr int kChunkRows = 48;
 // The shape of an ellipse of semi-axes `along` x `across` (metres) whose along axis has the
 // direction (c, s), in grid units of `cs`; false when it has no area.
 bool makeShape(const EllipseAxes& axes, double cs, double c, double s, EllipseShape* e) {
+#if defined(__SSE2__)
+  // The formulas below with the along and across terms side by side in SSE2 (the same IEEE
+  // operations on the same doubles, so the same shape): half the divisions' and roots' latency.
+  const __m128d ab = _mm_div_pd(_mm_set_pd(axes.across, axes.along), _mm_set1_pd(cs));
+  const double a = _mm_cvtsd_f64(ab), b = _mm_cvtsd_f64(_mm_unpackhi_pd(ab, ab));
+  if (!(a > 0.0) || !(b > 0.0)) return false;
+  const __m128d ab2 = _mm_mul_pd(ab, ab);
+  const __m128d iab = _mm_div_pd(_mm_set1_pd(1.0), ab2);  // ia, ib
+  const double ia = _mm_cvtsd_f64(iab), ib = _mm_cvtsd_f64(_mm_unpackhi_pd(iab, iab));
+  const __m128d cs2 = _mm_set_pd(s * s, c * c);  // c c, s s
+  const __m128d sc2 = _mm_shuffle_pd(cs2, cs2, 1);
+  const __m128d a_terms = _mm_mul_pd(cs2, iab), c_terms = _mm_mul_pd(sc2, iab);
+  const double A = _mm_cvtsd_f64(a_terms) + _mm_cvtsd_f64(_mm_unpackhi_pd(a_terms, a_terms));
+  const double C = _mm_cvtsd_f64(c_terms) + _mm_cvtsd_f64(_mm_unpackhi_pd(c_terms, c_terms));
+  const __m128d vcs = _mm_set_pd(s, c), vsc = _mm_set_pd(c, s);
+  const __m128d x_terms = _mm_mul_pd(_mm_mul_pd(ab2, vcs), vcs);  // a a c c, b b s s
+  const __m128d y_terms = _mm_mul_pd(_mm_mul_pd(ab2, vsc), vsc);  // a a s s, b b c c
+  const __m128d extent2 = _mm_add_pd(_mm_unpacklo_pd(x_terms, y_terms),
+                                     _mm_unpackhi_pd(x_terms, y_terms));
+  const __m128d extent = _mm_sqrt_pd(extent2);
+  e->ex = _mm_cvtsd_f64(extent);
+  e->ey = _mm_cvtsd_f64(_mm_unpackhi_pd(extent, extent));
+#else
   const double a = axes.along / cs, b = axes.across / cs;  // grid units
   if (!(a > 0.0) || !(b > 0.0)) return false;
   const double ia = 1.0 / (a * a), ib = 1.0 / (b * b);
   const double A = c * c * ia + s * s * ib;
-  const double B = 2.0 * c * s * (ia - ib);
   const double C = s * s * ia + c * c * ib;
+  e->ex = std::sqrt(a * a * c * c + b * b * s * s);
+  e->ey = std::sqrt(a * a * s * s + b * b * c * c);
+#endif
+  const double B = 2.0 * c * s * (ia - ib);
   e->BB = B * B;
   e->A4 = 4.0 * A;
   e->C = C;
   e->nB = -B;
   e->A2 = 2.0 * A;
-  e->ex = std::sqrt(a * a * c * c + b * b * s * s);
-  e->ey = std::sqrt(a * a * s * s + b * b * c * c);
+  e->inv_A2 = 1.0 / e->A2;
   e->y_at_left = B * e->ex / (2.0 * C);
   return true;
+}
+
+// The first and last cell of each of `rows` rows, from the spans at their band edges (edge[k],
+// edge[k + 1]); with `check`, false (and the ends not to be used) when an end lies within 1e-9
+// cells of a cell boundary, which spans' quick error bound (under 1e-12 cells) cannot cross.
+bool rowEnds(const EllipseShape& e, double gx, const double* edge, const double* lo,
+             const double* hi, int rows, int* first, int* last, bool check) {
+  constexpr double kNear = 1e-9;
+  int k = 0;
+  bool near = false;
+#if defined(__SSE2__)
+  // Two rows at a time: the same operations as below (std::min(a, b) is b < a ? b : a, so
+  // MINPD(b, a); std::max(a, b) likewise MAXPD(b, a)), so the same cells.
+  const __m128d vgx = _mm_set1_pd(gx);
+  const __m128d y_left = _mm_set1_pd(e.y_at_left), y_right = _mm_set1_pd(-e.y_at_left);
+  const __m128d x_left = _mm_set1_pd(-e.ex), x_right = _mm_set1_pd(e.ex);
+  const __m128d near_lo = _mm_set1_pd(kNear), near_hi = _mm_set1_pd(1.0 - kNear);
+  __m128d near2 = _mm_setzero_pd();
+  auto nearBoundary = [&](__m128d v, __m128i f) {
+    const __m128d frac = _mm_sub_pd(v, _mm_cvtepi32_pd(f));
+    return _mm_or_pd(_mm_cmplt_pd(frac, near_lo), _mm_cmpgt_pd(frac, near_hi));
+  };
+  for (; k + 2 <= rows; k += 2) {
+    const __m128d b0 = _mm_loadu_pd(edge + k), b1 = _mm_loadu_pd(edge + k + 1);
+    __m128d l = _mm_min_pd(_mm_loadu_pd(lo + k + 1), _mm_loadu_pd(lo + k));
+    __m128d h = _mm_max_pd(_mm_loadu_pd(hi + k + 1), _mm_loadu_pd(hi + k));
+    const __m128d at_left = _mm_and_pd(_mm_cmple_pd(b0, y_left), _mm_cmple_pd(y_left, b1));
+    const __m128d at_right = _mm_and_pd(_mm_cmple_pd(b0, y_right), _mm_cmple_pd(y_right, b1));
+    l = _mm_add_pd(vgx, _mm_or_pd(_mm_and_pd(at_left, x_left), _mm_andnot_pd(at_left, l)));
+    h = _mm_add_pd(vgx, _mm_or_pd(_mm_and_pd(at_right, x_right), _mm_andnot_pd(at_right, h)));
+    const __m128i fl = floorToInt2(l), fh = floorToInt2(h);
+    near2 = _mm_or_pd(near2, _mm_or_pd(nearBoundary(l, fl), nearBoundary(h, fh)));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(first + k), fl);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(last + k), fh);
+  }
+  near = _mm_movemask_pd(near2) != 0;
+#endif
+  auto nearBoundary1 = [&](double v, int f) {
+    const double frac = v - f;
+    return frac < kNear || frac > 1.0 - kNear;
+  };
+  for (; k < rows; ++k) {
+    const double b0 = edge[k], b1 = edge[k + 1];
+    double l = std::min(lo[k], lo[k + 1]), h = std::max(hi[k], hi[k + 1]);
+    l = e.y_at_left >= b0 && e.y_at_left <= b1 ? -e.ex : l;
+    h = -e.y_at_left >= b0 && -e.y_at_left <= b1 ? e.ex : h;
+    first[k] = floorToInt(gx + l);
+    last[k] = floorToInt(gx + h);
+    near = near || nearBoundary1(gx + l, first[k]) || nearBoundary1(gx + h, last[k]);
+  }
+  return !(check && near);
 }
 
 // Marks the cells the ellipse `e` centred at `g` (grid units) covers.
@@ -166,44 +257,25 @@ void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
   // top edge is the next row's bottom edge: each edge's span is computed once.
   double edge[kChunkRows + 1], lo[kChunkRows + 1], hi[kChunkRows + 1];
   int first[kChunkRows], last[kChunkRows];
+  // The quick spans' error bound holds for ellipses and centres within 1000 cells of the grid.
+  const bool quick = std::abs(g.x()) < 1000.0 && std::abs(g.y()) < 1000.0 && e.ex < 1000.0 &&
+                     e.ey < 1000.0;
   edge[0] = std::max(y0 - g.y(), -e.ey);
   for (int ya = y0; ya <= y1; ya += kChunkRows) {
     const int rows = std::min(kChunkRows, y1 - ya + 1);
     for (int k = 1; k <= rows; ++k) edge[k] = std::min((ya + k) - g.y(), e.ey);
     if (ya == y0) {
-      spans(e, edge, rows + 1, lo, hi);
+      spans(e, edge, rows + 1, lo, hi, quick);
     } else {
-      spans(e, edge + 1, rows, lo + 1, hi + 1);  // edge 0 is the last chunk's top edge
+      spans(e, edge + 1, rows, lo + 1, hi + 1, quick);  // edge 0 is the last chunk's top edge
     }
-    // Each row's first and last cell.
-    int k = 0;
-#if defined(__SSE2__)
-    // Two rows at a time: the same operations as below (std::min(a, b) is b < a ? b : a, so
-    // MINPD(b, a); std::max(a, b) likewise MAXPD(b, a)), so the same cells.
-    const __m128d gx = _mm_set1_pd(g.x());
-    const __m128d y_left = _mm_set1_pd(e.y_at_left), y_right = _mm_set1_pd(-e.y_at_left);
-    const __m128d x_left = _mm_set1_pd(-e.ex), x_right = _mm_set1_pd(e.ex);
-    for (; k + 2 <= rows; k += 2) {
-      const __m128d b0 = _mm_loadu_pd(edge + k), b1 = _mm_loadu_pd(edge + k + 1);
-      __m128d l = _mm_min_pd(_mm_loadu_pd(lo + k + 1), _mm_loadu_pd(lo + k));
-      __m128d h = _mm_max_pd(_mm_loadu_pd(hi + k + 1), _mm_loadu_pd(hi + k));
-      const __m128d at_left = _mm_and_pd(_mm_cmple_pd(b0, y_left), _mm_cmple_pd(y_left, b1));
-      const __m128d at_right = _mm_and_pd(_mm_cmple_pd(b0, y_right), _mm_cmple_pd(y_right, b1));
-      l = _mm_or_pd(_mm_and_pd(at_left, x_left), _mm_andnot_pd(at_left, l));
-      h = _mm_or_pd(_mm_and_pd(at_right, x_right), _mm_andnot_pd(at_right, h));
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(first + k), floorToInt2(_mm_add_pd(gx, l)));
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(last + k), floorToInt2(_mm_add_pd(gx, h)));
+    // Each row's first and last cell: from the quick spans where no cell boundary lies near
+    // an end, else from the exact ones (edge 0's included).
+    if (!rowEnds(e, g.x(), edge, lo, hi, rows, first, last, quick)) {
+      spans(e, edge, rows + 1, lo, hi, false);
+      rowEnds(e, g.x(), edge, lo, hi, rows, first, last, false);
     }
-#endif
-    for (; k < rows; ++k) {
-      const double b0 = edge[k], b1 = edge[k + 1];
-      double l = std::min(lo[k], lo[k + 1]), h = std::max(hi[k], hi[k + 1]);
-      l = e.y_at_left >= b0 && e.y_at_left <= b1 ? -e.ex : l;
-      h = -e.y_at_left >= b0 && -e.y_at_left <= b1 ? e.ex : h;
-      first[k] = floorToInt(g.x() + l);
-      last[k] = floorToInt(g.x() + h);
-    }
-    for (k = 0; k < rows; ++k) {
+    for (int k = 0; k < rows; ++k) {
       if (edge[k] > edge[k + 1]) continue;
       const int x0 = std::max(0, first[k]), x1 = std::min(w - 1, last[k]);
       if (x0 <= x1) occupy(cells + static_cast<size_t>(ya + k) * w + x0, x1 - x0 + 1);
@@ -239,30 +311,60 @@ void drawObstacles(const Params& params, const Inflation& inflation, const Pose2
       grid.origin() + Vec2(grid.width() * cs, grid.height() * cs) + Vec2::Constant(reach_margin);
   const double cutoff2 = cutoff_m > 0 ? cutoff_m * cutoff_m : 1e300;
   const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+  // Hits in batches: first each one's ellipse shape (chains of divisions and roots that do not
+  // depend on one another, so the processor overlaps them), then the drawing, in hit order.
+  constexpr size_t kBatch = 32;
+  struct Pending {
+    const Vec2* point;
+    EllipseAxes axes;
+    bool has_area;
+    EllipseShape shape;
+  };
+  Pending batch[kBatch];
   EllipseAxes shape_axes{-1.0, -1.0};  // the axes `shape` was made for (none yet)
   EllipseShape shape{};
   bool has_area = false;
-  for (const Hit& h : hits) {
-    const Vec2& p = h.point;
-    if (p.x() < lo.x() || p.y() < lo.y() || p.x() > hi.x() || p.y() > hi.y()) continue;
-    const double dx = p.x() - robot.x, dy = p.y() - robot.y;
-    const double r2 = dx * dx + dy * dy;
-    if (r2 > cutoff2) continue;
-    // |sin| and |cos| of the beam angle in the robot frame, without trigonometry.
-    const double r = std::sqrt(r2);
-    const double sin_beam = r > 0 ? std::abs(c * dy - s * dx) / r : 0.0;
-    const double cos_beam = r > 0 ? std::abs(c * dx + s * dy) / r : 1.0;
-    const EllipseAxes axes = ellipseAxes(params, inflation, sin_beam, cos_beam);
-    // All ellipses share the heading; at rest, or turning without driving, their axes too.
-    if (axes.along != shape_axes.along || axes.across != shape_axes.across) {
-      shape_axes = axes;
-      has_area = makeShape(axes, cs, c, s, &shape);
+  for (size_t start = 0; start < hits.size(); start += kBatch) {
+    const size_t end = std::min(hits.size(), start + kBatch);
+    size_t n = 0;
+    for (size_t i = start; i < end; ++i) {
+      const Vec2& p = hits[i].point;
+      if (p.x() < lo.x() || p.y() < lo.y() || p.x() > hi.x() || p.y() > hi.y()) continue;
+      const double dx = p.x() - robot.x, dy = p.y() - robot.y;
+      const double r2 = dx * dx + dy * dy;
+      if (r2 > cutoff2) continue;
+      // |sin| and |cos| of the beam angle in the robot frame, without trigonometry.
+      const double r = std::sqrt(r2);
+#if defined(__SSE2__)
+      // Both divisions in one (the same doubles).
+      const __m128d q = _mm_div_pd(
+          _mm_set_pd(std::abs(c * dx + s * dy), std::abs(c * dy - s * dx)), _mm_set1_pd(r));
+      const double sin_beam = r > 0 ? _mm_cvtsd_f64(q) : 0.0;
+      const double cos_beam = r > 0 ? _mm_cvtsd_f64(_mm_unpackhi_pd(q, q)) : 1.0;
+#else
+      const double sin_beam = r > 0 ? std::abs(c * dy - s * dx) / r : 0.0;
+      const double cos_beam = r > 0 ? std::abs(c * dx + s * dy) / r : 1.0;
+#endif
+      Pending& pending = batch[n++];
+      pending.point = &p;
+      pending.axes = ellipseAxes(params, inflation, sin_beam, cos_beam);
+      // All ellipses share the heading; at rest, or turning without driving, their axes too.
+      if (pending.axes.along != shape_axes.along || pending.axes.across != shape_axes.across) {
+        shape_axes = pending.axes;
+        has_area = makeShape(pending.axes, cs, c, s, &shape);
+      }
+      pending.has_area = has_area;
+      pending.shape = shape;
     }
-    const Vec2 g = grid.toGrid(p);  // grid.cellAt(p) is its floor
-    if (has_area) drawShape(grid, g, shape);
-    if (ellipses != nullptr) ellipses->push_back({p, axes, robot.theta});
-    const Cell hit_cell{static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y()))};
-    if (grid.contains(hit_cell)) grid.set(hit_cell, kHit);  // later ellipses never lower it
+    for (size_t k = 0; k < n; ++k) {
+      const Pending& pending = batch[k];
+      const Vec2 g = grid.toGrid(*pending.point);  // grid.cellAt(p) is its floor
+      if (pending.has_area) drawShape(grid, g, pending.shape);
+      if (ellipses != nullptr) ellipses->push_back({*pending.point, pending.axes, robot.theta});
+      const Cell hit_cell{static_cast<int>(std::floor(g.x())),
+                          static_cast<int>(std::floor(g.y()))};
+      if (grid.contains(hit_cell)) grid.set(hit_cell, kHit);  // later ellipses never lower it
+    }
   }
 }
 
