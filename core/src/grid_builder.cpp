@@ -69,7 +69,8 @@ inline void span(const EllipseShape& e, double dy, double* lo, double* hi) {
 // doubles: sqrt and division are correctly rounded in both, and nothing is fused). `quick`
 // multiplies by 1 / A2 instead of dividing by A2: within 3 units in the last place of the exact
 // span (below 1e-12 cells for ellipses under 1000 cells), which rowEnds checks.
-void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi, bool quick) {
+inline void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi,
+                  bool quick) {
   int i = 0;
 #if defined(__SSE2__)
   const __m128d bb = _mm_set1_pd(e.BB), a4 = _mm_set1_pd(e.A4), cc = _mm_set1_pd(e.C);
@@ -197,8 +198,8 @@ bool makeShape(const EllipseAxes& axes, double cs, double c, double s, EllipseSh
 // The first and last cell of each of `rows` rows, from the spans at their band edges (edge[k],
 // edge[k + 1]); with `check`, false (and the ends not to be used) when an end lies within 1e-9
 // cells of a cell boundary, which spans' quick error bound (under 1e-12 cells) cannot cross.
-bool rowEnds(const EllipseShape& e, double gx, const double* edge, const double* lo,
-             const double* hi, int rows, int* first, int* last, bool check) {
+inline bool rowEnds(const EllipseShape& e, double gx, const double* edge, const double* lo,
+                    const double* hi, int rows, int* first, int* last, bool check) {
   constexpr double kNear = 1e-9;
   int k = 0;
   bool near = false;
@@ -247,8 +248,9 @@ bool rowEnds(const EllipseShape& e, double gx, const double* edge, const double*
 
 // Marks the cells the ellipse `e` centred at `g` (grid units) covers.
 void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
-  const int y0 = std::max(0, static_cast<int>(std::floor(g.y() - e.ey)));
-  const int y1 = std::min(grid.height() - 1, static_cast<int>(std::floor(g.y() + e.ey)));
+  if (!(std::abs(g.y()) + e.ey < 1e9)) return;  // far off any grid (or not a number)
+  const int y0 = std::max(0, floorToInt(g.y() - e.ey));
+  const int y1 = std::min(grid.height() - 1, floorToInt(g.y() + e.ey));
   if (y0 > y1) return;
   std::uint8_t* cells = grid.data();
   const int w = grid.width();
