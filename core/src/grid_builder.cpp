@@ -66,9 +66,13 @@ inline void span(const EllipseShape& e, double dy, double* lo, double* hi) {
 }
 
 // span() at n heights: two at a time where SSE2 is there (the same IEEE operations, so the same
-// doubles: sqrt and division are correctly rounded in both, and nothing is fused). `quick`
-// multiplies by 1 / A2 instead of dividing by A2: within 3 units in the last place of the exact
-// span (below 1e-12 cells for ellipses under 1000 cells), which rowEnds checks.
+// doubles: sqrt and division are correctly rounded in both, and nothing is fused).
+//
+// `quick` spans are near the exact ones, for rowEnds to use where a row's end cannot floor to
+// another cell: the root of four discriminants at once in single precision (each within 1.2e-7
+// of the exact root, relatively, with the conversions), and a product with 1 / A2 instead of
+// the division (3 units in the last place). As root / A2 is at most the half extent ex, a quick
+// span lies within 1.2e-7 ex + 1e-12 cells of the exact one (quickTolerance allows 3x that).
 inline void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi,
                   bool quick) {
   int i = 0;
@@ -76,24 +80,33 @@ inline void spans(const EllipseShape& e, const double* dy, int n, double* lo, do
   const __m128d bb = _mm_set1_pd(e.BB), a4 = _mm_set1_pd(e.A4), cc = _mm_set1_pd(e.C);
   const __m128d nb = _mm_set1_pd(e.nB), a2 = _mm_set1_pd(e.A2), one = _mm_set1_pd(1.0);
   const __m128d zero = _mm_setzero_pd(), inv_a2 = _mm_set1_pd(e.inv_A2);
-  auto roots = [&](__m128d d, __m128d* m) {
+  auto discriminant = [&](__m128d d) {
     const __m128d q = _mm_mul_pd(a4, _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(cc, d), d), one));
     // std::max(0.0, x) is x when 0 < x, else 0 (NaN too): MAXPD(x, 0) exactly.
-    const __m128d disc = _mm_max_pd(_mm_sub_pd(_mm_mul_pd(_mm_mul_pd(bb, d), d), q), zero);
-    *m = _mm_mul_pd(nb, d);
-    return _mm_sqrt_pd(disc);
+    return _mm_max_pd(_mm_sub_pd(_mm_mul_pd(_mm_mul_pd(bb, d), d), q), zero);
   };
   if (quick) {
+    auto store = [&](int at, __m128d d, __m128d root) {
+      const __m128d m = _mm_mul_pd(nb, d);
+      _mm_storeu_pd(lo + at, _mm_mul_pd(_mm_sub_pd(m, root), inv_a2));
+      _mm_storeu_pd(hi + at, _mm_mul_pd(_mm_add_pd(m, root), inv_a2));
+    };
+    for (; i + 4 <= n; i += 4) {
+      const __m128d d0 = _mm_loadu_pd(dy + i), d1 = _mm_loadu_pd(dy + i + 2);
+      const __m128 root4 = _mm_sqrt_ps(
+          _mm_movelh_ps(_mm_cvtpd_ps(discriminant(d0)), _mm_cvtpd_ps(discriminant(d1))));
+      store(i, d0, _mm_cvtps_pd(root4));
+      store(i + 2, d1, _mm_cvtps_pd(_mm_movehl_ps(root4, root4)));
+    }
     for (; i + 2 <= n; i += 2) {
-      __m128d m;
-      const __m128d root = roots(_mm_loadu_pd(dy + i), &m);
-      _mm_storeu_pd(lo + i, _mm_mul_pd(_mm_sub_pd(m, root), inv_a2));
-      _mm_storeu_pd(hi + i, _mm_mul_pd(_mm_add_pd(m, root), inv_a2));
+      const __m128d d = _mm_loadu_pd(dy + i);
+      store(i, d, _mm_sqrt_pd(discriminant(d)));
     }
   } else {
     for (; i + 2 <= n; i += 2) {
-      __m128d m;
-      const __m128d root = roots(_mm_loadu_pd(dy + i), &m);
+      const __m128d d = _mm_loadu_pd(dy + i);
+      const __m128d root = _mm_sqrt_pd(discriminant(d));
+      const __m128d m = _mm_mul_pd(nb, d);
       _mm_storeu_pd(lo + i, _mm_div_pd(_mm_sub_pd(m, root), a2));
       _mm_storeu_pd(hi + i, _mm_div_pd(_mm_add_pd(m, root), a2));
     }
@@ -101,6 +114,9 @@ inline void spans(const EllipseShape& e, const double* dy, int n, double* lo, do
 #endif
   for (; i < n; ++i) span(e, dy[i], lo + i, hi + i);  // exact
 }
+
+// How near a quick span's row end may come to a cell boundary before the exact spans decide.
+inline double quickTolerance(const EllipseShape& e) { return 4e-7 * (e.ex + 1.0) + 1e-9; }
 
 // floor(v) as an int, for |v| well inside int's range (a cell index near the grid).
 inline int floorToInt(double v) {
@@ -196,11 +212,12 @@ bool makeShape(const EllipseAxes& axes, double cs, double c, double s, EllipseSh
 }
 
 // The first and last cell of each of `rows` rows, from the spans at their band edges (edge[k],
-// edge[k + 1]); with `check`, false (and the ends not to be used) when an end lies within 1e-9
-// cells of a cell boundary, which spans' quick error bound (under 1e-12 cells) cannot cross.
+// edge[k + 1]); with `check`, false (and the ends not to be used) when an end lies within
+// `near_cells` of a cell boundary (quick spans' error cannot cross it farther away).
 inline bool rowEnds(const EllipseShape& e, double gx, const double* edge, const double* lo,
-                    const double* hi, int rows, int* first, int* last, bool check) {
-  constexpr double kNear = 1e-9;
+                    const double* hi, int rows, int* first, int* last, bool check,
+                    double near_cells) {
+  const double kNear = near_cells;
   int k = 0;
   bool near = false;
 #if defined(__SSE2__)
@@ -259,9 +276,11 @@ void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
   // top edge is the next row's bottom edge: each edge's span is computed once.
   double edge[kChunkRows + 1], lo[kChunkRows + 1], hi[kChunkRows + 1];
   int first[kChunkRows], last[kChunkRows];
-  // The quick spans' error bound holds for ellipses and centres within 1000 cells of the grid.
+  // The quick spans' error bound holds for ellipses and centres within 1000 cells of the grid,
+  // with discriminants far inside single precision's range (root <= A2 ex).
   const bool quick = std::abs(g.x()) < 1000.0 && std::abs(g.y()) < 1000.0 && e.ex < 1000.0 &&
-                     e.ey < 1000.0;
+                     e.ey < 1000.0 && e.A2 * (e.ex + 1.0) < 1e12;
+  const double tolerance = quickTolerance(e);
   edge[0] = std::max(y0 - g.y(), -e.ey);
   for (int ya = y0; ya <= y1; ya += kChunkRows) {
     const int rows = std::min(kChunkRows, y1 - ya + 1);
@@ -273,9 +292,9 @@ void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
     }
     // Each row's first and last cell: from the quick spans where no cell boundary lies near
     // an end, else from the exact ones (edge 0's included).
-    if (!rowEnds(e, g.x(), edge, lo, hi, rows, first, last, quick)) {
+    if (!rowEnds(e, g.x(), edge, lo, hi, rows, first, last, quick, tolerance)) {
       spans(e, edge, rows + 1, lo, hi, false);
-      rowEnds(e, g.x(), edge, lo, hi, rows, first, last, false);
+      rowEnds(e, g.x(), edge, lo, hi, rows, first, last, false, tolerance);
     }
     for (int k = 0; k < rows; ++k) {
       if (edge[k] > edge[k + 1]) continue;
