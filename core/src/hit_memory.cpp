@@ -81,15 +81,16 @@ bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserSc
   if (beams.fast && r > 1e-6 && r < 1e6) {
     // The beam found without std::atan2 wherever that gives the exact path's beam. The bearing
     // here is within 1e-13 rad of the exact one (atan2Near's error and a few roundings of
-    // values below 70), so within 1e-9 spacings (spacing >= 1e-4 rad) of the exact index.
+    // values below 70), so within 2e-9 spacings (spacing >= 1e-4 rad; the product with
+    // 1 / spacing adds 2e-10 at most) of the exact index.
     // Farther than kMargin from a half-way point between beams, and from the wrap at +-pi, it
-    // rounds to the same beam, and that beam lies within 0.5 - kMargin + 1e-9 + 1e-6 spacings
+    // rounds to the same beam, and that beam lies within 0.5 - kMargin + 2e-9 + 1e-6 spacings
     // of the bearing (a uniform scan's beams are within 1e-6 spacings of their places): inside
     // the half spacing the exact path checks. Elsewhere the exact path decides.
     constexpr double kMargin = 1e-5;
     double raw = atan2Near(dy, dx) - laser_pose.theta;
     if (!(std::abs(raw) < M_PI)) raw -= 2.0 * M_PI * std::floor(raw * (0.5 / M_PI) + 0.5);
-    const double x = (raw - scan.angles.front()) / beams.spacing;
+    const double x = (raw - scan.angles.front()) * beams.inv_spacing;
     const double k = std::floor(x + 0.5);
     if (std::abs(raw) < M_PI - 1e-9 && std::abs(x - k) < 0.5 - kMargin) {
       if (k >= 0.0 && k < static_cast<double>(n)) {
@@ -141,6 +142,7 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
     beams.full_circle = beams.spacing * static_cast<double>(n) > 2.0 * M_PI - 1e-6;
     beams.fast = beams.uniform && beams.spacing >= 1e-4 && beams.spacing <= 1.0 &&
                  std::abs(laser_pose.theta) < 64.0 && std::abs(scan.angles.front()) < 64.0;
+    beams.inv_spacing = beams.fast ? 1.0 / beams.spacing : 0.0;
   }
   const double half = 0.5 * window_ * cell_ - cell_;
   auto in_window = [&](const Vec2& p) {

@@ -76,16 +76,31 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
                                ? std::min(params_.max_range_m, scan.max_range_m)
                                : scan.max_range_m;
   const double c = std::cos(laser.theta), s = std::sin(laser.theta);
-  // A laser's beam angles are the same scan after scan: their cos and sin are computed when
+  const double lambda = params_.breakpoint_lambda_rad;
+  // The angle between two beams (joined's), at most one dropped beam apart.
+  auto gapAngle = [](double a, double b) {
+    double dphi = std::abs(b - a);
+    if (dphi > M_PI) dphi = std::abs(wrapAngle(dphi));
+    return dphi;
+  };
+  // A laser's beam angles are the same scan after scan: their trigonometry is computed when
   // they change (the same functions of the same doubles: the same values).
-  if (trig_angles_.size() != n ||
+  if (trig_angles_.size() != n || trig_lambda_ != lambda ||
       std::memcmp(trig_angles_.data(), scan.angles.data(), n * sizeof(double)) != 0) {
     trig_angles_.assign(scan.angles.begin(), scan.angles.begin() + static_cast<std::ptrdiff_t>(n));
+    trig_lambda_ = lambda;
     beam_cos_.resize(n);
     beam_sin_.resize(n);
+    gap_sin_.resize(2 * n);
+    gap_rest_sin_.resize(2 * n);
     for (size_t i = 0; i < n; ++i) {
       beam_cos_[i] = std::cos(trig_angles_[i]);
       beam_sin_[i] = std::sin(trig_angles_[i]);
+      for (size_t skip = 0; skip < 2; ++skip) {
+        const double dphi = gapAngle(trig_angles_[i], trig_angles_[(i + 1 + skip) % n]);
+        gap_sin_[2 * i + skip] = std::sin(dphi);
+        gap_rest_sin_[2 * i + skip] = std::sin(lambda - dphi);
+      }
     }
   }
   for (size_t i = 0; i < n; ++i) {
@@ -104,25 +119,18 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
       n >= 3 &&
       std::abs(wrapAngle(scan.angles[n - 1] + (scan.angles[1] - scan.angles[0]) - scan.angles[0])) <
           1e-6;
-  const double lambda = params_.breakpoint_lambda_rad;
-  // Neighbours of a uniform scan are the same angle apart: its sines are those of the last.
-  double last_dphi = std::nan(""), sin_dphi = 0.0, sin_rest = 0.0;
   auto joined = [&](const Beam& p, const Beam& q) {
     // At most one dropped beam between two neighbours of a cluster (dark clothing, say).
     int skipped = q.index - p.index - 1;
     if (skipped < 0) skipped += static_cast<int>(n);
     if (skipped > 1) return false;
-    double dphi = std::abs(q.angle - p.angle);
-    if (dphi > M_PI) dphi = std::abs(wrapAngle(dphi));
+    const double dphi = gapAngle(p.angle, q.angle);
     if (dphi >= lambda) return false;
-    if (dphi != last_dphi) {
-      last_dphi = dphi;
-      sin_dphi = std::sin(dphi);
-      sin_rest = std::sin(lambda - dphi);
-    }
-    const double limit =
-        std::max(params_.min_gap_m,
-                 std::min(p.range, q.range) * sin_dphi / sin_rest + 3.0 * params_.range_sigma_m);
+    // q is beam p.index + 1 + skipped (around the circle): the sines of this dphi, computed.
+    const size_t gap = 2 * static_cast<size_t>(p.index) + static_cast<size_t>(skipped);
+    const double limit = std::max(params_.min_gap_m,
+                                  std::min(p.range, q.range) * gap_sin_[gap] / gap_rest_sin_[gap] +
+                                      3.0 * params_.range_sigma_m);
     return (q.point - p.point).squaredNorm() <= limit * limit;
   };
   // Start after a break so that no cluster straddles the scan's ends (unless none breaks).

@@ -48,6 +48,7 @@ class HitMemory {
     bool full_circle = false;
     double spacing = 0.0;
     bool fast = false;  // uniform, with spacings and angles seenThrough's fast path may use
+    double inv_spacing = 0.0;  // 1 / spacing, for the fast path
   };
   [[nodiscard]] std::int64_t keyOf(const Vec2& p, int* slot) const;
   [[nodiscard]] bool seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,

@@ -159,8 +159,10 @@ class Tracker {
   std::vector<Track> out_;
   std::vector<Beam> beams_;
   // The cos and sin of each beam angle of the last scan layout (segment), kept while the
-  // angles stay the same bit for bit.
-  std::vector<double> trig_angles_, beam_cos_, beam_sin_;
+  // angles (and the breakpoint angle) stay the same bit for bit; and for each beam i and
+  // skip = 0, 1 the sines of the breakpoint test between it and beam i + 1 + skip, at 2 i + skip.
+  std::vector<double> trig_angles_, beam_cos_, beam_sin_, gap_sin_, gap_rest_sin_;
+  double trig_lambda_ = 0.0;
   std::vector<Cluster> clusters_;
   std::vector<Pair> pairs_;
   std::vector<int> cluster_track_;
