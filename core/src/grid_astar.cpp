@@ -155,40 +155,68 @@ GridAStar::Node GridAStar::heapPop() {
 
 AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
                               Heuristic heuristic, std::vector<Cell>& path, double max_total) {
-  AStarResult result;
   path.clear();
-  if (!grid.contains(start) || grid.width() == 0) return result;
+  run_.resumable = false;
+  if (!grid.contains(start) || grid.width() == 0) return {};
   prepare(grid);
   const int w = width_;
   auto padded = [w](Cell c) { return (c.y + 1) * w + (c.x + 1); };
-  const int s = padded(start);
-  const bool goal_inside = grid.contains(goal);
-  const int t = goal_inside ? padded(goal) : -1;
-  const int gx = goal.x + 1, gy = goal.y + 1;
-  auto h_at = [&](int x, int y) { return gridHeuristic(heuristic, x - gx, y - gy); };
-  // A cell's state: its stamp (2 * generation_ open, + 1 closed) above the move that reached it.
-  const std::uint32_t open = (2 * generation_) << kMoveBits, closed = open + (1u << kMoveBits);
-  closed_ = closed >> kMoveBits;
-
+  Run& run = run_;
+  run.heuristic = heuristic;
+  run.start = padded(start);
+  run.goal = grid.contains(goal) ? padded(goal) : -1;
+  run.gx = goal.x + 1;
+  run.gy = goal.y + 1;
+  run.has_pending = false;
+  run.expansions = 0;
   // The start is a passable cell for this search wherever the robot stands.
-  const std::uint8_t start_passable = passable_[s];
+  const int s = run.start;
+  run.start_passable = passable_[s];
   passable_[s] = 1;
-
-  std::uint32_t* state = state_.data();
-  double* g = g_.data();
-  state[s] = open | kNoMove;
-  g[s] = 0.0;
-  const double hs = h_at(start.x + 1, start.y + 1);
+  const std::uint32_t open = (2 * generation_) << kMoveBits;
+  closed_ = (open >> kMoveBits) + 1;
+  state_[static_cast<size_t>(s)] = open | kNoMove;
+  g_[static_cast<size_t>(s)] = 0.0;
+  const double hs = gridHeuristic(heuristic, start.x + 1 - run.gx, start.y + 1 - run.gy);
   bucket_ = bucketOf(hs);
   push({hs, static_cast<float>(hs), s});
   // The reachable cell nearest the goal, for when the goal cannot be reached.
+  run.best = s;
+  const std::int64_t dx = start.x + 1 - run.gx, dy = start.y + 1 - run.gy;
+  run.best_dist = dx * dx + dy * dy;
+  run.best_g = 0.0;
+  fast_.clear();
+  run.resumable = true;
+  return proceed(max_total, path);
+}
+
+AStarResult GridAStar::resume(std::vector<Cell>& path, double max_total) {
+  path.clear();
+  if (!run_.resumable) return {};
+  return proceed(max_total, path);
+}
+
+AStarResult GridAStar::proceed(double max_total, std::vector<Cell>& path) {
+  AStarResult result;
+  Run& run = run_;
+  const int w = width_;
+  const Heuristic heuristic = run.heuristic;
+  const int s = run.start, t = run.goal;
+  const bool goal_inside = t >= 0;
+  const int gx = run.gx, gy = run.gy;
+  auto h_at = [&](int x, int y) { return gridHeuristic(heuristic, x - gx, y - gy); };
+  // A cell's state: its stamp (2 * generation_ open, + 1 closed) above the move that reached it.
+  const std::uint32_t open = (2 * generation_) << kMoveBits, closed = open + (1u << kMoveBits);
+  std::uint32_t* state = state_.data();
+  double* g = g_.data();
   auto dist2 = [&](int x, int y) {
     const std::int64_t dx = x - gx, dy = y - gy;
     return dx * dx + dy * dy;
   };
-  int best = s;
-  std::int64_t best_dist = dist2(start.x + 1, start.y + 1);
-  double best_g = 0.0;
+  int best = run.best;
+  std::int64_t best_dist = run.best_dist;
+  double best_g = run.best_g;
+  int expansions = run.expansions;
 
   constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
   constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
@@ -207,9 +235,15 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
     if (!fast_.empty()) {
       n = fast_.back();
       fast_.pop_back();
+    } else if (run.has_pending) {
+      n = run.pending;
+      run.has_pending = false;
     } else if (!pop(n)) {
       break;
-    } else if (n.f > bound) {  // the heap's least f: every way left costs more (f never falls)
+    }
+    if (n.f > bound) {  // the open list's least f: every way left costs more (f never falls)
+      run.pending = n;  // (the stack is empty here: its nodes' f is at most a popped one's)
+      run.has_pending = true;
       result.gave_up = true;
       break;
     }
@@ -222,7 +256,7 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
     const int u = n.index;
     if (state[u] >= closed) continue;  // stamps of earlier searches are all below `open`
     state[u] += 1u << kMoveBits;
-    ++result.expansions;
+    ++expansions;
     if (u == t) {
       best = u;
       result.reached_goal = true;
@@ -268,8 +302,16 @@ AStarResult GridAStar::search(const OccupancyGrid& grid, Cell start, Cell goal,
       }
     }
   }
-  passable_[s] = start_passable;
+  run.best = best;
+  run.best_dist = best_dist;
+  run.best_g = best_g;
+  run.expansions = expansions;
+  if (!result.gave_up) {
+    run.resumable = false;
+    passable_[s] = run.start_passable;
+  }
 
+  result.expansions = expansions;
   result.found = true;
   result.cost = g[best];
   result.left_grid = exited;

@@ -103,6 +103,7 @@ void Planner::reset() {
   result_.diagnostics.grid.reset(w, h, params_.cell_size_m, Vec2::Zero());
   narrow_grid_.reset(w, h, params_.cell_size_m, Vec2::Zero());
   (void)astar_.search(narrow_grid_, {0, 0}, {w - 1, h - 1}, params_.heuristic, cells_);
+  (void)narrow_astar_.search(narrow_grid_, {0, 0}, {w - 1, h - 1}, params_.heuristic, cells_);
   cells_.clear();
 }
 
@@ -282,12 +283,15 @@ bool Planner::relocateTarget(const OccupancyGrid& grid, Vec2& target) const {
 
 Planner::PathSearch Planner::planPath(const PathQuery& q, std::vector<Vec2>& path) {
   OccupancyGrid& grid = *q.grid;
-  const AStarResult r = astar_.search(grid, q.robot_cell, grid.cellAt(q.aim), params_.heuristic,
-                                      cells_, q.max_total_m / grid.cellSize());
-  result_.diagnostics.astar_expansions += r.expansions;
+  const double bound = q.max_total_m / grid.cellSize();
+  const AStarResult r = q.resume ? q.astar->resume(cells_, bound)
+                                 : q.astar->search(grid, q.robot_cell, grid.cellAt(q.aim),
+                                                   params_.heuristic, cells_, bound);
   PathSearch out;
   out.reached = r.reached_goal;
+  out.gave_up = r.gave_up;
   out.total_m = r.total * grid.cellSize();
+  out.expansions = r.expansions;
   if (r.found && r.reached_goal && q.aim_in_grid && cells_.size() == 1) {
     path.assign({q.robot, q.aim});  // the aim shares the robot's cell
     out.found = true;
@@ -304,8 +308,10 @@ Planner::PathSearch Planner::planPath(const PathQuery& q, std::vector<Vec2>& pat
   return out;
 }
 
+double narrowRetryAbove(double straight_m) { return 1.25 * straight_m + 1.0; }
+
 bool wantsNarrowRetry(bool reached, double total_m, double straight_m) {
-  return !reached || total_m > 1.25 * straight_m + 1.0;
+  return !reached || total_m > narrowRetryAbove(straight_m);
 }
 
 bool narrowPathBetter(bool narrow_reached, double narrow_total_m, bool reached, double total_m) {
@@ -355,9 +361,6 @@ Planner::PathChoice Planner::selectPath(double stamp, const Pose2& pose, const V
     out.have_path = true;
     return out;
   }
-  const PathSearch first = planPath({&d.grid, d.robot_cell, robot, aim, in_grid}, d.raw_path);
-  out.have_path = first.found;
-  d.target_reachable = first.reached;
   // Narrow passages close under the speed-grown ellipses: try the bare robot ellipse when
   // there is no way, or only a long detour (out of the grid the wrong way, say).
   const double straight =
@@ -368,22 +371,64 @@ Planner::PathChoice Planner::selectPath(double stamp, const Pose2& pose, const V
   const bool retried_lately = narrow_failed_.valid && stamp - narrow_failed_.stamp < 1.0 &&
                               (robot - narrow_failed_.robot).norm() < 0.25 &&
                               (aim - narrow_failed_.aim).norm() < 0.25;
-  if (wantsNarrowRetry(first.reached, first.total_m, straight) && !retried_lately) {
+  // The first search stops where a longer way would call for the retry (a hair beyond, so that
+  // giving up proves it longer). Then the two go on by turns, each bounded by what the other
+  // has shown: the retry's way is taken only when shorter by 1 m (narrowPathBetter), so once
+  // it finds one that short of every way left on the full grid, the first need not go on (on
+  // the Intel log, the whole office behind a shut door). The choice, the paths and the retry's
+  // memory are those of running the first to its end and then the retry.
+  const double eps = 1e-6 * params_.cell_size_m;
+  double longer = narrowRetryAbove(straight);  // once the first gave up, its way is longer
+  PathQuery first_q{&d.grid, d.robot_cell, robot, aim, in_grid, longer + eps, &astar_};
+  PathSearch first = planPath(first_q, d.raw_path);
+  first_q.resume = true;
+  const bool retry =
+      (first.gave_up || wantsNarrowRetry(first.reached, first.total_m, straight)) &&
+      !retried_lately;
+  PathSearch second;
+  bool better = false;
+  if (retry) {
     if (!narrow_built) buildGrid(narrow_grid_, bare, pose, travel, 0.0, nullptr, &narrow_cell);
-    // Only a way shorter by a metre than the first is taken (narrowPathBetter): the search
-    // gives up once none is left, which is the same answer without the full grid's work.
-    const double worth = first.reached ? first.total_m - 1.0 + 1e-6 * params_.cell_size_m
-                                       : std::numeric_limits<double>::infinity();
-    const PathSearch second =
-        planPath({&narrow_grid_, narrow_cell, robot, aim, in_grid, worth}, path_scratch_);
-    const bool better = second.found && narrowPathBetter(second.reached, second.total_m,
-                                                         first.reached, first.total_m);
-    narrow_failed_ = {!better, stamp, robot, aim};
-    if (better) {
-      adopt_narrow();
-      d.target_reachable = true;
-      out.have_path = true;
+    PathQuery second_q{&narrow_grid_, narrow_cell, robot, aim, in_grid, 0.0, &narrow_astar_};
+    const double step = 10.0 * params_.cell_size_m;
+    while (first.gave_up) {
+      second_q.max_total_m = longer - 1.0 - eps;
+      second = planPath(second_q, path_scratch_);
+      second_q.resume = true;
+      if (!second.gave_up) break;  // the bare grid's best way, or that it has none
+      longer += step;
+      first_q.max_total_m = longer + eps;
+      first = planPath(first_q, d.raw_path);
     }
+    better = first.gave_up && second.found &&
+             narrowPathBetter(second.reached, second.total_m, true, longer);
+    if (!better) {
+      if (first.gave_up) {
+        first_q.max_total_m = std::numeric_limits<double>::infinity();
+        first = planPath(first_q, d.raw_path);
+      }
+      if (!second_q.resume || second.gave_up) {
+        // Only a way shorter by a metre than the first is taken: the search gives up once none
+        // is left, which is the same answer without the full grid's work.
+        second_q.max_total_m = first.reached ? first.total_m - 1.0 + eps
+                                             : std::numeric_limits<double>::infinity();
+        second = planPath(second_q, path_scratch_);
+      }
+      better = second.found && narrowPathBetter(second.reached, second.total_m, first.reached,
+                                                first.total_m);
+    }
+    narrow_failed_ = {!better, stamp, robot, aim};
+  } else if (first.gave_up) {  // no retry for now: the first goes on to its end
+    first_q.max_total_m = std::numeric_limits<double>::infinity();
+    first = planPath(first_q, d.raw_path);
+  }
+  d.astar_expansions += first.expansions + second.expansions;
+  out.have_path = first.found;
+  d.target_reachable = first.reached;
+  if (better) {
+    adopt_narrow();
+    d.target_reachable = true;
+    out.have_path = true;
   }
   return out;
 }

@@ -157,6 +157,51 @@ TEST(GridAStar, ABoundGivesUpOnlyWhenNoWayWithinItIsLeft) {
   EXPECT_GT(outside, 10);
 }
 
+TEST(GridAStar, AResumedSearchGoesOnAsOneSearchWithTheLastBound) {
+  std::mt19937 rng(11);
+  GridAStar astar, other;
+  std::vector<Cell> whole_path, path, other_path;
+  int resumed = 0, unreachable = 0, outside = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = 20 + static_cast<int>(rng() % 40), h = 20 + static_cast<int>(rng() % 40);
+    OccupancyGrid g = randomGrid(rng, w, h, 0.1 + 0.3 * (trial % 5) / 4.0);
+    const Cell s{static_cast<int>(rng() % w), static_cast<int>(rng() % h)};
+    const Cell t = trial % 4 == 0 ? Cell{-4, static_cast<int>(rng() % h)}
+                                  : Cell{static_cast<int>(rng() % w), static_cast<int>(rng() % h)};
+    g.set(s, kFree);
+    if (g.contains(t)) g.set(t, kFree);
+    const AStarResult whole = astar.search(g, s, t, Heuristic::kOctile, whole_path);
+    // The same search given bounds that rise in steps, while another instance searches a
+    // different grid in between (as the planner's two searches take turns).
+    AStarResult r = astar.search(g, s, t, Heuristic::kOctile, path, 1.0);
+    double bound = 1.0;
+    while (r.gave_up) {
+      ++resumed;
+      EXPECT_FALSE(r.reached_goal) << "trial " << trial;
+      ASSERT_FALSE(path.empty());
+      EXPECT_EQ(path.front(), s);
+      (void)other.search(randomGrid(rng, h, w, 0.2), {0, 0}, {h - 1, w - 1}, Heuristic::kOctile,
+                         other_path, 10.0);
+      bound += 0.5 + static_cast<double>(rng() % 7);
+      r = astar.resume(path, bound);
+    }
+    unreachable += !whole.reached_goal;
+    outside += whole.left_grid;
+    EXPECT_EQ(r.reached_goal, whole.reached_goal) << "trial " << trial;
+    EXPECT_EQ(r.left_grid, whole.left_grid) << "trial " << trial;
+    EXPECT_EQ(r.total, whole.total) << "trial " << trial;
+    EXPECT_EQ(r.cost, whole.cost) << "trial " << trial;
+    EXPECT_EQ(r.expansions, whole.expansions) << "trial " << trial;
+    EXPECT_EQ(path, whole_path) << "trial " << trial;
+    // Once it has ended (or after a new search), there is nothing to go on with.
+    EXPECT_FALSE(astar.resume(path).found);
+    EXPECT_TRUE(path.empty());
+  }
+  EXPECT_GT(resumed, 200);
+  EXPECT_GT(unreachable, 10);
+  EXPECT_GT(outside, 10);
+}
+
 TEST(GridAStar, RandomGridsMatchDijkstraAndStayConnectedAndFree) {
   std::mt19937 rng(42);
   GridAStar astar;

@@ -43,6 +43,12 @@ class GridAStar {
   AStarResult search(const OccupancyGrid& grid, Cell start, Cell goal, Heuristic heuristic,
                      std::vector<Cell>& path,
                      double max_total = std::numeric_limits<double>::infinity());
+  /// Goes on with the last search, which gave up at its bound, up to a bound of `max_total`:
+  /// the same nodes in the same order as one search given that bound from the start, so the
+  /// same answer (`expansions` counts those of both calls). Without a search that gave up, it
+  /// returns an empty result.
+  AStarResult resume(std::vector<Cell>& path,
+                     double max_total = std::numeric_limits<double>::infinity());
 
  private:
   struct Node {
@@ -60,6 +66,7 @@ class GridAStar {
   static constexpr int kRing = 64;
   static_assert(kRing > kBucketsPerCell * 3.5 + 1 && (kRing & (kRing - 1)) == 0);
   void prepare(const OccupancyGrid& grid);
+  AStarResult proceed(double max_total, std::vector<Cell>& path);
   void push(Node n);
   bool pop(Node& n);  // false when the open list is empty
   void heapPush(Node n);
@@ -91,6 +98,23 @@ class GridAStar {
   std::vector<int> pool_next_;  // ...each with the next of its bucket (or of the free list)
   int pool_free_ = -1;
   std::vector<Node> fast_;  // successors of equal f, expanded before the heap is touched
+  // What a search that gave up needs to go on: its query, what it found so far, and the node
+  // it took off the open list above the bound (the least there, so the first on resuming).
+  struct Run {
+    bool resumable = false;
+    Heuristic heuristic = Heuristic::kOctile;
+    int start = 0;        // padded cells; the goal is -1 outside the grid
+    int goal = -1;
+    int gx = 0, gy = 0;   // the goal, padded coordinates
+    std::uint8_t start_passable = 0;
+    int best = 0;         // the reachable cell nearest the goal so far
+    std::int64_t best_dist = 0;
+    double best_g = 0.0;
+    bool has_pending = false;
+    Node pending{};
+    int expansions = 0;
+  };
+  Run run_;
 };
 
 }  // namespace colav::core

@@ -96,6 +96,8 @@ struct StepResult {
 /// is wanted when A* on the full grid did not reach the aim, or only by a detour longer than
 /// 1.25 times the straight estimate plus 1 m.
 [[nodiscard]] bool wantsNarrowRetry(bool reached, double total_m, double straight_m);
+/// The longest first path that needs no retry: 1.25 times the straight estimate plus 1 m.
+[[nodiscard]] double narrowRetryAbove(double straight_m);
 /// The retry's path is taken when it reaches the aim and the first did not, or when it is more
 /// than 1 m shorter.
 [[nodiscard]] bool narrowPathBetter(bool narrow_reached, double narrow_total_m, bool reached,
@@ -150,11 +152,15 @@ class Planner {
     bool aim_in_grid = false;  ///< the aim is the target itself, in the grid
     /// A way of a longer total would not be taken: the search may give up beyond it.
     double max_total_m = std::numeric_limits<double>::infinity();
+    GridAStar* astar = nullptr;
+    bool resume = false;  ///< go on with astar's last search, which gave up, to max_total_m
   };
   struct PathSearch {
     bool found = false;    ///< a path of at least two points
     bool reached = false;  ///< it ends at the aim
+    bool gave_up = false;  ///< no way within max_total_m, yet the search can be resumed
     double total_m = 0.0;
+    int expansions = 0;    ///< the search's, over all its resumptions
   };
   /// What the path selector decided.
   struct PathChoice {
@@ -197,6 +203,7 @@ class Planner {
   OccupancyGrid narrow_grid_;
   HitMemory memory_;
   GridAStar astar_;
+  GridAStar narrow_astar_;  // the retry's, so that both searches can go on by turns
   RotationSearch rotation_;
   TranslationSearch translation_;
   SafetyFilter safety_;
