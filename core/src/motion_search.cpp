@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace colav::core {
 namespace {
@@ -76,6 +77,54 @@ class StateSet {
   int shift_ = 58;
 };
 
+// The open list's binary heap, step for step the one of std::push_heap and std::pop_heap (as
+// libstdc++ has them) with `worse` on (f, h), so that nodes of equal keys come off in the same
+// order as before; its entries carry their keys instead of an index into the nodes.
+using Open = Buffers::Open;
+inline bool worse(const Open& p, const Open& q) {
+  if (p.f != q.f) return p.f > q.f;
+  return p.h > q.h;  // on a tie, the node nearer its goal first
+}
+
+void siftUp(std::vector<Open>& heap, std::ptrdiff_t hole, std::ptrdiff_t top, const Open v) {
+  std::ptrdiff_t parent = (hole - 1) / 2;
+  while (hole > top && worse(heap[static_cast<size_t>(parent)], v)) {
+    heap[static_cast<size_t>(hole)] = heap[static_cast<size_t>(parent)];
+    hole = parent;
+    parent = (hole - 1) / 2;
+  }
+  heap[static_cast<size_t>(hole)] = v;
+}
+
+void pushOpen(std::vector<Open>& heap, const Open v) {
+  heap.push_back(v);
+  siftUp(heap, static_cast<std::ptrdiff_t>(heap.size()) - 1, 0, v);
+}
+
+// Takes the best entry off: the last one fills the hole, which first sinks to a leaf along the
+// better children, then rises to its place.
+Open popOpen(std::vector<Open>& heap) {
+  const Open best = heap.front();
+  const Open v = heap.back();
+  heap.pop_back();
+  const std::ptrdiff_t len = static_cast<std::ptrdiff_t>(heap.size());
+  if (len == 0) return best;
+  std::ptrdiff_t hole = 0, child = 0;
+  while (child < (len - 1) / 2) {
+    child = 2 * (child + 1);
+    if (worse(heap[static_cast<size_t>(child)], heap[static_cast<size_t>(child - 1)])) --child;
+    heap[static_cast<size_t>(hole)] = heap[static_cast<size_t>(child)];
+    hole = child;
+  }
+  if ((len & 1) == 0 && child == (len - 2) / 2) {
+    child = 2 * (child + 1);
+    heap[static_cast<size_t>(hole)] = heap[static_cast<size_t>(child - 1)];
+    hole = child - 1;
+  }
+  siftUp(heap, hole, 0, v);
+  return best;
+}
+
 // The heuristic's weight. Speeds a step apart cost nearly the same time, so plain A* (weight
 // 1) wades through a plateau of almost equal f before it commits; a small weight above 1 goes
 // straight for the fast profile and costs at most that factor in optimality.
@@ -90,22 +139,14 @@ int latticeSearch(Buffers& b, std::int32_t m0, std::int32_t j0, int max_depth, i
   b.nodes.clear();
   b.open.clear();
   StateSet closed(b, max_nodes);
-  auto worse = [&b](std::int32_t x, std::int32_t y) {
-    const Node& p = b.nodes[static_cast<size_t>(x)];
-    const Node& q = b.nodes[static_cast<size_t>(y)];
-    if (p.f != q.f) return p.f > q.f;
-    return p.h > q.h;  // on a tie, the node nearer its goal first
-  };
   const double h0 = heuristic(m0, j0);
   b.nodes.push_back({m0, j0, 0, -1, kWeight * h0, h0});
-  b.open.push_back(0);
+  b.open.push_back({kWeight * h0, h0, 0});
   int best = 0;
   *reached = false;
   *expansions = 0;
   while (!b.open.empty()) {
-    std::pop_heap(b.open.begin(), b.open.end(), worse);
-    const std::int32_t id = b.open.back();
-    b.open.pop_back();
+    const std::int32_t id = popOpen(b.open).id;
     const Node n = b.nodes[static_cast<size_t>(id)];
     if (!closed.insert(n.m, n.j)) continue;
     ++*expansions;
@@ -122,9 +163,9 @@ int latticeSearch(Buffers& b, std::int32_t m0, std::int32_t j0, int max_depth, i
     if (*expansions >= max_nodes) break;
     expand(n, [&](std::int32_t m, std::int32_t j) {
       const double h = heuristic(m, j);
-      b.nodes.push_back({m, j, n.depth + 1, id, n.depth + 1 + kWeight * h, h});
-      b.open.push_back(static_cast<std::int32_t>(b.nodes.size() - 1));
-      std::push_heap(b.open.begin(), b.open.end(), worse);
+      const double f = n.depth + 1 + kWeight * h;
+      b.nodes.push_back({m, j, n.depth + 1, id, f, h});
+      pushOpen(b.open, {f, h, static_cast<std::int32_t>(b.nodes.size() - 1)});
     });
   }
   return best;

@@ -29,8 +29,14 @@ struct LatticeBuffers {
     double f;
     double h;
   };
+  /// An open node with its keys beside it, so that the heap never looks into `nodes`.
+  struct Open {
+    double f;
+    double h;
+    std::int32_t id;
+  };
   std::vector<Node> nodes;
-  std::vector<std::int32_t> open;
+  std::vector<Open> open;  // a binary heap, worst (f, h) deepest
   std::vector<std::uint64_t> keys;
   std::vector<std::uint32_t> stamps;
   std::uint32_t stamp = 0;
