@@ -22,6 +22,7 @@ add_library(colav_runtime
   src/report.cpp
   src/output_file.cpp
   src/resources.cpp
+  src/process_memory.cpp
   src/udp_transport.cpp
   src/link_robot.cpp
   src/live_teleop.cpp

@@ -188,21 +188,25 @@ int batchThreads(int jobs, size_t runs) {
   return std::max(1, std::min<int>(static_cast<int>(std::min<size_t>(runs, kMaxJobs)), wanted));
 }
 
-void runPool(size_t count, int threads, const std::function<RunReport(size_t)>& drive,
-             const std::function<void(size_t, RunReport&&)>& finished) {
+void forEachOnThreads(size_t count, int threads, const std::function<void(size_t)>& work) {
   std::atomic<size_t> next{0};
-  std::mutex mutex;
   const auto worker = [&] {
-    for (size_t j = next++; j < count; j = next++) {
-      RunReport r = drive(j);
-      std::lock_guard lock(mutex);
-      finished(j, std::move(r));
-    }
+    for (size_t j = next++; j < count; j = next++) work(j);
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+}
+
+void runPool(size_t count, int threads, const std::function<RunReport(size_t)>& drive,
+             const std::function<void(size_t, RunReport&&)>& finished) {
+  std::mutex mutex;
+  forEachOnThreads(count, threads, [&](size_t j) {
+    RunReport r = drive(j);
+    std::lock_guard lock(mutex);
+    finished(j, std::move(r));
+  });
 }
 
 CLI::App* addBatchCommand(CLI::App& app, BatchOptions& o) {
@@ -281,22 +285,37 @@ int runBatchCommand(const BatchOptions& o) {
     int run = 0;  ///< its place in the whole batch (all shards)
     RunSetup setup;
   };
-  std::vector<Job> jobs;
-  std::vector<std::string> problems;
+  struct Wanted {
+    size_t set = 0;
+    int run = 0;
+    const std::filesystem::path* file = nullptr;
+  };
+  std::vector<Wanted> wanted;
   int index = 0;
   for (size_t s = 0; s < sets.size(); ++s) {
-    ParamOptions po{o.params.file, sets[s]};
     for (const auto& file : o.scenarios) {
       const int i = index++;
-      if (i % shard.second != shard.first) continue;
-      auto setup = loadRunSetup(file, po, o.path_lengths);
-      if (!setup) {
-        problems.push_back(setup.error().message);
-        continue;
-      }
-      jobs.push_back({s, i, std::move(setup.value())});
+      if (i % shard.second == shard.first) wanted.push_back({s, i, &file});
     }
   }
+  // Read on the batch's threads: a BARN field's YAML takes longer to parse than a tenth of its
+  // drive, and read on one thread it was what kept two jobs from running twice as many drives.
+  std::vector<std::optional<Result<RunSetup>>> setups(wanted.size());
+  forEachOnThreads(wanted.size(), batchThreads(o.jobs, wanted.size()), [&](size_t j) {
+    setups[j] = loadRunSetup(*wanted[j].file, ParamOptions{o.params.file, sets[wanted[j].set]},
+                             o.path_lengths);
+  });
+  std::vector<Job> jobs;
+  std::vector<std::string> problems;  // in the batch's order, as they were read one by one
+  for (size_t j = 0; j < wanted.size(); ++j) {
+    Result<RunSetup>& setup = *setups[j];
+    if (!setup) {
+      problems.push_back(setup.error().message);
+      continue;
+    }
+    jobs.push_back({wanted[j].set, wanted[j].run, std::move(setup.value())});
+  }
+  setups.clear();
   if (!problems.empty()) {
     for (const auto& p : problems) std::fprintf(stderr, "colav-sim batch: %s\n", p.c_str());
     return fail(std::to_string(problems.size()) + " bad input(s); nothing was run");

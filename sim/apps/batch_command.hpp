@@ -46,6 +46,9 @@ struct SummaryRow {
 
 /// The threads a batch of `runs` drives runs on for --jobs `jobs` (0: one per core).
 [[nodiscard]] int batchThreads(int jobs, size_t runs);
+/// Calls `work(j)` for j in 0..count-1 on `threads` threads (this one among them), each thread
+/// taking the next j as it is free; returns when all are done.
+void forEachOnThreads(size_t count, int threads, const std::function<void(size_t)>& work);
 /// The batch's worker pool: drives 0..count-1 on `threads` threads, each by `drive(j)`;
 /// `finished(j, report)` is called for each, one at a time, as it ends.
 void runPool(size_t count, int threads, const std::function<RunReport(size_t)>& drive,
