@@ -80,6 +80,140 @@ double boxBoxDistance(const Vec2& ca, double yawa, const Vec2& ha, const Vec2& c
   return best;
 }
 
+/// Whether `s`, grown by `pad`, may overlap the rectangle [lo, hi]: exact for circles, and for
+/// boxes the separating-axis test on the box's two axes (the rectangle's axes are the caller's
+/// range of cells).
+bool mayOverlapCell(const Shape& s, const Vec2& lo, const Vec2& hi, double pad) {
+  const Vec2 mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  if (s.kind == Shape::Kind::kCircle) {
+    const Vec2 nearest = s.center.cwiseMax(lo).cwiseMin(hi);
+    return (nearest - s.center).norm() <= s.radius + pad;
+  }
+  const Vec2 ax{std::cos(s.yaw), std::sin(s.yaw)};
+  const Vec2 ay{-ax.y(), ax.x()};
+  const Vec2 off = mid - s.center;
+  const double rx = half.x() * std::abs(ax.x()) + half.y() * std::abs(ax.y());
+  const double ry = half.x() * std::abs(ay.x()) + half.y() * std::abs(ay.y());
+  return std::abs(off.dot(ax)) <= s.half.x() + pad + rx &&
+         std::abs(off.dot(ay)) <= s.half.y() + pad + ry;
+}
+
+/// Axis-aligned bounds of a shape in double precision, grown by `pad`.
+std::pair<Vec2, Vec2> boundsOf(const Shape& s, double pad) {
+  double ex = s.radius, ey = s.radius;
+  if (s.kind == Shape::Kind::kBox) {
+    const double c = std::abs(std::cos(s.yaw)), sn = std::abs(std::sin(s.yaw));
+    ex = c * s.half.x() + sn * s.half.y();
+    ey = sn * s.half.x() + c * s.half.y();
+  }
+  const Vec2 e{ex + pad, ey + pad};
+  return {s.center - e, s.center + e};
+}
+
+/// The shapes that never move nor appear, filed by the cells of a uniform grid they may
+/// overlap: a ray walks the cells it crosses in order (Amanatides and Woo's traversal) and
+/// stops at the first cell that ends beyond its nearest hit, opening only the shapes on its way.
+/// Every shape is filed with a margin of kCellPad, so no rounding of the walk can pass a cell
+/// that holds a nearer hit; the exact ray tests decide, so a ray's range is the same as a test
+/// of every shape would give, to the bit.
+struct RayGrid {
+  static constexpr double kCellPad = 1e-3;
+  /// About this many cells per shape (measured on BARN's fields: finer costs more cells per
+  /// ray, coarser more shapes per cell).
+  static constexpr double kCellsPerShape = 2.0;
+  static constexpr double kMostTypicalShapesPerCell = 8.0;
+  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 22;
+  /// A shape filed in more cells than this (a long wall across a fine grid) is left to the
+  /// tree, so that the grid's index stays about as large as its cells.
+  static constexpr std::int64_t kMaxCellsPerShape = 4096;
+
+  Vec2 origin = Vec2::Zero();
+  double cell = 1.0, inv_cell = 1.0;
+  int nx = 0, ny = 0;
+  std::vector<std::uint32_t> first;  // cell c's shapes are shapes[first[c] .. first[c + 1])
+  std::vector<std::uint32_t> shapes;  // item indices
+
+  [[nodiscard]] bool empty() const { return nx == 0; }
+
+  template <class Visit>
+  void forEachCell(const Shape& s, Visit&& visit) const {
+    const auto [lo, hi] = boundsOf(s, kCellPad);
+    const int x0 = std::clamp(static_cast<int>(std::floor((lo.x() - origin.x()) * inv_cell)), 0,
+                              nx - 1);
+    const int x1 = std::clamp(static_cast<int>(std::floor((hi.x() - origin.x()) * inv_cell)), 0,
+                              nx - 1);
+    const int y0 = std::clamp(static_cast<int>(std::floor((lo.y() - origin.y()) * inv_cell)), 0,
+                              ny - 1);
+    const int y1 = std::clamp(static_cast<int>(std::floor((hi.y() - origin.y()) * inv_cell)), 0,
+                              ny - 1);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const Vec2 clo = origin + cell * Vec2(x, y);
+        if (mayOverlapCell(s, clo, clo + Vec2(cell, cell), kCellPad)) {
+          visit(static_cast<size_t>(y) * static_cast<size_t>(nx) + static_cast<size_t>(x));
+        }
+      }
+    }
+  }
+
+  /// Files the shapes `placed[i]` for i in `candidates`; returns those it did not take.
+  std::vector<size_t> build(const std::vector<const Shape*>& placed,
+                            const std::vector<size_t>& candidates) {
+    if (candidates.empty()) return {};
+    Vec2 lo = Vec2::Constant(kInf), hi = Vec2::Constant(-kInf);
+    for (const size_t i : candidates) {
+      const auto [a, b] = boundsOf(*placed[i], kCellPad);
+      lo = lo.cwiseMin(a);
+      hi = hi.cwiseMax(b);
+    }
+    const Vec2 size = hi - lo;
+    const double area = std::max(size.x() * size.y(), 1e-12);
+    cell = std::sqrt(area / (kCellsPerShape * static_cast<double>(candidates.size())));
+    // No coarser than a few typical shapes: one vast shape (a floor, a wall round a map) among
+    // small ones must not make cells that hold all the others.
+    std::vector<double> extents;
+    extents.reserve(candidates.size());
+    for (const size_t i : candidates) {
+      const auto [a, b] = boundsOf(*placed[i], kCellPad);
+      extents.push_back((b - a).maxCoeff());
+    }
+    const auto middle = extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2);
+    std::nth_element(extents.begin(), middle, extents.end());
+    cell = std::min(cell, kMostTypicalShapesPerCell * *middle);
+    cell = std::max({cell, size.x() / 65536.0, size.y() / 65536.0, 1e-6});
+    const auto cellsAlong = [&](double extent) {
+      return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(extent / cell)));
+    };
+    while (cellsAlong(size.x()) * cellsAlong(size.y()) > kMaxCells) cell *= 1.25;
+    origin = lo;
+    inv_cell = 1.0 / cell;
+    nx = static_cast<int>(cellsAlong(size.x()));
+    ny = static_cast<int>(cellsAlong(size.y()));
+    const size_t cells = static_cast<size_t>(nx) * static_cast<size_t>(ny);
+    // Counted, then filed (compressed rows): one array for all cells.
+    std::vector<std::uint32_t> count(cells + 1, 0);
+    std::vector<size_t> taken, left;
+    for (const size_t i : candidates) {
+      std::int64_t n = 0;
+      forEachCell(*placed[i], [&](size_t) { ++n; });
+      if (n > kMaxCellsPerShape) {
+        left.push_back(i);
+        continue;
+      }
+      taken.push_back(i);
+      forEachCell(*placed[i], [&](size_t c) { ++count[c + 1]; });
+    }
+    for (size_t c = 0; c < cells; ++c) count[c + 1] += count[c];
+    first = count;
+    shapes.resize(count[cells]);
+    for (const size_t i : taken) {
+      forEachCell(*placed[i], [&](size_t c) { shapes[count[c]++] = static_cast<std::uint32_t>(i); });
+    }
+    if (taken.empty()) *this = RayGrid{};
+    return left;
+  }
+};
+
 }  // namespace
 
 double rayShape(const Vec2& origin, const Vec2& dir, const Shape& shape) {
@@ -155,17 +289,27 @@ struct World::Impl {
     Shape placed;  // where it is now
     int obstacle = 0;
     int shape = 0;
-    btDbvtNode* leaf = nullptr;  // null while absent
+    btDbvtNode* leaf = nullptr;      // in `tree`; null while absent
+    btDbvtNode* ray_leaf = nullptr;  // in `ray_tree`; null while absent or in the grid
+    bool in_grid = false;
   };
   std::vector<Item> items;
-  btDbvt tree;
+  btDbvt tree;  // every present shape: what a footprint or a point meets
+  // Rays: the shapes that never move nor appear are in the grid, the others in ray_tree.
+  RayGrid grid;
+  btDbvt ray_tree;
+  std::vector<size_t> changing;  // the items that move or appear: the only ones place() moves
   double time = 0.0;
   mutable btAlignedObjectArray<const btDbvtNode*> stack;
+  mutable std::vector<std::uint32_t> tested;  // per item: the last ray that tested it
+  mutable std::uint32_t ray = 0;
 
-  void place(double t) {
+  void place(double t, bool all = false) {
     time = t;
     std::vector<size_t> appearing;
-    for (size_t i = 0; i < items.size(); ++i) {
+    const size_t n = all ? items.size() : changing.size();
+    for (size_t k = 0; k < n; ++k) {
+      const size_t i = all ? k : changing[k];
       Item& it = items[i];
       const Obstacle& ob = obstacles[it.obstacle];
       const bool present = !ob.appear_at_s || *ob.appear_at_s <= t;
@@ -177,9 +321,15 @@ struct World::Impl {
       } else if (!present && it.leaf != nullptr) {
         tree.remove(it.leaf);
         it.leaf = nullptr;
+        if (it.ray_leaf != nullptr) ray_tree.remove(it.ray_leaf);
+        it.ray_leaf = nullptr;
       } else if (present && moves) {
         btDbvtVolume v = volumeOf(it.placed);
         tree.update(it.leaf, v);
+        if (it.ray_leaf != nullptr) {
+          v = volumeOf(it.placed);
+          ray_tree.update(it.ray_leaf, v);
+        }
       }
     }
     // Bullet inserts a leaf beside the nearest one: in file order, the boxes of a long wall or a
@@ -190,8 +340,82 @@ struct World::Impl {
     std::mt19937 shuffle_rng(12345);
     std::shuffle(appearing.begin(), appearing.end(), shuffle_rng);
     for (const size_t i : appearing) {
-      items[i].leaf = tree.insert(volumeOf(items[i].placed), reinterpret_cast<void*>(i));
+      Item& it = items[i];
+      it.leaf = tree.insert(volumeOf(it.placed), reinterpret_cast<void*>(i));
+      if (!it.in_grid) it.ray_leaf = ray_tree.insert(volumeOf(it.placed), reinterpret_cast<void*>(i));
     }
+  }
+
+  /// Walks the grid's cells along the ray from `origin` in the unit direction `dir`, in order,
+  /// calling `test(item)` once for each shape filed in them, until a cell ends beyond `best`
+  /// (which the tests shorten) or the ray leaves the grid.
+  template <class Test>
+  void walkGrid(const Vec2& o, const Vec2& d, const double& best, Test&& test) const {
+    const RayGrid& g = grid;
+    // The part of the ray within the grid's bounds (slabs; a direction along an axis never
+    // leaves its slab).
+    // (The walk's own distances need not be exact: the filing margin covers their rounding.)
+    const Vec2 inv{d.x() == 0.0 ? kInf : 1.0 / d.x(), d.y() == 0.0 ? kInf : 1.0 / d.y()};
+    double t_in = 0.0, t_out = best;
+    for (int a = 0; a < 2; ++a) {
+      const double lo = g.origin[a];
+      const double hi = lo + g.cell * (a == 0 ? g.nx : g.ny);
+      if (d[a] == 0.0) {
+        if (o[a] < lo || o[a] > hi) return;
+        continue;
+      }
+      double t0 = (lo - o[a]) * inv[a], t1 = (hi - o[a]) * inv[a];
+      if (t0 > t1) std::swap(t0, t1);
+      t_in = std::max(t_in, t0);
+      t_out = std::min(t_out, t1);
+    }
+    if (t_in > t_out) return;
+    const Vec2 p = o + t_in * d;
+    int ix = std::clamp(static_cast<int>(std::floor((p.x() - g.origin.x()) * g.inv_cell)), 0,
+                        g.nx - 1);
+    int iy = std::clamp(static_cast<int>(std::floor((p.y() - g.origin.y()) * g.inv_cell)), 0,
+                        g.ny - 1);
+    const int step_x = d.x() > 0.0 ? 1 : -1, step_y = d.y() > 0.0 ? 1 : -1;
+    // The ray's distance to the next cell boundary in x and in y, and between boundaries.
+    const auto boundary = [&](int a, int i) {
+      if (d[a] == 0.0) return kInf;
+      return (g.origin[a] + g.cell * (d[a] > 0.0 ? i + 1 : i) - o[a]) * inv[a];
+    };
+    double next_x = boundary(0, ix), next_y = boundary(1, iy);
+    const double delta_x = g.cell * std::abs(inv.x()), delta_y = g.cell * std::abs(inv.y());
+    const std::uint32_t mark = nextRay();
+    while (true) {
+      const size_t c = static_cast<size_t>(iy) * static_cast<size_t>(g.nx) +
+                       static_cast<size_t>(ix);
+      for (std::uint32_t k = g.first[c]; k < g.first[c + 1]; ++k) {
+        const std::uint32_t item = g.shapes[k];
+        if (tested[item] == mark) continue;  // filed in a cell walked before
+        tested[item] = mark;
+        test(item);
+      }
+      // A shape met further on is hit no nearer than where its first cell begins (within the
+      // filing margin): once a hit is found inside this cell, none beyond can be nearer.
+      const double cell_end = std::min(next_x, next_y);
+      if (best <= cell_end || cell_end >= t_out) return;
+      if (next_x < next_y) {
+        ix += step_x;
+        if (ix < 0 || ix >= g.nx) return;
+        next_x += delta_x;
+      } else {
+        iy += step_y;
+        if (iy < 0 || iy >= g.ny) return;
+        next_y += delta_y;
+      }
+    }
+  }
+
+  /// The next ray's number for `tested` (all marks cleared when it wraps).
+  std::uint32_t nextRay() const {
+    if (++ray == 0) {
+      std::fill(tested.begin(), tested.end(), 0u);
+      ray = 1;
+    }
+    return ray;
   }
 
   template <class F>
@@ -219,13 +443,29 @@ World::World(std::vector<Obstacle> obstacles) : impl_(std::make_unique<Impl>()) 
       impl_->items.push_back({shapes[s], static_cast<int>(o), static_cast<int>(s), nullptr});
     }
   }
-  impl_->stack.resize(128);
-  impl_->place(0.0);
+  Impl& w = *impl_;
+  std::vector<const Shape*> placed;
+  std::vector<size_t> still;
+  for (size_t i = 0; i < w.items.size(); ++i) {
+    const Obstacle& ob = w.obstacles[w.items[i].obstacle];
+    placed.push_back(&w.items[i].placed);
+    if (ob.motion || ob.appear_at_s) {
+      w.changing.push_back(i);
+    } else {
+      still.push_back(i);
+    }
+  }
+  for (const size_t i : still) w.items[i].in_grid = true;
+  for (const size_t i : w.grid.build(placed, still)) w.items[i].in_grid = false;
+  w.tested.assign(w.items.size(), 0u);
+  w.stack.resize(128);
+  w.place(0.0, true);
   // Built one insertion at a time the tree is lopsided; rebuilt top-down it is balanced, which
   // halves the boxes a ray opens. Obstacles that move or appear later join it incrementally.
   // Top-down down to groups of 8 leaves: Bullet joins a group bottom-up in cubic time (groups
   // of its default 128 took seconds for a map of a million boxes).
-  impl_->tree.optimizeTopDown(8);
+  w.tree.optimizeTopDown(8);
+  w.ray_tree.optimizeTopDown(8);
 }
 
 World::~World() = default;
@@ -242,54 +482,53 @@ double World::castRay(const Vec2& origin, const Vec2& dir, double max_range, int
   double best = max_range;
   bool hit = false;
   int best_item = -1;
-  // Neighbouring beams mostly hit the same shape: trying it first shortens the ray at once,
-  // and the traversal then opens only the boxes in front of that hit.
-  if (hint != nullptr && *hint >= 0 && static_cast<size_t>(*hint) < w.items.size() &&
-      w.items[static_cast<size_t>(*hint)].leaf != nullptr) {
-    const double t = rayShape(origin, dir, w.items[static_cast<size_t>(*hint)].placed);
+  const auto test = [&](size_t item) {
+    const double t = rayShape(origin, dir, w.items[item].placed);
     if (t <= best) {
       best = t;
       hit = true;
-      best_item = *hint;
+      best_item = static_cast<int>(item);
     }
+  };
+  // Neighbouring beams mostly hit the same shape: trying it first shortens the ray at once, so
+  // that the walks below open only what lies in front of that hit.
+  if (hint != nullptr && *hint >= 0 && static_cast<size_t>(*hint) < w.items.size() &&
+      w.items[static_cast<size_t>(*hint)].leaf != nullptr) {
+    test(static_cast<size_t>(*hint));
   }
-  // Bullet's tree traversal with a ray that shortens at every exact hit, so that boxes beyond the
-  // nearest hit are never opened (btDbvt::rayTest keeps the full length).
-  const btVector3 from(static_cast<btScalar>(origin.x()), static_cast<btScalar>(origin.y()), 0);
-  btVector3 inv;
-  for (int i = 0; i < 2; ++i) {
-    const double d = dir[i];
-    inv[i] = d == 0.0 ? btScalar(BT_LARGE_FLOAT) : static_cast<btScalar>(1.0 / d);
-  }
-  inv[2] = btScalar(BT_LARGE_FLOAT);
-  unsigned int signs[3] = {inv[0] < 0, inv[1] < 0, 0};
-  auto& stack = w.stack;
-  int depth = 1;
-  stack[0] = w.tree.m_root;
-  btVector3 bounds[2];
-  while (depth > 0) {
-    const btDbvtNode* node = stack[--depth];
-    bounds[0] = node->volume.Mins();
-    bounds[1] = node->volume.Maxs();
-    btScalar tmin = 1;
-    // Slack for the single-precision slab test; the exact test below decides.
-    const auto lambda_max = static_cast<btScalar>(best + kAabbPad);
-    if (!btRayAabb2(from, inv, signs, bounds, tmin, 0, lambda_max)) continue;
-    if (node->isinternal()) {
-      if (depth + 2 > stack.size()) stack.resize(stack.size() * 2);
-      // (Opening the nearer child first was measured slower: the hint already gives a short ray.)
-      stack[depth++] = node->childs[0];
-      stack[depth++] = node->childs[1];
-    } else {
-      const auto item = reinterpret_cast<size_t>(node->data);
-      const double t = rayShape(origin, dir, w.items[item].placed);
-      if (t <= best) {
-        best = t;
-        hit = true;
-        best_item = static_cast<int>(item);
+  if (w.ray_tree.m_root != nullptr) {
+    // Bullet's tree traversal with a ray that shortens at every exact hit, so that boxes beyond
+    // the nearest hit are never opened (btDbvt::rayTest keeps the full length).
+    const btVector3 from(static_cast<btScalar>(origin.x()), static_cast<btScalar>(origin.y()), 0);
+    btVector3 inv;
+    for (int i = 0; i < 2; ++i) {
+      const double d = dir[i];
+      inv[i] = d == 0.0 ? btScalar(BT_LARGE_FLOAT) : static_cast<btScalar>(1.0 / d);
+    }
+    inv[2] = btScalar(BT_LARGE_FLOAT);
+    unsigned int signs[3] = {inv[0] < 0, inv[1] < 0, 0};
+    auto& stack = w.stack;
+    int depth = 1;
+    stack[0] = w.ray_tree.m_root;
+    btVector3 bounds[2];
+    while (depth > 0) {
+      const btDbvtNode* node = stack[--depth];
+      bounds[0] = node->volume.Mins();
+      bounds[1] = node->volume.Maxs();
+      btScalar tmin = 1;
+      // Slack for the single-precision slab test; the exact test below decides.
+      const auto lambda_max = static_cast<btScalar>(best + kAabbPad);
+      if (!btRayAabb2(from, inv, signs, bounds, tmin, 0, lambda_max)) continue;
+      if (node->isinternal()) {
+        if (depth + 2 > stack.size()) stack.resize(stack.size() * 2);
+        stack[depth++] = node->childs[0];
+        stack[depth++] = node->childs[1];
+      } else {
+        test(reinterpret_cast<size_t>(node->data));
       }
     }
   }
+  if (!w.grid.empty()) w.walkGrid(origin, dir, best, test);
   if (hint != nullptr) *hint = best_item;
   return hit ? best : kInf;
 }

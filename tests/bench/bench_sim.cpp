@@ -3,6 +3,8 @@
 // BM_Sim/drive/<field>: one whole closed-loop drive of the field (simulator and planner, with
 // resources/params/barn.yaml) on one thread; the counter x_real_time is simulated seconds per
 // wall-clock second. BM_Sim/drive_recorded/barn_000: the same drive recorded to MCAP.
+// (The drives run as in colav-sim, with freed memory kept for the next one: see
+// sim::keepFreedMemoryForReuse; it stays so for the benchmarks run after them.)
 // BM_Record/barn_000: recording alone, the cycles of that drive captured once and then written
 // (Recorder::cycle, chunked zstd MCAP): the cost per cycle and the bytes per cycle;
 // BM_Record/unchunked/barn_000: the same messages unchunked and uncompressed, as before.
@@ -18,6 +20,7 @@
 #include "colav/io/mcap.hpp"
 #include "colav/io/params_file.hpp"
 #include "colav/sim/laser.hpp"
+#include "colav/sim/process_memory.hpp"
 #include "colav/sim/recording.hpp"
 #include "colav/sim/resources.hpp"
 #include "colav/sim/runner.hpp"
@@ -96,6 +99,7 @@ void driveField(benchmark::State& state, const std::string& name) {
     state.SkipWithError(f.error.c_str());
     return;
   }
+  sim::keepFreedMemoryForReuse();  // as colav-sim, which runs drive after drive, does
   double simulated = 0.0;
   sim::RunReport last;
   for (auto _ : state) {
@@ -116,6 +120,7 @@ void driveFieldRecorded(benchmark::State& state, const std::string& name) {
     state.SkipWithError(f.error.c_str());
     return;
   }
+  sim::keepFreedMemoryForReuse();
   const fs::path file = fs::temp_directory_path() / ("colav_bench_" + name + ".mcap");
   double simulated = 0.0;
   std::uint64_t bytes = 0;

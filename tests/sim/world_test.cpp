@@ -150,6 +150,63 @@ TEST(WorldRays, FromInsideAnObstacleTheRangeIsZero) {
   EXPECT_FALSE(world.contains({3.0, 0.0}));
 }
 
+/// The range a ray gets when every present shape is tested: what castRay's walks must give.
+double bruteForceRange(const World& world, const Vec2& o, const Vec2& d, double max_range) {
+  double best = kInf;
+  for (const PlacedShape& ps : world.presentShapes()) {
+    const double t = rayShape(o, d, ps.shape);
+    if (t <= max_range) best = std::min(best, t);
+  }
+  return best;
+}
+
+TEST(WorldRays, TheGridAndTheTreeGiveEveryRayTheRangeOfTestingEveryShapeToTheBit) {
+  // Still shapes (filed in the ray grid; a few very long walls, left to the tree), moving and
+  // appearing ones (in the tree); rays from inside and outside the shapes' bounds, along the
+  // axes, grazing, short and long, each hinted with the shape the ray before it hit.
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int w = 0; w < 6; ++w) {
+    std::vector<Obstacle> obstacles;
+    const int count = 20 + 150 * w;
+    for (int i = 0; i < count; ++i) {
+      const double x = -10 + 20 * u(rng), y = -6 + 12 * u(rng);
+      Obstacle o = single(i % 3 == 0 ? box(x, y, 2 * M_PI * u(rng), 0.02 + 0.5 * u(rng),
+                                           0.02 + 0.3 * u(rng))
+                                     : circle(x, y, 0.02 + 0.3 * u(rng)));
+      if (i % 17 == 5) o.motion = Motion{{{x + 3, y - 1}, {x, y + 2}}, 0.8, 0.5, true};
+      if (i % 23 == 7) o.appear_at_s = 1.0 + 2.0 * u(rng);
+      obstacles.push_back(o);
+    }
+    obstacles.push_back(single(box(0, 6.5, 0.0, 10.0, 0.1)));      // a long wall
+    obstacles.push_back(single(box(0, 0, M_PI / 4, 14.0, 0.05)));  // a long diagonal one
+    if (w == 5) obstacles.push_back(single(box(0, 0, 0.3, 300.0, 0.05)));  // vast: coarse cells
+    World world(obstacles);
+    long rays = 0, hits = 0;
+    for (const double t : {0.0, 1.7, 4.2}) {
+      world.setTime(t);
+      int hint = -1;
+      for (int i = 0; i < 4000; ++i) {
+        const Vec2 o{-14 + 28 * u(rng), -9 + 18 * u(rng)};
+        double a = 2 * M_PI * u(rng);
+        if (i % 10 == 0) a = M_PI / 2 * static_cast<double>(i / 10 % 4);  // along an axis
+        Vec2 d{std::cos(a), std::sin(a)};
+        if (i % 10 == 0) d = d.array().round().matrix();  // exactly (1, 0), (0, 1), ...
+        const double range = i % 7 == 0 ? 0.3 + u(rng) : 2.0 + 30.0 * u(rng);
+        const double expected = bruteForceRange(world, o, d, range);
+        const double got = world.castRay(o, d, range, i % 2 == 0 ? &hint : nullptr);
+        ++rays;
+        hits += std::isfinite(got) ? 1 : 0;
+        ASSERT_EQ(got, expected) << "world " << w << " t " << t << " ray " << i << " from ("
+                                 << o.x() << ", " << o.y() << ") along (" << d.x() << ", "
+                                 << d.y() << "), range " << range;
+      }
+    }
+    EXPECT_GT(hits, rays / 4);
+    EXPECT_LT(hits, rays);
+  }
+}
+
 TEST(WorldFootprint, DistancesMatchDenseSamplingOfTheOutlines) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
