@@ -10,6 +10,9 @@ namespace {
 // Obstacles nearer than this are measured at every step; beyond it only the smallest
 // clearance so far is kept exact.
 constexpr double kClearanceReachM = 2.0;
+// A step moves the robot a few centimetres: the last step's clearance plus this much is where
+// the nearest obstacle is looked for first (a query a fraction of the size; see measure()).
+constexpr double kClearanceGuessMarginM = 0.1;
 
 }  // namespace
 
@@ -30,7 +33,14 @@ void SimulatedRobot::measure() {
   // the drive is exact while each step's query stays small.
   const double within = std::isfinite(min_clearance_) ? std::max(kClearanceReachM, min_clearance_)
                                                       : 1e6;
-  const double d = world_.clearance(footprint_, state_.pose, within);
+  // The nearest obstacle within a smaller distance is the nearest within any larger one, to
+  // the bit: look near the last step's nearest first, and further only when nothing is there.
+  double d = std::numeric_limits<double>::infinity();
+  const double guess = std::max(state_.clearance_m, 0.0) + kClearanceGuessMarginM;
+  if (std::isfinite(state_.clearance_m) && guess < within) {
+    d = world_.clearance(footprint_, state_.pose, guess);
+  }
+  if (!std::isfinite(d)) d = world_.clearance(footprint_, state_.pose, within);
   state_.clearance_m = d;
   state_.collided = d <= 0.0;
   min_clearance_ = std::min(min_clearance_, d);
