@@ -33,7 +33,11 @@ void Laser::scan(const World& world, const core::Pose2& robot_pose, core::LaserS
   const double heading = robot_pose.theta + spec_.offset.theta;
   const double max_range = spec_.max_range_m;
   constexpr double kNoReturn = std::numeric_limits<double>::infinity();
-  int hint = -1;
+  // The true ranges of every beam at once (the world casts them shape by shape), then each
+  // beam's noise in beam order.
+  beam_angles_.resize(pattern_.angles.size());
+  for (size_t i = 0; i < beam_angles_.size(); ++i) beam_angles_[i] = heading + pattern_.angles[i];
+  world.castFan(origin, beam_angles_, max_range, ranges_);
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     // Noise is drawn for every beam, blind or not, so that a blind sector does not shift the
     // noise of the others: the same seed gives the same noise on the same beam.
@@ -42,8 +46,7 @@ void Laser::scan(const World& world, const core::Pose2& robot_pose, core::LaserS
       scan.ranges[i] = kNoReturn;
       continue;
     }
-    const double a = heading + pattern_.angles[i];
-    const double r = world.castRay(origin, {std::cos(a), std::sin(a)}, max_range, &hint);
+    const double r = ranges_[i];
     scan.ranges[i] = std::isfinite(r) ? std::clamp(r + n, 1e-3, max_range) : kNoReturn;
   }
 }

@@ -302,6 +302,12 @@ struct World::Impl {
   double time = 0.0;
   mutable btAlignedObjectArray<const btDbvtNode*> stack;
   mutable std::vector<std::uint32_t> tested;  // per item: the last ray that tested it
+  // castFan's scratch: the rays' directions, the nearest hit so far and whether there is one,
+  // and the shapes in reach with the least distance at which a ray can meet each.
+  mutable std::vector<Vec2> fan_dirs;
+  mutable std::vector<double> fan_best;
+  mutable std::vector<char> fan_hit;
+  mutable std::vector<std::pair<double, size_t>> fan_shapes;
   mutable std::uint32_t ray = 0;
 
   void place(double t, bool all = false) {
@@ -531,6 +537,86 @@ double World::castRay(const Vec2& origin, const Vec2& dir, double max_range, int
   if (!w.grid.empty()) w.walkGrid(origin, dir, best, test);
   if (hint != nullptr) *hint = best_item;
   return hit ? best : kInf;
+}
+
+void World::castFan(const Vec2& origin, const std::vector<double>& angles, double max_range,
+                    std::vector<double>& ranges) const {
+  const Impl& w = *impl_;
+  const size_t n = angles.size();
+  ranges.resize(n);
+  auto& dirs = w.fan_dirs;
+  dirs.resize(n);
+  for (size_t i = 0; i < n; ++i) dirs[i] = {std::cos(angles[i]), std::sin(angles[i])};
+  // Evenly spread: ray i is at angles[0] + i * spacing (to far within the margins below).
+  const double spacing = n >= 2 ? (angles[n - 1] - angles[0]) / static_cast<double>(n - 1) : 0.0;
+  bool even = n >= 2 && spacing > 0.0 && spacing * static_cast<double>(n - 1) <= 2.0 * M_PI;
+  for (size_t i = 0; i < n && even; ++i) {
+    even = std::abs(angles[i] - (angles[0] + spacing * static_cast<double>(i))) <= 1e-3 * spacing;
+  }
+  // The shapes in reach, each with the least distance at which a ray meets it: that of its
+  // bounding circle, grown so that no rounding makes it larger than a ray's exact hit.
+  auto& shapes = w.fan_shapes;
+  shapes.clear();
+  const Vec2 reach = Vec2::Constant(max_range + kAabbPad);
+  if (even && w.tree.m_root != nullptr) {
+    w.overlapping(origin - reach, origin + reach, [&](const Impl::Item& it) {
+      const Shape& sh = it.placed;
+      const double bound = (sh.kind == Shape::Kind::kCircle ? sh.radius : sh.half.norm());
+      const double grown = bound * (1.0 + 1e-9) + 1e-9;
+      const double least = std::max(0.0, (sh.center - origin).norm() - grown);
+      if (least <= max_range) shapes.push_back({least, static_cast<size_t>(&it - w.items.data())});
+    });
+  }
+  // Shape by shape pays where the shapes in reach are few beside the rays (a field of a few
+  // hundred cylinders); a map of thousands of boxes in reach goes ray by ray through the grid.
+  if (!even || shapes.size() > 2 * n) {
+    int hint = -1;
+    for (size_t i = 0; i < n; ++i) ranges[i] = castRay(origin, dirs[i], max_range, &hint);
+    return;
+  }
+  auto& best = w.fan_best;
+  auto& hit = w.fan_hit;
+  best.assign(n, max_range);
+  hit.assign(n, 0);
+  // Nearest first: the rays a near shape stops skip every shape behind it at one comparison.
+  std::sort(shapes.begin(), shapes.end());
+  const double last = static_cast<double>(n - 1);
+  for (const auto& [least, item] : shapes) {
+    const Shape& sh = w.items[item].placed;
+    const Vec2 to = sh.center - origin;
+    const double dist = to.norm();
+    const double bound = (sh.kind == Shape::Kind::kCircle ? sh.radius : sh.half.norm());
+    const double grown = bound * (1.0 + 1e-9) + 1e-9;
+    // The rays that can meet its bounding circle: within asin(grown / dist) of its bearing (all
+    // from inside it), one ray more each side; the bearing's turns before and after the fan's
+    // first ray both, so that a fan of a full turn wraps.
+    double lo = 0.0, hi = last;
+    double centre = 0.0, half = 0.0;
+    const bool all = dist <= grown;
+    if (!all) {
+      centre = std::remainder(std::atan2(to.y(), to.x()) - angles[0], 2.0 * M_PI) / spacing;
+      half = std::asin(std::min(1.0, grown / dist)) / spacing;
+    }
+    for (int turn = -1; turn <= 1; ++turn) {
+      if (all && turn != 0) continue;
+      if (!all) {
+        const double c = centre + turn * (2.0 * M_PI / spacing);
+        lo = std::max(0.0, std::floor(c - half) - 1.0);
+        hi = std::min(last, std::ceil(c + half) + 1.0);
+        if (lo > hi) continue;
+      }
+      for (auto i = static_cast<size_t>(lo); i <= static_cast<size_t>(hi); ++i) {
+        if (least > best[i]) continue;  // this ray has met something nearer already
+        const double t = rayShape(origin, dirs[i], sh);
+        if (t <= best[i]) {
+          best[i] = t;
+          hit[i] = 1;
+        }
+      }
+    }
+  }
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) ranges[i] = hit[i] != 0 ? best[i] : kNone;
 }
 
 double World::clearance(const core::Footprint& fp, const core::Pose2& pose, double within) const {

@@ -207,6 +207,55 @@ TEST(WorldRays, TheGridAndTheTreeGiveEveryRayTheRangeOfTestingEveryShapeToTheBit
   }
 }
 
+TEST(WorldRays, AFanCastShapeByShapeGivesEachRayItsOwnRangeToTheBit) {
+  // Fans of 270 and 360 degrees and narrow ones, from the open, from inside a shape and from
+  // outside the shapes' bounds, in worlds of a few shapes and of more shapes in reach than rays
+  // (cast ray by ray), with moving and appearing ones: each range is castRay's.
+  std::mt19937_64 rng(1919);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long fans = 0;
+  for (int w = 0; w < 5; ++w) {
+    std::vector<Obstacle> obstacles;
+    const int count = w == 4 ? 2500 : 10 + 120 * w;
+    for (int i = 0; i < count; ++i) {
+      const double x = -8 + 16 * u(rng), y = -5 + 10 * u(rng);
+      Obstacle o = single(i % 3 == 0 ? box(x, y, 2 * M_PI * u(rng), 0.02 + 0.5 * u(rng),
+                                           0.02 + 0.3 * u(rng))
+                                     : circle(x, y, 0.02 + 0.3 * u(rng)));
+      if (i % 13 == 5) o.motion = Motion{{{x + 2, y - 1}, {x, y + 2}}, 0.8, 0.5, true};
+      if (i % 19 == 7) o.appear_at_s = 1.0 + 2.0 * u(rng);
+      obstacles.push_back(o);
+    }
+    obstacles.push_back(single(box(0, 5.5, 0.0, 9.0, 0.1)));
+    World world(obstacles);
+    std::vector<double> angles, ranges;
+    for (const double t : {0.0, 2.5}) {
+      world.setTime(t);
+      for (int f = 0; f < 40; ++f) {
+        const int beams = f % 4 == 0 ? 360 : f % 4 == 1 ? 720 : f % 4 == 2 ? 31 : 2;
+        const double fov = f % 4 == 0 ? 2 * M_PI * (beams - 1) / beams
+                           : f % 4 == 1 ? 1.5 * M_PI : 0.05 + 2.0 * u(rng);
+        const double heading = 2 * M_PI * (u(rng) - 0.5) + (f % 5 == 0 ? 40.0 : 0.0);
+        Vec2 o{-12 + 24 * u(rng), -7 + 14 * u(rng)};
+        if (f % 7 == 3) o = obstacles[static_cast<size_t>(f) % obstacles.size()].shapes[0].center;
+        const double range = f % 3 == 0 ? 1.0 + 2.0 * u(rng) : 10.0 + 20.0 * u(rng);
+        angles.resize(static_cast<size_t>(beams));
+        for (int i = 0; i < beams; ++i) angles[i] = heading - fov / 2 + fov * i / (beams - 1);
+        world.castFan(o, angles, range, ranges);
+        ASSERT_EQ(ranges.size(), angles.size());
+        ++fans;
+        for (size_t i = 0; i < angles.size(); ++i) {
+          const double expected =
+              world.castRay(o, {std::cos(angles[i]), std::sin(angles[i])}, range);
+          ASSERT_EQ(ranges[i], expected) << "world " << w << " t " << t << " fan " << f
+                                         << " ray " << i << " of " << beams;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(fans, 5 * 2 * 40);
+}
+
 TEST(WorldFootprint, DistancesMatchDenseSamplingOfTheOutlines) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);

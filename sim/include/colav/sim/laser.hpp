@@ -25,6 +25,7 @@ class Laser {
   LaserSpec spec_;
   core::LaserScan pattern_;  // angles and mount
   std::vector<bool> blind_;
+  std::vector<double> beam_angles_, ranges_;  // one scan's absolute beam angles and true ranges
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_;
 };

@@ -40,6 +40,12 @@ class World {
   [[nodiscard]] double castRay(const core::Vec2& origin, const core::Vec2& dir, double max_range,
                                int* hint = nullptr) const;
 
+  /// The ranges of a fan of rays from `origin` at the absolute angles `angles` (ascending, evenly
+  /// spread, as a laser's beams): ranges[i] is castRay(origin, {cos a_i, sin a_i}, max_range)
+  /// to the bit, found shape by shape rather than ray by ray. Angles not evenly spread, and
+  /// worlds with many more shapes in reach than rays, are cast ray by ray.
+  void castFan(const core::Vec2& origin, const std::vector<double>& angles, double max_range,
+               std::vector<double>& ranges) const;
   /// Smallest distance between the footprint placed at `pose` and a present obstacle, negative
   /// by the depth of the deepest overlap; +inf when no obstacle is within `within` metres.
   [[nodiscard]] double clearance(const core::Footprint& footprint, const core::Pose2& pose,
