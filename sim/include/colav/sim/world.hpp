@@ -16,9 +16,10 @@ struct PlacedShape {
 };
 
 /// The obstacles of a scenario at a simulated time. Bullet's dynamic AABB tree (btDbvt, the tree
-/// of its broadphase) finds the shapes near a ray or a footprint; the distances themselves are
-/// computed exactly on circles and boxes, since Bullet's convex ray tests miss corners and hit
-/// cylinders millimetres early.
+/// of its broadphase) finds the shapes near a footprint or a fan of rays, and a ray the shapes
+/// that move or appear; a uniform grid of the others finds those near a ray. The distances
+/// themselves are computed exactly on circles and boxes, since Bullet's convex ray tests miss
+/// corners and hit cylinders millimetres early.
 class World {
  public:
   explicit World(std::vector<Obstacle> obstacles);
