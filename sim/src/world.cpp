@@ -207,7 +207,8 @@ struct RayGrid {
     first = count;
     shapes.resize(count[cells]);
     for (const size_t i : taken) {
-      forEachCell(*placed[i], [&](size_t c) { shapes[count[c]++] = static_cast<std::uint32_t>(i); });
+      forEachCell(*placed[i],
+                  [&](size_t c) { shapes[count[c]++] = static_cast<std::uint32_t>(i); });
     }
     if (taken.empty()) *this = RayGrid{};
     return left;
@@ -348,7 +349,9 @@ struct World::Impl {
     for (const size_t i : appearing) {
       Item& it = items[i];
       it.leaf = tree.insert(volumeOf(it.placed), reinterpret_cast<void*>(i));
-      if (!it.in_grid) it.ray_leaf = ray_tree.insert(volumeOf(it.placed), reinterpret_cast<void*>(i));
+      if (!it.in_grid) {
+        it.ray_leaf = ray_tree.insert(volumeOf(it.placed), reinterpret_cast<void*>(i));
+      }
     }
   }
 
