@@ -150,6 +150,112 @@ TEST(WorldRays, FromInsideAnObstacleTheRangeIsZero) {
   EXPECT_FALSE(world.contains({3.0, 0.0}));
 }
 
+/// The range a ray gets when every present shape is tested: what castRay's walks must give.
+double bruteForceRange(const World& world, const Vec2& o, const Vec2& d, double max_range) {
+  double best = kInf;
+  for (const PlacedShape& ps : world.presentShapes()) {
+    const double t = rayShape(o, d, ps.shape);
+    if (t <= max_range) best = std::min(best, t);
+  }
+  return best;
+}
+
+TEST(WorldRays, TheGridAndTheTreeGiveEveryRayTheRangeOfTestingEveryShapeToTheBit) {
+  // Still shapes (filed in the ray grid; a few very long walls, left to the tree), moving and
+  // appearing ones (in the tree); rays from inside and outside the shapes' bounds, along the
+  // axes, grazing, short and long, each hinted with the shape the ray before it hit.
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int w = 0; w < 6; ++w) {
+    std::vector<Obstacle> obstacles;
+    const int count = 20 + 150 * w;
+    for (int i = 0; i < count; ++i) {
+      const double x = -10 + 20 * u(rng), y = -6 + 12 * u(rng);
+      Obstacle o = single(i % 3 == 0 ? box(x, y, 2 * M_PI * u(rng), 0.02 + 0.5 * u(rng),
+                                           0.02 + 0.3 * u(rng))
+                                     : circle(x, y, 0.02 + 0.3 * u(rng)));
+      if (i % 17 == 5) o.motion = Motion{{{x + 3, y - 1}, {x, y + 2}}, 0.8, 0.5, true};
+      if (i % 23 == 7) o.appear_at_s = 1.0 + 2.0 * u(rng);
+      obstacles.push_back(o);
+    }
+    obstacles.push_back(single(box(0, 6.5, 0.0, 10.0, 0.1)));      // a long wall
+    obstacles.push_back(single(box(0, 0, M_PI / 4, 14.0, 0.05)));  // a long diagonal one
+    if (w == 5) obstacles.push_back(single(box(0, 0, 0.3, 300.0, 0.05)));  // vast: coarse cells
+    World world(obstacles);
+    long rays = 0, hits = 0;
+    for (const double t : {0.0, 1.7, 4.2}) {
+      world.setTime(t);
+      int hint = -1;
+      for (int i = 0; i < 4000; ++i) {
+        const Vec2 o{-14 + 28 * u(rng), -9 + 18 * u(rng)};
+        double a = 2 * M_PI * u(rng);
+        if (i % 10 == 0) a = M_PI / 2 * static_cast<double>(i / 10 % 4);  // along an axis
+        Vec2 d{std::cos(a), std::sin(a)};
+        if (i % 10 == 0) d = d.array().round().matrix();  // exactly (1, 0), (0, 1), ...
+        const double range = i % 7 == 0 ? 0.3 + u(rng) : 2.0 + 30.0 * u(rng);
+        const double expected = bruteForceRange(world, o, d, range);
+        const double got = world.castRay(o, d, range, i % 2 == 0 ? &hint : nullptr);
+        ++rays;
+        hits += std::isfinite(got) ? 1 : 0;
+        ASSERT_EQ(got, expected) << "world " << w << " t " << t << " ray " << i << " from ("
+                                 << o.x() << ", " << o.y() << ") along (" << d.x() << ", "
+                                 << d.y() << "), range " << range;
+      }
+    }
+    EXPECT_GT(hits, rays / 4);
+    EXPECT_LT(hits, rays);
+  }
+}
+
+TEST(WorldRays, AFanCastShapeByShapeGivesEachRayItsOwnRangeToTheBit) {
+  // Fans of 270 and 360 degrees and narrow ones, from the open, from inside a shape and from
+  // outside the shapes' bounds, in worlds of a few shapes and of more shapes in reach than rays
+  // (cast ray by ray), with moving and appearing ones: each range is castRay's.
+  std::mt19937_64 rng(1919);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long fans = 0;
+  for (int w = 0; w < 5; ++w) {
+    std::vector<Obstacle> obstacles;
+    const int count = w == 4 ? 2500 : 10 + 120 * w;
+    for (int i = 0; i < count; ++i) {
+      const double x = -8 + 16 * u(rng), y = -5 + 10 * u(rng);
+      Obstacle o = single(i % 3 == 0 ? box(x, y, 2 * M_PI * u(rng), 0.02 + 0.5 * u(rng),
+                                           0.02 + 0.3 * u(rng))
+                                     : circle(x, y, 0.02 + 0.3 * u(rng)));
+      if (i % 13 == 5) o.motion = Motion{{{x + 2, y - 1}, {x, y + 2}}, 0.8, 0.5, true};
+      if (i % 19 == 7) o.appear_at_s = 1.0 + 2.0 * u(rng);
+      obstacles.push_back(o);
+    }
+    obstacles.push_back(single(box(0, 5.5, 0.0, 9.0, 0.1)));
+    World world(obstacles);
+    std::vector<double> angles, ranges;
+    for (const double t : {0.0, 2.5}) {
+      world.setTime(t);
+      for (int f = 0; f < 40; ++f) {
+        const int beams = f % 4 == 0 ? 360 : f % 4 == 1 ? 720 : f % 4 == 2 ? 31 : 2;
+        const double fov = f % 4 == 0 ? 2 * M_PI * (beams - 1) / beams
+                           : f % 4 == 1 ? 1.5 * M_PI : 0.05 + 2.0 * u(rng);
+        const double heading = 2 * M_PI * (u(rng) - 0.5) + (f % 5 == 0 ? 40.0 : 0.0);
+        Vec2 o{-12 + 24 * u(rng), -7 + 14 * u(rng)};
+        if (f % 7 == 3) o = obstacles[static_cast<size_t>(f) % obstacles.size()].shapes[0].center;
+        const double range = f % 3 == 0 ? 1.0 + 2.0 * u(rng) : 10.0 + 20.0 * u(rng);
+        angles.resize(static_cast<size_t>(beams));
+        for (int i = 0; i < beams; ++i) angles[i] = heading - fov / 2 + fov * i / (beams - 1);
+        world.castFan(o, angles, range, ranges);
+        ASSERT_EQ(ranges.size(), angles.size());
+        ++fans;
+        for (size_t i = 0; i < angles.size(); ++i) {
+          const double expected =
+              world.castRay(o, {std::cos(angles[i]), std::sin(angles[i])}, range);
+          ASSERT_EQ(ranges[i], expected) << "world " << w << " t " << t << " fan " << f
+                                         << " ray " << i << " of " << beams;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(fans, 5 * 2 * 40);
+}
+
 TEST(WorldFootprint, DistancesMatchDenseSamplingOfTheOutlines) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
