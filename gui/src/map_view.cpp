@@ -12,6 +12,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "qt_eigen.hpp"
 
@@ -96,11 +97,56 @@ QPen rawPathPen() {
   pen.setDashPattern({5.0, 3.0});
   return pen;
 }
-QPen smoothPathPen() { return cosmetic(withAlpha(layerInfo(Layer::kSmoothPath).color, 200), 3.5); }
+// Lines a few pixels wide have square caps, not round ones: Qt draws the segments of such a line
+// straight from their ends (strokeSegments), and a square cap fills the joint between two of them.
+QPen squareCapped(QPen pen) {
+  pen.setCapStyle(Qt::SquareCap);
+  return pen;
+}
+QPen smoothPathPen() {
+  return squareCapped(cosmetic(withAlpha(layerInfo(Layer::kSmoothPath).color, 200), 3.5));
+}
 QPen ellipsePen() { return cosmetic(withAlpha(layerInfo(Layer::kEllipses).color, 120), 1.0); }
-QPen trailPen() { return cosmetic(layerInfo(Layer::kTrail).color, 1.5, Qt::DotLine); }
+QPen trailPen() {
+  // Dots: dashes of two widths with gaps of one, as round-capped dots of one width look.
+  QPen pen = cosmetic(layerInfo(Layer::kTrail).color, 1.5, Qt::CustomDashLine);
+  pen.setCapStyle(Qt::FlatCap);
+  pen.setDashPattern({2.0, 1.0});
+  return pen;
+}
 QColor triangleFill() { return withAlpha(layerInfo(Layer::kTriangle).color, 70); }
-QPen trianglePen() { return cosmetic(layerInfo(Layer::kTriangle).color.darker(115), 1.5); }
+QPen trianglePen() {
+  return squareCapped(cosmetic(layerInfo(Layer::kTriangle).color.darker(115), 1.5));
+}
+
+/// Strokes the polyline `line`, closed back to its start when `closed`, with the painter's pen.
+/// On a raster device as separate segments when the pen has no round caps: Qt rasterizes the
+/// segments of drawLines() straight from their ends (dashes and all), where it widens a polyline
+/// or polygon into an outline of joins and caps first and then fills that, three to six times
+/// the work for a pen a few pixels wide (a 1-pixel pen is as fast either way).
+void strokeSegments(QPainter& painter, const QPolygonF& line, bool closed, bool raster) {
+  if (line.size() < 2) return;
+  if (!raster || painter.pen().capStyle() == Qt::RoundCap) {
+    if (closed) {
+      painter.save();
+      painter.setBrush(Qt::NoBrush);
+      painter.drawPolygon(line);
+      painter.restore();
+    } else {
+      painter.drawPolyline(line);
+    }
+    return;
+  }
+  thread_local std::vector<QLineF> segments;
+  segments.clear();
+  for (qsizetype i = 1; i <= line.size(); ++i) {
+    if (i == line.size() && !closed) break;
+    const QPointF& a = line[i - 1];
+    const QPointF& b = line[i % line.size()];
+    if (a != b) segments.emplace_back(a, b);
+  }
+  painter.drawLines(segments.data(), static_cast<int>(segments.size()));
+}
 
 /// An arrow from `a` to `b` (world), its head `head_px` pixels long at `scale` pixels a metre.
 void drawArrow(QPainter& painter, const QPointF& a, const QPointF& b, double scale,
@@ -115,6 +161,98 @@ void drawArrow(QPainter& painter, const QPointF& a, const QPointF& b, double sca
     const double t = angle + M_PI - side * 0.45;
     painter.drawLine(b, b + head * QPointF(std::cos(t), std::sin(t)));
   }
+}
+
+/// `cells` (an ARGB32 premultiplied image) scaled to `target` (device pixels) the way a plain
+/// scaled drawImage() does it, the nearest cell for each pixel centre, cut to `bounds`: written
+/// into `out`, whose pixels go to the returned rectangle (empty: none). Qt's scaled copy blends
+/// every pixel through a general loop (1.9 ms for a 200 x 200 grid over 650 x 650 pixels); this
+/// writes each distinct row once and copies the rows repeated, and the unscaled blend of the
+/// result skips its transparent (free) pixels four at a time.
+QRect scaleNearest(const QImage& cells, const QRectF& target, const QRect& bounds, QImage& out) {
+  const auto first = [](double edge) { return static_cast<int>(std::ceil(edge - 0.5)); };
+  const QRect covered(QPoint(first(target.left()), first(target.top())),
+                      QPoint(first(target.right()) - 1, first(target.bottom()) - 1));
+  const QRect pixels = covered & bounds;
+  if (pixels.isEmpty() || cells.isNull()) return {};
+  if (out.width() < pixels.width() || out.height() < pixels.height()) {
+    out = QImage(pixels.size().expandedTo(out.size()), QImage::Format_ARGB32_Premultiplied);
+  }
+  const double sx = cells.width() / target.width(), sy = cells.height() / target.height();
+  const auto source = [](double at, int n) {
+    return std::clamp(static_cast<int>(std::floor(at)), 0, n - 1);
+  };
+  thread_local std::vector<int> column;
+  column.resize(static_cast<size_t>(pixels.width()));
+  for (int i = 0; i < pixels.width(); ++i) {
+    column[i] = source((pixels.left() + i + 0.5 - target.left()) * sx, cells.width());
+  }
+  int last_row = -1;
+  for (int j = 0; j < pixels.height(); ++j) {
+    const int row = source((pixels.top() + j + 0.5 - target.top()) * sy, cells.height());
+    auto* dst = reinterpret_cast<QRgb*>(out.scanLine(j));
+    if (row == last_row) {
+      std::memcpy(dst, out.constScanLine(j - 1), 4 * static_cast<size_t>(pixels.width()));
+      continue;
+    }
+    const auto* src = reinterpret_cast<const QRgb*>(cells.constScanLine(row));
+    for (int i = 0; i < pixels.width(); ++i) dst[i] = src[column[i]];
+    last_row = row;
+  }
+  return pixels;
+}
+
+/// The pixels of the image `painter` paints on that `box` (world coordinates under `world`,
+/// grown by `pad` pixels) covers.
+QRect deviceBox(const QImage& image, const QTransform& world, const QRectF& box, double pad) {
+  const qreal dpr = image.devicePixelRatio();
+  const QRectF logical = world.mapRect(box).adjusted(-pad, -pad, pad, pad);
+  return QRectF(logical.topLeft() * dpr, logical.size() * dpr).toAlignedRect() & image.rect();
+}
+
+/// Paints a translucent shape, `draw(painter, alpha)`, the way Qt would at `alpha` but without
+/// its thread pool. On a raster device Qt 6.4 splits every translucent fill of more than about a
+/// hundred spans (a path a few pixels wide, a polygon a hundred rows high) into four tasks for
+/// QThreadPool and waits for them (QT_THREAD_PARALLEL_FILLS in qdrawhelper.cpp), and takes a
+/// lock for every batch of spans even when it does not; on a loaded machine the hand-offs cost
+/// more than the fill. Opaque fills it does in place. So on a raster device the shape is
+/// painted opaque (alpha 255) into `layer`, cleared over the shape's box first, and the box is
+/// copied over at `alpha`: the same coverage times alpha a pixel, within a rounding step (only
+/// where parts of one shape cross, each drawn on its own, are they no darker). `box` is where
+/// the shape paints, in world coordinates under `world`, `pad` pixels more for pens.
+template <typename Draw>
+void paintTranslucent(QPainter& painter, QImage& layer, const QTransform& world, const QRectF& box,
+                      double pad, int alpha, Draw&& draw) {
+  const QPaintEngine* engine = painter.paintEngine();
+  if (alpha >= 255 || engine == nullptr || engine->type() != QPaintEngine::Raster ||
+      painter.device()->devType() != QInternal::Image) {
+    draw(painter, alpha);  // opaque, or a vector device, which keeps the alpha
+    return;
+  }
+  const auto& image = *static_cast<const QImage*>(painter.device());
+  const QRect pixels = deviceBox(image, world, box, pad);
+  if (pixels.isEmpty()) return;
+  if (layer.size() != image.size() || layer.devicePixelRatio() != image.devicePixelRatio()) {
+    layer = QImage(image.size(), QImage::Format_ARGB32_Premultiplied);
+    layer.setDevicePixelRatio(image.devicePixelRatio());
+  }
+  for (int y = pixels.top(); y <= pixels.bottom(); ++y) {
+    std::memset(layer.scanLine(y) + 4 * static_cast<size_t>(pixels.left()), 0,
+                4 * static_cast<size_t>(pixels.width()));
+  }
+  {
+    QPainter p(&layer);
+    p.setRenderHints(painter.renderHints());
+    p.setTransform(world);
+    draw(p, 255);
+  }
+  const qreal dpr = image.devicePixelRatio();
+  painter.save();
+  painter.resetTransform();
+  painter.setOpacity(painter.opacity() * alpha / 255.0);
+  painter.drawImage(QRectF(QPointF(pixels.topLeft()) / dpr, QSizeF(pixels.size()) / dpr), layer,
+                    QRectF(pixels));
+  painter.restore();
 }
 
 }  // namespace
@@ -475,7 +613,8 @@ void MapView::paintMoving(QPainter& painter, const QSize& size, bool on_screen) 
   const Snapshot& s = *snapshot_;
   painter.save();
   painter.setRenderHint(QPainter::Antialiasing, true);
-  painter.setTransform(worldTransform(size));
+  const QTransform world = worldTransform(size);
+  painter.setTransform(world);
   const auto on = [this](Layer l) { return layerVisible(l); };
   const auto color = [](Layer l) { return layerInfo(l).color; };
   const double goal_r = s.goal.tolerance_m;
@@ -483,16 +622,29 @@ void MapView::paintMoving(QPainter& painter, const QSize& size, bool on_screen) 
     // On screen where it glides to (between the last two cycles while the drive plays); an
     // export shows the cycle's pose.
     const core::Pose2 pose = on_screen ? shownPose() : s.pose;
-    painter.setPen(cosmetic(color(Layer::kRobot), 2.0));
-    painter.setBrush(QColor(60, 110, 230, 90));
     const QPointF c = toQt(pose.position());
-    double nose = s.footprint.half_length * 1.4;
-    if (s.footprint.isCircle()) {
-      painter.drawEllipse(c, s.footprint.radius, s.footprint.radius);
-      nose = s.footprint.radius * 1.4;
-    } else {
-      painter.drawPolygon(footprintPolygon(s.footprint, pose));
-    }
+    const double r = s.footprint.radius;
+    const QPolygonF body = s.footprint.isCircle()
+                               ? QPolygonF(QRectF(c - QPointF(r, r), QSizeF(2 * r, 2 * r)))
+                               : footprintPolygon(s.footprint, pose);
+    const auto outline = [&](QPainter& p) {
+      if (s.footprint.isCircle()) {
+        p.drawEllipse(c, r, r);
+      } else {
+        p.drawPolygon(body);
+      }
+    };
+    const QColor fill(60, 110, 230, 90);
+    paintTranslucent(painter, layer_, world, body.boundingRect(), 2.0, fill.alpha(),
+                     [&](QPainter& p, int alpha) {
+                       p.setPen(Qt::NoPen);
+                       p.setBrush(withAlpha(fill, alpha));
+                       outline(p);
+                     });
+    painter.setPen(cosmetic(color(Layer::kRobot), 2.0));
+    painter.setBrush(Qt::NoBrush);
+    outline(painter);
+    const double nose = 1.4 * (s.footprint.isCircle() ? r : s.footprint.half_length);
     painter.drawLine(c, c + nose * QPointF(std::cos(pose.theta), std::sin(pose.theta)));
   }
   if (on_screen && goal_press_) {
@@ -541,7 +693,21 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
     painter.setRenderHint(QPainter::Antialiasing, false);
     painter.resetTransform();
-    painter.drawImage(world.mapRect(cells), grid_image_);
+    if (raster && painter.device()->devType() == QInternal::Image) {
+      // Scaled here, where the pixels are, and copied unscaled.
+      const auto& image = *static_cast<const QImage*>(painter.device());
+      const qreal dpr = image.devicePixelRatio();
+      const QRectF logical = world.mapRect(cells);
+      const QRect pixels =
+          scaleNearest(grid_image_, QRectF(logical.topLeft() * dpr, logical.size() * dpr),
+                       image.rect(), grid_pixels_);
+      if (!pixels.isEmpty()) {
+        painter.drawImage(QRectF(QPointF(pixels.topLeft()) / dpr, QSizeF(pixels.size()) / dpr),
+                          grid_pixels_, QRectF(QPointF(0, 0), QSizeF(pixels.size())));
+      }
+    } else {
+      painter.drawImage(world.mapRect(cells), grid_image_);
+    }
     painter.restore();
     painter.setPen(cosmetic(QColor(180, 180, 180), 1.0, Qt::DashLine));
     painter.setBrush(Qt::NoBrush);
@@ -592,43 +758,55 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     std::nth_element(across.begin(), across.begin() + across.size() / 2, across.end());
     const double bin = std::clamp(0.9 * across[across.size() / 2], 8.0, 60.0);
     QSet<quint64> drawn;
-    painter.setPen(ellipsePen());
-    painter.setBrush(Qt::NoBrush);
-    // Each outline a polygon of kSides corners (a chord of a few pixels at most): one path
-    // stroked once, where an ellipse each (its curves flattened, its own transform) cost most
-    // of the frame.
-    constexpr int kSides = 40;
-    static const auto unit = [] {
-      std::array<QPointF, kSides> u;
-      for (int i = 0; i < kSides; ++i)
-        u[i] = {std::cos(2 * M_PI * i / kSides), std::sin(2 * M_PI * i / kSides)};
+    // Each outline a polygon of chords about 3 pixels long (12 to 48 of them), which the eye
+    // does not tell from the curve: one path stroked once, where an ellipse each (its curves
+    // flattened, its own transform) cost most of the frame.
+    constexpr int kMinSides = 12, kMaxSides = 48;
+    static const auto units = [] {
+      std::array<std::vector<QPointF>, kMaxSides + 1> u;
+      for (int n = kMinSides; n <= kMaxSides; ++n) {
+        for (int i = 0; i < n; ++i) u[n].emplace_back(std::cos(2 * M_PI * i / n),
+                                                       std::sin(2 * M_PI * i / n));
+      }
       return u;
     }();
     QPainterPath outlines;
-    QPolygonF outline(kSides + 1);
+    QPolygonF outline;
     for (const auto& e : d.ellipses) {
-      if (std::max(e.axes.along, e.axes.across) * scale_ < 4.0) continue;
+      const double major_px = std::max(e.axes.along, e.axes.across) * scale_;
+      if (major_px < 4.0) continue;
       const auto bx = static_cast<qint64>(std::floor(e.center.x() * scale_ / bin));
       const auto by = static_cast<qint64>(std::floor(e.center.y() * scale_ / bin));
       const quint64 key = (static_cast<quint64>(bx) << 32) ^ static_cast<quint32>(by);
       if (drawn.contains(key)) continue;
       drawn.insert(key);
       const double c = std::cos(e.heading), sn = std::sin(e.heading);
-      for (int i = 0; i < kSides; ++i) {
+      const auto sides = std::clamp(static_cast<int>(std::ceil(2 * M_PI * major_px / 3.0)),
+                                    kMinSides, kMaxSides);
+      const std::vector<QPointF>& unit = units[sides];
+      outline.resize(sides + 1);
+      for (int i = 0; i < sides; ++i) {
         const double u = e.axes.along * unit[i].x(), w = e.axes.across * unit[i].y();
         outline[i] = QPointF(e.center.x() + c * u - sn * w, e.center.y() + sn * u + c * w);
       }
-      outline[kSides] = outline[0];
+      outline[sides] = outline[0];
       outlines.addPolygon(outline);
     }
-    painter.drawPath(outlines);
+    paintTranslucent(painter, layer_, world, outlines.boundingRect(), 2.0,
+                     ellipsePen().color().alpha(), [&](QPainter& p, int alpha) {
+                       QPen pen = ellipsePen();
+                       pen.setColor(withAlpha(pen.color(), alpha));
+                       p.setPen(pen);
+                       p.setBrush(Qt::NoBrush);
+                       p.drawPath(outlines);
+                     });
   }
   if (on(Layer::kTrail) && s.trail.size() > 1) {
     QPolygonF trail;
     for (const auto& p : s.trail) trail << toQt(p);
     painter.setPen(trailPen());
     painter.setBrush(Qt::NoBrush);
-    painter.drawPolyline(trail);
+    strokeSegments(painter, trail, false, raster);
   }
   if (on(Layer::kLaser) && raster) {
     // A dot each: the same dot painted once and copied to each hit (in device pixels), where
@@ -661,18 +839,30 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     return QPolygonF{toQt(t.robot), toQt(t.collision), toQt(t.visible)};
   };
   if (on(Layer::kTriangle) && s.has_cycle && d.has_triangle) {
-    // Under the paths, so they stay readable across it.
+    // Under the paths, so they stay readable across it: the fill, then its outline.
+    const QPolygonF t = triangle(d.triangle);
+    paintTranslucent(painter, layer_, world, t.boundingRect(), 2.0, triangleFill().alpha(),
+                     [&](QPainter& p, int alpha) {
+                       p.setPen(Qt::NoPen);
+                       p.setBrush(withAlpha(triangleFill(), alpha));
+                       p.drawPolygon(t);
+                     });
     painter.setPen(trianglePen());
-    painter.setBrush(triangleFill());
-    painter.drawPolygon(triangle(d.triangle));
+    strokeSegments(painter, t, true, raster);
   }
   const auto polyline = [&](const std::vector<core::Vec2>& path, const QPen& pen) {
     if (path.size() < 2) return;
     QPolygonF line;
+    line.reserve(static_cast<qsizetype>(path.size()));
     for (const auto& p : path) line << toQt(p);
-    painter.setPen(pen);
-    painter.setBrush(Qt::NoBrush);
-    painter.drawPolyline(line);
+    paintTranslucent(painter, layer_, world, line.boundingRect(), pen.widthF() + 2.0,
+                     pen.color().alpha(), [&](QPainter& p, int alpha) {
+                       QPen opaque = pen;
+                       opaque.setColor(withAlpha(pen.color(), alpha));
+                       p.setPen(opaque);
+                       p.setBrush(Qt::NoBrush);
+                       strokeSegments(p, line, false, raster);
+                     });
   };
   // The smoothed path thick and solid, A*'s thin and dashed over it: both seen where they agree.
   if (on(Layer::kSmoothPath) && s.has_cycle) polyline(d.smoothed_path, smoothPathPen());
@@ -707,9 +897,15 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
   const double goal_r = s.goal.tolerance_m;
   if (on(Layer::kGoal)) {
     const QPointF g = toQt(s.goal.position);
+    const QRectF disc(g - QPointF(goal_r, goal_r), QSizeF(2 * goal_r, 2 * goal_r));
+    paintTranslucent(painter, layer_, world, disc, 2.0, 40, [&](QPainter& p, int alpha) {
+      p.setPen(Qt::NoPen);
+      p.setBrush(withAlpha(color(Layer::kGoal), alpha));
+      p.drawEllipse(disc);
+    });
     painter.setPen(cosmetic(color(Layer::kGoal), 2.0));
-    painter.setBrush(withAlpha(color(Layer::kGoal), 40));
-    painter.drawEllipse(g, goal_r, goal_r);
+    painter.setBrush(Qt::NoBrush);
+    painter.drawEllipse(disc);
     if (s.goal.yaw) {
       // The heading to arrive with: an arrow out of the circle, at least 28 pixels long.
       const double L = std::max(goal_r * 1.6, 28.0 / scale_);

@@ -144,6 +144,7 @@ class MapView : public QWidget {
   double arrived_s_ = -1.0;  // when the last snapshot came (< 0: none yet)
   QTimer frames_;
   QImage grid_image_;
+  mutable QImage grid_pixels_;  // grid_image_ scaled to the device's pixels (a raster frame's)
   // The scene painted for the screen, and what it was painted for.
   struct SceneKey {
     std::uint64_t snapshot = 0;  // snapshots_ when painted
@@ -166,6 +167,9 @@ class MapView : public QWidget {
   };
   mutable QImage world_image_;
   mutable WorldKey world_key_;
+  // Where translucent shapes are painted opaque before they are copied over at their alpha
+  // (paintTranslucent in map_view.cpp: Qt's translucent fills go through its thread pool).
+  mutable QImage layer_;
   std::uint64_t snapshots_ = 0;  // snapshots set so far
   unsigned layers_;
   QPointF center_{0.0, 0.0};
