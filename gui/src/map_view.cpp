@@ -5,6 +5,7 @@
 #include <QPaintEngine>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPixmap>
 #include <QSet>
 #include <QWheelEvent>
 
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "qt_eigen.hpp"
 
@@ -202,57 +204,150 @@ QRect scaleNearest(const QImage& cells, const QRectF& target, const QRect& bound
   return pixels;
 }
 
-/// The pixels of the image `painter` paints on that `box` (world coordinates under `world`,
-/// grown by `pad` pixels) covers.
-QRect deviceBox(const QImage& image, const QTransform& world, const QRectF& box, double pad) {
-  const qreal dpr = image.devicePixelRatio();
-  const QRectF logical = world.mapRect(box).adjusted(-pad, -pad, pad, pad);
-  return QRectF(logical.topLeft() * dpr, logical.size() * dpr).toAlignedRect() & image.rect();
+/// The pixels a painter paints when its engine is Qt's raster engine (on an image, a pixmap or
+/// a widget's backing store), and their ratio to its coordinates; nothing for other engines
+/// (an SVG keeps its vectors).
+struct RasterDevice {
+  QRect pixels;
+  qreal dpr = 1.0;
+};
+std::optional<RasterDevice> rasterDevice(const QPainter& painter) {
+  const QPaintEngine* engine = painter.paintEngine();
+  if (engine == nullptr || engine->type() != QPaintEngine::Raster) return std::nullopt;
+  const QPaintDevice* device = painter.device();
+  QSizeF size;  // in the painter's coordinates
+  switch (device->devType()) {
+    case QInternal::Image:
+      size = static_cast<const QImage*>(device)->deviceIndependentSize();
+      break;
+    case QInternal::Pixmap:
+      size = static_cast<const QPixmap*>(device)->deviceIndependentSize();
+      break;
+    case QInternal::Widget:
+      size = static_cast<const QWidget*>(device)->size();
+      break;
+    default:
+      return std::nullopt;
+  }
+  const qreal dpr = device->devicePixelRatioF();
+  return RasterDevice{QRectF(QPointF(0, 0), size * dpr).toAlignedRect(), dpr};
 }
 
-/// Paints a translucent shape, `draw(painter, alpha)`, the way Qt would at `alpha` but without
-/// its thread pool. On a raster device Qt 6.4 splits every translucent fill of more than about a
-/// hundred spans (a path a few pixels wide, a polygon a hundred rows high) into four tasks for
-/// QThreadPool and waits for them (QT_THREAD_PARALLEL_FILLS in qdrawhelper.cpp), and takes a
-/// lock for every batch of spans even when it does not; on a loaded machine the hand-offs cost
-/// more than the fill. Opaque fills it does in place. So on a raster device the shape is
-/// painted opaque (alpha 255) into `layer`, cleared over the shape's box first, and the box is
-/// copied over at `alpha`: the same coverage times alpha a pixel, within a rounding step (only
-/// where parts of one shape cross, each drawn on its own, are they no darker). `box` is where
-/// the shape paints, in world coordinates under `world`, `pad` pixels more for pens.
-template <typename Draw>
-void paintTranslucent(QPainter& painter, QImage& layer, const QTransform& world, const QRectF& box,
-                      double pad, int alpha, Draw&& draw) {
-  const QPaintEngine* engine = painter.paintEngine();
-  if (alpha >= 255 || engine == nullptr || engine->type() != QPaintEngine::Raster ||
-      painter.device()->devType() != QInternal::Image) {
-    draw(painter, alpha);  // opaque, or a vector device, which keeps the alpha
-    return;
-  }
-  const auto& image = *static_cast<const QImage*>(painter.device());
-  const QRect pixels = deviceBox(image, world, box, pad);
-  if (pixels.isEmpty()) return;
-  if (layer.size() != image.size() || layer.devicePixelRatio() != image.devicePixelRatio()) {
-    layer = QImage(image.size(), QImage::Format_ARGB32_Premultiplied);
-    layer.setDevicePixelRatio(image.devicePixelRatio());
+/// The device's pixels that `box` (world coordinates under `world`, grown by `pad` pixels)
+/// covers.
+QRect deviceBox(const RasterDevice& device, const QTransform& world, const QRectF& box,
+                double pad) {
+  const QRectF logical = world.mapRect(box).adjusted(-pad, -pad, pad, pad);
+  return QRectF(logical.topLeft() * device.dpr, logical.size() * device.dpr).toAlignedRect() &
+         device.pixels;
+}
+
+/// The first half of paintTranslucent(): where on `painter`'s device a shape within `box`
+/// (world coordinates under `world`, `pad` pixels more) paints, with `layer` cleared there;
+/// nothing when the painter is not a raster one (the shape is painted directly then), an empty
+/// rectangle when the shape is out of sight.
+std::optional<QRect> openLayer(const QPainter& painter, QImage& layer, const QTransform& world,
+                               const QRectF& box, double pad) {
+  const std::optional<RasterDevice> device = rasterDevice(painter);
+  if (!device) return std::nullopt;
+  const QRect pixels = deviceBox(*device, world, box, pad);
+  if (pixels.isEmpty()) return QRect();
+  if (layer.size() != device->pixels.size() || layer.devicePixelRatio() != device->dpr) {
+    layer = QImage(device->pixels.size(), QImage::Format_ARGB32_Premultiplied);
+    layer.setDevicePixelRatio(device->dpr);
   }
   for (int y = pixels.top(); y <= pixels.bottom(); ++y) {
     std::memset(layer.scanLine(y) + 4 * static_cast<size_t>(pixels.left()), 0,
                 4 * static_cast<size_t>(pixels.width()));
   }
-  {
-    QPainter p(&layer);
-    p.setRenderHints(painter.renderHints());
-    p.setTransform(world);
-    draw(p, 255);
-  }
-  const qreal dpr = image.devicePixelRatio();
+  return pixels;
+}
+
+/// The second half: `layer`'s `pixels` copied over `painter`'s image at `alpha`.
+void closeLayer(QPainter& painter, const QImage& layer, const QRect& pixels, int alpha) {
+  const qreal dpr = layer.devicePixelRatio();
   painter.save();
   painter.resetTransform();
   painter.setOpacity(painter.opacity() * alpha / 255.0);
   painter.drawImage(QRectF(QPointF(pixels.topLeft()) / dpr, QSizeF(pixels.size()) / dpr), layer,
                     QRectF(pixels));
   painter.restore();
+}
+
+template <typename Draw>
+void paintTranslucent(QPainter& painter, QImage& layer, const QTransform& world, const QRectF& box,
+                      double pad, int alpha, Draw&& draw) {
+  const std::optional<QRect> pixels =
+      alpha >= 255 ? std::nullopt : openLayer(painter, layer, world, box, pad);
+  if (!pixels) {
+    draw(painter, alpha);  // opaque, or a vector device, which keeps the alpha
+    return;
+  }
+  if (pixels->isEmpty()) return;
+  {
+    QPainter p(&layer);
+    p.setRenderHints(painter.renderHints());
+    p.setTransform(world);
+    draw(p, 255);
+  }
+  closeLayer(painter, layer, *pixels, alpha);
+}
+
+/// Strokes closed polygons one pixel wide, antialiased, into `layer` within `clip`: `points`
+/// (device pixels) holds them one after the other, `ends` where each ends. Each side is a
+/// Xiaolin Wu line (every column, or row for a steep side, gives its two nearest pixels the
+/// line's share of them), as Qt's own one-pixel pens draw, and a pixel keeps the most coverage a
+/// side gives it, so where outlines cross they are no darker. A pixel gets `color` (its alpha
+/// times the coverage, premultiplied): the layer is copied over as it is. Qt takes about 400 ns
+/// a side for the same (QCosmeticStroker: a clip and a flush of spans per side); this takes a
+/// few nanoseconds a pixel.
+void strokeRings(QImage& layer, const QRect& clip, const std::vector<QPointF>& points,
+                 const std::vector<size_t>& ends, QColor color) {
+  std::array<QRgb, 256> shade;
+  for (int a = 0; a < 256; ++a) {
+    shade[a] = qPremultiply(withAlpha(color, (a * color.alpha() + 127) / 255).rgba());
+  }
+  uchar* bits = layer.bits();
+  const qsizetype stride = layer.bytesPerLine();
+  const auto x0 = static_cast<unsigned>(clip.left()), y0 = static_cast<unsigned>(clip.top());
+  const auto w = static_cast<unsigned>(clip.width()), h = static_cast<unsigned>(clip.height());
+  const auto plot = [&](int x, int y, double coverage) {
+    if (static_cast<unsigned>(x) - x0 >= w || static_cast<unsigned>(y) - y0 >= h) return;
+    const int a = static_cast<int>(coverage * 255.0 + 0.5);
+    auto& pixel = reinterpret_cast<QRgb*>(bits + y * stride)[x];
+    if (a > qAlpha(pixel)) pixel = shade[a];
+  };
+  // Along the major axis u (x, or y when swapped), a pixel centre at each step.
+  const auto side = [&](QPointF a, QPointF b) {
+    const bool steep = std::abs(b.y() - a.y()) > std::abs(b.x() - a.x());
+    if (steep) {
+      a = a.transposed();
+      b = b.transposed();
+    }
+    if (a.x() > b.x()) std::swap(a, b);
+    if (b.x() - a.x() <= 0.0) return;
+    const double slope = (b.y() - a.y()) / (b.x() - a.x());
+    const int u1 = static_cast<int>(std::ceil(b.x() - 0.5));
+    for (int u = static_cast<int>(std::ceil(a.x() - 0.5)); u < u1; ++u) {
+      const double v = a.y() + (u + 0.5 - a.x()) * slope - 0.5;
+      const double v0 = std::floor(v);
+      const auto j = static_cast<int>(v0);
+      const double f = v - v0;
+      if (steep) {
+        plot(j, u, 1.0 - f);
+        plot(j + 1, u, f);
+      } else {
+        plot(u, j, 1.0 - f);
+        plot(u, j + 1, f);
+      }
+    }
+  };
+  size_t begin = 0;
+  for (const size_t end : ends) {
+    for (size_t i = begin; i + 1 < end; ++i) side(points[i], points[i + 1]);
+    if (end - begin > 2) side(points[end - 1], points[begin]);
+    begin = end;
+  }
 }
 
 }  // namespace
@@ -693,14 +788,13 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
     painter.setRenderHint(QPainter::Antialiasing, false);
     painter.resetTransform();
-    if (raster && painter.device()->devType() == QInternal::Image) {
-      // Scaled here, where the pixels are, and copied unscaled.
-      const auto& image = *static_cast<const QImage*>(painter.device());
-      const qreal dpr = image.devicePixelRatio();
+    if (const std::optional<RasterDevice> device = rasterDevice(painter)) {
+      // Scaled here, to the device's pixels, and copied unscaled.
+      const qreal dpr = device->dpr;
       const QRectF logical = world.mapRect(cells);
       const QRect pixels =
           scaleNearest(grid_image_, QRectF(logical.topLeft() * dpr, logical.size() * dpr),
-                       image.rect(), grid_pixels_);
+                       device->pixels, grid_pixels_);
       if (!pixels.isEmpty()) {
         painter.drawImage(QRectF(QPointF(pixels.topLeft()) / dpr, QSizeF(pixels.size()) / dpr),
                           grid_pixels_, QRectF(QPointF(0, 0), QSizeF(pixels.size())));
@@ -759,8 +853,9 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     const double bin = std::clamp(0.9 * across[across.size() / 2], 8.0, 60.0);
     QSet<quint64> drawn;
     // Each outline a polygon of chords about 3 pixels long (12 to 48 of them), which the eye
-    // does not tell from the curve: one path stroked once, where an ellipse each (its curves
-    // flattened, its own transform) cost most of the frame.
+    // does not tell from the curve, all stroked at once (strokeRings on an image, one path on
+    // a vector device), where an ellipse each (its curves flattened, its own transform) cost
+    // most of the frame.
     constexpr int kMinSides = 12, kMaxSides = 48;
     static const auto units = [] {
       std::array<std::vector<QPointF>, kMaxSides + 1> u;
@@ -770,8 +865,11 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
       }
       return u;
     }();
-    QPainterPath outlines;
-    QPolygonF outline;
+    // The corners, in world coordinates, outline after outline.
+    thread_local std::vector<QPointF> corners;
+    thread_local std::vector<size_t> ends;
+    corners.clear();
+    ends.clear();
     for (const auto& e : d.ellipses) {
       const double major_px = std::max(e.axes.along, e.axes.across) * scale_;
       if (major_px < 4.0) continue;
@@ -783,23 +881,45 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
       const double c = std::cos(e.heading), sn = std::sin(e.heading);
       const auto sides = std::clamp(static_cast<int>(std::ceil(2 * M_PI * major_px / 3.0)),
                                     kMinSides, kMaxSides);
-      const std::vector<QPointF>& unit = units[sides];
-      outline.resize(sides + 1);
-      for (int i = 0; i < sides; ++i) {
-        const double u = e.axes.along * unit[i].x(), w = e.axes.across * unit[i].y();
-        outline[i] = QPointF(e.center.x() + c * u - sn * w, e.center.y() + sn * u + c * w);
+      for (const QPointF& unit : units[sides]) {
+        const double u = e.axes.along * unit.x(), w = e.axes.across * unit.y();
+        corners.emplace_back(e.center.x() + c * u - sn * w, e.center.y() + sn * u + c * w);
       }
-      outline[sides] = outline[0];
-      outlines.addPolygon(outline);
+      ends.push_back(corners.size());
     }
-    paintTranslucent(painter, layer_, world, outlines.boundingRect(), 2.0,
-                     ellipsePen().color().alpha(), [&](QPainter& p, int alpha) {
-                       QPen pen = ellipsePen();
-                       pen.setColor(withAlpha(pen.color(), alpha));
-                       p.setPen(pen);
-                       p.setBrush(Qt::NoBrush);
-                       p.drawPath(outlines);
-                     });
+    const QPen pen = ellipsePen();
+    QRectF box;
+    if (!corners.empty()) {
+      const auto [x0, x1] = std::minmax_element(corners.begin(), corners.end(),
+                                                [](auto& a, auto& b) { return a.x() < b.x(); });
+      const auto [y0, y1] = std::minmax_element(corners.begin(), corners.end(),
+                                                [](auto& a, auto& b) { return a.y() < b.y(); });
+      box = QRectF(QPointF(x0->x(), y0->y()), QPointF(x1->x(), y1->y()));
+    }
+    if (corners.empty()) {
+      // nothing big enough to outline
+    } else if (const auto pixels = openLayer(painter, layer_, world, box, 2.0)) {
+      if (!pixels->isEmpty()) {
+        // On the image: stroked here, in device pixels, and copied over at the pen's alpha.
+        const QTransform device = world * QTransform::fromScale(layer_.devicePixelRatio(),
+                                                                 layer_.devicePixelRatio());
+        for (QPointF& p : corners) p = device.map(p);
+        strokeRings(layer_, *pixels, corners, ends, pen.color());
+        closeLayer(painter, layer_, *pixels, 255);
+      }
+    } else {
+      QPainterPath outlines;
+      size_t begin = 0;
+      for (const size_t end : ends) {
+        QPolygonF outline(corners.begin() + begin, corners.begin() + end);
+        outline << outline.front();
+        outlines.addPolygon(outline);
+        begin = end;
+      }
+      painter.setPen(pen);
+      painter.setBrush(Qt::NoBrush);
+      painter.drawPath(outlines);
+    }
   }
   if (on(Layer::kTrail) && s.trail.size() > 1) {
     QPolygonF trail;
@@ -927,12 +1047,23 @@ void MapView::paintLegend(QPainter& painter, const QSize& size) const {
   const QFontMetrics fm(font);
   // Compact, in a corner: only the layers shown that have something to show.
   std::vector<const LayerInfo*> rows;
-  int text_w = 0;
+  unsigned row_mask = 0;
   for (const auto& i : layerInfos()) {
     if (i.layer == Layer::kLegend || !layerVisible(i.layer) || !layerHasContent(s, i.layer))
       continue;
     rows.push_back(&i);
-    text_w = std::max(text_w, fm.horizontalAdvance(QString::fromUtf8(i.name)));
+    row_mask |= static_cast<unsigned>(i.layer);
+  }
+  // The box is the same as long as its rows and font are: in pixels, painted once and copied.
+  const bool image = rasterDevice(painter).has_value();
+  const qreal dpr = painter.device()->devicePixelRatioF();
+  const bool cached = image && !legend_image_.isNull() && legend_rows_ == row_mask &&
+                      legend_font_ == font && legend_image_.devicePixelRatio() == dpr;
+  int text_w = legend_text_w_;
+  if (!cached) {
+    text_w = 0;
+    for (const LayerInfo* i : rows)
+      text_w = std::max(text_w, fm.horizontalAdvance(QString::fromUtf8(i->name)));
   }
   const int line = fm.height(), sw = 18, pad = 4;
   if (!rows.empty()) {
@@ -963,15 +1094,36 @@ void MapView::paintLegend(QPainter& painter, const QSize& size) const {
         box = c;
       }
     }
-    painter.setPen(QColor(190, 190, 190));
-    painter.setBrush(QColor(255, 255, 255, 200));
-    painter.drawRect(box);
-    int y = box.top() + pad;
-    for (const LayerInfo* i : rows) {
-      paintLayerSwatch(painter, QRectF(box.left() + pad, y + 2, sw, line - 4), i->layer);
-      painter.setPen(QColor(25, 25, 25));
-      painter.drawText(box.left() + pad + sw + 5, y + fm.ascent(), QString::fromUtf8(i->name));
-      y += line;
+    const auto paintBox = [&](QPainter& p, const QRect& at) {
+      p.setPen(QColor(190, 190, 190));
+      p.setBrush(QColor(255, 255, 255, 200));
+      p.drawRect(at);
+      int y = at.top() + pad;
+      for (const LayerInfo* i : rows) {
+        paintLayerSwatch(p, QRectF(at.left() + pad, y + 2, sw, line - 4), i->layer);
+        p.setPen(QColor(25, 25, 25));
+        p.drawText(at.left() + pad + sw + 5, y + fm.ascent(), QString::fromUtf8(i->name));
+        y += line;
+      }
+    };
+    if (image) {
+      // With a margin of 2 pixels for the frame's pen; whole pixels away, so the same pixels.
+      const QPoint margin(2, 2);
+      if (!cached) {
+        legend_image_ = QImage((box.size() + QSize(4, 4)) * dpr, QImage::Format_ARGB32_Premultiplied);
+        legend_image_.setDevicePixelRatio(dpr);
+        legend_image_.fill(Qt::transparent);
+        QPainter p(&legend_image_);
+        p.setRenderHints(painter.renderHints());
+        p.setFont(font);
+        paintBox(p, QRect(margin, box.size()));
+        legend_rows_ = row_mask;
+        legend_font_ = font;
+        legend_text_w_ = text_w;
+      }
+      painter.drawImage(QPointF(box.topLeft() - margin), legend_image_);
+    } else {
+      paintBox(painter, box);
     }
   }
   // What is happening, bottom left.

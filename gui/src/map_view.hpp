@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QColor>
+#include <QFont>
 #include <QImage>
 #include <QPointF>
 #include <QString>
@@ -170,6 +171,11 @@ class MapView : public QWidget {
   // Where translucent shapes are painted opaque before they are copied over at their alpha
   // (paintTranslucent in map_view.cpp: Qt's translucent fills go through its thread pool).
   mutable QImage layer_;
+  // The exports' legend box, painted for these rows (a mask of layers) in this font.
+  mutable QImage legend_image_;
+  mutable unsigned legend_rows_ = 0;
+  mutable QFont legend_font_;
+  mutable int legend_text_w_ = 0;
   std::uint64_t snapshots_ = 0;  // snapshots set so far
   unsigned layers_;
   QPointF center_{0.0, 0.0};

@@ -14,8 +14,10 @@
 #include <QPainter>
 #include <QThread>
 
+#include <malloc.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -92,6 +94,12 @@ double residentMb() {
   statm >> pages >> resident;
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
 }
+/// The heap's bytes in use (every arena's, and the blocks mapped on their own), in MB: RSS that
+/// grows without them grows outside malloc's books (or in its free lists: fragmentation).
+double heapInUseMb() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / 1e6;
+}
 double peakResidentMb() {
   std::ifstream status("/proc/self/status");
   std::string key;
@@ -137,14 +145,27 @@ void longDrive(benchmark::State& state, double minutes) {
     int ends = 0;
     bool to_there = true;
     int next_minute = 1;
+    // COLAV_BENCH_RSS_LOG=FILE: every simulated minute's RSS and heap in use, a line each.
+    std::ofstream log;
+    if (const QString file = qEnvironmentVariable("COLAV_BENCH_RSS_LOG"); !file.isEmpty()) {
+      log.open(file.toStdString());
+      log << "minute rss_mb heap_in_use_mb wall_s\n";
+    }
+    const auto started = std::chrono::steady_clock::now();
     while (window.latest() && window.latest()->t_s < 60.0 * minutes) {
       QApplication::processEvents(QEventLoop::AllEvents, 20);
       QThread::msleep(1);
       const gui::SnapshotPtr s = window.latest();
       if (s->t_s >= 60.0 * next_minute) {
         for (const int m : {1, 10, 30, 60}) {
-          if (m == next_minute)
-            state.counters["rss_mb_" + std::to_string(m) + "min"] = residentMb();
+          if (m != next_minute) continue;
+          state.counters["rss_mb_" + std::to_string(m) + "min"] = residentMb();
+          state.counters["heap_mb_" + std::to_string(m) + "min"] = heapInUseMb();
+        }
+        if (log) {
+          const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - started;
+          log << next_minute << ' ' << residentMb() << ' ' << heapInUseMb() << ' ' << wall.count()
+              << std::endl;
         }
         ++next_minute;
       }
