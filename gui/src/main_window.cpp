@@ -129,7 +129,9 @@ MainWindow::MainWindow(QWidget* parent, bool remember) : QMainWindow(parent), re
   controller_->moveToThread(&sim_thread_);
   connect(&sim_thread_, &QThread::finished, controller_, &QObject::deleteLater);
   sim_thread_.start();
-  connect(controller_, &SimController::snapshotReady, this, &MainWindow::showSnapshot);
+  // Called on the controller's thread, which never waits for the screen.
+  connect(controller_, &SimController::snapshotReady, this, &MainWindow::offerSnapshot,
+          Qt::DirectConnection);
   connect(controller_, &SimController::problem, this,
           [this](const QString& m) { showNote(m, 8000); });
   connect(params_, &ParamPanel::paramsChanged, this, [this](const core::Params& p) {
@@ -939,9 +941,29 @@ void MainWindow::setRecording(const std::filesystem::path& folder, std::uintmax_
 }
 
 void MainWindow::sync() {
-  // The controller's queued snapshots arrive through this thread's event loop.
+  // The controller's last snapshot arrives through this thread's event loop.
   onControllerAndWait([] {});
   QApplication::processEvents();
+}
+
+void MainWindow::offerSnapshot(SnapshotPtr snapshot) {
+  {
+    const std::lock_guard lock(next_mutex_);
+    const bool told = next_ != nullptr;
+    next_ = std::move(snapshot);
+    if (told) return;  // the takeSnapshot on its way takes this one instead
+  }
+  QMetaObject::invokeMethod(this, &MainWindow::takeSnapshot, Qt::QueuedConnection);
+}
+
+void MainWindow::takeSnapshot() {
+  SnapshotPtr snapshot;
+  {
+    const std::lock_guard lock(next_mutex_);
+    snapshot = std::move(next_);
+    next_ = nullptr;
+  }
+  if (snapshot) showSnapshot(std::move(snapshot));
 }
 
 void MainWindow::showSnapshot(SnapshotPtr snapshot) {

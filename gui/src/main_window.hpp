@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -160,6 +161,12 @@ class MainWindow : public QMainWindow {
   void sendTeleop(const sim::TeleopInput& input);
   void keysChanged();
   void showSnapshot(SnapshotPtr snapshot);
+  /// On the controller's thread: `snapshot` becomes the one to show next, replacing one not yet
+  /// shown, and this thread is told once (takeSnapshot). A drive as fast as possible makes a
+  /// snapshot every 16 ms; queued one by one, a screen slower than that (a loaded machine, a
+  /// large window) held every one not yet shown, megabytes a second, and showed them all late.
+  void offerSnapshot(SnapshotPtr snapshot);
+  void takeSnapshot();
   void openDialog();
   void clearGoalHistory();
   /// The tool bar's stop shows the latch; its release is enabled only then.
@@ -208,6 +215,8 @@ class MainWindow : public QMainWindow {
   SimController* controller_ = nullptr;
   sim::Scenario scenario_;
   SnapshotPtr latest_;
+  std::mutex next_mutex_;
+  SnapshotPtr next_;  ///< offered, not yet taken (null: none, and no takeSnapshot on its way)
   QComboBox* mode_ = nullptr;
   QMenu* recent_ = nullptr;
   std::map<Layer, QAction*> layer_actions_;  ///< the View menu's toggles

@@ -809,14 +809,33 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
                             g.height() * g.cellSize()));
   }
   const auto paintWorld = [&](QPainter& p) {
-    p.setPen(cosmetic(color(Layer::kWorld).darker(130), 1.0));
-    p.setBrush(QColor(120, 120, 130, 170));
+    const QPen edge = cosmetic(color(Layer::kWorld).darker(130), 1.0);
+    const QColor fill(120, 120, 130, 170);
     for (const auto& ps : s.shapes) {
-      if (ps.shape.kind == sim::Shape::Kind::kCircle) {
-        p.drawEllipse(toQt(ps.shape.center), ps.shape.radius, ps.shape.radius);
-      } else {
-        p.drawPolygon(boxPolygon(ps.shape));
-      }
+      // Each shape filled, then outlined, as one drawPolygon with both would (so where walls
+      // meet, the fills are darker there as before), the fill through the layer.
+      const sim::Shape& sh = ps.shape;
+      const bool circle = sh.kind == sim::Shape::Kind::kCircle;
+      const QPolygonF corners = circle ? QPolygonF() : boxPolygon(sh);
+      const QRectF bounds =
+          circle ? QRectF(toQt(sh.center) - QPointF(sh.radius, sh.radius),
+                          QSizeF(2 * sh.radius, 2 * sh.radius))
+                 : corners.boundingRect();
+      const auto shape = [&](QPainter& q) {
+        if (circle) {
+          q.drawEllipse(bounds);
+        } else {
+          q.drawPolygon(corners);
+        }
+      };
+      paintTranslucent(p, layer_, world, bounds, 2.0, fill.alpha(), [&](QPainter& q, int alpha) {
+        q.setPen(Qt::NoPen);
+        q.setBrush(withAlpha(fill, alpha));
+        shape(q);
+      });
+      p.setPen(edge);
+      p.setBrush(Qt::NoBrush);
+      shape(p);
     }
   };
   if (on(Layer::kWorld) && raster) {

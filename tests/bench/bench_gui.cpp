@@ -100,6 +100,21 @@ double heapInUseMb() {
   const struct mallinfo2 m = mallinfo2();
   return static_cast<double>(m.uordblks + m.hblkhd) / 1e6;
 }
+/// What the resident memory is made of, for the log: anonymous (heap, stacks, images) and file
+/// pages (code, fonts), and malloc's free bytes kept in its arenas, in MB.
+std::string memoryBreakdown() {
+  std::ifstream rollup("/proc/self/smaps_rollup");
+  std::string key;
+  double rss_kb = 0.0, anon_kb = 0.0, value = 0.0;
+  while (rollup >> key) {
+    if (key == "Rss:" && rollup >> value) rss_kb = value;
+    if (key == "Anonymous:" && rollup >> value) anon_kb = value;
+  }
+  const struct mallinfo2 m = mallinfo2();
+  return std::to_string(anon_kb / 1e3) + ' ' + std::to_string((rss_kb - anon_kb) / 1e3) + ' ' +
+         std::to_string(static_cast<double>(m.fordblks) / 1e6) + ' ' +
+         std::to_string(static_cast<double>(m.arena + m.hblkhd) / 1e6);
+}
 double peakResidentMb() {
   std::ifstream status("/proc/self/status");
   std::string key;
@@ -149,7 +164,7 @@ void longDrive(benchmark::State& state, double minutes) {
     std::ofstream log;
     if (const QString file = qEnvironmentVariable("COLAV_BENCH_RSS_LOG"); !file.isEmpty()) {
       log.open(file.toStdString());
-      log << "minute rss_mb heap_in_use_mb wall_s\n";
+      log << "minute rss_mb heap_in_use_mb wall_s anon_mb file_mb heap_free_mb heap_mb threads\n";
     }
     const auto started = std::chrono::steady_clock::now();
     while (window.latest() && window.latest()->t_s < 60.0 * minutes) {
@@ -165,6 +180,9 @@ void longDrive(benchmark::State& state, double minutes) {
         if (log) {
           const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - started;
           log << next_minute << ' ' << residentMb() << ' ' << heapInUseMb() << ' ' << wall.count()
+              << ' ' << memoryBreakdown() << ' '
+              << std::distance(std::filesystem::directory_iterator("/proc/self/task"),
+                               std::filesystem::directory_iterator())
               << std::endl;
         }
         ++next_minute;

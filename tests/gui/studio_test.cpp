@@ -21,6 +21,9 @@
 #include <QToolButton>
 #include <QStandardPaths>
 #include <QTest>
+#include <QThread>
+
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -113,6 +116,12 @@ QWidget* playButton(MainWindow& w) {
 
 /// Waits, with the window's events going on, for `seconds` of wall-clock time.
 void waitReal(double seconds) { QTest::qWait(static_cast<int>(seconds * 1000)); }
+
+/// The heap's bytes in use, every arena's (glibc).
+double heapInUse() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd);
+}
 
 }  // namespace
 
@@ -638,6 +647,50 @@ class StudioTest : public QObject {
     w.sync();
     QVERIFY(!w.teleop().deadman);
     QVERIFY(w.latest()->command.isZero());
+  }
+
+  void aScreenSlowerThanTheDriveHoldsNoBacklogOfSnapshots() {
+    // As fast as possible, the drive hands over a snapshot every 16 ms (each about 100 KB:
+    // the grid, the ellipses, the last 20 s of samples). Here showing one takes the window
+    // 50 ms (a loaded machine, a slow view): it shows the latest snapshot, and those it had no
+    // time for are dropped, not queued.
+    MainWindow w(nullptr, false);
+    w.setRecording({}, 0);  // no recorder's buffers in the figures
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(w.open({kScenarios / "dead_end.yaml", {}, {}}).ok());
+    w.setMode(colav::sim::DriveMode::kDirect);  // the robot stands: 150 s of drive, never stuck
+    bool fast = false;  // the speed box to "as fast as possible", as a person would
+    for (auto* box : w.findChildren<QComboBox*>()) {
+      const int i = box->findData(colav::gui::SimController::kAsFastAsPossible);
+      if (i < 0 || !box->itemText(i).contains("fast")) continue;
+      box->setCurrentIndex(i);
+      fast = true;
+    }
+    QVERIFY(fast);
+    int shown = 0;
+    QObject::connect(&w, &MainWindow::snapshotShown, &w, [&shown] {
+      ++shown;
+      QThread::msleep(50);
+    });
+    w.play();
+    const auto run = [](double seconds) {
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+      while (std::chrono::steady_clock::now() < end) QApplication::processEvents();
+    };
+    run(1.0);  // the views' caches made, the plots' window filling
+    QVERIFY(w.latest());
+    const double heap = heapInUse(), t = w.latest()->t_s;
+    const int shown_before = shown;
+    run(4.0);
+    const double grown_mb = (heapInUse() - heap) / 1e6, driven_s = w.latest()->t_s - t;
+    qInfo("in 4 s: %.1f s driven, %d snapshots shown, the heap %+.1f MB", driven_s,
+          shown - shown_before, grown_mb);
+    // Hundreds of snapshots made (one every 16 ms), at most 80 shown (queued one by one, all
+    // of them were kept until shown: 35 MB more here).
+    QVERIFY2(driven_s > 20.0, "the drive ran slower than the test needs");
+    QVERIFY2(grown_mb < 5.0, std::to_string(grown_mb).c_str());
+    QVERIFY(!w.latest()->ended);
   }
 
   void thePlotsShowTheLastSecondsOfTheDrive() {
