@@ -274,6 +274,17 @@ void closeLayer(QPainter& painter, const QImage& layer, const QRect& pixels, int
   painter.restore();
 }
 
+/// Paints a translucent shape, `draw(painter, alpha)`, the way Qt would at `alpha` but without
+/// its thread pool. On a raster device Qt 6.4 splits every translucent fill of more than about a
+/// hundred spans (a path a few pixels wide, a polygon a hundred rows high) into four tasks for
+/// QThreadPool and waits for them (QT_THREAD_PARALLEL_FILLS in qdrawhelper.cpp), and takes the
+/// pool's lock for every batch of spans even when it does not; on a loaded machine the
+/// hand-offs cost more than the fill (a frame of the office waited on them for half its time).
+/// Opaque fills it does in place. So on a raster device the shape is painted opaque (alpha 255)
+/// into `layer`, cleared over the shape's box first, and the box is copied over at `alpha`: the
+/// same coverage times alpha a pixel, within a rounding step (only where parts of one shape
+/// cross, each drawn on its own, are they no darker). `box` is where the shape paints, in world
+/// coordinates under `world`, `pad` pixels more for pens.
 template <typename Draw>
 void paintTranslucent(QPainter& painter, QImage& layer, const QTransform& world, const QRectF& box,
                       double pad, int alpha, Draw&& draw) {
@@ -907,19 +918,18 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
       ends.push_back(corners.size());
     }
     const QPen pen = ellipsePen();
-    QRectF box;
-    if (!corners.empty()) {
-      const auto [x0, x1] = std::minmax_element(corners.begin(), corners.end(),
-                                                [](auto& a, auto& b) { return a.x() < b.x(); });
-      const auto [y0, y1] = std::minmax_element(corners.begin(), corners.end(),
-                                                [](auto& a, auto& b) { return a.y() < b.y(); });
-      box = QRectF(QPointF(x0->x(), y0->y()), QPointF(x1->x(), y1->y()));
-    }
+    const auto by_x = [](const QPointF& a, const QPointF& b) { return a.x() < b.x(); };
+    const auto by_y = [](const QPointF& a, const QPointF& b) { return a.y() < b.y(); };
+    const auto [x0, x1] = std::minmax_element(corners.begin(), corners.end(), by_x);
+    const auto [y0, y1] = std::minmax_element(corners.begin(), corners.end(), by_y);
+    const QRectF box = corners.empty()
+                           ? QRectF()
+                           : QRectF(QPointF(x0->x(), y0->y()), QPointF(x1->x(), y1->y()));
     if (corners.empty()) {
-      // nothing big enough to outline
+      // None large enough to outline.
     } else if (const auto pixels = openLayer(painter, layer_, world, box, 2.0)) {
       if (!pixels->isEmpty()) {
-        // On the image: stroked here, in device pixels, and copied over at the pen's alpha.
+        // Stroked here, in the device's pixels, and copied over (the pen's alpha is in them).
         const QTransform device = world * QTransform::fromScale(layer_.devicePixelRatio(),
                                                                  layer_.devicePixelRatio());
         for (QPointF& p : corners) p = device.map(p);
@@ -1037,9 +1047,10 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
   if (on(Layer::kGoal)) {
     const QPointF g = toQt(s.goal.position);
     const QRectF disc(g - QPointF(goal_r, goal_r), QSizeF(2 * goal_r, 2 * goal_r));
-    paintTranslucent(painter, layer_, world, disc, 2.0, 40, [&](QPainter& p, int alpha) {
+    constexpr int kGoalFillAlpha = 40;
+    paintTranslucent(painter, layer_, world, disc, 2.0, kGoalFillAlpha, [&](QPainter& p, int a) {
       p.setPen(Qt::NoPen);
-      p.setBrush(withAlpha(color(Layer::kGoal), alpha));
+      p.setBrush(withAlpha(color(Layer::kGoal), a));
       p.drawEllipse(disc);
     });
     painter.setPen(cosmetic(color(Layer::kGoal), 2.0));
@@ -1129,7 +1140,8 @@ void MapView::paintLegend(QPainter& painter, const QSize& size) const {
       // With a margin of 2 pixels for the frame's pen; whole pixels away, so the same pixels.
       const QPoint margin(2, 2);
       if (!cached) {
-        legend_image_ = QImage((box.size() + QSize(4, 4)) * dpr, QImage::Format_ARGB32_Premultiplied);
+        legend_image_ =
+            QImage((box.size() + QSize(4, 4)) * dpr, QImage::Format_ARGB32_Premultiplied);
         legend_image_.setDevicePixelRatio(dpr);
         legend_image_.fill(Qt::transparent);
         QPainter p(&legend_image_);

@@ -4,7 +4,11 @@
 // BM_Gui/long_drive/office/<minutes>: the whole studio window, offscreen, recording, driving the
 // office there and back as fast as the machine allows for that many simulated minutes; its
 // counters are the resident memory (MB) after 1, 10, 30 and 60 simulated minutes and the peak,
-// which stay flat after the first minute, and how many legs ended short of their goal.
+// which stay flat after the first minute (rss_mb_growth_after_1min, the end's less the first
+// minute's, within 5 MB), malloc's bytes in use at the same times (heap_mb_*: RSS growing
+// without them is not the program's), and how many legs ended short of their goal.
+// COLAV_BENCH_RSS_LOG=FILE logs every simulated minute (RSS, heap in use and free, anonymous and
+// file pages, threads).
 #include <benchmark/benchmark.h>
 
 #include <QAction>
@@ -196,6 +200,11 @@ void longDrive(benchmark::State& state, double minutes) {
       }
     }
     state.counters["rss_mb_end"] = residentMb();
+    // The criterion: flat after the first minute, within 5 MB of it at the end.
+    if (state.counters.count("rss_mb_1min") != 0) {
+      state.counters["rss_mb_growth_after_1min"] =
+          state.counters["rss_mb_end"] - state.counters["rss_mb_1min"];
+    }
     state.counters["not_reached"] = ends;
     state.counters["simulated_min"] = window.latest() ? window.latest()->t_s / 60.0 : 0.0;
   }
