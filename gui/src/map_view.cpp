@@ -123,12 +123,15 @@ QPen trianglePen() {
 
 /// Strokes the polyline `line`, closed back to its start when `closed`, with the painter's pen.
 /// On a raster device as separate segments when the pen has no round caps: Qt rasterizes the
-/// segments of drawLines() straight from their ends (dashes and all), where it widens a polyline
-/// or polygon into an outline of joins and caps first and then fills that, three to six times
-/// the work for a pen a few pixels wide (a 1-pixel pen is as fast either way).
+/// segments of drawLines() straight from their ends, where it widens a polyline or polygon into
+/// an outline of joins and caps first and then fills that, three to six times the work for a
+/// pen a few pixels wide (a 1-pixel pen is as fast either way). drawLines() starts a dashed
+/// pen's pattern again at every segment, so for those the dashes are cut here, the pattern
+/// going on from segment to segment as along a polyline, and drawn as solid segments.
 void strokeSegments(QPainter& painter, const QPolygonF& line, bool closed, bool raster) {
   if (line.size() < 2) return;
-  if (!raster || painter.pen().capStyle() == Qt::RoundCap) {
+  const QPen pen = painter.pen();
+  if (!raster || pen.capStyle() == Qt::RoundCap) {
     if (closed) {
       painter.save();
       painter.setBrush(Qt::NoBrush);
@@ -141,13 +144,47 @@ void strokeSegments(QPainter& painter, const QPolygonF& line, bool closed, bool 
   }
   thread_local std::vector<QLineF> segments;
   segments.clear();
+  const bool dashed = pen.style() != Qt::SolidLine;
+  // A dashed pen's pattern is in pen widths on the device: the line is cut there.
+  const QTransform to_device = dashed ? painter.worldTransform() : QTransform();
+  std::vector<qreal> pattern;
+  if (dashed) {
+    const qreal width = pen.widthF() > 0 ? pen.widthF() : 1.0;
+    for (const qreal d : pen.dashPattern()) pattern.push_back(std::max(d * width, 0.01));
+  }
+  std::size_t dash = 0;
+  qreal left = pattern.empty() ? 0.0 : pattern[0];  // of the current dash or gap
   for (qsizetype i = 1; i <= line.size(); ++i) {
     if (i == line.size() && !closed) break;
-    const QPointF& a = line[i - 1];
-    const QPointF& b = line[i % line.size()];
-    if (a != b) segments.emplace_back(a, b);
+    const QPointF a = to_device.map(line[i - 1]), b = to_device.map(line[i % line.size()]);
+    if (a == b) continue;
+    if (!dashed) {
+      segments.emplace_back(a, b);
+      continue;
+    }
+    const QLineF side(a, b);
+    const qreal length = side.length();
+    for (qreal at = 0.0; at < length;) {
+      const qreal step = std::min(left, length - at);
+      if (dash % 2 == 0) segments.emplace_back(side.pointAt(at / length),
+                                               side.pointAt((at + step) / length));
+      at += step;
+      left -= step;
+      if (left <= 0.0) {
+        dash = (dash + 1) % pattern.size();
+        left = pattern[dash];
+      }
+    }
+  }
+  if (dashed) {
+    painter.save();
+    painter.resetTransform();
+    QPen solid = pen;
+    solid.setStyle(Qt::SolidLine);
+    painter.setPen(solid);
   }
   painter.drawLines(segments.data(), static_cast<int>(segments.size()));
+  if (dashed) painter.restore();
 }
 
 /// An arrow from `a` to `b` (world), its head `head_px` pixels long at `scale` pixels a metre.
