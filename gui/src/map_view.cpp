@@ -5,6 +5,7 @@
 #include <QPaintEngine>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPixmap>
 #include <QSet>
 #include <QWheelEvent>
 
@@ -12,6 +13,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <optional>
 
 #include "qt_eigen.hpp"
 
@@ -96,11 +99,93 @@ QPen rawPathPen() {
   pen.setDashPattern({5.0, 3.0});
   return pen;
 }
-QPen smoothPathPen() { return cosmetic(withAlpha(layerInfo(Layer::kSmoothPath).color, 200), 3.5); }
+// Lines a few pixels wide have square caps, not round ones: Qt draws the segments of such a line
+// straight from their ends (strokeSegments), and a square cap fills the joint between two of them.
+QPen squareCapped(QPen pen) {
+  pen.setCapStyle(Qt::SquareCap);
+  return pen;
+}
+QPen smoothPathPen() {
+  return squareCapped(cosmetic(withAlpha(layerInfo(Layer::kSmoothPath).color, 200), 3.5));
+}
 QPen ellipsePen() { return cosmetic(withAlpha(layerInfo(Layer::kEllipses).color, 120), 1.0); }
-QPen trailPen() { return cosmetic(layerInfo(Layer::kTrail).color, 1.5, Qt::DotLine); }
+QPen trailPen() {
+  // Dots: dashes of two widths with gaps of one, as round-capped dots of one width look.
+  QPen pen = cosmetic(layerInfo(Layer::kTrail).color, 1.5, Qt::CustomDashLine);
+  pen.setCapStyle(Qt::FlatCap);
+  pen.setDashPattern({2.0, 1.0});
+  return pen;
+}
 QColor triangleFill() { return withAlpha(layerInfo(Layer::kTriangle).color, 70); }
-QPen trianglePen() { return cosmetic(layerInfo(Layer::kTriangle).color.darker(115), 1.5); }
+QPen trianglePen() {
+  return squareCapped(cosmetic(layerInfo(Layer::kTriangle).color.darker(115), 1.5));
+}
+
+/// Strokes the polyline `line`, closed back to its start when `closed`, with the painter's pen.
+/// On a raster device as separate segments when the pen has no round caps: Qt rasterizes the
+/// segments of drawLines() straight from their ends, where it widens a polyline or polygon into
+/// an outline of joins and caps first and then fills that, three to six times the work for a
+/// pen a few pixels wide (a 1-pixel pen is as fast either way). drawLines() starts a dashed
+/// pen's pattern again at every segment, so for those the dashes are cut here, the pattern
+/// going on from segment to segment as along a polyline, and drawn as solid segments.
+void strokeSegments(QPainter& painter, const QPolygonF& line, bool closed, bool raster) {
+  if (line.size() < 2) return;
+  const QPen pen = painter.pen();
+  if (!raster || pen.capStyle() == Qt::RoundCap) {
+    if (closed) {
+      painter.save();
+      painter.setBrush(Qt::NoBrush);
+      painter.drawPolygon(line);
+      painter.restore();
+    } else {
+      painter.drawPolyline(line);
+    }
+    return;
+  }
+  thread_local std::vector<QLineF> segments;
+  segments.clear();
+  const bool dashed = pen.style() != Qt::SolidLine;
+  // A dashed pen's pattern is in pen widths on the device: the line is cut there.
+  const QTransform to_device = dashed ? painter.worldTransform() : QTransform();
+  std::vector<qreal> pattern;
+  if (dashed) {
+    const qreal width = pen.widthF() > 0 ? pen.widthF() : 1.0;
+    for (const qreal d : pen.dashPattern()) pattern.push_back(std::max(d * width, 0.01));
+  }
+  std::size_t dash = 0;
+  qreal left = pattern.empty() ? 0.0 : pattern[0];  // of the current dash or gap
+  for (qsizetype i = 1; i <= line.size(); ++i) {
+    if (i == line.size() && !closed) break;
+    const QPointF a = to_device.map(line[i - 1]), b = to_device.map(line[i % line.size()]);
+    if (a == b) continue;
+    if (!dashed) {
+      segments.emplace_back(a, b);
+      continue;
+    }
+    const QLineF side(a, b);
+    const qreal length = side.length();
+    for (qreal at = 0.0; at < length;) {
+      const qreal step = std::min(left, length - at);
+      if (dash % 2 == 0) segments.emplace_back(side.pointAt(at / length),
+                                               side.pointAt((at + step) / length));
+      at += step;
+      left -= step;
+      if (left <= 0.0) {
+        dash = (dash + 1) % pattern.size();
+        left = pattern[dash];
+      }
+    }
+  }
+  if (dashed) {
+    painter.save();
+    painter.resetTransform();
+    QPen solid = pen;
+    solid.setStyle(Qt::SolidLine);
+    painter.setPen(solid);
+  }
+  painter.drawLines(segments.data(), static_cast<int>(segments.size()));
+  if (dashed) painter.restore();
+}
 
 /// An arrow from `a` to `b` (world), its head `head_px` pixels long at `scale` pixels a metre.
 void drawArrow(QPainter& painter, const QPointF& a, const QPointF& b, double scale,
@@ -114,6 +199,202 @@ void drawArrow(QPainter& painter, const QPointF& a, const QPointF& b, double sca
   for (const double side : {+1.0, -1.0}) {
     const double t = angle + M_PI - side * 0.45;
     painter.drawLine(b, b + head * QPointF(std::cos(t), std::sin(t)));
+  }
+}
+
+/// `cells` (an ARGB32 premultiplied image) scaled to `target` (device pixels) the way a plain
+/// scaled drawImage() does it, the nearest cell for each pixel centre, cut to `bounds`: written
+/// into `out`, whose pixels go to the returned rectangle (empty: none). Qt's scaled copy blends
+/// every pixel through a general loop (1.9 ms for a 200 x 200 grid over 650 x 650 pixels); this
+/// writes each distinct row once and copies the rows repeated, and the unscaled blend of the
+/// result skips its transparent (free) pixels four at a time.
+QRect scaleNearest(const QImage& cells, const QRectF& target, const QRect& bounds, QImage& out) {
+  const auto first = [](double edge) { return static_cast<int>(std::ceil(edge - 0.5)); };
+  const QRect covered(QPoint(first(target.left()), first(target.top())),
+                      QPoint(first(target.right()) - 1, first(target.bottom()) - 1));
+  const QRect pixels = covered & bounds;
+  if (pixels.isEmpty() || cells.isNull()) return {};
+  if (out.width() < pixels.width() || out.height() < pixels.height()) {
+    out = QImage(pixels.size().expandedTo(out.size()), QImage::Format_ARGB32_Premultiplied);
+  }
+  const double sx = cells.width() / target.width(), sy = cells.height() / target.height();
+  const auto source = [](double at, int n) {
+    return std::clamp(static_cast<int>(std::floor(at)), 0, n - 1);
+  };
+  thread_local std::vector<int> column;
+  column.resize(static_cast<size_t>(pixels.width()));
+  for (int i = 0; i < pixels.width(); ++i) {
+    column[i] = source((pixels.left() + i + 0.5 - target.left()) * sx, cells.width());
+  }
+  int last_row = -1;
+  for (int j = 0; j < pixels.height(); ++j) {
+    const int row = source((pixels.top() + j + 0.5 - target.top()) * sy, cells.height());
+    auto* dst = reinterpret_cast<QRgb*>(out.scanLine(j));
+    if (row == last_row) {
+      std::memcpy(dst, out.constScanLine(j - 1), 4 * static_cast<size_t>(pixels.width()));
+      continue;
+    }
+    const auto* src = reinterpret_cast<const QRgb*>(cells.constScanLine(row));
+    for (int i = 0; i < pixels.width(); ++i) dst[i] = src[column[i]];
+    last_row = row;
+  }
+  return pixels;
+}
+
+/// The pixels a painter paints when its engine is Qt's raster engine (on an image, a pixmap or
+/// a widget's backing store), and their ratio to its coordinates; nothing for other engines
+/// (an SVG keeps its vectors).
+struct RasterDevice {
+  QRect pixels;
+  qreal dpr = 1.0;
+};
+std::optional<RasterDevice> rasterDevice(const QPainter& painter) {
+  const QPaintEngine* engine = painter.paintEngine();
+  if (engine == nullptr || engine->type() != QPaintEngine::Raster) return std::nullopt;
+  const QPaintDevice* device = painter.device();
+  QSizeF size;  // in the painter's coordinates
+  switch (device->devType()) {
+    case QInternal::Image:
+      size = static_cast<const QImage*>(device)->deviceIndependentSize();
+      break;
+    case QInternal::Pixmap:
+      size = static_cast<const QPixmap*>(device)->deviceIndependentSize();
+      break;
+    case QInternal::Widget:
+      size = static_cast<const QWidget*>(device)->size();
+      break;
+    default:
+      return std::nullopt;
+  }
+  const qreal dpr = device->devicePixelRatioF();
+  return RasterDevice{QRectF(QPointF(0, 0), size * dpr).toAlignedRect(), dpr};
+}
+
+/// The device's pixels that `box` (world coordinates under `world`, grown by `pad` pixels)
+/// covers.
+QRect deviceBox(const RasterDevice& device, const QTransform& world, const QRectF& box,
+                double pad) {
+  const QRectF logical = world.mapRect(box).adjusted(-pad, -pad, pad, pad);
+  return QRectF(logical.topLeft() * device.dpr, logical.size() * device.dpr).toAlignedRect() &
+         device.pixels;
+}
+
+/// The first half of paintTranslucent(): where on `painter`'s device a shape within `box`
+/// (world coordinates under `world`, `pad` pixels more) paints, with `layer` cleared there;
+/// nothing when the painter is not a raster one (the shape is painted directly then), an empty
+/// rectangle when the shape is out of sight.
+std::optional<QRect> openLayer(const QPainter& painter, QImage& layer, const QTransform& world,
+                               const QRectF& box, double pad) {
+  const std::optional<RasterDevice> device = rasterDevice(painter);
+  if (!device) return std::nullopt;
+  const QRect pixels = deviceBox(*device, world, box, pad);
+  if (pixels.isEmpty()) return QRect();
+  if (layer.size() != device->pixels.size() || layer.devicePixelRatio() != device->dpr) {
+    layer = QImage(device->pixels.size(), QImage::Format_ARGB32_Premultiplied);
+    layer.setDevicePixelRatio(device->dpr);
+  }
+  for (int y = pixels.top(); y <= pixels.bottom(); ++y) {
+    std::memset(layer.scanLine(y) + 4 * static_cast<size_t>(pixels.left()), 0,
+                4 * static_cast<size_t>(pixels.width()));
+  }
+  return pixels;
+}
+
+/// The second half: `layer`'s `pixels` copied over `painter`'s image at `alpha`.
+void closeLayer(QPainter& painter, const QImage& layer, const QRect& pixels, int alpha) {
+  const qreal dpr = layer.devicePixelRatio();
+  painter.save();
+  painter.resetTransform();
+  painter.setOpacity(painter.opacity() * alpha / 255.0);
+  painter.drawImage(QRectF(QPointF(pixels.topLeft()) / dpr, QSizeF(pixels.size()) / dpr), layer,
+                    QRectF(pixels));
+  painter.restore();
+}
+
+/// Paints a translucent shape, `draw(painter, alpha)`, the way Qt would at `alpha` but without
+/// its thread pool. On a raster device Qt 6.4 splits every translucent fill of more than about a
+/// hundred spans (a path a few pixels wide, a polygon a hundred rows high) into four tasks for
+/// QThreadPool and waits for them (QT_THREAD_PARALLEL_FILLS in qdrawhelper.cpp), and takes the
+/// pool's lock for every batch of spans even when it does not; on a loaded machine the
+/// hand-offs cost more than the fill (a frame of the office waited on them for half its time).
+/// Opaque fills it does in place. So on a raster device the shape is painted opaque (alpha 255)
+/// into `layer`, cleared over the shape's box first, and the box is copied over at `alpha`: the
+/// same coverage times alpha a pixel, within a rounding step (only where parts of one shape
+/// cross, each drawn on its own, are they no darker). `box` is where the shape paints, in world
+/// coordinates under `world`, `pad` pixels more for pens.
+template <typename Draw>
+void paintTranslucent(QPainter& painter, QImage& layer, const QTransform& world, const QRectF& box,
+                      double pad, int alpha, Draw&& draw) {
+  const std::optional<QRect> pixels =
+      alpha >= 255 ? std::nullopt : openLayer(painter, layer, world, box, pad);
+  if (!pixels) {
+    draw(painter, alpha);  // opaque, or a vector device, which keeps the alpha
+    return;
+  }
+  if (pixels->isEmpty()) return;
+  {
+    QPainter p(&layer);
+    p.setRenderHints(painter.renderHints());
+    p.setTransform(world);
+    draw(p, 255);
+  }
+  closeLayer(painter, layer, *pixels, alpha);
+}
+
+/// Strokes closed polygons one pixel wide, antialiased, into `layer` within `clip`: `points`
+/// (device pixels) holds them one after the other, `ends` where each ends. Each side is a
+/// Xiaolin Wu line (every column, or row for a steep side, gives its two nearest pixels the
+/// line's share of them), as Qt's own one-pixel pens draw, and a pixel keeps the most coverage a
+/// side gives it, so where outlines cross they are no darker. A pixel gets `color` (its alpha
+/// times the coverage, premultiplied): the layer is copied over as it is. Qt takes about 400 ns
+/// a side for the same (QCosmeticStroker: a clip and a flush of spans per side); this takes a
+/// few nanoseconds a pixel.
+void strokeRings(QImage& layer, const QRect& clip, const std::vector<QPointF>& points,
+                 const std::vector<size_t>& ends, QColor color) {
+  std::array<QRgb, 256> shade;
+  for (int a = 0; a < 256; ++a) {
+    shade[a] = qPremultiply(withAlpha(color, (a * color.alpha() + 127) / 255).rgba());
+  }
+  uchar* bits = layer.bits();
+  const qsizetype stride = layer.bytesPerLine();
+  const auto x0 = static_cast<unsigned>(clip.left()), y0 = static_cast<unsigned>(clip.top());
+  const auto w = static_cast<unsigned>(clip.width()), h = static_cast<unsigned>(clip.height());
+  const auto plot = [&](int x, int y, double coverage) {
+    if (static_cast<unsigned>(x) - x0 >= w || static_cast<unsigned>(y) - y0 >= h) return;
+    const int a = static_cast<int>(coverage * 255.0 + 0.5);
+    auto& pixel = reinterpret_cast<QRgb*>(bits + y * stride)[x];
+    if (a > qAlpha(pixel)) pixel = shade[a];
+  };
+  // Along the major axis u (x, or y when swapped), a pixel centre at each step.
+  const auto side = [&](QPointF a, QPointF b) {
+    const bool steep = std::abs(b.y() - a.y()) > std::abs(b.x() - a.x());
+    if (steep) {
+      a = a.transposed();
+      b = b.transposed();
+    }
+    if (a.x() > b.x()) std::swap(a, b);
+    if (b.x() - a.x() <= 0.0) return;
+    const double slope = (b.y() - a.y()) / (b.x() - a.x());
+    const int u1 = static_cast<int>(std::ceil(b.x() - 0.5));
+    for (int u = static_cast<int>(std::ceil(a.x() - 0.5)); u < u1; ++u) {
+      const double v = a.y() + (u + 0.5 - a.x()) * slope - 0.5;
+      const double v0 = std::floor(v);
+      const auto j = static_cast<int>(v0);
+      const double f = v - v0;
+      if (steep) {
+        plot(j, u, 1.0 - f);
+        plot(j + 1, u, f);
+      } else {
+        plot(u, j, 1.0 - f);
+        plot(u, j + 1, f);
+      }
+    }
+  };
+  size_t begin = 0;
+  for (const size_t end : ends) {
+    for (size_t i = begin; i + 1 < end; ++i) side(points[i], points[i + 1]);
+    if (end - begin > 2) side(points[end - 1], points[begin]);
+    begin = end;
   }
 }
 
@@ -475,7 +756,8 @@ void MapView::paintMoving(QPainter& painter, const QSize& size, bool on_screen) 
   const Snapshot& s = *snapshot_;
   painter.save();
   painter.setRenderHint(QPainter::Antialiasing, true);
-  painter.setTransform(worldTransform(size));
+  const QTransform world = worldTransform(size);
+  painter.setTransform(world);
   const auto on = [this](Layer l) { return layerVisible(l); };
   const auto color = [](Layer l) { return layerInfo(l).color; };
   const double goal_r = s.goal.tolerance_m;
@@ -483,16 +765,29 @@ void MapView::paintMoving(QPainter& painter, const QSize& size, bool on_screen) 
     // On screen where it glides to (between the last two cycles while the drive plays); an
     // export shows the cycle's pose.
     const core::Pose2 pose = on_screen ? shownPose() : s.pose;
-    painter.setPen(cosmetic(color(Layer::kRobot), 2.0));
-    painter.setBrush(QColor(60, 110, 230, 90));
     const QPointF c = toQt(pose.position());
-    double nose = s.footprint.half_length * 1.4;
-    if (s.footprint.isCircle()) {
-      painter.drawEllipse(c, s.footprint.radius, s.footprint.radius);
-      nose = s.footprint.radius * 1.4;
-    } else {
-      painter.drawPolygon(footprintPolygon(s.footprint, pose));
-    }
+    const double r = s.footprint.radius;
+    const QPolygonF body = s.footprint.isCircle()
+                               ? QPolygonF(QRectF(c - QPointF(r, r), QSizeF(2 * r, 2 * r)))
+                               : footprintPolygon(s.footprint, pose);
+    const auto outline = [&](QPainter& p) {
+      if (s.footprint.isCircle()) {
+        p.drawEllipse(c, r, r);
+      } else {
+        p.drawPolygon(body);
+      }
+    };
+    const QColor fill(60, 110, 230, 90);
+    paintTranslucent(painter, layer_, world, body.boundingRect(), 2.0, fill.alpha(),
+                     [&](QPainter& p, int alpha) {
+                       p.setPen(Qt::NoPen);
+                       p.setBrush(withAlpha(fill, alpha));
+                       outline(p);
+                     });
+    painter.setPen(cosmetic(color(Layer::kRobot), 2.0));
+    painter.setBrush(Qt::NoBrush);
+    outline(painter);
+    const double nose = 1.4 * (s.footprint.isCircle() ? r : s.footprint.half_length);
     painter.drawLine(c, c + nose * QPointF(std::cos(pose.theta), std::sin(pose.theta)));
   }
   if (on_screen && goal_press_) {
@@ -541,7 +836,20 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
     painter.setRenderHint(QPainter::Antialiasing, false);
     painter.resetTransform();
-    painter.drawImage(world.mapRect(cells), grid_image_);
+    if (const std::optional<RasterDevice> device = rasterDevice(painter)) {
+      // Scaled here, to the device's pixels, and copied unscaled.
+      const qreal dpr = device->dpr;
+      const QRectF logical = world.mapRect(cells);
+      const QRect pixels =
+          scaleNearest(grid_image_, QRectF(logical.topLeft() * dpr, logical.size() * dpr),
+                       device->pixels, grid_pixels_);
+      if (!pixels.isEmpty()) {
+        painter.drawImage(QRectF(QPointF(pixels.topLeft()) / dpr, QSizeF(pixels.size()) / dpr),
+                          grid_pixels_, QRectF(QPointF(0, 0), QSizeF(pixels.size())));
+      }
+    } else {
+      painter.drawImage(world.mapRect(cells), grid_image_);
+    }
     painter.restore();
     painter.setPen(cosmetic(QColor(180, 180, 180), 1.0, Qt::DashLine));
     painter.setBrush(Qt::NoBrush);
@@ -549,14 +857,33 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
                             g.height() * g.cellSize()));
   }
   const auto paintWorld = [&](QPainter& p) {
-    p.setPen(cosmetic(color(Layer::kWorld).darker(130), 1.0));
-    p.setBrush(QColor(120, 120, 130, 170));
+    const QPen edge = cosmetic(color(Layer::kWorld).darker(130), 1.0);
+    const QColor fill(120, 120, 130, 170);
     for (const auto& ps : s.shapes) {
-      if (ps.shape.kind == sim::Shape::Kind::kCircle) {
-        p.drawEllipse(toQt(ps.shape.center), ps.shape.radius, ps.shape.radius);
-      } else {
-        p.drawPolygon(boxPolygon(ps.shape));
-      }
+      // Each shape filled, then outlined, as one drawPolygon with both would (so where walls
+      // meet, the fills are darker there as before), the fill through the layer.
+      const sim::Shape& sh = ps.shape;
+      const bool circle = sh.kind == sim::Shape::Kind::kCircle;
+      const QPolygonF corners = circle ? QPolygonF() : boxPolygon(sh);
+      const QRectF bounds =
+          circle ? QRectF(toQt(sh.center) - QPointF(sh.radius, sh.radius),
+                          QSizeF(2 * sh.radius, 2 * sh.radius))
+                 : corners.boundingRect();
+      const auto shape = [&](QPainter& q) {
+        if (circle) {
+          q.drawEllipse(bounds);
+        } else {
+          q.drawPolygon(corners);
+        }
+      };
+      paintTranslucent(p, layer_, world, bounds, 2.0, fill.alpha(), [&](QPainter& q, int alpha) {
+        q.setPen(Qt::NoPen);
+        q.setBrush(withAlpha(fill, alpha));
+        shape(q);
+      });
+      p.setPen(edge);
+      p.setBrush(Qt::NoBrush);
+      shape(p);
     }
   };
   if (on(Layer::kWorld) && raster) {
@@ -592,43 +919,80 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     std::nth_element(across.begin(), across.begin() + across.size() / 2, across.end());
     const double bin = std::clamp(0.9 * across[across.size() / 2], 8.0, 60.0);
     QSet<quint64> drawn;
-    painter.setPen(ellipsePen());
-    painter.setBrush(Qt::NoBrush);
-    // Each outline a polygon of kSides corners (a chord of a few pixels at most): one path
-    // stroked once, where an ellipse each (its curves flattened, its own transform) cost most
-    // of the frame.
-    constexpr int kSides = 40;
-    static const auto unit = [] {
-      std::array<QPointF, kSides> u;
-      for (int i = 0; i < kSides; ++i)
-        u[i] = {std::cos(2 * M_PI * i / kSides), std::sin(2 * M_PI * i / kSides)};
+    // Each outline a polygon of chords about 3 pixels long (12 to 48 of them), which the eye
+    // does not tell from the curve, all stroked at once (strokeRings on an image, one path on
+    // a vector device), where an ellipse each (its curves flattened, its own transform) cost
+    // most of the frame.
+    constexpr int kMinSides = 12, kMaxSides = 48;
+    static const auto units = [] {
+      std::array<std::vector<QPointF>, kMaxSides + 1> u;
+      for (int n = kMinSides; n <= kMaxSides; ++n) {
+        for (int i = 0; i < n; ++i) u[n].emplace_back(std::cos(2 * M_PI * i / n),
+                                                       std::sin(2 * M_PI * i / n));
+      }
       return u;
     }();
-    QPainterPath outlines;
-    QPolygonF outline(kSides + 1);
+    // The corners, in world coordinates, outline after outline.
+    thread_local std::vector<QPointF> corners;
+    thread_local std::vector<size_t> ends;
+    corners.clear();
+    ends.clear();
     for (const auto& e : d.ellipses) {
-      if (std::max(e.axes.along, e.axes.across) * scale_ < 4.0) continue;
+      const double major_px = std::max(e.axes.along, e.axes.across) * scale_;
+      if (major_px < 4.0) continue;
       const auto bx = static_cast<qint64>(std::floor(e.center.x() * scale_ / bin));
       const auto by = static_cast<qint64>(std::floor(e.center.y() * scale_ / bin));
       const quint64 key = (static_cast<quint64>(bx) << 32) ^ static_cast<quint32>(by);
       if (drawn.contains(key)) continue;
       drawn.insert(key);
       const double c = std::cos(e.heading), sn = std::sin(e.heading);
-      for (int i = 0; i < kSides; ++i) {
-        const double u = e.axes.along * unit[i].x(), w = e.axes.across * unit[i].y();
-        outline[i] = QPointF(e.center.x() + c * u - sn * w, e.center.y() + sn * u + c * w);
+      const auto sides = std::clamp(static_cast<int>(std::ceil(2 * M_PI * major_px / 3.0)),
+                                    kMinSides, kMaxSides);
+      for (const QPointF& unit : units[sides]) {
+        const double u = e.axes.along * unit.x(), w = e.axes.across * unit.y();
+        corners.emplace_back(e.center.x() + c * u - sn * w, e.center.y() + sn * u + c * w);
       }
-      outline[kSides] = outline[0];
-      outlines.addPolygon(outline);
+      ends.push_back(corners.size());
     }
-    painter.drawPath(outlines);
+    const QPen pen = ellipsePen();
+    const auto by_x = [](const QPointF& a, const QPointF& b) { return a.x() < b.x(); };
+    const auto by_y = [](const QPointF& a, const QPointF& b) { return a.y() < b.y(); };
+    const auto [x0, x1] = std::minmax_element(corners.begin(), corners.end(), by_x);
+    const auto [y0, y1] = std::minmax_element(corners.begin(), corners.end(), by_y);
+    const QRectF box = corners.empty()
+                           ? QRectF()
+                           : QRectF(QPointF(x0->x(), y0->y()), QPointF(x1->x(), y1->y()));
+    if (corners.empty()) {
+      // None large enough to outline.
+    } else if (const auto pixels = openLayer(painter, layer_, world, box, 2.0)) {
+      if (!pixels->isEmpty()) {
+        // Stroked here, in the device's pixels, and copied over (the pen's alpha is in them).
+        const QTransform device = world * QTransform::fromScale(layer_.devicePixelRatio(),
+                                                                 layer_.devicePixelRatio());
+        for (QPointF& p : corners) p = device.map(p);
+        strokeRings(layer_, *pixels, corners, ends, pen.color());
+        closeLayer(painter, layer_, *pixels, 255);
+      }
+    } else {
+      QPainterPath outlines;
+      size_t begin = 0;
+      for (const size_t end : ends) {
+        QPolygonF outline(corners.begin() + begin, corners.begin() + end);
+        outline << outline.front();
+        outlines.addPolygon(outline);
+        begin = end;
+      }
+      painter.setPen(pen);
+      painter.setBrush(Qt::NoBrush);
+      painter.drawPath(outlines);
+    }
   }
   if (on(Layer::kTrail) && s.trail.size() > 1) {
     QPolygonF trail;
     for (const auto& p : s.trail) trail << toQt(p);
     painter.setPen(trailPen());
     painter.setBrush(Qt::NoBrush);
-    painter.drawPolyline(trail);
+    strokeSegments(painter, trail, false, raster);
   }
   if (on(Layer::kLaser) && raster) {
     // A dot each: the same dot painted once and copied to each hit (in device pixels), where
@@ -661,18 +1025,30 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
     return QPolygonF{toQt(t.robot), toQt(t.collision), toQt(t.visible)};
   };
   if (on(Layer::kTriangle) && s.has_cycle && d.has_triangle) {
-    // Under the paths, so they stay readable across it.
+    // Under the paths, so they stay readable across it: the fill, then its outline.
+    const QPolygonF t = triangle(d.triangle);
+    paintTranslucent(painter, layer_, world, t.boundingRect(), 2.0, triangleFill().alpha(),
+                     [&](QPainter& p, int alpha) {
+                       p.setPen(Qt::NoPen);
+                       p.setBrush(withAlpha(triangleFill(), alpha));
+                       p.drawPolygon(t);
+                     });
     painter.setPen(trianglePen());
-    painter.setBrush(triangleFill());
-    painter.drawPolygon(triangle(d.triangle));
+    strokeSegments(painter, t, true, raster);
   }
   const auto polyline = [&](const std::vector<core::Vec2>& path, const QPen& pen) {
     if (path.size() < 2) return;
     QPolygonF line;
+    line.reserve(static_cast<qsizetype>(path.size()));
     for (const auto& p : path) line << toQt(p);
-    painter.setPen(pen);
-    painter.setBrush(Qt::NoBrush);
-    painter.drawPolyline(line);
+    paintTranslucent(painter, layer_, world, line.boundingRect(), pen.widthF() + 2.0,
+                     pen.color().alpha(), [&](QPainter& p, int alpha) {
+                       QPen opaque = pen;
+                       opaque.setColor(withAlpha(pen.color(), alpha));
+                       p.setPen(opaque);
+                       p.setBrush(Qt::NoBrush);
+                       strokeSegments(p, line, false, raster);
+                     });
   };
   // The smoothed path thick and solid, A*'s thin and dashed over it: both seen where they agree.
   if (on(Layer::kSmoothPath) && s.has_cycle) polyline(d.smoothed_path, smoothPathPen());
@@ -707,9 +1083,16 @@ void MapView::paintScene(QPainter& painter, const QSize& size) const {
   const double goal_r = s.goal.tolerance_m;
   if (on(Layer::kGoal)) {
     const QPointF g = toQt(s.goal.position);
+    const QRectF disc(g - QPointF(goal_r, goal_r), QSizeF(2 * goal_r, 2 * goal_r));
+    constexpr int kGoalFillAlpha = 40;
+    paintTranslucent(painter, layer_, world, disc, 2.0, kGoalFillAlpha, [&](QPainter& p, int a) {
+      p.setPen(Qt::NoPen);
+      p.setBrush(withAlpha(color(Layer::kGoal), a));
+      p.drawEllipse(disc);
+    });
     painter.setPen(cosmetic(color(Layer::kGoal), 2.0));
-    painter.setBrush(withAlpha(color(Layer::kGoal), 40));
-    painter.drawEllipse(g, goal_r, goal_r);
+    painter.setBrush(Qt::NoBrush);
+    painter.drawEllipse(disc);
     if (s.goal.yaw) {
       // The heading to arrive with: an arrow out of the circle, at least 28 pixels long.
       const double L = std::max(goal_r * 1.6, 28.0 / scale_);
@@ -731,12 +1114,23 @@ void MapView::paintLegend(QPainter& painter, const QSize& size) const {
   const QFontMetrics fm(font);
   // Compact, in a corner: only the layers shown that have something to show.
   std::vector<const LayerInfo*> rows;
-  int text_w = 0;
+  unsigned row_mask = 0;
   for (const auto& i : layerInfos()) {
     if (i.layer == Layer::kLegend || !layerVisible(i.layer) || !layerHasContent(s, i.layer))
       continue;
     rows.push_back(&i);
-    text_w = std::max(text_w, fm.horizontalAdvance(QString::fromUtf8(i.name)));
+    row_mask |= static_cast<unsigned>(i.layer);
+  }
+  // The box is the same as long as its rows and font are: in pixels, painted once and copied.
+  const bool image = rasterDevice(painter).has_value();
+  const qreal dpr = painter.device()->devicePixelRatioF();
+  const bool cached = image && !legend_image_.isNull() && legend_rows_ == row_mask &&
+                      legend_font_ == font && legend_image_.devicePixelRatio() == dpr;
+  int text_w = legend_text_w_;
+  if (!cached) {
+    text_w = 0;
+    for (const LayerInfo* i : rows)
+      text_w = std::max(text_w, fm.horizontalAdvance(QString::fromUtf8(i->name)));
   }
   const int line = fm.height(), sw = 18, pad = 4;
   if (!rows.empty()) {
@@ -767,15 +1161,37 @@ void MapView::paintLegend(QPainter& painter, const QSize& size) const {
         box = c;
       }
     }
-    painter.setPen(QColor(190, 190, 190));
-    painter.setBrush(QColor(255, 255, 255, 200));
-    painter.drawRect(box);
-    int y = box.top() + pad;
-    for (const LayerInfo* i : rows) {
-      paintLayerSwatch(painter, QRectF(box.left() + pad, y + 2, sw, line - 4), i->layer);
-      painter.setPen(QColor(25, 25, 25));
-      painter.drawText(box.left() + pad + sw + 5, y + fm.ascent(), QString::fromUtf8(i->name));
-      y += line;
+    const auto paintBox = [&](QPainter& p, const QRect& at) {
+      p.setPen(QColor(190, 190, 190));
+      p.setBrush(QColor(255, 255, 255, 200));
+      p.drawRect(at);
+      int y = at.top() + pad;
+      for (const LayerInfo* i : rows) {
+        paintLayerSwatch(p, QRectF(at.left() + pad, y + 2, sw, line - 4), i->layer);
+        p.setPen(QColor(25, 25, 25));
+        p.drawText(at.left() + pad + sw + 5, y + fm.ascent(), QString::fromUtf8(i->name));
+        y += line;
+      }
+    };
+    if (image) {
+      // With a margin of 2 pixels for the frame's pen; whole pixels away, so the same pixels.
+      const QPoint margin(2, 2);
+      if (!cached) {
+        legend_image_ =
+            QImage((box.size() + QSize(4, 4)) * dpr, QImage::Format_ARGB32_Premultiplied);
+        legend_image_.setDevicePixelRatio(dpr);
+        legend_image_.fill(Qt::transparent);
+        QPainter p(&legend_image_);
+        p.setRenderHints(painter.renderHints());
+        p.setFont(font);
+        paintBox(p, QRect(margin, box.size()));
+        legend_rows_ = row_mask;
+        legend_font_ = font;
+        legend_text_w_ = text_w;
+      }
+      painter.drawImage(QPointF(box.topLeft() - margin), legend_image_);
+    } else {
+      paintBox(painter, box);
     }
   }
   // What is happening, bottom left.

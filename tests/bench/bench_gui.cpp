@@ -4,7 +4,11 @@
 // BM_Gui/long_drive/office/<minutes>: the whole studio window, offscreen, recording, driving the
 // office there and back as fast as the machine allows for that many simulated minutes; its
 // counters are the resident memory (MB) after 1, 10, 30 and 60 simulated minutes and the peak,
-// which stay flat after the first minute, and how many legs ended short of their goal.
+// which stay flat after the first minute (rss_mb_growth_after_1min, the end's less the first
+// minute's, within 5 MB), malloc's bytes in use at the same times (heap_mb_*: RSS growing
+// without them is not the program's), and how many legs ended short of their goal.
+// COLAV_BENCH_RSS_LOG=FILE logs every simulated minute (RSS, heap in use and free, anonymous and
+// file pages, threads).
 #include <benchmark/benchmark.h>
 
 #include <QAction>
@@ -14,8 +18,10 @@
 #include <QPainter>
 #include <QThread>
 
+#include <malloc.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -92,6 +98,27 @@ double residentMb() {
   statm >> pages >> resident;
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
 }
+/// The heap's bytes in use (every arena's, and the blocks mapped on their own), in MB: RSS that
+/// grows without them grows outside malloc's books (or in its free lists: fragmentation).
+double heapInUseMb() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / 1e6;
+}
+/// What the resident memory is made of, for the log: anonymous (heap, stacks, images) and file
+/// pages (code, fonts), and malloc's free bytes kept in its arenas, in MB.
+std::string memoryBreakdown() {
+  std::ifstream rollup("/proc/self/smaps_rollup");
+  std::string key;
+  double rss_kb = 0.0, anon_kb = 0.0, value = 0.0;
+  while (rollup >> key) {
+    if (key == "Rss:" && rollup >> value) rss_kb = value;
+    if (key == "Anonymous:" && rollup >> value) anon_kb = value;
+  }
+  const struct mallinfo2 m = mallinfo2();
+  return std::to_string(anon_kb / 1e3) + ' ' + std::to_string((rss_kb - anon_kb) / 1e3) + ' ' +
+         std::to_string(static_cast<double>(m.fordblks) / 1e6) + ' ' +
+         std::to_string(static_cast<double>(m.arena + m.hblkhd) / 1e6);
+}
 double peakResidentMb() {
   std::ifstream status("/proc/self/status");
   std::string key;
@@ -137,14 +164,30 @@ void longDrive(benchmark::State& state, double minutes) {
     int ends = 0;
     bool to_there = true;
     int next_minute = 1;
+    // COLAV_BENCH_RSS_LOG=FILE: every simulated minute's RSS and heap in use, a line each.
+    std::ofstream log;
+    if (const QString file = qEnvironmentVariable("COLAV_BENCH_RSS_LOG"); !file.isEmpty()) {
+      log.open(file.toStdString());
+      log << "minute rss_mb heap_in_use_mb wall_s anon_mb file_mb heap_free_mb heap_mb threads\n";
+    }
+    const auto started = std::chrono::steady_clock::now();
     while (window.latest() && window.latest()->t_s < 60.0 * minutes) {
       QApplication::processEvents(QEventLoop::AllEvents, 20);
       QThread::msleep(1);
       const gui::SnapshotPtr s = window.latest();
       if (s->t_s >= 60.0 * next_minute) {
         for (const int m : {1, 10, 30, 60}) {
-          if (m == next_minute)
-            state.counters["rss_mb_" + std::to_string(m) + "min"] = residentMb();
+          if (m != next_minute) continue;
+          state.counters["rss_mb_" + std::to_string(m) + "min"] = residentMb();
+          state.counters["heap_mb_" + std::to_string(m) + "min"] = heapInUseMb();
+        }
+        if (log) {
+          const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - started;
+          log << next_minute << ' ' << residentMb() << ' ' << heapInUseMb() << ' ' << wall.count()
+              << ' ' << memoryBreakdown() << ' '
+              << std::distance(std::filesystem::directory_iterator("/proc/self/task"),
+                               std::filesystem::directory_iterator())
+              << std::endl;
         }
         ++next_minute;
       }
@@ -157,6 +200,11 @@ void longDrive(benchmark::State& state, double minutes) {
       }
     }
     state.counters["rss_mb_end"] = residentMb();
+    // The criterion: flat after the first minute, within 5 MB of it at the end.
+    if (state.counters.count("rss_mb_1min") != 0) {
+      state.counters["rss_mb_growth_after_1min"] =
+          state.counters["rss_mb_end"] - state.counters["rss_mb_1min"];
+    }
     state.counters["not_reached"] = ends;
     state.counters["simulated_min"] = window.latest() ? window.latest()->t_s / 60.0 : 0.0;
   }
