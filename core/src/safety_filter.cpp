@@ -25,8 +25,8 @@ bool SafetyFilter::backAllowed(const SafetyInput& in, const Command& c) {
   // Blind, slowly only: the track is a memory, not a sight (docs/algorithm.md §12.4).
   if (c.v < -in.params->escape_v_mps - 1e-9) return false;
   return in.track != nullptr &&
-         in.track->coversSweep(in.footprint, in.pose, in.velocity, c, sweepSettings(in, in.params->reactionTime()),
-                               in.track_since);
+         in.track->coversSweep(in.footprint, in.pose, in.velocity, c,
+                               sweepSettings(in, in.params->reactionTime()), in.track_since);
 }
 
 bool SafetyFilter::passes(const SafetyInput& in, const Command& c, SweepResult* sweep) {
