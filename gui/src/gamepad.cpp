@@ -31,6 +31,9 @@ bool Gamepad::start(QString* why) {
   // The studio has the focus rules of its own window: SDL must not stop reading a pad because
   // it has no window of its own in focus.
   SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
+  // SDL would catch SIGINT and SIGTERM and only queue a quit event, which no one here reads, so
+  // the studio would go on running when asked to stop (kill, a session's end, a test's cleanup).
+  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   if (SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER) != 0) {
     if (why != nullptr) *why = QString::fromUtf8(SDL_GetError());
     return false;

@@ -33,8 +33,19 @@ const child = spawn(studio, ["--scenario", scenario, "--no-record", "--foxglove"
   env: { ...process.env, QT_QPA_PLATFORM: "offscreen", XDG_RUNTIME_DIR: runtime },
 });
 let stderr = "";
-const finish = (code) => {
-  child.kill();
+// The studio ends on SIGTERM, as a desktop program must (SDL, which it uses for game pads, would
+// otherwise catch the signal and leave it running).
+const finish = async (code) => {
+  const ended = new Promise((resolve) => {
+    if (child.exitCode !== null || child.signalCode !== null) resolve(true);
+    else child.once("exit", () => resolve(true));
+  });
+  child.kill("SIGTERM");
+  if (!(await Promise.race([ended, sleep(5000).then(() => false)]))) {
+    console.error("check_studio_ws: colav-studio still running 5 s after SIGTERM");
+    child.kill("SIGKILL");
+    code = 1;
+  }
   rmSync(work, { recursive: true, force: true });
   process.exit(code);
 };
@@ -48,7 +59,7 @@ const url = await Promise.race([
     child.on("exit", (code) => reject(new Error(`colav-studio ended (${code}) before serving: ${stderr}`)));
   }),
   sleep(20000).then(() => { throw new Error(`colav-studio not serving in 20 s: ${stderr}`); }),
-]).catch((e) => { console.error(`check_studio_ws: ${e.message}`); finish(1); });
+]).catch((e) => { console.error(`check_studio_ws: ${e.message}`); return finish(1); });
 console.log(`serving: ${url}`);
 expect(url.startsWith("ws://127.0.0.1:"), `not on 127.0.0.1 only: ${url}`);
 
@@ -66,7 +77,7 @@ client.on("error", (e) => problems.push(`client error: ${e.message ?? e}`));
 const channels = await Promise.race([advertised, sleep(10000).then(() => null)]);
 if (!channels) {
   console.error("check_studio_ws: no advertise in 10 s");
-  finish(1);
+  await finish(1);
 }
 const topics = channels.map((c) => c.topic).sort();
 console.log(`server: ${info?.name}; advertised: ${topics.join(" ")}`);
@@ -122,7 +133,7 @@ console.log(`stop seen ${stopAt ? (stopAt.arrival - last).toFixed(0) : "never"} 
 expect(stopAt && stopAt.arrival - last <= 600, "the stop not seen within 0.6 s of the last Twist");
 if (problems.length > 0) {
   console.error(`check_studio_ws: FAILED\n  ${problems.join("\n  ")}`);
-  finish(1);
+  await finish(1);
 }
 console.log("check_studio_ws: passed");
-finish(0);
+await finish(0);
