@@ -160,6 +160,25 @@ double bruteForceRange(const World& world, const Vec2& o, const Vec2& d, double 
   return best;
 }
 
+// `count` random boxes and circles within +-half of the origin; every `moving`-th (from the
+// fifth) moves `dx` m along x and 3 m across, every `appearing`-th (from the seventh) appears
+// after 1-3 s.
+std::vector<Obstacle> randomShapes(std::mt19937_64& rng, int count, const Vec2& half, int moving,
+                                   int appearing, double dx) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Obstacle> obstacles;
+  for (int i = 0; i < count; ++i) {
+    const double x = half.x() * (2 * u(rng) - 1), y = half.y() * (2 * u(rng) - 1);
+    Obstacle o = single(i % 3 == 0 ? box(x, y, 2 * M_PI * u(rng), 0.02 + 0.5 * u(rng),
+                                         0.02 + 0.3 * u(rng))
+                                   : circle(x, y, 0.02 + 0.3 * u(rng)));
+    if (i % moving == 5) o.motion = Motion{{{x + dx, y - 1}, {x, y + 2}}, 0.8, 0.5, true};
+    if (i % appearing == 7) o.appear_at_s = 1.0 + 2.0 * u(rng);
+    obstacles.push_back(o);
+  }
+  return obstacles;
+}
+
 TEST(WorldRays, TheGridAndTheTreeGiveEveryRayTheRangeOfTestingEveryShapeToTheBit) {
   // Still shapes (filed in the ray grid; a few very long walls, left to the tree), moving and
   // appearing ones (in the tree); rays from inside and outside the shapes' bounds, along the
@@ -167,17 +186,7 @@ TEST(WorldRays, TheGridAndTheTreeGiveEveryRayTheRangeOfTestingEveryShapeToTheBit
   std::mt19937_64 rng(19);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int w = 0; w < 6; ++w) {
-    std::vector<Obstacle> obstacles;
-    const int count = 20 + 150 * w;
-    for (int i = 0; i < count; ++i) {
-      const double x = -10 + 20 * u(rng), y = -6 + 12 * u(rng);
-      Obstacle o = single(i % 3 == 0 ? box(x, y, 2 * M_PI * u(rng), 0.02 + 0.5 * u(rng),
-                                           0.02 + 0.3 * u(rng))
-                                     : circle(x, y, 0.02 + 0.3 * u(rng)));
-      if (i % 17 == 5) o.motion = Motion{{{x + 3, y - 1}, {x, y + 2}}, 0.8, 0.5, true};
-      if (i % 23 == 7) o.appear_at_s = 1.0 + 2.0 * u(rng);
-      obstacles.push_back(o);
-    }
+    std::vector<Obstacle> obstacles = randomShapes(rng, 20 + 150 * w, {10, 6}, 17, 23, 3);
     obstacles.push_back(single(box(0, 6.5, 0.0, 10.0, 0.1)));      // a long wall
     obstacles.push_back(single(box(0, 0, M_PI / 4, 14.0, 0.05)));  // a long diagonal one
     if (w == 5) obstacles.push_back(single(box(0, 0, 0.3, 300.0, 0.05)));  // vast: coarse cells
@@ -215,17 +224,8 @@ TEST(WorldRays, AFanCastShapeByShapeGivesEachRayItsOwnRangeToTheBit) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   long fans = 0;
   for (int w = 0; w < 5; ++w) {
-    std::vector<Obstacle> obstacles;
-    const int count = w == 4 ? 2500 : 10 + 120 * w;
-    for (int i = 0; i < count; ++i) {
-      const double x = -8 + 16 * u(rng), y = -5 + 10 * u(rng);
-      Obstacle o = single(i % 3 == 0 ? box(x, y, 2 * M_PI * u(rng), 0.02 + 0.5 * u(rng),
-                                           0.02 + 0.3 * u(rng))
-                                     : circle(x, y, 0.02 + 0.3 * u(rng)));
-      if (i % 13 == 5) o.motion = Motion{{{x + 2, y - 1}, {x, y + 2}}, 0.8, 0.5, true};
-      if (i % 19 == 7) o.appear_at_s = 1.0 + 2.0 * u(rng);
-      obstacles.push_back(o);
-    }
+    std::vector<Obstacle> obstacles =
+        randomShapes(rng, w == 4 ? 2500 : 10 + 120 * w, {8, 5}, 13, 19, 2);
     obstacles.push_back(single(box(0, 5.5, 0.0, 9.0, 0.1)));
     World world(obstacles);
     std::vector<double> angles, ranges;
