@@ -41,12 +41,22 @@ inline void acquire([[maybe_unused]] const void* key) {
 #endif
 }
 
+#ifdef COLAV_TSAN
+#define COLAV_UNSEEN_BY_TSAN __attribute__((no_sanitize("thread")))
+#else
+#define COLAV_UNSEEN_BY_TSAN
+#endif
+
+// A value read without ThreadSanitizer's eye: the key that is about to be acquired, which the
+// other thread wrote before its release (the read has to come before the acquire).
+template <class T>
+COLAV_UNSEEN_BY_TSAN T unseen(const T& value) {
+  return value;
+}
+
 // Whether an event is a queued call or signal, read without ThreadSanitizer's eye: the event was
 // written by the thread that posted it, and this is the read that decides whether to acquire.
-#ifdef COLAV_TSAN
-__attribute__((no_sanitize("thread")))
-#endif
-inline bool isQueuedCall(const QEvent* event) {
+COLAV_UNSEEN_BY_TSAN inline bool isQueuedCall(const QEvent* event) {
   return event->type() == QEvent::MetaCall;
 }
 
@@ -62,10 +72,10 @@ class Carried {
   Carried(const Carried& other) : key_(other.key_), f_(other.f_) { release(key_); }
   Carried& operator=(const Carried&) = delete;
   Carried& operator=(Carried&&) = delete;
-  ~Carried() { acquire(key_); }
+  ~Carried() { acquire(unseen(key_)); }
 
   void operator()() {
-    acquire(key_);
+    acquire(unseen(key_));
     f_();
     release(key_);
   }
