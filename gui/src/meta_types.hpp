@@ -25,12 +25,10 @@ struct RobotAddress {
 };
 using LinkRobotPtr = std::shared_ptr<sim::LinkRobot>;
 using RecordingPtr = std::shared_ptr<const sim::Recording>;
-// As the controller's signals carry them to the window (thread_handover.hpp).
-using HandedSnapshot = handover::Handed<SnapshotPtr>;
+// As the controller's robotConnected carries it to the window (thread_handover.hpp).
 using HandedLinkRobot = handover::Handed<LinkRobotPtr>;
 }  // namespace colav::gui
 Q_DECLARE_METATYPE(colav::gui::RobotAddress)
 Q_DECLARE_METATYPE(colav::gui::LinkRobotPtr)
 Q_DECLARE_METATYPE(colav::gui::RecordingPtr)
-Q_DECLARE_METATYPE(colav::gui::HandedSnapshot)
 Q_DECLARE_METATYPE(colav::gui::HandedLinkRobot)

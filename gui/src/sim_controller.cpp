@@ -55,7 +55,6 @@ SimController::SimController(QObject* parent) : QObject(parent), timer_(this), l
   qRegisterMetaType<RobotAddress>();
   qRegisterMetaType<LinkRobotPtr>();
   qRegisterMetaType<RecordingPtr>();
-  qRegisterMetaType<HandedSnapshot>();
   qRegisterMetaType<HandedLinkRobot>();
   connect(&timer_, &QTimer::timeout, this, &SimController::tick);
   connect(&link_timer_, &QTimer::timeout, this, &SimController::serviceLink);
@@ -633,7 +632,7 @@ void SimController::publish() {
     s->hits = f.scan.hitPoints(f.pose);
   }
   handover::release(this);
-  emit snapshotReady({std::move(s), this});
+  emit snapshotReady(std::move(s));
 }
 
 }  // namespace colav::gui

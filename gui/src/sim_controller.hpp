@@ -122,8 +122,9 @@ class SimController : public QObject {
 
  signals:
   // Each is emitted after handover::release(this), and the window acquires on delivery, so that
-  // ThreadSanitizer sees Qt's ordering of the handover (thread_handover.hpp).
-  void snapshotReady(colav::gui::HandedSnapshot snapshot);
+  // ThreadSanitizer sees Qt's ordering of the handover (thread_handover.hpp); snapshotReady is
+  // taken on this thread, through the window's mailbox (MainWindow::offerSnapshot).
+  void snapshotReady(colav::gui::SnapshotPtr snapshot);
   void playingChanged(bool playing);
   /// A parameter change or goal the drive refused, with why.
   void problem(QString message);
