@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 
 namespace colav::core {
 namespace {
@@ -33,6 +34,153 @@ double bangBangTime(double rest, double w, double a, double vmax, double v_end) 
   const double d_ramps = (vmax * vmax - w * w) / (2 * a) + (vmax * vmax - ve * ve) / (2 * a);
   return (vmax - w) / a + (vmax - ve) / a + (rest - d_ramps) / vmax;
 }
+
+// A lower bound on the steps a translation needs to cover its goal distance, from what
+// bangBangTime leaves out: every node must be able to brake before the obstacle,
+// v*T + v^2/(2a) <= R - s with R = hit - margin, so its speed is at most the braking envelope
+//   e(s) = min(cap, a * (sqrt(T^2 + 2 (R - s) / a) - T)),
+// which falls to 0 at R about as (R - s) / T. A goal next to the obstacle is therefore crept up
+// to, and bangBangTime, which brakes at a to v_end, misses those steps: the search then expands
+// most of its budget on the plateau of nodes the missing steps leave below the goal's f.
+//
+// The bound relaxes the lattice to what each step can at most cover. Node k (after the first)
+// has v_k <= e(s_k) and v_k <= U_k = v_0 + k * a * dt, so step k, s_k = s_{k-1} + dt/2 *
+// (v_{k-1} + v_k), has
+//   s_k - dt/2 * min(U_k, e(s_k)) <= s_{k-1} + dt/2 * min(U_{k-1}, e(s_{k-1})).
+// The left side rises with s_k (e falls), so this bounds s_k from above in closed form; the
+// right side rises with s_{k-1} when T >= dt/2 (its slope is at least 1 - dt / (2T)), so
+// iterating from the node's position bounds every later node's position from above, and the
+// first step at which the bound reaches the goal bounds the steps from below. Once U_k >= e(s_k),
+// dropping U changes nothing, and the rest is the same map P for every node: the positions t_n
+// from which n of its steps reach the goal are computed once per search (P^-1 in closed form
+// too), and a node iterates only its acceleration steps (a few) before it looks its position up
+// among them.
+class EnvelopeBound {
+ public:
+  // `cap` is the lattice's top speed; `max_steps` how many of P's steps are worth tabling (the
+  // horizon); `table` keeps its storage between searches.
+  EnvelopeBound(const TranslationGoal& goal, const MotionLimits& lim, double cap, int max_steps,
+                std::vector<double>& table)
+      : t_(table) {
+    a_ = lim.acc_v;
+    h_ = 0.5 * lim.dt;
+    T_ = goal.reaction_time;
+    R_ = goal.hit_distance - goal.margin;
+    cap_ = cap;
+    goal_ = goal.distance - goal.rest_tolerance;
+    t_.clear();
+    // Needs the map to be monotone (T >= dt/2: the planner's T_react is dt + reaction_time) and
+    // a goal some node can reach (v = 0 already fails the braking check beyond R).
+    active_ = a_ > 0 && h_ > 0 && cap_ > 0 && T_ >= h_ && goal_ <= R_;
+    if (!active_) return;
+    t_.push_back(goal_);
+    while (static_cast<int>(t_.size()) <= max_steps && t_.back() > 0.0) {
+      const double t = t_.back();
+      const double s = preimage(t - h_ * envelope(t));
+      if (t - s < 1e-9) break;  // at R itself the envelope stands still: no further step
+      t_.push_back(s);
+    }
+  }
+
+  // At most the steps from (s, v) to s >= the goal (0 when the bound knows nothing), interpolated
+  // within the last step so that nearer nodes rank first; never more than the true count.
+  double steps(double s, double v) const {
+    if (!active_ || v > cap_ || s >= goal_) return 0.0;
+    double u = v;  // U_k
+    for (int k = 0;; ++k) {
+      const double e = envelope(s);
+      // The node's own speed passes its braking check (only the root's need not).
+      if (u >= e && (k > 0 || v <= e)) return k + pureSteps(s);
+      const double rhs = s + h_ * (k == 0 ? v : u);
+      u += 2.0 * h_ * a_;
+      const double next = std::min(rhs + h_ * u, image(rhs));
+      if (next >= goal_) return k + (goal_ - s) / (next - s);
+      s = next;
+    }
+  }
+
+ private:
+  double envelope(double s) const {
+    if (s >= R_) return 0.0;
+    // A hair above the exact root, so that rounding never puts a node above its envelope.
+    const double e = a_ * (std::sqrt(T_ * T_ + 2.0 * (R_ - s) / a_) - T_) * (1.0 + 1e-12);
+    return std::min(cap_, e);
+  }
+  // The largest x with x - dt/2 * e(x) <= r. With y = sqrt(T^2 + 2 (R - x) / a) the envelope's
+  // branch is (y + dt/2)^2 = (T + dt/2)^2 + 2 (R - r) / a.
+  double image(double r) const {
+    if (r >= R_) return r;
+    const double y = -h_ + std::sqrt((T_ + h_) * (T_ + h_) + 2.0 * (R_ - r) / a_);
+    return std::min(r + h_ * cap_, R_ - 0.5 * a_ * (y * y - T_ * T_));
+  }
+  // The smallest x with x + dt/2 * e(x) >= r: (y - dt/2)^2 = (T - dt/2)^2 + 2 (R - r) / a.
+  double preimage(double r) const {
+    if (r >= R_) return R_;
+    const double y = h_ + std::sqrt((T_ - h_) * (T_ - h_) + 2.0 * (R_ - r) / a_);
+    return std::max(r - h_ * cap_, R_ - 0.5 * a_ * (y * y - T_ * T_));
+  }
+
+  // The steps of P from s (below the goal): n - 1 and a fraction where t_n <= s < t_{n-1}.
+  double pureSteps(double s) const {
+    // t_ falls: the first entry at or below s.
+    const auto it = std::lower_bound(t_.begin(), t_.end(), s, std::greater<>());
+    if (it == t_.end()) {  // beyond the table: no step covers more than dt * cap
+      return static_cast<double>(t_.size() - 1) + (t_.back() - s) / (2.0 * h_ * cap_);
+    }
+    const size_t n = static_cast<size_t>(it - t_.begin());
+    return static_cast<double>(n - 1) + (t_[n - 1] - s) / (t_[n - 1] - t_[n]);
+  }
+
+  std::vector<double>& t_;  // t_n, falling
+  double a_ = 0, h_ = 0, T_ = 0, R_ = 0, cap_ = 0, goal_ = 0;
+  bool active_ = false;
+};
+
+// The translation search's heuristic in steps: the larger of the unconstrained profile's time
+// and the braking envelope's bound, 0 on a goal node (braking to v_end is not asked of it).
+class TranslationHeuristic {
+ public:
+  // `bounded`: the braking envelope's bound; else the unconstrained profile alone, as the
+  // search first had it (its v_end from d, and goal nodes ranked by their braking to it).
+  TranslationHeuristic(const TranslationGoal& goal, const MotionLimits& lim, int max_depth,
+                       std::vector<double>& table, bool bounded)
+      : goal_(goal),
+        bounded_(bounded),
+        lim_(lim),
+        dv_(lim.acc_v * lim.dt / 3.0),
+        unit_(0.5 * dv_ * lim.dt),
+        envelope_(goal, lim, bounded ? std::floor(lim.max_v / dv_ + 1e-9) * dv_ : 0.0,
+                  max_depth + 1, table) {
+    // The fastest speed at which the goal distance may be covered: at rest for the final goal,
+    // else the speed that can still brake before the obstacle from the nearest point that
+    // counts as covered (from d itself it would be slower, and the bound would not be one).
+    const double t_react = goal.reaction_time;
+    const double room =
+        goal.hit_distance - goal.distance + (bounded ? goal.rest_tolerance : 0.0) - goal.margin;
+    v_end_ = goal.arrive_at_rest || room <= 0
+                 ? 0.0
+                 : lim.acc_v * (-t_react + std::sqrt(t_react * t_react + 2.0 * room / lim.acc_v));
+  }
+
+  double operator()(std::int32_t m, std::int32_t j) const {
+    const double s = m * unit_;
+    if (bounded_ && !goal_.arrive_at_rest && s >= goal_.distance - goal_.rest_tolerance) return 0.0;
+    const double rest = goal_.distance - m * unit_ - goal_.rest_tolerance;
+    // Above the top speed (entering a passage fast), where the speed must come down a step a
+    // cycle, the profile starts from the top speed: more than the steps then, but it makes the
+    // search come down at once, as before.
+    const double w = j * dv_;
+    const double h = bangBangTime(rest, w, lim_.acc_v, lim_.max_v, v_end_) / lim_.dt;
+    return std::max(h, envelope_.steps(s, w));
+  }
+
+ private:
+  const TranslationGoal& goal_;
+  bool bounded_;
+  const MotionLimits& lim_;
+  double dv_, unit_, v_end_ = 0.0;
+  EnvelopeBound envelope_;
+};
 
 // A small open-addressing set of (m, j) states, cleared in O(1) by a stamp.
 class StateSet {
@@ -131,20 +279,27 @@ Open popOpen(std::vector<Open>& heap) {
 constexpr double kWeight = 1.2;
 
 // A* over lattice states. `expand(node, emit)` calls emit(m, j) for each child; `is_goal(node)`
-// and `heuristic(m, j, depth)` in steps. Returns the node that ends the plan.
+// and `heuristic(m, j)` in steps. Returns the node that ends the plan. With `whole_steps`, f
+// takes the heuristic rounded up: a plan has whole steps, so a bound on them rounded up is still
+// a bound, and f no longer ranks a node whose goal is 6.1 steps away as if it were 7.3 - 1.2;
+// the fraction still breaks f's ties (nearer the goal first) and picks the best plan.
 template <class Expand, class IsGoal, class Heuristic>
 int latticeSearch(Buffers& b, std::int32_t m0, std::int32_t j0, int max_depth, int max_nodes,
                   Expand&& expand, IsGoal&& is_goal, Heuristic&& heuristic, bool* reached,
-                  int* expansions) {
+                  int* expansions, bool whole_steps, bool* out_of_nodes = nullptr) {
+  auto key = [whole_steps](double h) {
+    return kWeight * (whole_steps ? std::ceil(h - 1e-9) : h);
+  };
   b.nodes.clear();
   b.open.clear();
   StateSet closed(b, max_nodes);
   const double h0 = heuristic(m0, j0);
-  b.nodes.push_back({m0, j0, 0, -1, kWeight * h0, h0});
-  b.open.push_back({kWeight * h0, h0, 0});
+  b.nodes.push_back({m0, j0, 0, -1, key(h0), h0});
+  b.open.push_back({key(h0), h0, 0});
   int best = 0;
   *reached = false;
   *expansions = 0;
+  if (out_of_nodes != nullptr) *out_of_nodes = false;
   while (!b.open.empty()) {
     const std::int32_t id = popOpen(b.open).id;
     const Node n = b.nodes[static_cast<size_t>(id)];
@@ -160,10 +315,13 @@ int latticeSearch(Buffers& b, std::int32_t m0, std::int32_t j0, int max_depth, i
       best = id;
     }
     if (n.depth >= max_depth) return id;  // the horizon: the best plan the search can see
-    if (*expansions >= max_nodes) break;
+    if (*expansions >= max_nodes) {
+      if (out_of_nodes != nullptr) *out_of_nodes = true;
+      break;
+    }
     expand(n, [&](std::int32_t m, std::int32_t j) {
       const double h = heuristic(m, j);
-      const double f = n.depth + 1 + kWeight * h;
+      const double f = n.depth + 1 + key(h);
       b.nodes.push_back({m, j, n.depth + 1, id, f, h});
       pushOpen(b.open, {f, h, static_cast<std::int32_t>(b.nodes.size() - 1)});
     });
@@ -185,6 +343,13 @@ void collect(const Buffers& b, int id, double unit, std::vector<double>& out) {
 double brakingDistance(double v, double reaction_time, double acc) {
   const double s = std::abs(v);
   return s * reaction_time + s * s / (2.0 * acc);
+}
+
+double detail::translationHeuristic(const TranslationGoal& goal, const MotionLimits& limits,
+                                    std::int32_t m, std::int32_t j) {
+  std::vector<double> table;
+  const int max_depth = std::max(1, static_cast<int>(std::lround(limits.horizon / limits.dt)));
+  return TranslationHeuristic(goal, limits, max_depth, table, true)(m, j);
 }
 
 const MotionPlan& RotationSearch::search(double alpha, double omega0, const MotionLimits& lim) {
@@ -215,7 +380,7 @@ const MotionPlan& RotationSearch::search(double alpha, double omega0, const Moti
   };
   bool reached = false;
   const int end = latticeSearch(buffers_, 0, j0, max_depth, lim.max_nodes, expand, is_goal,
-                                heuristic, &reached, &plan.expansions);
+                                heuristic, &reached, &plan.expansions, false);
   collect(buffers_, end, sign * dw, plan.velocities);
   plan.reached = reached;
   plan.covered = sign * buffers_.nodes[static_cast<size_t>(end)].m * unit;
@@ -234,17 +399,6 @@ const MotionPlan& TranslationSearch::search(const TranslationGoal& goal, double 
   const std::int32_t j0 = static_cast<std::int32_t>(std::lround(v0 / dv));
   const int max_depth = std::max(1, static_cast<int>(std::lround(lim.horizon / lim.dt)));
   const double t_react = goal.reaction_time;
-  // The fastest speed at which the goal distance may be covered: at rest for the final goal,
-  // else the speed that can still brake before the obstacle from there.
-  const double room = goal.hit_distance - goal.distance - goal.margin;
-  const double v_end =
-      goal.arrive_at_rest || room <= 0
-          ? 0.0
-          : lim.acc_v * (-t_react + std::sqrt(t_react * t_react + 2.0 * room / lim.acc_v));
-  auto heuristic = [&](std::int32_t m, std::int32_t j) {
-    const double rest = goal.distance - m * unit - goal.rest_tolerance;
-    return bangBangTime(rest, j * dv, lim.acc_v, lim.max_v, v_end) / lim.dt;
-  };
   // Covering d to within the tolerance is enough: the triangle and d are recomputed next cycle.
   auto is_goal = [&](const Node& n) {
     const double s = n.m * unit;
@@ -270,9 +424,26 @@ const MotionPlan& TranslationSearch::search(const TranslationGoal& goal, double 
       emit(m, j);
     }
   };
-  bool reached = false;
-  const int end = latticeSearch(buffers_, 0, j0, max_depth, lim.max_nodes, expand, is_goal,
-                                heuristic, &reached, &plan.expansions);
+  // First the search as it always was, which most goals cost a few tens of nodes, so that its
+  // plans stay as they were. When it is still at it after kPlainNodes (a goal right before the
+  // obstacle, crept up to, leaves it a plateau of thousands), the search with the braking
+  // envelope's bound takes over with the rest of the budget and finds a plan of the fewest steps
+  // in a hundred or so. Among equally short plans the two need not pick the same: with 150 here,
+  // one drive of the suite (thesis_laser) took another plan once and ended stuck against a wall
+  // (the Intel log's commands stayed the same); with 500 every drive of the suite and BARN is as
+  // before.
+  static constexpr int kPlainNodes = 500;
+  bool reached = false, cut = false;
+  const TranslationHeuristic plain(goal, lim, max_depth, envelope_, false);
+  int end = latticeSearch(buffers_, 0, j0, max_depth, std::min(lim.max_nodes, kPlainNodes),
+                          expand, is_goal, plain, &reached, &plan.expansions, false, &cut);
+  if (cut && lim.max_nodes > kPlainNodes) {
+    const int spent = plan.expansions;
+    const TranslationHeuristic bounded(goal, lim, max_depth, envelope_, true);
+    end = latticeSearch(buffers_, 0, j0, max_depth, lim.max_nodes - spent, expand, is_goal,
+                        bounded, &reached, &plan.expansions, true);
+    plan.expansions += spent;
+  }
   collect(buffers_, end, dv, plan.velocities);
   plan.reached = reached;
   plan.covered = buffers_.nodes[static_cast<size_t>(end)].m * unit;

@@ -89,10 +89,19 @@ class TranslationSearch {
 
  private:
   detail::LatticeBuffers buffers_;
+  std::vector<double> envelope_;  // the braking envelope's table of the heuristic
   MotionPlan plan_;
 };
 
 /// Braking distance from speed v with reaction time t and deceleration a: v*t + v^2/(2a).
 [[nodiscard]] double brakingDistance(double v, double reaction_time, double acc);
+
+namespace detail {
+/// The translation search's heuristic at the lattice state (m, j), in steps: covered distance
+/// m * dv * dt / 2 and speed j * dv, dv = acc_v * dt / 3. Exposed for tests: it must never
+/// exceed the steps the lattice needs from there to the goal (rounded up, as the search uses it).
+[[nodiscard]] double translationHeuristic(const TranslationGoal& goal, const MotionLimits& limits,
+                                          std::int32_t m, std::int32_t j);
+}  // namespace detail
 
 }  // namespace colav::core
