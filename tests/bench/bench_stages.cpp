@@ -206,6 +206,28 @@ void translationStage(benchmark::State& state, size_t world) {
   state.counters["distance_m"] = in.translation_goal.distance;
 }
 
+// TranslationSearch on the Intel log's slowest search (its cycle 165 in BM_CarmenLog/intel): a
+// goal right before the obstacle (d = d_c - margin), crept up to at the braking envelope's pace,
+// from 0.13 m/s, with the default limits. The old heuristic expanded 3238 nodes here.
+void translationCreep(benchmark::State& state) {
+  core::TranslationGoal goal;
+  goal.distance = 2.3177331739389997;
+  goal.hit_distance = 2.3477341739389996;
+  goal.margin = 0.03;
+  goal.reaction_time = 0.15;
+  goal.rest_tolerance = 0.02;
+  const core::MotionLimits limits;
+  const std::vector<double> omegas{-0.4, 0.0};
+  core::TranslationSearch search;
+  for (auto _ : state) {
+    const core::MotionPlan& plan = search.search(goal, 2.0 / 15.0, omegas, limits);
+    benchmark::DoNotOptimize(plan.velocities.data());
+  }
+  const core::MotionPlan& plan = search.search(goal, 2.0 / 15.0, omegas, limits);
+  state.counters["expansions"] = plan.expansions;
+  state.counters["steps"] = static_cast<double>(plan.velocities.size());
+}
+
 // FootprintChecker::sweep of the chosen command against the scan's hits.
 void footprintStage(benchmark::State& state, size_t world) {
   const StageInputs& in = stageInputs(world);
@@ -251,6 +273,8 @@ void registerStageBenchmarks() {
       benchmark::RegisterBenchmark(name.c_str(), fn, i)->Unit(benchmark::kMicrosecond);
     }
   }
+  benchmark::RegisterBenchmark("BM_Stage/translation/intel_creep", translationCreep)
+      ->Unit(benchmark::kMicrosecond);
 }
 
 }  // namespace colav::bench
