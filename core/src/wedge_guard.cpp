@@ -97,6 +97,8 @@ void SweptTrack::reset(double window_m) {
   stamp_.assign(static_cast<size_t>(size_) * static_cast<size_t>(size_),
                 -std::numeric_limits<float>::infinity());
   scratch_.assign(stamp_.size(), -std::numeric_limits<float>::infinity());
+  span_lo_.assign(static_cast<size_t>(size_), size_);
+  span_hi_.assign(static_cast<size_t>(size_), -1);
   origin_x_ = origin_y_ = 0;
   has_last_ = false;
   base_ = 0.0;
@@ -124,7 +126,8 @@ bool SweptTrack::forEachCell(const Footprint& fp, const Pose2& pose, Visit&& vis
       if (!inside) continue;
       const int lx = x - origin_x_, ly = y - origin_y_;
       if (lx < 0 || ly < 0 || lx >= size_ || ly >= size_) return false;
-      if (!visit(static_cast<size_t>(ly) * static_cast<size_t>(size_) + static_cast<size_t>(lx))) {
+      if (!visit(static_cast<size_t>(ly) * static_cast<size_t>(size_) + static_cast<size_t>(lx),
+                 lx, ly)) {
         return false;
       }
     }
@@ -140,26 +143,43 @@ void SweptTrack::recenter(const Vec2& robot) {
   if (has_last_ && cx >= lo && cx < hi && cy >= lo && cy < hi) return;
   const int nx = static_cast<int>(std::floor(robot.x() / kCell)) - size_ / 2;
   const int ny = static_cast<int>(std::floor(robot.y() / kCell)) - size_ / 2;
+  const int dx = nx - origin_x_, dy = ny - origin_y_;  // new cell (x, y) is old (x + dx, y + dy)
   std::fill(scratch_.begin(), scratch_.end(), -std::numeric_limits<float>::infinity());
   if (has_last_) {
-    for (int y = 0; y < size_; ++y) {
-      const int oy = y + ny - origin_y_;
+    // Row by row, the part of the old window that the new one overlaps.
+    const int x_lo = std::max(0, -dx), x_hi = std::min(size_, size_ - dx);
+    for (int y = 0; y < size_ && x_lo < x_hi; ++y) {
+      const int oy = y + dy;
       if (oy < 0 || oy >= size_) continue;
-      for (int x = 0; x < size_; ++x) {
-        const int ox = x + nx - origin_x_;
-        if (ox < 0 || ox >= size_) continue;
-        scratch_[static_cast<size_t>(y * size_ + x)] = stamp_[static_cast<size_t>(oy * size_ + ox)];
-      }
+      const auto from = stamp_.begin() + (static_cast<std::ptrdiff_t>(oy) * size_ + x_lo + dx);
+      std::copy(from, from + (x_hi - x_lo),
+                scratch_.begin() + (static_cast<std::ptrdiff_t>(y) * size_ + x_lo));
     }
   }
   stamp_.swap(scratch_);
+  // The rows' spans move with their cells, in place (each row read before it is written over).
+  for (int k = 0; k < size_; ++k) {
+    const int y = dy >= 0 ? k : size_ - 1 - k, oy = y + dy;
+    int first = size_, last = -1;
+    if (has_last_ && oy >= 0 && oy < size_) {
+      first = std::max(0, span_lo_[static_cast<size_t>(oy)] - dx);
+      last = std::min(size_ - 1, span_hi_[static_cast<size_t>(oy)] - dx);
+    }
+    if (first > last) first = size_, last = -1;
+    span_lo_[static_cast<size_t>(y)] = first;
+    span_hi_[static_cast<size_t>(y)] = last;
+  }
   origin_x_ = nx;
   origin_y_ = ny;
 }
 
 void SweptTrack::mark(const Footprint& fp, const Pose2& pose, float stamp) {
-  (void)forEachCell(fp, pose, [&](size_t i) {
+  (void)forEachCell(fp, pose, [&](size_t i, int x, int y) {
     stamp_[i] = stamp;
+    int& lo = span_lo_[static_cast<size_t>(y)];
+    int& hi = span_hi_[static_cast<size_t>(y)];
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
     return true;
   });
 }
@@ -210,8 +230,12 @@ void SweptTrack::clearDisc(const Vec2& centre, double radius) {
   const int y1 = std::min(size_ - 1, cell(centre.y() + radius) - origin_y_);
   const double r2 = radius * radius;
   for (int y = y0; y <= y1; ++y) {
+    // Outside the row's span every cell is unswept already.
+    const int lo = std::max(x0, span_lo_[static_cast<size_t>(y)]);
+    const int hi = std::min(x1, span_hi_[static_cast<size_t>(y)]);
+    if (lo > hi) continue;
     const double dy = (y + origin_y_ + 0.5) * kCell - centre.y();
-    for (int x = x0; x <= x1; ++x) {
+    for (int x = lo; x <= hi; ++x) {
       const double dx = (x + origin_x_ + 0.5) * kCell - centre.x();
       if (dx * dx + dy * dy > r2) continue;
       stamp_[static_cast<size_t>(y) * static_cast<size_t>(size_) + static_cast<size_t>(x)] =
@@ -221,7 +245,28 @@ void SweptTrack::clearDisc(const Vec2& centre, double radius) {
 }
 
 void SweptTrack::clearNear(std::span<const Vec2> points, double radius) {
-  for (const Vec2& p : points) clearDisc(p, radius);
+  if (!has_last_ || !(radius >= 0.0)) return;
+  // The box of the rows' spans, grown by the radius and a cell more than rounding could ever
+  // need: a point outside it is farther than `radius` from every swept cell's centre.
+  int x_lo = size_, x_hi = -1, y_lo = size_, y_hi = -1;
+  for (int y = 0; y < size_; ++y) {
+    const int lo = span_lo_[static_cast<size_t>(y)], hi = span_hi_[static_cast<size_t>(y)];
+    if (lo > hi) continue;
+    y_lo = std::min(y_lo, y);
+    y_hi = y;
+    x_lo = std::min(x_lo, lo);
+    x_hi = std::max(x_hi, hi);
+  }
+  if (y_hi < 0) return;  // nothing swept
+  const double reach = radius + kCell;
+  const double wx0 = (origin_x_ + x_lo) * kCell - reach;
+  const double wx1 = (origin_x_ + x_hi + 1) * kCell + reach;
+  const double wy0 = (origin_y_ + y_lo) * kCell - reach;
+  const double wy1 = (origin_y_ + y_hi + 1) * kCell + reach;
+  for (const Vec2& p : points) {
+    // (NaN fails too, as in clearDisc.)
+    if (p.x() >= wx0 && p.x() <= wx1 && p.y() >= wy0 && p.y() <= wy1) clearDisc(p, radius);
+  }
 }
 
 void SweptTrack::forgetSeen(std::span<const Vec2> points, std::span<const MovingDisc> movers) {
@@ -239,7 +284,7 @@ void SweptTrack::forgetSeen(std::span<const Vec2> points, std::span<const Moving
 bool SweptTrack::covers(const Footprint& fp, const Pose2& pose, double since) const {
   if (!has_last_) return false;
   const float t = static_cast<float>(since - base_);
-  return forEachCell(fp, pose, [&](size_t i) { return stamp_[i] >= t; });
+  return forEachCell(fp, pose, [&](size_t i, int, int) { return stamp_[i] >= t; });
 }
 
 bool SweptTrack::coversSweep(const Footprint& fp, const Pose2& start, const Velocity& velocity,

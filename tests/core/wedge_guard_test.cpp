@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "colav/core/planner.hpp"
@@ -159,6 +160,75 @@ TEST(SweptTrack, ForgetsWhereItHasSinceSeenAHitOrAMover) {
   track.forgetSeen({}, std::span<const MovingDisc>(&m, 1));
   EXPECT_FALSE(track.covers(jackal(), {1.0, 0.0, 0.0}, 0.0));
   EXPECT_TRUE(track.covers(jackal(), {0.15, 0.0, 0.0}, 0.0));
+}
+
+// Whether cell (x, y) (absolute, kCell a side) was swept at or after `since`: a disc small
+// enough to hold that cell's centre alone.
+bool cellSwept(const SweptTrack& track, int x, int y, double since) {
+  Footprint dot;
+  dot.radius = 0.25 * SweptTrack::kCell;
+  return track.covers(dot, {(x + 0.5) * SweptTrack::kCell, (y + 0.5) * SweptTrack::kCell, 0.0},
+                      since);
+}
+
+TEST(SweptTrack, ForgettingClearsExactlyTheCellsNearEveryHitAcrossRecentring) {
+  // forgetSeen skips the hits near no swept cell (most lie where the robot never stood). The
+  // cells it clears must still be exactly those within kHitClear of a hit seen since the cell
+  // was last swept, cell by cell, also after the window has moved with the robot.
+  SweptTrack track, kept;  // the same drive; `kept` forgets nothing
+  track.reset(3.0);
+  kept.reset(3.0);
+  std::uint64_t state = 12345;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  constexpr int kCycles = 80;
+  std::vector<std::vector<Vec2>> hits(kCycles);
+  Pose2 pose{0.0, 0.0, 0.0};
+  for (int k = 0; k < kCycles; ++k) {
+    // A wandering drive, 4 cm a cycle: the 3 m window recentres along it.
+    pose = {pose.x + 0.04 * std::cos(pose.theta), pose.y + 0.04 * std::sin(pose.theta),
+            pose.theta + uniform(-0.1, 0.15)};
+    track.add(jackal(), pose, 0.1 * k);
+    kept.add(jackal(), pose, 0.1 * k);
+    // Hits all around, a quarter of them on or beside the track.
+    for (int i = 0; i < 40; ++i) {
+      const double r = i < 10 ? uniform(0.0, 0.4) : uniform(0.2, 3.0);
+      const double a = uniform(-M_PI, M_PI);
+      hits[static_cast<size_t>(k)].push_back({pose.x + r * std::cos(a), pose.y + r * std::sin(a)});
+    }
+    track.forgetSeen(hits[static_cast<size_t>(k)], {});
+  }
+  const int cx = static_cast<int>(std::floor(pose.x / SweptTrack::kCell));
+  const int cy = static_cast<int>(std::floor(pose.y / SweptTrack::kCell));
+  const double r2 = SweptTrack::kHitClear * SweptTrack::kHitClear;
+  int swept = 0, cleared = 0;
+  for (int y = cy - 80; y <= cy + 80; ++y) {
+    for (int x = cx - 80; x <= cx + 80; ++x) {
+      if (!cellSwept(kept, x, y, 0.0)) {
+        EXPECT_FALSE(cellSwept(track, x, y, 0.0)) << x << " " << y;
+        continue;
+      }
+      ++swept;
+      // The cycle of its last sweep; the hits of that cycle and later were seen after it.
+      int last = 0;
+      while (last + 1 < kCycles && cellSwept(kept, x, y, 0.1 * (last + 1))) ++last;
+      bool near = false;
+      for (int k = last; k < kCycles && !near; ++k) {
+        for (const Vec2& h : hits[static_cast<size_t>(k)]) {
+          const double dx = (x + 0.5) * SweptTrack::kCell - h.x();
+          const double dy = (y + 0.5) * SweptTrack::kCell - h.y();
+          near = near || dx * dx + dy * dy <= r2;
+        }
+      }
+      EXPECT_EQ(cellSwept(track, x, y, 0.0), !near) << x << " " << y;
+      cleared += near ? 1 : 0;
+    }
+  }
+  EXPECT_GT(swept, 1000);
+  EXPECT_GT(cleared, 20);
+  EXPECT_LT(cleared, swept);
 }
 
 TEST(SweptTrack, AGapInTimeStartsItAfreshNothingInBetweenIsFilledIn) {

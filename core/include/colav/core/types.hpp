@@ -57,6 +57,9 @@ struct Target {
 
 /// Wraps an angle into (-pi, pi].
 [[nodiscard]] inline double wrapAngle(double a) {
+  // Strictly inside (-pi, pi), the remainder is `a` itself (it is exact, and the quotient
+  // rounds to 0): skip the library call. NaN fails both comparisons.
+  if (a > -M_PI && a < M_PI) return a;
   if (!std::isfinite(a)) return a;
   a = std::remainder(a, 2.0 * M_PI);
   if (a <= -M_PI) a += 2.0 * M_PI;

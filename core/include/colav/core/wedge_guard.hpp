@@ -74,8 +74,9 @@ class SweptTrack {
   [[nodiscard]] bool empty() const { return !has_last_; }
 
  private:
-  // Visits the cells whose centres lie inside the footprint at `pose`; `visit(index)` returns
-  // false to stop (false when stopped, or when a cell lies outside the window).
+  // Visits the cells whose centres lie inside the footprint at `pose`; `visit(index, x, y)` (x, y
+  // in the window) returns false to stop (false when stopped, or when a cell lies outside the
+  // window).
   template <class Visit>
   bool forEachCell(const Footprint& footprint, const Pose2& pose, Visit&& visit) const;
   void recenter(const Vec2& robot);
@@ -85,6 +86,10 @@ class SweptTrack {
   int origin_x_ = 0, origin_y_ = 0;  // absolute cell of the window's corner
   std::vector<float> stamp_;     // when each cell was last swept; -inf: never
   std::vector<float> scratch_;   // for recentring
+  // Every cell of window row y outside [span_lo_[y], span_hi_[y]] is unswept: widened by every
+  // cell marked, moved with the cells when the window moves. clearDisc visits only the cells
+  // inside (most hits lie where the robot never stood).
+  std::vector<int> span_lo_, span_hi_;
   double base_ = 0.0;            // stamps are kept relative to the first one added
   Pose2 last_;
   double last_stamp_ = 0.0;
