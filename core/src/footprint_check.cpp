@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace colav::core {
 namespace {
@@ -27,10 +30,10 @@ double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2>
   }
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   const double hl = fp.half_length, hw = fp.half_width;
-  for (const Vec2& p : points) {
+  auto visit = [&](const Vec2& p) {
     const double dx = p.x() - pose.x, dy = p.y() - pose.y;
     const double reach = circ + best;
-    if (best > 0 && dx * dx + dy * dy > reach * reach) continue;
+    if (best > 0 && dx * dx + dy * dy > reach * reach) return;
     const double u = std::abs(c * dx + s * dy) - hl;
     const double w = std::abs(-s * dx + c * dy) - hw;
     double d;
@@ -41,7 +44,27 @@ double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2>
       d = std::sqrt(uu * uu + ww * ww);
     }
     best = std::min(best, d);
+  };
+  size_t i = 0;
+#if defined(__SSE2__)
+  // Two points at a time: a pair of which neither can beat the best (the same squared distances
+  // and the same test as visit's, so the same points passed over) is passed over at once; any
+  // other goes through visit point by point, in order.
+  const __m128d at = _mm_set_pd(pose.y, pose.x);
+  for (; i + 2 <= points.size(); i += 2) {
+    if (best > 0) {
+      const double reach = circ + best;
+      const __m128d d0 = _mm_sub_pd(_mm_loadu_pd(points[i].data()), at);
+      const __m128d d1 = _mm_sub_pd(_mm_loadu_pd(points[i + 1].data()), at);
+      const __m128d q0 = _mm_mul_pd(d0, d0), q1 = _mm_mul_pd(d1, d1);
+      const __m128d d2 = _mm_add_pd(_mm_unpacklo_pd(q0, q1), _mm_unpackhi_pd(q0, q1));
+      if (_mm_movemask_pd(_mm_cmpgt_pd(d2, _mm_set1_pd(reach * reach))) == 3) continue;
+    }
+    visit(points[i]);
+    visit(points[i + 1]);
   }
+#endif
+  for (; i < points.size(); ++i) visit(points[i]);
   return best;
 }
 

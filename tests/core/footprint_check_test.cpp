@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace colav::core {
@@ -74,6 +77,53 @@ TEST(FootprintCheck, ACloseRobotMayMoveAwayButNotCloser) {
   const std::vector<Vec2> wall{{0.27, -0.2}, {0.27, 0.0}, {0.27, 0.2}};
   EXPECT_TRUE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {}, {-0.2, 0, 0}, s, wall), 0.03));
   EXPECT_FALSE(sweepPasses(check.sweep(jackal(), {0, 0, 0}, {}, {0.05, 0, 0}, s, wall), 0.03));
+}
+
+// The footprint's clearance to the points as it was computed point by point (before pairs of
+// points were passed over at once): the same doubles are expected, not close ones.
+double clearanceOneByOne(const Footprint& fp, const Pose2& pose, const std::vector<Vec2>& points) {
+  double best = std::numeric_limits<double>::infinity();
+  const double circ = fp.circumradius();
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (const Vec2& p : points) {
+    const double dx = p.x() - pose.x, dy = p.y() - pose.y;
+    const double reach = circ + best;
+    if (best > 0 && dx * dx + dy * dy > reach * reach) continue;
+    const double u = std::abs(c * dx + s * dy) - fp.half_length;
+    const double w = std::abs(-s * dx + c * dy) - fp.half_width;
+    const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
+    best = std::min(best, u <= 0.0 && w <= 0.0 ? std::max(u, w) : std::sqrt(uu * uu + ww * ww));
+  }
+  return best;
+}
+
+TEST(FootprintCheck, TheClearanceIsTheSameDoubleAsPointByPoint) {
+  std::uint64_t state = 7;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  FootprintChecker check;
+  for (int k = 0; k < 2000; ++k) {
+    // Odd and even counts, points far and near (some inside the footprint), a few exactly at
+    // the same distance, and a NaN now and then.
+    const Pose2 pose{uniform(-1, 1), uniform(-1, 1), uniform(-M_PI, M_PI)};
+    std::vector<Vec2> points(static_cast<size_t>(k % 37));
+    for (Vec2& p : points) {
+      const double r = uniform(0.0, 1.0) < 0.2 ? uniform(0.0, 0.4) : uniform(0.3, 6.0);
+      const double a = uniform(-M_PI, M_PI);
+      p = {pose.x + r * std::cos(a), pose.y + r * std::sin(a)};
+    }
+    if (points.size() > 3 && k % 5 == 0) points[2] = points[1];
+    if (points.size() > 4 && k % 97 == 0) points[3].x() = std::nan("");
+    const SweepResult r = check.sweep(jackal(), pose, {}, {}, {}, points);
+    const double expected = clearanceOneByOne(jackal(), pose, points);
+    if (std::isnan(expected)) {
+      EXPECT_TRUE(std::isnan(r.clearance_now)) << k;
+    } else {
+      EXPECT_EQ(r.clearance_now, expected) << k;
+    }
+  }
 }
 
 }  // namespace
