@@ -159,8 +159,8 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
     cl.last = b1.point;
     Vec2 sum = Vec2::Zero();
     double ext = 0.0;
-    for (int k = 0; k < count; ++k) {
-      const Vec2& p = beams_[static_cast<size_t>((first + k) % m)].point;
+    for (int k = 0, at = first % m; k < count; ++k, at = at + 1 == m ? 0 : at + 1) {
+      const Vec2& p = beams_[static_cast<size_t>(at)].point;  // (first + k) % m
       sum += p;
       ext = std::max({ext, (p - cl.first).squaredNorm(), (p - cl.last).squaredNorm()});
     }
@@ -194,7 +194,9 @@ void Tracker::segment(const LaserScan& scan, const Pose2& laser) {
   };
   int first = start, count = 1;
   for (int k = 1; k < m; ++k) {
-    const int prev = (start + k - 1) % m, cur = (start + k) % m;
+    // (start + k - 1) % m and (start + k) % m, without a division per beam (both below 2m).
+    const int prev = start + k - 1 < m ? start + k - 1 : start + k - 1 - m;
+    const int cur = start + k < m ? start + k : start + k - m;
     const bool linked = (full || cur > prev) &&
                         joined(beams_[static_cast<size_t>(prev)], beams_[static_cast<size_t>(cur)]);
     if (linked) {
@@ -374,8 +376,8 @@ int Tracker::freeSpaceHits(const Cluster& cl, const PastScan& past) const {
   };
   const int m = static_cast<int>(beams_.size());
   int count = 0;
-  for (int k = cl.begin; k < cl.end; ++k) {
-    const Vec2 rel = beams_[static_cast<size_t>(k % m)].point - Vec2(past.laser.x, past.laser.y);
+  for (int k = cl.begin, at = cl.begin % m; k < cl.end; ++k, at = at + 1 == m ? 0 : at + 1) {
+    const Vec2 rel = beams_[static_cast<size_t>(at)].point - Vec2(past.laser.x, past.laser.y);
     const double d = rel.norm();
     const double bearing = wrapNear(std::atan2(rel.y(), rel.x()) - past.laser.theta);
     const auto it =
