@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace colav::core {
 namespace {
@@ -56,6 +57,31 @@ TEST(Geometry, WrapAngle) {
   EXPECT_NEAR(wrapAngle(3 * M_PI), M_PI, 1e-12);
   EXPECT_NEAR(wrapAngle(-M_PI), M_PI, 1e-12);
   EXPECT_NEAR(wrapAngle(0.5 + 4 * M_PI), 0.5, 1e-12);
+}
+
+TEST(Geometry, WrapAngleIsTheSameDoubleAsTheRemainderEverywhere) {
+  // An angle inside (-pi, pi) comes back as it is, without the remainder: the same double as
+  // the remainder gives, on both sides of every boundary and far beyond.
+  auto byRemainder = [](double a) {
+    if (!std::isfinite(a)) return a;
+    a = std::remainder(a, 2.0 * M_PI);
+    if (a <= -M_PI) a += 2.0 * M_PI;
+    return a;
+  };
+  std::vector<double> angles{0.0, -0.0, 1e-300, -1e-300, 0.5, -2.0, 1e6, -1e6, 1e300};
+  for (const double edge : {M_PI, -M_PI, 2 * M_PI, -2 * M_PI, 3 * M_PI, -3 * M_PI}) {
+    double a = edge;
+    for (int k = 0; k < 4; ++k) a = std::nextafter(a, -INFINITY);
+    for (int k = 0; k < 9; ++k, a = std::nextafter(a, INFINITY)) angles.push_back(a);
+  }
+  for (int k = -20000; k <= 20000; ++k) angles.push_back(k * 1e-3 * M_PI);
+  for (const double a : angles) {
+    const double got = wrapAngle(a), want = byRemainder(a);
+    EXPECT_EQ(std::signbit(got), std::signbit(want)) << a;
+    EXPECT_EQ(got, want) << std::hexfloat << a;
+  }
+  EXPECT_TRUE(std::isnan(wrapAngle(std::nan(""))));
+  EXPECT_EQ(wrapAngle(INFINITY), INFINITY);
 }
 
 }  // namespace
