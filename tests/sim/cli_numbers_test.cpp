@@ -48,6 +48,7 @@ fs::path scratch() {
   return dir;
 }
 
+#ifdef COLAV_STUDIO_EXE
 /// Offscreen Qt for the studio, which makes its QApplication before reading its command line.
 void offscreenQt() {
   static const bool once = [] {
@@ -60,6 +61,7 @@ void offscreenQt() {
   }();
   (void)once;
 }
+#endif
 
 /// Runs `program args` with stderr merged, under a time limit: an option that was not refused
 /// would start a robot that serves until stopped.
