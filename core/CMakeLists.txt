@@ -7,6 +7,7 @@ add_library(colav_core
   src/grid_builder.cpp
   src/hit_memory.cpp
   src/grid_astar.cpp
+  src/jump_point_search.cpp
   src/grid_lines.cpp
   src/path_reuse.cpp
   src/path_smoother.cpp

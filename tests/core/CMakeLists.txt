@@ -5,6 +5,7 @@ add_executable(colav_core_tests
   grid_builder_test.cpp
   hit_memory_test.cpp
   grid_astar_test.cpp
+  jump_point_astar_test.cpp
   path_tools_test.cpp
   triangle_test.cpp
   motion_search_test.cpp

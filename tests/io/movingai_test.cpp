@@ -9,6 +9,7 @@
 #include <string>
 
 #include "colav/core/grid_astar.hpp"
+#include "colav/core/jump_point_search.hpp"
 #include "fixtures/shared_data.hpp"
 
 namespace colav::io {
@@ -189,7 +190,8 @@ TEST(MovingAi, ReadsTheSharedMapsAndScenarios) {
 }
 
 /// The key acceptance test: with the octile heuristic, the grid A* finds every optimal length.
-/// Checks the problems i with i % shards == shard.
+/// Checks the problems i with i % shards == shard, with GridAStar or JumpPointSearch.
+template <class Search = core::GridAStar>
 void expectOptimalLengths(const fs::path& map_path, const fs::path& scen_path, int shard = 0,
                           int shards = 1) {
   const auto map = readMovingAiMap(map_path);
@@ -197,7 +199,7 @@ void expectOptimalLengths(const fs::path& map_path, const fs::path& scen_path, i
   const auto scen = readMovingAiScen(scen_path);
   ASSERT_TRUE(scen.ok()) << scen.error().message;
   const core::OccupancyGrid grid = toGrid(map.value());
-  core::GridAStar astar;
+  Search astar;
   std::vector<core::Cell> path;
   int mismatches = 0;
   double max_error = 0.0;
@@ -262,6 +264,19 @@ TEST_P(MazeOptimalLengths, GridAStarReproducesThem) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shards, MazeOptimalLengths, testing::Range(0, kMazeShards));
+
+// The planner's search: jump points over the same grid, the same optimal lengths.
+TEST(MovingAi, JumpPointSearchReproducesArenaOptimalLengths) {
+  COLAV_REQUIRE_SHARED_DATA(shared);
+  expectOptimalLengths<core::JumpPointSearch>(shared / "movingai" / "arena.map",
+                                              shared / "movingai" / "arena.map.scen");
+}
+
+TEST(MovingAi, JumpPointSearchReproducesMazeOptimalLengths) {
+  COLAV_REQUIRE_SHARED_DATA(shared);
+  expectOptimalLengths<core::JumpPointSearch>(shared / "movingai" / "maze512-32-9.map",
+                                              shared / "movingai" / "maze512-32-9.map.scen");
+}
 
 }  // namespace
 }  // namespace colav::io
