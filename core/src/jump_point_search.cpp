@@ -1,17 +1,68 @@
 #include "colav/core/jump_point_search.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace colav::core {
 namespace {
 constexpr double kSqrt2 = 1.4142135623730951;
+// Totals this close are the same (sums of 1 and sqrt(2) in another order).
+constexpr double kTie = 1e-10;
 // The eight moves, straight first (as GridAStar's), and the move of a step (dx, dy).
 constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
 constexpr int kMoveOf[3][3] = {{7, 3, 6}, {1, -1, 0}, {5, 2, 4}};  // [dy + 1][dx + 1]
 inline int moveOf(int dx, int dy) { return kMoveOf[dy + 1][dx + 1]; }
 inline int sign(int v) { return (v > 0) - (v < 0); }
+
+// Transposes a 64 x 64 bit matrix in place: bit j of a[i] and bit i of a[j] trade places (each
+// round swaps the off-diagonal blocks of every 2j x 2j block).
+void transpose64(std::uint64_t* a) {
+  std::uint64_t m = 0x00000000ffffffffull;
+  for (int j = 32; j != 0; j >>= 1, m ^= m << j) {
+    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
+      const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
+      a[k] ^= t << j;
+      a[k | j] ^= t;
+    }
+  }
+}
+
+// Along a line of bits (a row or a column, one bit a cell), from position p towards higher
+// positions: the first position where the line is blocked, where one of its two side lines
+// turns from blocked (one back) to passable (here), or `goal` (-1: none). The line ends in a
+// blocked cell, so there always is one.
+int scanUp(const std::uint64_t* line, const std::uint64_t* left, const std::uint64_t* right,
+           int p, int goal) {
+  int k = (p + 1) >> 6;
+  std::uint64_t keep = ~0ull << ((p + 1) & 63);
+  for (;; ++k, keep = ~0ull) {
+    const std::uint64_t a = left[k], b = right[k];
+    const std::uint64_t a_back = (a << 1) | (k > 0 ? left[k - 1] >> 63 : 0);
+    const std::uint64_t b_back = (b << 1) | (k > 0 ? right[k - 1] >> 63 : 0);
+    std::uint64_t events = ~line[k] | (a & ~a_back) | (b & ~b_back);
+    if ((goal >> 6) == k) events |= 1ull << (goal & 63);
+    events &= keep;
+    if (events != 0) return k * 64 + std::countr_zero(events);
+  }
+}
+
+// The same towards lower positions (the line starts with a blocked cell).
+int scanDown(const std::uint64_t* line, const std::uint64_t* left, const std::uint64_t* right,
+             int words, int p, int goal) {
+  int k = (p - 1) >> 6;
+  std::uint64_t keep = ~0ull >> (63 - ((p - 1) & 63));
+  for (;; --k, keep = ~0ull) {
+    const std::uint64_t a = left[k], b = right[k];
+    const std::uint64_t a_back = (a >> 1) | (k + 1 < words ? left[k + 1] << 63 : 0);
+    const std::uint64_t b_back = (b >> 1) | (k + 1 < words ? right[k + 1] << 63 : 0);
+    std::uint64_t events = ~line[k] | (a & ~a_back) | (b & ~b_back);
+    if (goal >= 0 && (goal >> 6) == k) events |= 1ull << (goal & 63);
+    events &= keep;
+    if (events != 0) return k * 64 + 63 - std::countl_zero(events);
+  }
+}
 
 // The heap's order: the node that goes first is the greater, so that std::push_heap keeps it on
 // top. On equal f, the node nearer the goal goes first.
@@ -45,7 +96,43 @@ void JumpPointSearch::prepare(const OccupancyGrid& grid) {
     const std::uint8_t* __restrict row = src + static_cast<size_t>(y) * gw;
     for (int x = 0; x < gw; ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
   }
+  // The bits: rows packed from the bytes, columns by transposing 64 x 64 blocks of them.
+  const int rw = (w + 63) / 64, cw = (h + 63) / 64;
+  row_words_ = rw;
+  col_words_ = cw;
+  rows_.resize(static_cast<size_t>(h) * static_cast<size_t>(rw));  // each word written below
+  cols_.resize(static_cast<size_t>(w) * static_cast<size_t>(cw));
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = pass + static_cast<size_t>(y) * w;
+    std::uint64_t* bits = rows_.data() + static_cast<size_t>(y) * rw;
+    for (int k = 0; k < rw; ++k) {
+      const int x0 = 64 * k, count = std::min(64, w - x0);
+      std::uint64_t word = 0;
+      for (int b = 0; b < count; ++b) word |= static_cast<std::uint64_t>(row[x0 + b]) << b;
+      bits[k] = word;
+    }
+  }
+  std::uint64_t block[64];
+  for (int by = 0; by < cw; ++by) {
+    for (int bx = 0; bx < rw; ++bx) {
+      for (int i = 0; i < 64; ++i) {
+        const int y = 64 * by + i;
+        block[i] = y < h ? rows_[static_cast<size_t>(y) * rw + bx] : 0;
+      }
+      transpose64(block);
+      for (int j = 0; j < 64 && 64 * bx + j < w; ++j) {
+        cols_[static_cast<size_t>(64 * bx + j) * cw + by] = block[j];
+      }
+    }
+  }
   heap_.clear();
+}
+
+void JumpPointSearch::setPassable(int cell) {
+  passable_[static_cast<size_t>(cell)] = 1;
+  const int y = cell / width_, x = cell - y * width_;
+  rows_[static_cast<size_t>(y) * row_words_ + (x >> 6)] |= 1ull << (x & 63);
+  cols_[static_cast<size_t>(x) * col_words_ + (y >> 6)] |= 1ull << (y & 63);
 }
 
 void JumpPointSearch::heapPush(Node n) {
@@ -73,6 +160,12 @@ AStarResult JumpPointSearch::search(const OccupancyGrid& grid, Cell start, Cell 
   run.heuristic = heuristic;
   run.expansions = 0;
   if (heuristic != Heuristic::kOctile) return fallBack(max_total, path);
+  if (grid.width() + 2 != width_ || grid.height() + 2 != height_) {
+    // Size GridAStar's buffers too (a search that ends at once): a search that falls back to
+    // it later allocates nothing either.
+    (void)fallback_.search(grid, start, start, heuristic, path);
+    path.clear();
+  }
   prepare(grid);
   const int w = width_;
   auto padded = [w](Cell c) { return (c.y + 1) * w + (c.x + 1); };
@@ -84,7 +177,7 @@ AStarResult JumpPointSearch::search(const OccupancyGrid& grid, Cell start, Cell 
   run.has_exit = false;
   // The start is a passable cell for this search wherever the robot stands.
   const int s = run.start;
-  passable_[static_cast<size_t>(s)] = 1;
+  setPassable(s);
   state_[static_cast<size_t>(s)] = ((2 * generation_) << kMoveBits) | kNoMove;
   g_[static_cast<size_t>(s)] = 0.0;
   const double hs = gridHeuristic(heuristic, start.x + 1 - run.gx, start.y + 1 - run.gy);
@@ -127,7 +220,11 @@ AStarResult JumpPointSearch::fallBack(double max_total, std::vector<Cell>& path)
 void JumpPointSearch::offerExit(int via, int cell, int x, int y, double g) {
   Run& run = run_;
   const double f = g + gridHeuristic(run.heuristic, x - run.gx, y - run.gy);
-  if (run.has_exit && f >= run.exit_f) return;
+  // Of ways out of the same total, the one that goes further inside the grid (as GridAStar's
+  // do: it follows the last successor of equal f first, a diagonal before a straight one).
+  if (run.has_exit && (f > run.exit_f + kTie || (f >= run.exit_f - kTie && g <= run.exit_g))) {
+    return;
+  }
   run.has_exit = true;
   run.exit_f = f;
   run.exit_g = g;
@@ -136,31 +233,36 @@ void JumpPointSearch::offerExit(int via, int cell, int x, int y, double g) {
   run.exit_cell = cell;
 }
 
-// From `o` (at x, y, reached at cost g) straight along (dx, dy): the first jump point, or -1
-// at an obstacle. A cell is one where the cell beside it, on either side, is passable while the
-// one beside the cell before it is not: a way turning round the end of that obstacle starts
-// here and nowhere sooner (the diagonal past the obstacle's corner is not a move).
+// From `o` (at x, y, reached at cost g) straight along (dx, dy), 64 cells a step on the bits:
+// the first jump point, or -1 at an obstacle. A cell is one where the cell beside it, on either
+// side, is passable while the one beside the cell before it is not: a way turning round the end
+// of that obstacle starts here and nowhere sooner (the diagonal past the obstacle's corner is
+// not a move).
 int JumpPointSearch::jumpStraight(int o, int x, int y, int dx, int dy, double g) {
-  const std::uint8_t* pass = passable_.data();
-  const int step = dx + dy * width_;
-  const int side = dy == 0 ? width_ : 1;
-  const int t = run_.goal;
-  bool exits = t < 0;
-  for (int v = o;;) {
-    v += step;
-    x += dx;
-    y += dy;
-    g += 1.0;
-    if (!pass[v]) return -1;
-    if (exits && isBorder(x, y)) {
-      offerExit(o, v, x, y, g);
-      exits = false;
-    }
-    if (v == t) return v;
-    if ((pass[v + side] && !pass[v + side - step]) || (pass[v - side] && !pass[v - side - step])) {
-      return v;
+  const Run& run = run_;
+  const bool across = dy == 0;  // along a row
+  const int dir = across ? dx : dy;
+  const int p = across ? x : y;     // the position along the line
+  const int line = across ? y : x;  // which line
+  const int words = across ? row_words_ : col_words_;
+  const std::uint64_t* bits = (across ? rows_.data() : cols_.data()) + line * words;
+  const int goal = run.goal >= 0 && (across ? run.gy : run.gx) == line ? (across ? run.gx : run.gy)
+                                                                      : -1;
+  const int e = dir > 0 ? scanUp(bits, bits - words, bits + words, p, goal)
+                        : scanDown(bits, bits - words, bits + words, words, p, goal);
+  const bool blocked = ((bits[e >> 6] >> (e & 63)) & 1u) == 0;
+  if (run.goal < 0) {
+    // The run's first border cell: its next cell on a border line, else the line's last cell.
+    const int length = across ? width_ : height_, lines = across ? height_ : width_;
+    const int border = line == 1 || line == lines - 2 ? p + dir : (dir > 0 ? length - 2 : 1);
+    const int n = (border - p) * dir, reach = (e - p) * dir;
+    if (n >= 1 && (n < reach || (n == reach && !blocked))) {
+      const int bx = across ? border : x, by = across ? y : border;
+      offerExit(o, by * width_ + bx, bx, by, g + n);
     }
   }
+  if (blocked) return -1;
+  return across ? y * width_ + e : e * width_ + x;
 }
 
 // From `o` diagonally along (dx, dy): the first cell whose straight runs along dx or dy find a
@@ -170,18 +272,18 @@ int JumpPointSearch::jumpDiagonal(int o, int x, int y, int dx, int dy, double g)
   const int w = width_;
   const int t = run_.goal;
   bool exits = t < 0;
-  for (int v = o;;) {
+  for (int v = o, n = 1;; ++n) {
     if (!pass[v + dx] || !pass[v + dy * w] || !pass[v + dx + dy * w]) return -1;
     v += dx + dy * w;
     x += dx;
     y += dy;
-    g += kSqrt2;
+    const double gv = g + n * kSqrt2;
     if (exits && isBorder(x, y)) {
-      offerExit(v, v, x, y, g);
+      offerExit(v, v, x, y, gv);
       exits = false;
     }
     if (v == t) return v;
-    if (jumpStraight(v, x, y, dx, 0, g) >= 0 || jumpStraight(v, x, y, 0, dy, g) >= 0) return v;
+    if (jumpStraight(v, x, y, dx, 0, gv) >= 0 || jumpStraight(v, x, y, 0, dy, gv) >= 0) return v;
   }
 }
 
@@ -253,10 +355,17 @@ AStarResult JumpPointSearch::proceed(double max_total, std::vector<Cell>& path) 
       // cell between jump points). GridAStar knows the nearest reachable cell.
       return fallBack(max_total, path);
     }
-    const bool take_exit = run.has_exit && (!have_node || run.exit_f <= heap_.front().f);
+    // Nodes of the best way out's total are expanded first: they may offer one of the same
+    // total further in.
+    const bool take_exit = run.has_exit && (!have_node || run.exit_f < heap_.front().f - kTie);
     const double f = take_exit ? run.exit_f : heap_.front().f;
-    if (f > max_total) {  // every way left costs more (f never falls)
-      result.gave_up = true;
+    if (f > max_total && !(run.has_exit && run.exit_f <= max_total)) {
+      result.gave_up = true;  // every way left costs more (f never falls)
+      break;
+    }
+    if (f > max_total) {  // only nodes of about the way out's total and above the bound are left
+      exited = true;
+      result.reached_goal = true;
       break;
     }
     if (take_exit) {

@@ -1,10 +1,11 @@
-// BM_AStar/{colav,boost}/<grid>: core::GridAStar (octile heuristic) against Boost.Graph's
-// astar_search on the same grids and problems, with the same answer. Grids: the three worlds'
+// BM_AStar/{colav,jps,boost}/<grid>: core::GridAStar (octile heuristic) and the planner's
+// core::JumpPointSearch against Boost.Graph's astar_search on the same grids and problems, with
+// the same answer. Grids: the three worlds'
 // grids as the planner's grid builder makes them (stageInputs: start the robot's cell, goal the
 // reachable cell nearest the world's target), and the MovingAI maps arena (all its problems) and
 // maze512-32-9 (every 27th problem, 297 of them, all buckets). One iteration solves every problem
 // of its grid once. Everything is built before timing; once per grid, outside timing, both
-// searches solve every problem and the benchmark stops with an error unless their path costs
+// searches solve every problem and the benchmark stops with an error unless the three path costs
 // agree to 1e-6 (the MovingAI optimal lengths are checked to 1e-4 and counted, not enforced).
 #include <benchmark/benchmark.h>
 
@@ -13,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bench_data.hpp"
@@ -20,6 +22,7 @@
 #include "bench_worlds.hpp"
 #include "boost_astar.hpp"
 #include "colav/core/grid_astar.hpp"
+#include "colav/core/jump_point_search.hpp"
 #include "colav/io/movingai.hpp"
 
 namespace colav::bench {
@@ -41,6 +44,7 @@ struct AStarCase {
   std::vector<Problem> problems;
   std::unique_ptr<BoostGridAStar> boost;
   double colav_expansions = 0.0;  ///< per search
+  double jps_expansions = 0.0;    ///< per search
   double boost_examined = 0.0;    ///< per search
   double mean_cost = 0.0;
   int scen_mismatches = 0;
@@ -97,12 +101,15 @@ void fromMovingAi(const std::string& file, AStarCase& c) {
 // Both searches on every problem, outside timing: the same cost or an error.
 void crossCheck(const std::string& name, AStarCase& c) {
   core::GridAStar astar;
+  core::JumpPointSearch jps;
   std::vector<Cell> path;
-  double colav_exp = 0, boost_exp = 0, cost_sum = 0;
+  double colav_exp = 0, jps_exp = 0, boost_exp = 0, cost_sum = 0;
   for (size_t k = 0; k < c.problems.size(); ++k) {
     const Problem& p = c.problems[k];
     const core::AStarResult r =
         astar.search(c.grid, p.start, p.goal, core::Heuristic::kOctile, path);
+    const core::AStarResult j =
+        jps.search(c.grid, p.start, p.goal, core::Heuristic::kOctile, path);
     double boost_cost = 0;
     int examined = 0;
     const bool boost_found = c.boost->search(p.start, p.goal, path, &boost_cost, &examined);
@@ -110,23 +117,25 @@ void crossCheck(const std::string& name, AStarCase& c) {
                               std::to_string(p.start.x) + "," + std::to_string(p.start.y) +
                               ") -> (" + std::to_string(p.goal.x) + "," + std::to_string(p.goal.y) +
                               ")";
-    if (!r.reached_goal || !boost_found) {
+    if (!r.reached_goal || !j.reached_goal || !boost_found) {
       c.error = where + ": goal not reached (colav " + std::to_string(r.reached_goal) + ", boost " +
                 std::to_string(boost_found) + ")";
       return;
     }
-    if (std::abs(r.cost - boost_cost) > 1e-6) {
-      c.error = where + ": path costs disagree, colav " + std::to_string(r.cost) + ", boost " +
-                std::to_string(boost_cost);
+    if (std::abs(r.cost - boost_cost) > 1e-6 || std::abs(j.cost - boost_cost) > 1e-6) {
+      c.error = where + ": path costs disagree, colav " + std::to_string(r.cost) + ", jps " +
+                std::to_string(j.cost) + ", boost " + std::to_string(boost_cost);
       return;
     }
     if (p.optimal >= 0 && std::abs(r.cost - p.optimal) > 1e-4) ++c.scen_mismatches;
     colav_exp += r.expansions;
+    jps_exp += j.expansions;
     boost_exp += examined;
     cost_sum += r.cost;
   }
   const double n = static_cast<double>(c.problems.size());
   c.colav_expansions = colav_exp / n;
+  c.jps_expansions = jps_exp / n;
   c.boost_examined = boost_exp / n;
   c.mean_cost = cost_sum / n;
 }
@@ -161,13 +170,14 @@ void commonCounters(benchmark::State& state, const AStarCase& c, double expansio
       n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+template <class Search>
 void colavAStar(benchmark::State& state, const std::string& name) {
   const AStarCase& c = astarCase(name);
   if (!c.error.empty()) {
     state.SkipWithError(c.error.c_str());
     return;
   }
-  core::GridAStar astar;
+  Search astar;
   std::vector<Cell> path;
   (void)astar.search(c.grid, c.problems[0].start, c.problems[0].goal, core::Heuristic::kOctile,
                      path);  // sizes its buffers
@@ -178,7 +188,8 @@ void colavAStar(benchmark::State& state, const std::string& name) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  commonCounters(state, c, c.colav_expansions);
+  commonCounters(state, c,
+                 std::is_same_v<Search, core::GridAStar> ? c.colav_expansions : c.jps_expansions);
 }
 
 void boostAStar(benchmark::State& state, const std::string& name) {
@@ -212,7 +223,10 @@ void registerAStarBenchmarks() {
   grids.emplace_back("arena");
   grids.emplace_back("maze512");
   for (const std::string& g : grids) {
-    benchmark::RegisterBenchmark(("BM_AStar/colav/" + g).c_str(), colavAStar, g)
+    benchmark::RegisterBenchmark(("BM_AStar/colav/" + g).c_str(), colavAStar<core::GridAStar>, g)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_AStar/jps/" + g).c_str(),
+                                 colavAStar<core::JumpPointSearch>, g)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_AStar/boost/" + g).c_str(), boostAStar, g)
         ->Unit(benchmark::kMicrosecond);

@@ -14,6 +14,7 @@
 
 #include "bench_registry.hpp"
 #include "bench_worlds.hpp"
+#include "colav/core/jump_point_search.hpp"
 #include "colav/core/path_tools.hpp"
 
 namespace colav::bench {
@@ -129,10 +130,11 @@ void gridFloor(benchmark::State& state, size_t world, GridHits which) {
   state.counters["occupied_share"] = occupiedShare(grid);
 }
 
-// GridAStar::search from the robot's cell to a far reachable cell.
+// The planner's path search (JumpPointSearch, GridAStar's before it) from the robot's cell to a
+// far reachable cell.
 void astarStage(benchmark::State& state, size_t world) {
   const StageInputs& in = stageInputs(world);
-  core::GridAStar astar;
+  core::JumpPointSearch astar;
   std::vector<Cell> cells;
   cells.reserve(4096);
   core::AStarResult r;

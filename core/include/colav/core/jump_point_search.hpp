@@ -58,6 +58,7 @@ class JumpPointSearch {
   void heapPush(Node n);
   void heapPop();
   void trace(int from, int to, std::vector<Cell>& path) const;
+  void setPassable(int cell);
   [[nodiscard]] bool isBorder(int x, int y) const {
     return x == 1 || y == 1 || x == width_ - 2 || y == height_ - 2;
   }
@@ -65,6 +66,10 @@ class JumpPointSearch {
   int width_ = 0;   // padded
   int height_ = 0;  // padded
   std::vector<std::uint8_t> passable_;  // padded by a blocked border of one cell
+  // The same as bits, a row (and a column) at a time, so that a straight run is scanned 64
+  // cells at once: bit x of row y's words is cell (x, y), and bit y of column x's.
+  std::vector<std::uint64_t> rows_, cols_;
+  int row_words_ = 0, col_words_ = 0;
   // Per cell: the stamp of the search that reached it (2 * generation_ open, + 1 closed) above
   // the move from its parent jump point (kNoMove at the start), its g and its parent.
   static constexpr int kMoveBits = 4;
