@@ -4,6 +4,10 @@
 #include <bit>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace colav::core {
 namespace {
 constexpr double kSqrt2 = 1.4142135623730951;
@@ -18,14 +22,44 @@ inline int sign(int v) { return (v > 0) - (v < 0); }
 
 // Transposes a 64 x 64 bit matrix in place: bit j of a[i] and bit i of a[j] trade places (each
 // round swaps the off-diagonal blocks of every 2j x 2j block).
-void transpose64(std::uint64_t* a) {
-  std::uint64_t m = 0x00000000ffffffffull;
-  for (int j = 32; j != 0; j >>= 1, m ^= m << j) {
-    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
-      const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
-      a[k] ^= t << j;
-      a[k | j] ^= t;
+template <int J>
+inline void transposeRound(std::uint64_t* a, std::uint64_t m) {
+  for (int base = 0; base < 64; base += 2 * J) {
+    for (int k = base; k < base + J; ++k) {  // contiguous runs: the compiler vectorises them
+      const std::uint64_t t = ((a[k] >> J) ^ a[k + J]) & m;
+      a[k] ^= t << J;
+      a[k + J] ^= t;
     }
+  }
+}
+
+void transpose64(std::uint64_t* a) {
+  transposeRound<32>(a, 0x00000000ffffffffull);
+  transposeRound<16>(a, 0x0000ffff0000ffffull);
+  transposeRound<8>(a, 0x00ff00ff00ff00ffull);
+  transposeRound<4>(a, 0x0f0f0f0f0f0f0f0full);
+  transposeRound<2>(a, 0x3333333333333333ull);
+  transposeRound<1>(a, 0x5555555555555555ull);
+}
+
+// Packs `count` bytes, each 0 or 1, into `words` words: bit b of word k is byte 64 k + b. The
+// bytes are read in whole words' worth, up to 63 beyond `count`.
+void packRow(const std::uint8_t* bytes, int count, std::uint64_t* bits, int words) {
+  for (int k = 0; k < words; ++k) {
+    const std::uint8_t* p = bytes + 64 * k;
+    std::uint64_t word = 0;
+#if defined(__SSE2__)
+    for (int q = 0; q < 4; ++q) {  // bit 0 of each byte up to bit 7, then one bit a byte
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * q));
+      const auto mask = static_cast<unsigned>(_mm_movemask_epi8(_mm_slli_epi16(v, 7)));
+      word |= static_cast<std::uint64_t>(mask) << (16 * q);
+    }
+#else
+    for (int b = 0; b < 64; ++b) word |= static_cast<std::uint64_t>(p[b] & 1u) << b;
+#endif
+    const int left = count - 64 * k;
+    if (left < 64) word &= (1ull << left) - 1;
+    bits[k] = word;
   }
 }
 
@@ -77,7 +111,7 @@ void JumpPointSearch::prepare(const OccupancyGrid& grid) {
   if (w != width_ || h != height_) {
     width_ = w;
     height_ = h;
-    passable_.assign(n, 0);
+    passable_.assign(n + 64, 0);  // packRow reads up to 63 bytes beyond the last row
     state_.assign(n, 0);
     g_.assign(n, 0.0);
     parent_.assign(n, 0);
@@ -105,12 +139,7 @@ void JumpPointSearch::prepare(const OccupancyGrid& grid) {
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* row = pass + static_cast<size_t>(y) * w;
     std::uint64_t* bits = rows_.data() + static_cast<size_t>(y) * rw;
-    for (int k = 0; k < rw; ++k) {
-      const int x0 = 64 * k, count = std::min(64, w - x0);
-      std::uint64_t word = 0;
-      for (int b = 0; b < count; ++b) word |= static_cast<std::uint64_t>(row[x0 + b]) << b;
-      bits[k] = word;
-    }
+    packRow(row, w, bits, rw);
   }
   std::uint64_t block[64];
   for (int by = 0; by < cw; ++by) {
