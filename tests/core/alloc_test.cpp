@@ -7,6 +7,7 @@
 #include <new>
 
 #include "colav/core/grid_astar.hpp"
+#include "colav/core/jump_point_search.hpp"
 #include "colav/core/planner.hpp"
 #include "fixtures/synthetic_world.hpp"
 
@@ -65,6 +66,32 @@ TEST(Allocation, WarmAStarAllocatesNothing) {
     (void)astar.search(g, {10, 100}, {250, 100}, Heuristic::kOctile, path);  // goal outside
   }
   EXPECT_EQ(counting.count(), 0);
+}
+
+// The planner's search, warmed by one search that jump points answer: the searches that fall
+// back on plain A* (an unreachable goal, a bound reached between jump points) allocate nothing
+// either, nor do a way out of the grid, a bound and a resume.
+TEST(Allocation, WarmJumpPointSearchAllocatesNothing) {
+  OccupancyGrid g(200, 200, 0.05);
+  for (int y = 20; y < 180; ++y) g.set(100, y, kOccupied);
+  for (int y = 0; y < 200; ++y) g.set(150, y, kOccupied);  // cuts off the right of the grid
+  JumpPointSearch jps;
+  std::vector<Cell> path;
+  path.reserve(1000);
+  (void)jps.search(g, {10, 100}, {140, 100}, Heuristic::kOctile, path);  // warm-up
+  Counting counting;
+  int fell_back = 0;
+  for (int k = 0; k < 20; ++k) {
+    (void)jps.search(g, {10, 100 + k}, {140, 100 - k}, Heuristic::kOctile, path);
+    (void)jps.search(g, {10, 100}, {100, -50}, Heuristic::kOctile, path);  // goal outside
+    const AStarResult cut = jps.search(g, {10, 100}, {190, 100 - k}, Heuristic::kOctile, path);
+    fell_back += !cut.reached_goal;
+    double bound = 50.0;
+    AStarResult r = jps.search(g, {10, 100}, {140, 100}, Heuristic::kOctile, path, bound);
+    while (r.gave_up) r = jps.resume(path, bound += 20.0);
+  }
+  EXPECT_EQ(counting.count(), 0);
+  EXPECT_EQ(fell_back, 20);
 }
 
 TEST(Allocation, WarmPlannerCycleAllocatesNothing) {
