@@ -42,6 +42,17 @@ double gridHeuristic(Heuristic h, int dx, int dy) {
   return (hi - lo) + kSqrt2 * lo;
 }
 
+void copyPassablePadded(const OccupancyGrid& grid, std::uint8_t* padded) {
+  // Locals, so that the compiler knows the stores cannot change them and vectorises the copy.
+  const std::uint8_t* src = grid.data();
+  const int gw = grid.width(), gh = grid.height(), w = gw + 2;
+  for (int y = 0; y < gh; ++y) {
+    std::uint8_t* __restrict dst = padded + static_cast<size_t>(y + 1) * w + 1;
+    const std::uint8_t* __restrict row = src + static_cast<size_t>(y) * gw;
+    for (int x = 0; x < gw; ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
+  }
+}
+
 void GridAStar::prepare(const OccupancyGrid& grid) {
   const int w = grid.width() + 2, h = grid.height() + 2;
   const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
@@ -61,15 +72,7 @@ void GridAStar::prepare(const OccupancyGrid& grid) {
     std::fill(state_.begin(), state_.end(), 0u);
     generation_ = 1;
   }
-  // Locals, so that the compiler knows the stores cannot change them and vectorises the copy.
-  const std::uint8_t* src = grid.data();
-  const int gw = grid.width(), gh = grid.height();
-  std::uint8_t* pass = passable_.data();
-  for (int y = 0; y < gh; ++y) {
-    std::uint8_t* __restrict dst = pass + static_cast<size_t>(y + 1) * w + 1;
-    const std::uint8_t* __restrict row = src + static_cast<size_t>(y) * gw;
-    for (int x = 0; x < gw; ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
-  }
+  copyPassablePadded(grid, passable_.data());
   heap_.clear();
   pool_.clear();
   pool_next_.clear();

@@ -122,14 +122,8 @@ void JumpPointSearch::prepare(const OccupancyGrid& grid) {
     std::fill(state_.begin(), state_.end(), 0u);
     generation_ = 1;
   }
-  const std::uint8_t* src = grid.data();
-  const int gw = grid.width(), gh = grid.height();
   std::uint8_t* pass = passable_.data();
-  for (int y = 0; y < gh; ++y) {
-    std::uint8_t* __restrict dst = pass + static_cast<size_t>(y + 1) * w + 1;
-    const std::uint8_t* __restrict row = src + static_cast<size_t>(y) * gw;
-    for (int x = 0; x < gw; ++x) dst[x] = row[x] < kOccupied ? 1 : 0;
-  }
+  copyPassablePadded(grid, pass);
   // The bits: rows packed from the bytes, columns by transposing 64 x 64 blocks of them.
   const int rw = (w + 63) / 64, cw = (h + 63) / 64;
   row_words_ = rw;

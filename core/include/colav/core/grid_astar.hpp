@@ -24,6 +24,10 @@ struct AStarResult {
 /// The A* heuristic in cells from (dx, dy) away: octile (admissible) or Manhattan (the seed's).
 [[nodiscard]] double gridHeuristic(Heuristic h, int dx, int dy);
 
+/// Writes the grid's passable cells (1, else 0) into `padded`, rows of width() + 2 bytes with
+/// a blocked border of one cell, which stays as it was (the searches' own copies of the grid).
+void copyPassablePadded(const OccupancyGrid& grid, std::uint8_t* padded);
+
 /// A* over the 8-connected grid: cost 1 to an orthogonal neighbour, sqrt(2) to a diagonal one,
 /// a diagonal step only where both orthogonal cells beside it are passable. The start may lie
 /// on any cell. When the goal cannot be reached, the path leads to the reachable cell nearest
