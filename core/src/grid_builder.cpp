@@ -52,9 +52,15 @@ struct EllipseShape {
   double C;
   double nB;  // -B
   double A2;  // 2 * A
-  double inv_A2;  // 1 / A2, for the quick spans (spans' `quick`)
+  double inv_A2;  // 1 / A2, for the quick row ends (drawRowsQuickly)
   double ex, ey;     // half extents
   double y_at_left;  // dy of the leftmost point; of the rightmost: -it
+  // For the quick row ends: whether they hold for the shape (quickShape), 4 A C - B B (their
+  // discriminant is 4 A - D dy^2), -B and 1 / A2 in single precision, and 1/2 less the
+  // distance from a cell boundary they need (quickTolerance).
+  bool quick;
+  double D;
+  float nB_f, inv_A2_f, limit;
 };
 
 // The x-extent [lo, hi] of the ellipse at height dy from its centre (grid units).
@@ -65,58 +71,27 @@ inline void span(const EllipseShape& e, double dy, double* lo, double* hi) {
   *hi = (e.nB * dy + root) / e.A2;
 }
 
-// span() at n heights: two at a time where SSE2 is there (the same IEEE operations, so the same
-// doubles: sqrt and division are correctly rounded in both, and nothing is fused).
-//
-// `quick` spans are near the exact ones, for rowEnds to use where a row's end cannot floor to
-// another cell: the root of four discriminants at once in single precision (each within 1.2e-7
-// of the exact root, relatively, with the conversions), and a product with 1 / A2 instead of
-// the division (3 units in the last place). As root / A2 is at most the half extent ex, a quick
-// span lies within 1.2e-7 ex + 1e-12 cells of the exact one (quickTolerance allows 3x that).
-inline void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi,
-                  bool quick) {
+// span() at n heights, exactly: two at a time where SSE2 is there (the same IEEE operations, so
+// the same doubles: sqrt and division are correctly rounded in both, and nothing is fused).
+inline void spans(const EllipseShape& e, const double* dy, int n, double* lo, double* hi) {
   int i = 0;
 #if defined(__SSE2__)
   const __m128d bb = _mm_set1_pd(e.BB), a4 = _mm_set1_pd(e.A4), cc = _mm_set1_pd(e.C);
   const __m128d nb = _mm_set1_pd(e.nB), a2 = _mm_set1_pd(e.A2), one = _mm_set1_pd(1.0);
-  const __m128d zero = _mm_setzero_pd(), inv_a2 = _mm_set1_pd(e.inv_A2);
-  auto discriminant = [&](__m128d d) {
+  const __m128d zero = _mm_setzero_pd();
+  for (; i + 2 <= n; i += 2) {
+    const __m128d d = _mm_loadu_pd(dy + i);
     const __m128d q = _mm_mul_pd(a4, _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(cc, d), d), one));
     // std::max(0.0, x) is x when 0 < x, else 0 (NaN too): MAXPD(x, 0) exactly.
-    return _mm_max_pd(_mm_sub_pd(_mm_mul_pd(_mm_mul_pd(bb, d), d), q), zero);
-  };
-  if (quick) {
-    auto store = [&](int at, __m128d d, __m128d root) {
-      const __m128d m = _mm_mul_pd(nb, d);
-      _mm_storeu_pd(lo + at, _mm_mul_pd(_mm_sub_pd(m, root), inv_a2));
-      _mm_storeu_pd(hi + at, _mm_mul_pd(_mm_add_pd(m, root), inv_a2));
-    };
-    for (; i + 4 <= n; i += 4) {
-      const __m128d d0 = _mm_loadu_pd(dy + i), d1 = _mm_loadu_pd(dy + i + 2);
-      const __m128 root4 = _mm_sqrt_ps(
-          _mm_movelh_ps(_mm_cvtpd_ps(discriminant(d0)), _mm_cvtpd_ps(discriminant(d1))));
-      store(i, d0, _mm_cvtps_pd(root4));
-      store(i + 2, d1, _mm_cvtps_pd(_mm_movehl_ps(root4, root4)));
-    }
-    for (; i + 2 <= n; i += 2) {
-      const __m128d d = _mm_loadu_pd(dy + i);
-      store(i, d, _mm_sqrt_pd(discriminant(d)));
-    }
-  } else {
-    for (; i + 2 <= n; i += 2) {
-      const __m128d d = _mm_loadu_pd(dy + i);
-      const __m128d root = _mm_sqrt_pd(discriminant(d));
-      const __m128d m = _mm_mul_pd(nb, d);
-      _mm_storeu_pd(lo + i, _mm_div_pd(_mm_sub_pd(m, root), a2));
-      _mm_storeu_pd(hi + i, _mm_div_pd(_mm_add_pd(m, root), a2));
-    }
+    const __m128d disc = _mm_max_pd(_mm_sub_pd(_mm_mul_pd(_mm_mul_pd(bb, d), d), q), zero);
+    const __m128d root = _mm_sqrt_pd(disc);
+    const __m128d m = _mm_mul_pd(nb, d);
+    _mm_storeu_pd(lo + i, _mm_div_pd(_mm_sub_pd(m, root), a2));
+    _mm_storeu_pd(hi + i, _mm_div_pd(_mm_add_pd(m, root), a2));
   }
 #endif
-  for (; i < n; ++i) span(e, dy[i], lo + i, hi + i);  // exact
+  for (; i < n; ++i) span(e, dy[i], lo + i, hi + i);
 }
-
-// How near a quick span's row end may come to a cell boundary before the exact spans decide.
-inline double quickTolerance(const EllipseShape& e) { return 4e-7 * (e.ex + 1.0) + 1e-9; }
 
 // floor(v) as an int, for |v| well inside int's range (a cell index near the grid).
 inline int floorToInt(double v) {
@@ -166,6 +141,19 @@ inline void occupy(std::uint8_t* p, int n) {
 // Rows of an ellipse handled in one pass: their band edges' spans are computed together.
 constexpr int kChunkRows = 48;
 
+// How far from a cell boundary a quick row end must lie (cells) for the exact code to give the
+// same cell; see drawRowsQuickly.
+inline double quickTolerance(const EllipseShape& e) {
+  return 1e-6 * (e.ex + 1.0) + 1e-7 * e.ey * (0.5 + e.C * e.inv_A2);
+}
+
+// Whether the quick row ends hold for a shape: extents within 1000 cells and discriminants far
+// inside single precision's range (root <= A2 ex). Its centre must lie within 1000 cells of a
+// grid at most 4096 cells wide and high (quickHolds).
+inline bool quickShape(const EllipseShape& e) {
+  return e.ex < 1000.0 && e.ey < 1000.0 && e.A2 * (e.ex + 1.0) < 1e12;
+}
+
 // The shape of an ellipse of semi-axes `along` x `across` (metres) whose along axis has the
 // direction (c, s), in grid units of `cs`; false when it has no area.
 bool makeShape(const EllipseAxes& axes, double cs, double c, double s, EllipseShape* e) {
@@ -208,30 +196,36 @@ bool makeShape(const EllipseAxes& axes, double cs, double c, double s, EllipseSh
   e->A2 = 2.0 * A;
   e->inv_A2 = 1.0 / e->A2;
   e->y_at_left = B * e->ex / (2.0 * C);
+  e->quick = quickShape(*e);
+  e->D = e->A4 * e->C - e->BB;
+  e->nB_f = static_cast<float>(e->nB);
+  e->inv_A2_f = static_cast<float>(e->inv_A2);
+  e->limit = static_cast<float>(0.5 - quickTolerance(*e));
   return true;
 }
 
+// An ellipse centred at (gx, gy) (grid units) over its rows y0..y1 of a grid `w` cells wide.
+struct Placed {
+  const EllipseShape& e;
+  double gx, gy;
+  int y0, y1, w;
+  // The height of band edge j (the bottom of row y0 + j) from the centre: the spans' heights.
+  [[nodiscard]] double edge(int j) const {
+    return j == 0 ? std::max(y0 - gy, -e.ey) : std::min((y0 + j) - gy, e.ey);
+  }
+};
+
 // The first and last cell of each of `rows` rows, from the spans at their band edges (edge[k],
-// edge[k + 1]); with `check`, false (and the ends not to be used) when an end lies within
-// `near_cells` of a cell boundary (quick spans' error cannot cross it farther away).
-inline bool rowEnds(const EllipseShape& e, double gx, const double* edge, const double* lo,
-                    const double* hi, int rows, int* first, int* last, bool check,
-                    double near_cells) {
-  const double kNear = near_cells;
+// edge[k + 1]).
+inline void rowEnds(const EllipseShape& e, double gx, const double* edge, const double* lo,
+                    const double* hi, int rows, int* first, int* last) {
   int k = 0;
-  bool near = false;
 #if defined(__SSE2__)
   // Two rows at a time: the same operations as below (std::min(a, b) is b < a ? b : a, so
   // MINPD(b, a); std::max(a, b) likewise MAXPD(b, a)), so the same cells.
   const __m128d vgx = _mm_set1_pd(gx);
   const __m128d y_left = _mm_set1_pd(e.y_at_left), y_right = _mm_set1_pd(-e.y_at_left);
   const __m128d x_left = _mm_set1_pd(-e.ex), x_right = _mm_set1_pd(e.ex);
-  const __m128d near_lo = _mm_set1_pd(kNear), near_hi = _mm_set1_pd(1.0 - kNear);
-  __m128d near2 = _mm_setzero_pd();
-  auto nearBoundary = [&](__m128d v, __m128i f) {
-    const __m128d frac = _mm_sub_pd(v, _mm_cvtepi32_pd(f));
-    return _mm_or_pd(_mm_cmplt_pd(frac, near_lo), _mm_cmpgt_pd(frac, near_hi));
-  };
   for (; k + 2 <= rows; k += 2) {
     const __m128d b0 = _mm_loadu_pd(edge + k), b1 = _mm_loadu_pd(edge + k + 1);
     __m128d l = _mm_min_pd(_mm_loadu_pd(lo + k + 1), _mm_loadu_pd(lo + k));
@@ -240,17 +234,10 @@ inline bool rowEnds(const EllipseShape& e, double gx, const double* edge, const 
     const __m128d at_right = _mm_and_pd(_mm_cmple_pd(b0, y_right), _mm_cmple_pd(y_right, b1));
     l = _mm_add_pd(vgx, _mm_or_pd(_mm_and_pd(at_left, x_left), _mm_andnot_pd(at_left, l)));
     h = _mm_add_pd(vgx, _mm_or_pd(_mm_and_pd(at_right, x_right), _mm_andnot_pd(at_right, h)));
-    const __m128i fl = floorToInt2(l), fh = floorToInt2(h);
-    near2 = _mm_or_pd(near2, _mm_or_pd(nearBoundary(l, fl), nearBoundary(h, fh)));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(first + k), fl);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(last + k), fh);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(first + k), floorToInt2(l));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(last + k), floorToInt2(h));
   }
-  near = _mm_movemask_pd(near2) != 0;
 #endif
-  auto nearBoundary1 = [&](double v, int f) {
-    const double frac = v - f;
-    return frac < kNear || frac > 1.0 - kNear;
-  };
   for (; k < rows; ++k) {
     const double b0 = edge[k], b1 = edge[k + 1];
     double l = std::min(lo[k], lo[k + 1]), h = std::max(hi[k], hi[k + 1]);
@@ -258,52 +245,279 @@ inline bool rowEnds(const EllipseShape& e, double gx, const double* edge, const 
     h = -e.y_at_left >= b0 && -e.y_at_left <= b1 ? e.ex : h;
     first[k] = floorToInt(gx + l);
     last[k] = floorToInt(gx + h);
-    near = near || nearBoundary1(gx + l, first[k]) || nearBoundary1(gx + h, last[k]);
   }
-  return !(check && near);
 }
+
+// Raises the cells x0[k]..x1[k] of rows ya + k, k < rows (none where x0[k] > x1[k]).
+template <typename Index>
+inline void drawRows(OccupancyGrid& grid, int ya, int rows, const Index* x0, const Index* x1) {
+  std::uint8_t* row = grid.data() + static_cast<size_t>(ya) * grid.width();
+  for (int k = 0; k < rows; ++k, row += grid.width()) {
+    if (x0[k] <= x1[k]) occupy(row + x0[k], x1[k] - x0[k] + 1);
+  }
+}
+
+// Rows ya .. ya + rows - 1 (rows <= kChunkRows) the exact way: each edge's span as span()
+// computes it, each row's ends as the formulas above.
+void drawRowsExactly(OccupancyGrid& grid, const Placed& p, int ya, int rows) {
+  double edge[kChunkRows + 1], lo[kChunkRows + 1], hi[kChunkRows + 1];
+  int first[kChunkRows], last[kChunkRows];
+  for (int k = 0; k <= rows; ++k) edge[k] = p.edge(ya - p.y0 + k);
+  spans(p.e, edge, rows + 1, lo, hi);
+  rowEnds(p.e, p.gx, edge, lo, hi, rows, first, last);
+  for (int k = 0; k < rows; ++k) {
+    // A row whose band is empty (edge k above edge k + 1) has no cell. Clamped to [0, w] and
+    // [-1, w - 1], x0 <= x1 holds just where it held before, and both are small.
+    const bool empty = edge[k] > edge[k + 1];
+    first[k] = empty ? p.w : std::clamp(first[k], 0, p.w);
+    last[k] = empty ? -1 : std::clamp(last[k], -1, p.w - 1);
+  }
+  drawRows(grid, ya, rows, first, last);
+}
+
+#if defined(__SSE2__)
+// Raises the cells x0[k]..x1[k] of rows ya + k, k < rows, with 0 <= x0[k] <= w and
+// x1[k] <= w - 1 (none where x0[k] > x1[k]). Rows of up to 32 cells take two 16-byte blocks (one
+// where no row is longer than 16) whose cells past the row's last are raised by nothing (they
+// may lie in the next row, or in the grid's padding: OccupancyGrid::kPadding), so that no row
+// branches on its length; longer ones are done by occupy().
+void drawRowsByBlocks(OccupancyGrid& grid, int ya, int rows, const std::int16_t* x0,
+                      const std::int16_t* x1) {
+  // 16 - n for the cells of each block: its first n raised (0 <= n <= 16).
+  alignas(16) std::int16_t skip_a[kChunkRows + 8], skip_b[kChunkRows + 8];
+  const __m128i one = _mm_set1_epi16(1), sixteen = _mm_set1_epi16(16), none = _mm_setzero_si128();
+  const __m128i count = _mm_set1_epi16(static_cast<std::int16_t>(rows));
+  __m128i row = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
+  __m128i widest = none;
+  for (int r = 0; r < rows; r += 8) {
+    const __m128i n = _mm_subs_epi16(
+        _mm_adds_epi16(_mm_load_si128(reinterpret_cast<const __m128i*>(x1 + r)), one),
+        _mm_load_si128(reinterpret_cast<const __m128i*>(x0 + r)));
+    widest = _mm_max_epi16(widest, _mm_and_si128(n, _mm_cmplt_epi16(row, count)));
+    row = _mm_add_epi16(row, _mm_set1_epi16(8));
+    const __m128i n_a = _mm_min_epi16(_mm_max_epi16(n, none), sixteen);
+    const __m128i n_b = _mm_min_epi16(_mm_max_epi16(_mm_subs_epi16(n, sixteen), none), sixteen);
+    _mm_store_si128(reinterpret_cast<__m128i*>(skip_a + r), _mm_sub_epi16(sixteen, n_a));
+    _mm_store_si128(reinterpret_cast<__m128i*>(skip_b + r), _mm_sub_epi16(sixteen, n_b));
+  }
+  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 8));
+  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 4));
+  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 2));
+  const int longest = static_cast<std::int16_t>(_mm_cvtsi128_si32(widest));
+  // kOccupied in the first 16 bytes: from byte 16 - n on, n cells of kOccupied, then none.
+  alignas(16) static constexpr std::uint8_t kCells[48] = {
+      kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied,
+      kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied};
+  auto block = [](std::uint8_t* p, int skip) {
+    auto* q = reinterpret_cast<__m128i*>(p);
+    const __m128i cells = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kCells + skip));
+    _mm_storeu_si128(q, _mm_max_epu8(_mm_loadu_si128(q), cells));
+  };
+  const int w = grid.width();
+  std::uint8_t* cells = grid.data() + static_cast<size_t>(ya) * w;
+  if (longest <= 16) {
+    for (int k = 0; k < rows; ++k, cells += w) block(cells + x0[k], skip_a[k]);
+  } else if (longest <= 32) {
+    for (int k = 0; k < rows; ++k, cells += w) {
+      block(cells + x0[k], skip_a[k]);
+      block(cells + x0[k] + 16, skip_b[k]);
+    }
+  } else {
+    for (int k = 0; k < rows; ++k, cells += w) {
+      if (x0[k] <= x1[k]) occupy(cells + x0[k], x1[k] - x0[k] + 1);
+    }
+  }
+}
+
+
+// The rows (at most two: bands meet only at their edges; -1 for none) whose band
+// [edge(r - y0), edge(r - y0 + 1)] holds height `at`, as the exact code finds them, given
+// t = at + gy and j = floor(t). Only rows j - 1 .. j + 1 can (the edges are within 3e-13 of
+// their heights r - gy). Where `at` lies farther than 1e-6 from the clamped heights +-ey, and
+// t from an integer, that is row j alone; within 1e-6 of j (j + 1), row j and the one below
+// (above) are told apart by their common edge, which no clamp reaches. Elsewhere the three are
+// tested; edge(0) may be max(min(y0 - gy, ey), -ey) there, which differs only for an empty band.
+inline void rowsHolding(const Placed& p, double at, double t, int j, int* held) {
+  held[0] = held[1] = -1;
+  auto add = [&](int r) {
+    if (r >= p.y0 && r <= p.y1) held[held[0] < 0 ? 0 : 1] = r;
+  };
+  const double f = t - j;
+  if (std::abs(at) < p.e.ey - 1e-6) {
+    if (f > 1e-6 && f < 1.0 - 1e-6) {
+      add(j);
+    } else if (f <= 1e-6) {  // about edge j - gy
+      const double edge = j - p.gy;
+      if (at <= edge) add(j - 1);
+      if (at >= edge) add(j);
+    } else {  // about edge j + 1 - gy
+      const double edge = (j + 1) - p.gy;
+      if (at <= edge) add(j);
+      if (at >= edge) add(j + 1);
+    }
+    return;
+  }
+  auto edge = [&](int r) { return std::max(std::min(r - p.gy, p.e.ey), -p.e.ey); };
+  for (int r = j - 1; r <= j + 1; ++r) {
+    if (at >= edge(r) && at <= edge(r + 1)) add(r);
+  }
+}
+
+// What the quick row ends take of an ellipse besides its shape, once for all its rows.
+struct Quick {
+  explicit Quick(const Placed& p) {
+    const EllipseShape& e = p.e;
+    cx = floorToInt(p.gx);
+    frac = static_cast<float>((p.gx - cx) - 0.5);
+    // Both extreme points' cells (gx - ex, gx + ex) and rows (their heights +-y_at_left).
+    const __m128d gx = _mm_set1_pd(p.gx), gy = _mm_set1_pd(p.gy);
+    const __m128i cells = floorToInt2(_mm_add_pd(gx, _mm_set_pd(e.ex, -e.ex)));
+    left_cell = static_cast<std::int16_t>(std::clamp(_mm_cvtsi128_si32(cells), 0, p.w));
+    right_cell = static_cast<std::int16_t>(
+        std::clamp(_mm_cvtsi128_si32(_mm_shuffle_epi32(cells, 1)), -1, p.w - 1));
+    const __m128d t = _mm_add_pd(_mm_set_pd(-e.y_at_left, e.y_at_left), gy);
+    const __m128i j = floorToInt2(t);
+    rowsHolding(p, e.y_at_left, _mm_cvtsd_f64(t), _mm_cvtsi128_si32(j), left_rows);
+    rowsHolding(p, -e.y_at_left, _mm_cvtsd_f64(_mm_unpackhi_pd(t, t)),
+                _mm_cvtsi128_si32(_mm_shuffle_epi32(j, 1)), right_rows);
+    // Row y0's band is empty only where y0 - gy > ey (else edge(0) <= edge(1)).
+    first_empty = p.y0 - p.gy > e.ey && p.edge(0) > p.edge(1);
+  }
+  int cx;                              // the centre's column, floor(gx)
+  float frac;                          // gx - cx - 1/2
+  std::int16_t left_cell, right_cell;  // the leftmost and rightmost point's cells, clamped
+  int left_rows[2], right_rows[2];     // the rows that hold them (rowsHolding)
+  bool first_empty;                    // row y0's band is empty
+};
+
+// Whether the quick row ends hold for an ellipse placed so: see quickShape.
+inline bool quickHolds(const Placed& p, const OccupancyGrid& grid) {
+  return p.e.quick && std::abs(p.gx) < 1000.0 && std::abs(p.gy) < 1000.0 && grid.width() <= 4096 &&
+         grid.height() <= 4096;
+}
+
+// Rows ya .. ya + rows - 1 (rows <= kChunkRows) from quick spans; false, with nothing drawn,
+// when a row's end may lie in another cell than the exact code puts it in.
+//
+// Single precision, four band edges at once, relative to the centre's cell cx = floor(gx): at
+// each edge, U = (gx - cx - 1/2) + lo approximates V = gx - cx - 1/2 + lo, lo being the exact
+// span's end. Its error, with u = 2^-24 and u' = 2^-53:
+// - The discriminant 4 A - D dy^2 (in double) is within 15 u' 4 A C ey^2 of span()'s (|dy| <= ey,
+//   the terms' roundings), so its root within the square root of that, which over 2 A is
+//   4.1e-8 ey sqrt(C / A) <= 4.1e-8 ey (1 + C / A) / 2 cells; the root's conversion and single
+//   precision sqrt add 1.5 u relatively.
+// - -B dy is within 3 u relatively. The chord's centre -B dy / A2 and half length root / A2 are
+//   at most the half extent ex, so the difference, its product with 1 / A2 and the sum with the
+//   centre's fraction (|U| <= ex + 1) leave 8.5 u ex + 2 u.
+// A row's first cell is that of the lesser of its two edges' ends (floor(fl(gx + lo)) grows with
+// lo) and min(U, U') is as near min(V, V'); the last likewise. Where that U lies within 1/2 - E of
+// an integer n, V + 1/2 lies in (n, n + 1) by more than fl(gx + lo)'s rounding (2^-53 (|gx| + ex)
+// < 4e-13), so the exact cell is cx + n. quickTolerance (E) allows twice the error. Rows that hold
+// the leftmost or rightmost point, or whose band is empty, end as the exact code ends them.
+bool drawRowsQuickly(OccupancyGrid& grid, const Placed& p, const Quick& q, int ya, int rows) {
+  const EllipseShape& e = p.e;
+  alignas(16) float u_lo[kChunkRows + 16], u_hi[kChunkRows + 16];
+  const __m128d a4 = _mm_set1_pd(e.A4), dd = _mm_set1_pd(e.D), zero = _mm_setzero_pd();
+  const __m128d vgy = _mm_set1_pd(p.gy), vey = _mm_set1_pd(e.ey), vney = _mm_set1_pd(-e.ey);
+  const __m128 nb = _mm_set1_ps(e.nB_f), inv_a2 = _mm_set1_ps(e.inv_A2_f);
+  const __m128 frac = _mm_set1_ps(q.frac);
+  auto discriminant = [&](__m128d d) {
+    return _mm_max_pd(_mm_sub_pd(a4, _mm_mul_pd(_mm_mul_pd(dd, d), d)), zero);
+  };
+  __m128i y = _mm_add_epi32(_mm_set1_epi32(ya), _mm_setr_epi32(0, 1, 2, 3));
+  for (int k = 0; k <= rows; k += 4) {  // edges k .. k + 3
+    // Edge k's height min(y - gy, ey), but max(y0 - gy, -ey) for the first: the same as
+    // max(min(y - gy, ey), -ey) for every edge but one whose row's band is empty (not drawn).
+    const __m128d d01 = _mm_max_pd(_mm_min_pd(_mm_sub_pd(_mm_cvtepi32_pd(y), vgy), vey), vney);
+    const __m128d d23 = _mm_max_pd(
+        _mm_min_pd(
+            _mm_sub_pd(_mm_cvtepi32_pd(_mm_shuffle_epi32(y, _MM_SHUFFLE(3, 2, 3, 2))), vgy), vey),
+        vney);
+    y = _mm_add_epi32(y, _mm_set1_epi32(4));
+    const __m128 disc = _mm_movelh_ps(_mm_cvtpd_ps(discriminant(d01)),
+                                      _mm_cvtpd_ps(discriminant(d23)));
+    const __m128 root = _mm_sqrt_ps(disc);
+    const __m128 m = _mm_mul_ps(nb, _mm_movelh_ps(_mm_cvtpd_ps(d01), _mm_cvtpd_ps(d23)));
+    _mm_store_ps(u_lo + k, _mm_add_ps(frac, _mm_mul_ps(_mm_sub_ps(m, root), inv_a2)));
+    _mm_store_ps(u_hi + k, _mm_add_ps(frac, _mm_mul_ps(_mm_add_ps(m, root), inv_a2)));
+  }
+  // The edges past the last one, read for rows that are not drawn: ends far from any boundary
+  // that a row's min / max then takes (an edge past the last may repeat its end).
+  const __m128 far_left = _mm_set1_ps(-1e6f), far_right = _mm_set1_ps(1e6f);
+  _mm_storeu_ps(u_lo + rows + 1, far_left);
+  _mm_storeu_ps(u_lo + rows + 5, far_left);
+  _mm_storeu_ps(u_hi + rows + 1, far_right);
+  _mm_storeu_ps(u_hi + rows + 5, far_right);
+  // Each row's ends' nearest integers, and the largest |U - n| (exact by Sterbenz's lemma; U is
+  // finite here).
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  __m128 worst = _mm_setzero_ps();
+  auto nearest = [&](__m128 v) {
+    const __m128i n = _mm_cvtps_epi32(v);
+    worst = _mm_max_ps(worst, _mm_and_ps(_mm_sub_ps(v, _mm_cvtepi32_ps(n)), abs_mask));
+    return n;
+  };
+  alignas(16) std::int16_t x0[kChunkRows + 8], x1[kChunkRows + 8];
+  const __m128i vcx = _mm_set1_epi16(static_cast<std::int16_t>(q.cx));
+  const __m128i left = _mm_setzero_si128();
+  const __m128i width = _mm_set1_epi16(static_cast<std::int16_t>(p.w));
+  const __m128i right = _mm_set1_epi16(static_cast<std::int16_t>(p.w - 1));
+  for (int r = 0; r < rows; r += 8) {  // rows r .. r + 7: cells, clamped to [0, w], [-1, w - 1]
+    const float* lo = u_lo + r;
+    const float* hi = u_hi + r;
+    const __m128i first =
+        _mm_packs_epi32(nearest(_mm_min_ps(_mm_load_ps(lo), _mm_loadu_ps(lo + 1))),
+                        nearest(_mm_min_ps(_mm_load_ps(lo + 4), _mm_loadu_ps(lo + 5))));
+    const __m128i last =
+        _mm_packs_epi32(nearest(_mm_max_ps(_mm_load_ps(hi), _mm_loadu_ps(hi + 1))),
+                        nearest(_mm_max_ps(_mm_load_ps(hi + 4), _mm_loadu_ps(hi + 5))));
+    _mm_store_si128(reinterpret_cast<__m128i*>(x0 + r),
+                    _mm_min_epi16(_mm_max_epi16(_mm_adds_epi16(first, vcx), left), width));
+    _mm_store_si128(reinterpret_cast<__m128i*>(x1 + r),
+                    _mm_min_epi16(_mm_adds_epi16(last, vcx), right));
+  }
+  if (_mm_movemask_ps(_mm_cmpgt_ps(worst, _mm_set1_ps(e.limit))) != 0) return false;
+  for (int i = 0; i < 2; ++i) {  // (-1 - ya is negative: no row)
+    const auto l = static_cast<unsigned>(q.left_rows[i] - ya);
+    const auto h = static_cast<unsigned>(q.right_rows[i] - ya);
+    if (l < static_cast<unsigned>(rows)) x0[l] = q.left_cell;
+    if (h < static_cast<unsigned>(rows)) x1[h] = q.right_cell;
+  }
+  if (q.first_empty && ya == p.y0) {
+    x0[0] = 1;
+    x1[0] = 0;
+  }
+  drawRowsByBlocks(grid, ya, rows, x0, x1);
+  return true;
+}
+#endif
 
 // Marks the cells the ellipse `e` centred at `g` (grid units) covers.
 void drawShape(OccupancyGrid& grid, const Vec2& g, const EllipseShape& e) {
   if (!(std::abs(g.y()) + e.ey < 1e9)) return;  // far off any grid (or not a number)
+#if defined(__SSE2__)
+  // floorToInt(gy - ey), floorToInt(gy + ey) side by side
+  const __m128i ends = floorToInt2(_mm_add_pd(_mm_set1_pd(g.y()), _mm_set_pd(e.ey, -e.ey)));
+  const int y0 = std::max(0, _mm_cvtsi128_si32(ends));
+  const int y1 = std::min(grid.height() - 1, _mm_cvtsi128_si32(_mm_shuffle_epi32(ends, 1)));
+#else
   const int y0 = std::max(0, floorToInt(g.y() - e.ey));
   const int y1 = std::min(grid.height() - 1, floorToInt(g.y() + e.ey));
+#endif
   if (y0 > y1) return;
-  std::uint8_t* cells = grid.data();
-  const int w = grid.width();
-  // The ellipse's x-extent over a row's band [y, y + 1]: a convex shape's extremes lie on the
-  // band's edges, or at its leftmost / rightmost point when that falls in the band. A row's
-  // top edge is the next row's bottom edge: each edge's span is computed once.
-  double edge[kChunkRows + 1], lo[kChunkRows + 1], hi[kChunkRows + 1];
-  int first[kChunkRows], last[kChunkRows];
-  // The quick spans' error bound holds for ellipses and centres within 1000 cells of the grid,
-  // with discriminants far inside single precision's range (root <= A2 ex).
-  const bool quick = std::abs(g.x()) < 1000.0 && std::abs(g.y()) < 1000.0 && e.ex < 1000.0 &&
-                     e.ey < 1000.0 && e.A2 * (e.ex + 1.0) < 1e12;
-  const double tolerance = quickTolerance(e);
-  edge[0] = std::max(y0 - g.y(), -e.ey);
+  const Placed p{e, g.x(), g.y(), y0, y1, grid.width()};
+#if defined(__SSE2__)
+  if (quickHolds(p, grid)) {
+    const Quick q(p);
+    for (int ya = y0; ya <= y1; ya += kChunkRows) {
+      const int rows = std::min(kChunkRows, y1 - ya + 1);
+      if (!drawRowsQuickly(grid, p, q, ya, rows)) drawRowsExactly(grid, p, ya, rows);
+    }
+    return;
+  }
+#endif
   for (int ya = y0; ya <= y1; ya += kChunkRows) {
-    const int rows = std::min(kChunkRows, y1 - ya + 1);
-    for (int k = 1; k <= rows; ++k) edge[k] = std::min((ya + k) - g.y(), e.ey);
-    if (ya == y0) {
-      spans(e, edge, rows + 1, lo, hi, quick);
-    } else {
-      spans(e, edge + 1, rows, lo + 1, hi + 1, quick);  // edge 0 is the last chunk's top edge
-    }
-    // Each row's first and last cell: from the quick spans where no cell boundary lies near
-    // an end, else from the exact ones (edge 0's included).
-    if (!rowEnds(e, g.x(), edge, lo, hi, rows, first, last, quick, tolerance)) {
-      spans(e, edge, rows + 1, lo, hi, false);
-      rowEnds(e, g.x(), edge, lo, hi, rows, first, last, false, tolerance);
-    }
-    for (int k = 0; k < rows; ++k) {
-      if (edge[k] > edge[k + 1]) continue;
-      const int x0 = std::max(0, first[k]), x1 = std::min(w - 1, last[k]);
-      if (x0 <= x1) occupy(cells + static_cast<size_t>(ya + k) * w + x0, x1 - x0 + 1);
-    }
-    edge[0] = edge[rows];
-    lo[0] = lo[rows];
-    hi[0] = hi[rows];
+    drawRowsExactly(grid, p, ya, std::min(kChunkRows, y1 - ya + 1));
   }
 }
 
