@@ -276,34 +276,15 @@ void drawRowsExactly(OccupancyGrid& grid, const Placed& p, int ya, int rows) {
 }
 
 #if defined(__SSE2__)
-// Raises the cells x0[k]..x1[k] of rows ya + k, k < rows, with 0 <= x0[k] <= w and
-// x1[k] <= w - 1 (none where x0[k] > x1[k]). Rows of up to 32 cells take two 16-byte blocks (one
-// where no row is longer than 16) whose cells past the row's last are raised by nothing (they
-// may lie in the next row, or in the grid's padding: OccupancyGrid::kPadding), so that no row
-// branches on its length; longer ones are done by occupy().
+// Raises n[k] cells from x0[k] on (none where n[k] <= 0) in rows ya + k, k < rows, with
+// 0 <= x0[k] <= w; skip_a[k] and skip_b[k] are 16 less the first and second 16-byte block's
+// share of them, longest the greatest n[k]. Rows of up to 32 cells take two blocks (one where no
+// row is longer than 16) whose cells past the row's last are raised by nothing (they may lie in
+// the next row, or in the grid's padding: OccupancyGrid::kPadding), so that no row branches on
+// its length; longer ones are done by occupy().
 void drawRowsByBlocks(OccupancyGrid& grid, int ya, int rows, const std::int16_t* x0,
-                      const std::int16_t* x1) {
-  // 16 - n for the cells of each block: its first n raised (0 <= n <= 16).
-  alignas(16) std::int16_t skip_a[kChunkRows + 8], skip_b[kChunkRows + 8];
-  const __m128i one = _mm_set1_epi16(1), sixteen = _mm_set1_epi16(16), none = _mm_setzero_si128();
-  const __m128i count = _mm_set1_epi16(static_cast<std::int16_t>(rows));
-  __m128i row = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
-  __m128i widest = none;
-  for (int r = 0; r < rows; r += 8) {
-    const __m128i n = _mm_subs_epi16(
-        _mm_adds_epi16(_mm_load_si128(reinterpret_cast<const __m128i*>(x1 + r)), one),
-        _mm_load_si128(reinterpret_cast<const __m128i*>(x0 + r)));
-    widest = _mm_max_epi16(widest, _mm_and_si128(n, _mm_cmplt_epi16(row, count)));
-    row = _mm_add_epi16(row, _mm_set1_epi16(8));
-    const __m128i n_a = _mm_min_epi16(_mm_max_epi16(n, none), sixteen);
-    const __m128i n_b = _mm_min_epi16(_mm_max_epi16(_mm_subs_epi16(n, sixteen), none), sixteen);
-    _mm_store_si128(reinterpret_cast<__m128i*>(skip_a + r), _mm_sub_epi16(sixteen, n_a));
-    _mm_store_si128(reinterpret_cast<__m128i*>(skip_b + r), _mm_sub_epi16(sixteen, n_b));
-  }
-  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 8));
-  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 4));
-  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 2));
-  const int longest = static_cast<std::int16_t>(_mm_cvtsi128_si32(widest));
+                      const std::int16_t* n, const std::int16_t* skip_a,
+                      const std::int16_t* skip_b, int longest) {
   // kOccupied in the first 16 bytes: from byte 16 - n on, n cells of kOccupied, then none.
   alignas(16) static constexpr std::uint8_t kCells[48] = {
       kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied,
@@ -324,11 +305,10 @@ void drawRowsByBlocks(OccupancyGrid& grid, int ya, int rows, const std::int16_t*
     }
   } else {
     for (int k = 0; k < rows; ++k, cells += w) {
-      if (x0[k] <= x1[k]) occupy(cells + x0[k], x1[k] - x0[k] + 1);
+      if (n[k] > 0) occupy(cells + x0[k], n[k]);
     }
   }
 }
-
 
 // The rows (at most two: bands meet only at their edges; -1 for none) whose band
 // [edge(r - y0), edge(r - y0 + 1)] holds height `at`, as the exact code finds them, given
@@ -457,37 +437,58 @@ bool drawRowsQuickly(OccupancyGrid& grid, const Placed& p, const Quick& q, int y
     worst = _mm_max_ps(worst, _mm_and_ps(_mm_sub_ps(v, _mm_cvtepi32_ps(n)), abs_mask));
     return n;
   };
-  alignas(16) std::int16_t x0[kChunkRows + 8], x1[kChunkRows + 8];
-  const __m128i vcx = _mm_set1_epi16(static_cast<std::int16_t>(q.cx));
-  const __m128i left = _mm_setzero_si128();
-  const __m128i width = _mm_set1_epi16(static_cast<std::int16_t>(p.w));
-  const __m128i right = _mm_set1_epi16(static_cast<std::int16_t>(p.w - 1));
-  for (int r = 0; r < rows; r += 8) {  // rows r .. r + 7: cells, clamped to [0, w], [-1, w - 1]
+  // Rows r .. r + 7 at a time: their cells, those of the rows that hold the leftmost or
+  // rightmost point (q.left_rows, q.right_rows; -1 is no row) put in, clamped to [0, w] and
+  // [-1, w - 1]; the cells raised (none in an empty band), the longest row.
+  alignas(16) std::int16_t x0[kChunkRows + 8], n[kChunkRows + 8];
+  alignas(16) std::int16_t skip_a[kChunkRows + 8], skip_b[kChunkRows + 8];
+  auto set16 = [](int v) { return _mm_set1_epi16(static_cast<std::int16_t>(v)); };
+  const __m128i vcx = set16(q.cx), width = set16(p.w), right = set16(p.w - 1);
+  const __m128i left_row0 = set16(q.left_rows[0]), left_row1 = set16(q.left_rows[1]);
+  const __m128i right_row0 = set16(q.right_rows[0]), right_row1 = set16(q.right_rows[1]);
+  const __m128i left_cell = set16(q.left_cell), right_cell = set16(q.right_cell);
+  const __m128i empty_row = set16(q.first_empty ? p.y0 : -1), end = set16(ya + rows);
+  const __m128i one = set16(1), sixteen = set16(16), none = _mm_setzero_si128();
+  __m128i row = _mm_add_epi16(set16(ya), _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7));
+  __m128i widest = none;
+  auto put = [](__m128i where, __m128i value, __m128i v) {
+    return _mm_or_si128(_mm_and_si128(where, value), _mm_andnot_si128(where, v));
+  };
+  for (int r = 0; r < rows; r += 8) {
     const float* lo = u_lo + r;
     const float* hi = u_hi + r;
-    const __m128i first =
+    __m128i first = _mm_adds_epi16(
         _mm_packs_epi32(nearest(_mm_min_ps(_mm_load_ps(lo), _mm_loadu_ps(lo + 1))),
-                        nearest(_mm_min_ps(_mm_load_ps(lo + 4), _mm_loadu_ps(lo + 5))));
-    const __m128i last =
+                        nearest(_mm_min_ps(_mm_load_ps(lo + 4), _mm_loadu_ps(lo + 5)))),
+        vcx);
+    __m128i last = _mm_adds_epi16(
         _mm_packs_epi32(nearest(_mm_max_ps(_mm_load_ps(hi), _mm_loadu_ps(hi + 1))),
-                        nearest(_mm_max_ps(_mm_load_ps(hi + 4), _mm_loadu_ps(hi + 5))));
-    _mm_store_si128(reinterpret_cast<__m128i*>(x0 + r),
-                    _mm_min_epi16(_mm_max_epi16(_mm_adds_epi16(first, vcx), left), width));
-    _mm_store_si128(reinterpret_cast<__m128i*>(x1 + r),
-                    _mm_min_epi16(_mm_adds_epi16(last, vcx), right));
+                        nearest(_mm_max_ps(_mm_load_ps(hi + 4), _mm_loadu_ps(hi + 5)))),
+        vcx);
+    first = put(_mm_or_si128(_mm_cmpeq_epi16(row, left_row0), _mm_cmpeq_epi16(row, left_row1)),
+                left_cell, first);
+    last = put(_mm_or_si128(_mm_cmpeq_epi16(row, right_row0), _mm_cmpeq_epi16(row, right_row1)),
+               right_cell, last);
+    first = _mm_min_epi16(_mm_max_epi16(first, none), width);
+    last = _mm_min_epi16(last, right);
+    const __m128i count = _mm_andnot_si128(_mm_cmpeq_epi16(row, empty_row),
+                                           _mm_subs_epi16(_mm_adds_epi16(last, one), first));
+    widest = _mm_max_epi16(widest, _mm_and_si128(count, _mm_cmplt_epi16(row, end)));
+    const __m128i n_a = _mm_min_epi16(_mm_max_epi16(count, none), sixteen);
+    const __m128i n_b =
+        _mm_min_epi16(_mm_max_epi16(_mm_subs_epi16(count, sixteen), none), sixteen);
+    _mm_store_si128(reinterpret_cast<__m128i*>(x0 + r), first);
+    _mm_store_si128(reinterpret_cast<__m128i*>(n + r), count);
+    _mm_store_si128(reinterpret_cast<__m128i*>(skip_a + r), _mm_sub_epi16(sixteen, n_a));
+    _mm_store_si128(reinterpret_cast<__m128i*>(skip_b + r), _mm_sub_epi16(sixteen, n_b));
+    row = _mm_add_epi16(row, set16(8));
   }
   if (_mm_movemask_ps(_mm_cmpgt_ps(worst, _mm_set1_ps(e.limit))) != 0) return false;
-  for (int i = 0; i < 2; ++i) {  // (-1 - ya is negative: no row)
-    const auto l = static_cast<unsigned>(q.left_rows[i] - ya);
-    const auto h = static_cast<unsigned>(q.right_rows[i] - ya);
-    if (l < static_cast<unsigned>(rows)) x0[l] = q.left_cell;
-    if (h < static_cast<unsigned>(rows)) x1[h] = q.right_cell;
-  }
-  if (q.first_empty && ya == p.y0) {
-    x0[0] = 1;
-    x1[0] = 0;
-  }
-  drawRowsByBlocks(grid, ya, rows, x0, x1);
+  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 8));
+  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 4));
+  widest = _mm_max_epi16(widest, _mm_srli_si128(widest, 2));
+  const int longest = static_cast<std::int16_t>(_mm_cvtsi128_si32(widest));
+  drawRowsByBlocks(grid, ya, rows, x0, n, skip_a, skip_b, longest);
   return true;
 }
 #endif
@@ -547,21 +548,28 @@ void drawObstacles(const Params& params, const Inflation& inflation, const Pose2
   const double cutoff2 = cutoff_m > 0 ? cutoff_m * cutoff_m : 1e300;
   const double c = std::cos(robot.theta), s = std::sin(robot.theta);
   // Hits in batches: first each one's ellipse shape (chains of divisions and roots that do not
-  // depend on one another, so the processor overlaps them), then the drawing, in hit order.
-  constexpr size_t kBatch = 32;
+  // depend on one another, so the processor overlaps them), then the drawing, in hit order. Every
+  // cell is raised to the greatest value written to it, so the hits' own cells (kHit) can be
+  // marked before the ellipses are drawn.
+  constexpr int kBatch = 32;
   struct Pending {
-    const Vec2* point;
-    EllipseAxes axes;
-    bool has_area;
-    EllipseShape shape;
+    Vec2 g;     // the hit in grid units
+    int shape;  // in `shapes`
   };
   Pending batch[kBatch];
-  EllipseAxes shape_axes{-1.0, -1.0};  // the axes `shape` was made for (none yet)
-  EllipseShape shape{};
-  bool has_area = false;
+  EllipseShape shapes[kBatch + 1];  // the last batch's last one, then one for each hit at most
+  bool has_area[kBatch + 1];
+  EllipseAxes shape_axes{-1.0, -1.0};  // the axes the last shape was made for (none yet)
+  int shape = -1;                      // the last shape
   for (size_t start = 0; start < hits.size(); start += kBatch) {
     const size_t end = std::min(hits.size(), start + kBatch);
-    size_t n = 0;
+    int n = 0, made = 0;
+    if (shape >= 0) {  // the last batch's last shape, for hits with the same axes
+      shapes[0] = shapes[shape];
+      has_area[0] = has_area[shape];
+      shape = 0;
+      made = 1;
+    }
     for (size_t i = start; i < end; ++i) {
       const Vec2& p = hits[i].point;
       if (p.x() < lo.x() || p.y() < lo.y() || p.x() > hi.x() || p.y() > hi.y()) continue;
@@ -580,25 +588,27 @@ void drawObstacles(const Params& params, const Inflation& inflation, const Pose2
       const double sin_beam = r > 0 ? std::abs(c * dy - s * dx) / r : 0.0;
       const double cos_beam = r > 0 ? std::abs(c * dx + s * dy) / r : 1.0;
 #endif
-      Pending& pending = batch[n++];
-      pending.point = &p;
-      pending.axes = ellipseAxes(params, inflation, sin_beam, cos_beam);
+      const EllipseAxes axes = ellipseAxes(params, inflation, sin_beam, cos_beam);
       // All ellipses share the heading; at rest, or turning without driving, their axes too.
-      if (pending.axes.along != shape_axes.along || pending.axes.across != shape_axes.across) {
-        shape_axes = pending.axes;
-        has_area = makeShape(pending.axes, cs, c, s, &shape);
+      if (axes.along != shape_axes.along || axes.across != shape_axes.across) {
+        shape_axes = axes;
+        shape = made++;
+        has_area[shape] = makeShape(axes, cs, c, s, &shapes[shape]);
       }
-      pending.has_area = has_area;
-      pending.shape = shape;
-    }
-    for (size_t k = 0; k < n; ++k) {
-      const Pending& pending = batch[k];
-      const Vec2 g = grid.toGrid(*pending.point);  // grid.cellAt(p) is its floor
-      if (pending.has_area) drawShape(grid, g, pending.shape);
-      if (ellipses != nullptr) ellipses->push_back({*pending.point, pending.axes, robot.theta});
+      const Vec2 g = grid.toGrid(p);  // grid.cellAt(p) is its floor
+      batch[n++] = {g, shape};
+      if (ellipses != nullptr) ellipses->push_back({p, axes, robot.theta});
+#if defined(__SSE2__)
+      const __m128i cell = floorToInt2(_mm_loadu_pd(g.data()));
+      const Cell hit_cell{_mm_cvtsi128_si32(cell), _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 1))};
+#else
       const Cell hit_cell{static_cast<int>(std::floor(g.x())),
                           static_cast<int>(std::floor(g.y()))};
-      if (grid.contains(hit_cell)) grid.set(hit_cell, kHit);  // later ellipses never lower it
+#endif
+      if (grid.contains(hit_cell)) grid.set(hit_cell, kHit);
+    }
+    for (int k = 0; k < n; ++k) {
+      if (has_area[batch[k].shape]) drawShape(grid, batch[k].g, shapes[batch[k].shape]);
     }
   }
 }
