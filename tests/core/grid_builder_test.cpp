@@ -176,6 +176,54 @@ TEST(GridBuilder, EllipsesAreDrawnBitForBitAsBefore) {
   }
 }
 
+// Row ends that fall within a hair of a cell boundary, where the quick single-precision row ends
+// cannot tell the cell and the exact spans must decide: centres a tiny distance (1e-12 to 1e-4
+// cells) off the lattice of cells and half cells, whole-cell and near-whole-cell axes, headings
+// along the grid and off it by a tiny angle, extreme points on band edges. Also a grid wider than
+// the quick code takes, and rows longer than two 16-byte blocks.
+TEST(GridBuilder, EllipsesNearCellBoundariesAreDrawnBitForBitAsBefore) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(0, 1);
+  OccupancyGrid got(96, 80, 0.05, {-1.0, 2.0}), want(96, 80, 0.05, {-1.0, 2.0});
+  const double offsets[] = {0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-7, -1e-7, 3e-6, -3e-6, 1e-4};
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double ox = offsets[trial % 10], oy = offsets[trial / 10 % 10];
+    const Vec2 cell{std::floor(u(rng) * 200) * 0.5 - 2.0, std::floor(u(rng) * 170) * 0.5 - 2.0};
+    const Vec2 c = want.fromGrid(cell + Vec2(ox, oy));
+    const double along = 0.05 * (1 + std::floor(u(rng) * 12)) + (trial % 3 == 0 ? 1e-10 : 0.0);
+    const double across = 0.05 * (1 + std::floor(u(rng) * 8)) - (trial % 5 == 0 ? 1e-10 : 0.0);
+    const double tilt = trial % 4 == 0 ? 1e-9 * (u(rng) - 0.5) : 0.0;
+    const double heading = trial % 7 == 0 ? 2 * M_PI * u(rng) : M_PI / 2 * (trial % 4) + tilt;
+    drawEllipse(got, c, {along, across}, heading);
+    referenceEllipse(want, c, {along, across}, heading);
+    ASSERT_TRUE(std::equal(got.data(), got.data() + got.size(), want.data()))
+        << "trial " << trial << ": centre " << c.transpose() << ", axes " << along << " x "
+        << across << ", heading " << heading;
+    if (trial % 15 == 14) {
+      got.fill(kFree);
+      want.fill(kFree);
+    }
+  }
+  // A grid wider than 4096 cells (the exact code alone) and ellipses with rows of 40+ cells.
+  OccupancyGrid wide_got(4200, 30, 0.05), wide_want(4200, 30, 0.05);
+  OccupancyGrid long_got(120, 120, 0.05), long_want(120, 120, 0.05);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double heading = 2 * M_PI * u(rng);
+    const Vec2 c{200.0 * u(rng), 1.5 * u(rng)};
+    const EllipseAxes small{0.3 + 0.2 * u(rng), 0.2 + 0.2 * u(rng)};
+    drawEllipse(wide_got, c, small, heading);
+    referenceEllipse(wide_want, c, small, heading);
+    ASSERT_TRUE(std::equal(wide_got.data(), wide_got.data() + wide_got.size(), wide_want.data()))
+        << "wide grid, trial " << trial;
+    const Vec2 d{6.0 * u(rng), 6.0 * u(rng)};
+    const EllipseAxes big{1.0 + 2.0 * u(rng), 1.0 + 2.0 * u(rng)};
+    drawEllipse(long_got, d, big, heading);
+    referenceEllipse(long_want, d, big, heading);
+    ASSERT_TRUE(std::equal(long_got.data(), long_got.data() + long_got.size(), long_want.data()))
+        << "long rows, trial " << trial;
+  }
+}
+
 // drawObstacles as it was (issue 19), over referenceEllipse.
 void referenceObstacles(const Params& params, const Inflation& inflation, const Pose2& robot,
                         const std::vector<Hit>& hits, double cutoff_m, OccupancyGrid& grid) {
