@@ -194,8 +194,15 @@ bool makeShape(const EllipseAxes& axes, double cs, double c, double s, EllipseSh
   e->C = C;
   e->nB = -B;
   e->A2 = 2.0 * A;
+#if defined(__SSE2__)
+  // 1 / A2 and B ex / (2 C) in one division (the same doubles).
+  const __m128d q = _mm_div_pd(_mm_set_pd(B * e->ex, 1.0), _mm_set_pd(2.0 * C, e->A2));
+  e->inv_A2 = _mm_cvtsd_f64(q);
+  e->y_at_left = _mm_cvtsd_f64(_mm_unpackhi_pd(q, q));
+#else
   e->inv_A2 = 1.0 / e->A2;
   e->y_at_left = B * e->ex / (2.0 * C);
+#endif
   e->quick = quickShape(*e);
   e->D = e->A4 * e->C - e->BB;
   e->nB_f = static_cast<float>(e->nB);
