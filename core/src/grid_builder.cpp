@@ -288,10 +288,17 @@ void drawRowsExactly(OccupancyGrid& grid, const Placed& p, int ya, int rows) {
 // share of them, longest the greatest n[k]. Rows of up to 32 cells take two blocks (one where no
 // row is longer than 16) whose cells past the row's last are raised by nothing (they may lie in
 // the next row, or in the grid's padding: OccupancyGrid::kPadding), so that no row branches on
-// its length; longer ones are done by occupy().
+// its length; longer ones are done by occupy(), and so is the grid's last row where a second
+// block would pass the padding.
 void drawRowsByBlocks(OccupancyGrid& grid, int ya, int rows, const std::int16_t* x0,
                       const std::int16_t* n, const std::int16_t* skip_a,
                       const std::int16_t* skip_b, int longest) {
+  static_assert(OccupancyGrid::kPadding >= 16);
+  if (longest > 16 && ya + rows == grid.height()) {
+    --rows;
+    const int k = rows;
+    if (n[k] > 0) occupy(grid.data() + static_cast<size_t>(ya + k) * grid.width() + x0[k], n[k]);
+  }
   // kOccupied in the first 16 bytes: from byte 16 - n on, n cells of kOccupied, then none.
   alignas(16) static constexpr std::uint8_t kCells[48] = {
       kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied, kOccupied,

@@ -57,9 +57,8 @@ class OccupancyGrid {
   [[nodiscard]] bool passable(Cell c) const { return passable(c.x, c.y); }
 
   /// The cells, row by row. kPadding bytes that belong to no cell follow the last one, so that
-  /// a row's cells can be raised in two whole 16-byte blocks from any cell of a row, or just
-  /// past the last, up to the grid's very end.
-  static constexpr int kPadding = 32;
+  /// a row's cells can be raised in whole 16-byte blocks up to the grid's very end.
+  static constexpr int kPadding = 16;
   [[nodiscard]] std::uint8_t* data() { return cells_.data(); }
   [[nodiscard]] const std::uint8_t* data() const { return cells_.data(); }
 
