@@ -39,7 +39,9 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/embedded_schemas.cpp
   COMMAND ${CMAKE_COMMAND} -DDIR=${src}/resources/schemas -DOUT=${CMAKE_BINARY_DIR}/embedded_schemas.cpp
           -P ${src}/sim/embed_schemas.cmake
   DEPENDS ${schema_files} ${src}/sim/embed_schemas.cmake VERBATIM)
-file(GLOB core_sources ${src}/core/src/*.cpp ${src}/core/io/src/*.cpp ${src}/core/link/src/*.cpp)
+# CONFIGURE_DEPENDS: a warm build picks up a new core source (it missed jump_point_search.cpp).
+file(GLOB core_sources CONFIGURE_DEPENDS
+  ${src}/core/src/*.cpp ${src}/core/io/src/*.cpp ${src}/core/link/src/*.cpp)
 add_library(colav_readers STATIC ${core_sources}
   ${src}/sim/src/scenario.cpp
   ${src}/sim/src/map_image.cpp
