@@ -1,6 +1,7 @@
 #include "colav/core/motion_search.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -182,22 +183,22 @@ class TranslationHeuristic {
   EnvelopeBound envelope_;
 };
 
-// A small open-addressing set of (m, j) states, cleared in O(1) by a stamp.
+// A small open-addressing set of (m, j) states, cleared in O(1) by a stamp. Its table only
+// grows: the translation search's two stages ask for different sizes, and a table sized to each
+// would be reallocated and filled twice in every cycle that runs both (a set's answers do not
+// depend on its table's size).
 class StateSet {
  public:
   explicit StateSet(Buffers& b, int max_nodes) : b_(b) {
     size_t want = 64;
-    int bits = 6;
-    while (want < static_cast<size_t>(max_nodes) * 4) {
-      want <<= 1;
-      ++bits;
-    }
-    shift_ = 64 - bits;
-    if (b_.keys.size() != want) {
+    while (want < static_cast<size_t>(max_nodes) * 4) want <<= 1;
+    if (b_.keys.size() < want) {
       b_.keys.assign(want, 0);
       b_.stamps.assign(want, 0);
       b_.stamp = 0;
     }
+    want = b_.keys.size();  // a power of two
+    shift_ = 64 - std::countr_zero(want);
     if (++b_.stamp == 0) {
       std::fill(b_.stamps.begin(), b_.stamps.end(), 0);
       b_.stamp = 1;
