@@ -1,7 +1,6 @@
 #include "colav/core/motion_search.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -183,22 +182,25 @@ class TranslationHeuristic {
   EnvelopeBound envelope_;
 };
 
-// A small open-addressing set of (m, j) states, cleared in O(1) by a stamp. Its table only
-// grows: the translation search's two stages ask for different sizes, and a table sized to each
-// would be reallocated and filled twice in every cycle that runs both (a set's answers do not
-// depend on its table's size).
+// A small open-addressing set of (m, j) states, cleared in O(1) by a stamp. It uses the first
+// `want` slots of a table that only grows: the translation search's two stages ask for different
+// sizes, and a table sized to each would be refilled twice in every cycle that runs both (the
+// slots beyond hold older stamps, which never equal the current one).
 class StateSet {
  public:
   explicit StateSet(Buffers& b, int max_nodes) : b_(b) {
     size_t want = 64;
-    while (want < static_cast<size_t>(max_nodes) * 4) want <<= 1;
+    int bits = 6;
+    while (want < static_cast<size_t>(max_nodes) * 4) {
+      want <<= 1;
+      ++bits;
+    }
+    shift_ = 64 - bits;
     if (b_.keys.size() < want) {
       b_.keys.assign(want, 0);
       b_.stamps.assign(want, 0);
       b_.stamp = 0;
     }
-    want = b_.keys.size();  // a power of two
-    shift_ = 64 - std::countr_zero(want);
     if (++b_.stamp == 0) {
       std::fill(b_.stamps.begin(), b_.stamps.end(), 0);
       b_.stamp = 1;
