@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -306,6 +307,9 @@ struct World::Impl {
   // castFan's scratch: the rays' directions, the nearest hit so far and whether there is one,
   // and the shapes in reach with the least distance at which a ray can meet each.
   mutable std::vector<Vec2> fan_dirs;
+  mutable std::vector<double> fan_angles;  // the angles fan_dirs, fan_spacing, fan_even are of
+  mutable double fan_spacing = 0.0;
+  mutable bool fan_even = false;
   mutable std::vector<double> fan_best;
   mutable std::vector<char> fan_hit;
   mutable std::vector<std::pair<double, size_t>> fan_shapes;
@@ -548,14 +552,24 @@ void World::castFan(const Vec2& origin, const std::vector<double>& angles, doubl
   const size_t n = angles.size();
   ranges.resize(n);
   auto& dirs = w.fan_dirs;
-  dirs.resize(n);
-  for (size_t i = 0; i < n; ++i) dirs[i] = {std::cos(angles[i]), std::sin(angles[i])};
-  // Evenly spread: ray i is at angles[0] + i * spacing (to far within the margins below).
-  const double spacing = n >= 2 ? (angles[n - 1] - angles[0]) / static_cast<double>(n - 1) : 0.0;
-  bool even = n >= 2 && spacing > 0.0 && spacing * static_cast<double>(n - 1) <= 2.0 * M_PI;
-  for (size_t i = 0; i < n && even; ++i) {
-    even = std::abs(angles[i] - (angles[0] + spacing * static_cast<double>(i))) <= 1e-3 * spacing;
+  // A laser casts the same angles scan after scan: their directions and spacing are kept, and
+  // worked out again only when an angle differs in a bit.
+  if (w.fan_angles.size() != n ||
+      (n > 0 && std::memcmp(w.fan_angles.data(), angles.data(), n * sizeof(double)) != 0)) {
+    w.fan_angles.assign(angles.begin(), angles.end());
+    dirs.resize(n);
+    for (size_t i = 0; i < n; ++i) dirs[i] = {std::cos(angles[i]), std::sin(angles[i])};
+    // Evenly spread: ray i is at angles[0] + i * spacing (to far within the margins below).
+    const double step = n >= 2 ? (angles[n - 1] - angles[0]) / static_cast<double>(n - 1) : 0.0;
+    bool evenly = n >= 2 && step > 0.0 && step * static_cast<double>(n - 1) <= 2.0 * M_PI;
+    for (size_t i = 0; i < n && evenly; ++i) {
+      evenly = std::abs(angles[i] - (angles[0] + step * static_cast<double>(i))) <= 1e-3 * step;
+    }
+    w.fan_spacing = step;
+    w.fan_even = evenly;
   }
+  const double spacing = w.fan_spacing;
+  const bool even = w.fan_even;
   // The shapes in reach, each with the least distance at which a ray meets it: that of its
   // bounding circle, grown so that no rounding makes it larger than a ray's exact hit.
   auto& shapes = w.fan_shapes;
