@@ -552,8 +552,9 @@ void World::castFan(const Vec2& origin, const std::vector<double>& angles, doubl
   const size_t n = angles.size();
   ranges.resize(n);
   auto& dirs = w.fan_dirs;
-  // A laser casts the same angles scan after scan: their directions and spacing are kept, and
-  // worked out again only when an angle differs in a bit.
+  // A laser's fan repeats its angles while the robot's heading holds (at rest, or driving
+  // straight): their directions and spacing are kept, worked out again when an angle differs
+  // in a bit.
   if (w.fan_angles.size() != n ||
       (n > 0 && std::memcmp(w.fan_angles.data(), angles.data(), n * sizeof(double)) != 0)) {
     w.fan_angles.assign(angles.begin(), angles.end());
