@@ -130,11 +130,12 @@ void gridFloor(benchmark::State& state, size_t world, GridHits which) {
   state.counters["occupied_share"] = occupiedShare(grid);
 }
 
-// The planner's path search (JumpPointSearch, GridAStar's before it) from the robot's cell to a
-// far reachable cell.
+// The planner's path search (GridAStar; `Search` = JumpPointSearch: the same costs by jump points)
+// from the robot's cell to a far reachable cell.
+template <class Search>
 void astarStage(benchmark::State& state, size_t world) {
   const StageInputs& in = stageInputs(world);
-  core::JumpPointSearch astar;
+  Search astar;
   std::vector<Cell> cells;
   cells.reserve(4096);
   core::AStarResult r;
@@ -264,7 +265,9 @@ void registerStageBenchmarks() {
   }
   using Stage = void (*)(benchmark::State&, size_t);
   const std::pair<const char*, Stage> stages[] = {
-      {"astar", astarStage},         {"smooth", smoothStage},
+      {"astar", astarStage<core::GridAStar>},
+      {"astar_jps", astarStage<core::JumpPointSearch>},
+      {"smooth", smoothStage},
       {"triangle", triangleStage},   {"rotation", rotationStage}, {"translation", translationStage},
       {"footprint", footprintStage},
   };
