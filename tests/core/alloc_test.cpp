@@ -68,9 +68,9 @@ TEST(Allocation, WarmAStarAllocatesNothing) {
   EXPECT_EQ(counting.count(), 0);
 }
 
-// JumpPointSearch (not yet the planner's), warmed by one search that jump points answer: the searches that fall
-// back on plain A* (an unreachable goal, a bound reached between jump points) allocate nothing
-// either, nor do a way out of the grid, a bound and a resume.
+// JumpPointSearch (not yet the planner's), warmed by one search that jump points answer: the
+// searches that fall back on plain A* (an unreachable goal, a bound reached between jump points)
+// allocate nothing either, nor do a way out of the grid, a bound and a resume.
 TEST(Allocation, WarmJumpPointSearchAllocatesNothing) {
   OccupancyGrid g(200, 200, 0.05);
   for (int y = 20; y < 180; ++y) g.set(100, y, kOccupied);
