@@ -682,11 +682,22 @@ class StudioTest : public QObject {
     };
     run(1.0);  // the views' caches made, the plots' window filling
     QVERIFY(w.latest());
-    const double heap = heapInUse(), t = w.latest()->t_s;
+    // The heap in use swings by several MB from one moment to the next (a snapshot being made,
+    // a report, a frame being drawn: +9 and -7 MB seen on a loaded machine). What a backlog
+    // grows is what the heap never falls below: the least of half a second's samples.
+    const auto floor_mb = [&run] {
+      double least = heapInUse();
+      for (int i = 0; i < 10; ++i) {
+        run(0.05);
+        least = std::min(least, heapInUse());
+      }
+      return least / 1e6;
+    };
+    const double before_mb = floor_mb(), t = w.latest()->t_s;
     const int shown_before = shown;
     run(4.0);
-    const double grown_mb = (heapInUse() - heap) / 1e6, driven_s = w.latest()->t_s - t;
-    qInfo("in 4 s: %.1f s driven, %d snapshots shown, the heap %+.1f MB", driven_s,
+    const double grown_mb = floor_mb() - before_mb, driven_s = w.latest()->t_s - t;
+    qInfo("in 4.5 s: %.1f s driven, %d snapshots shown, the heap's floor %+.1f MB", driven_s,
           shown - shown_before, grown_mb);
     // Hundreds of snapshots made (one every 16 ms), at most 80 shown (queued one by one, all
     // of them were kept until shown: 35 MB more here).
