@@ -72,10 +72,10 @@ std::int64_t HitMemory::keyOf(const Vec2& p, int* slot) const {
   return (gx + (std::int64_t{1} << 31)) << 32 | ((gy + (std::int64_t{1} << 31)) & 0xffffffff);
 }
 
-bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
-                            const BeamIndex& beams) const {
+HitMemory::Sight HitMemory::sight(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
+                                  const BeamIndex& beams) const {
   const size_t n = scan.angles.size();
-  if (!beams.sorted || n < 2) return false;
+  if (!beams.sorted || n < 2) return Sight::kUnseen;
   const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
   const double r = std::sqrt(dx * dx + dy * dy);
   if (beams.fast && r > 1e-6 && r < 1e6) {
@@ -94,9 +94,9 @@ bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserSc
     const double k = std::floor(x + 0.5);
     if (std::abs(raw) < M_PI - 1e-9 && std::abs(x - k) < 0.5 - kMargin) {
       if (k >= 0.0 && k < static_cast<double>(n)) {
-        return beyond(static_cast<size_t>(k), r, scan, beams);
+        return sightOnBeam(static_cast<size_t>(k), r, scan, beams);
       }
-      if (!beams.full_circle) return false;  // outside the field of view
+      if (!beams.full_circle) return Sight::kUnseen;  // outside the field of view
     }
   }
   const double bearing = wrapNear(std::atan2(dy, dx) - laser_pose.theta);
@@ -106,26 +106,32 @@ bool HitMemory::seenThrough(const Hit& h, const Pose2& laser_pose, const LaserSc
     long k = roundHalfAway((bearing - scan.angles.front()) / beams.spacing);
     const long count = static_cast<long>(n);
     if (beams.full_circle) k = ((k % count) + count) % count;
-    if (k < 0 || k >= count) return false;
+    if (k < 0 || k >= count) return Sight::kUnseen;
     i = static_cast<size_t>(k);
   } else {
     const auto it = std::lower_bound(scan.angles.begin(), scan.angles.end(), bearing);
     i = static_cast<size_t>(it - scan.angles.begin());
     if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
   }
-  if (std::abs(wrapNear(scan.angles[i] - bearing)) > 0.5 * beams.spacing + 1e-9) return false;
-  return beyond(i, r, scan, beams);
+  if (std::abs(wrapNear(scan.angles[i] - bearing)) > 0.5 * beams.spacing + 1e-9) {
+    return Sight::kUnseen;
+  }
+  return sightOnBeam(i, r, scan, beams);
 }
 
-bool HitMemory::beyond(size_t i, double r, const LaserScan& scan, const BeamIndex& beams) const {
+HitMemory::Sight HitMemory::sightOnBeam(size_t i, double r, const LaserScan& scan,
+                                        const BeamIndex& beams) const {
   const double ri = scan.ranges[i];
   // Only a valid return farther away proves the space free; NaN, inf and blind beams do not.
-  if (!std::isfinite(ri) || ri <= 0.0 || ri > scan.max_range_m) return false;
+  // Infinity and "beyond range" say the laser looks there and met nothing: seen, as a return.
+  if (std::isnan(ri) || ri <= 0.0) return Sight::kUnseen;
+  if (!std::isfinite(ri) || ri > scan.max_range_m) return Sight::kSeen;
   const double tolerance = 2.0 * cell_ + r * beams.spacing;
-  return ri > r + tolerance;
+  if (ri > r + tolerance) return Sight::kThrough;
+  return ri < r - tolerance ? Sight::kUnseen : Sight::kSeen;
 }
 
-void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
+void HitMemory::update(double stamp, double duration_s, double unseen_s, const Pose2& laser_pose,
                        const LaserScan& scan, std::span<const Hit> fresh,
                        const Vec2& window_center) {
   if (slots_.empty()) reset(window_, cell_);
@@ -148,6 +154,7 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
   auto in_window = [&](const Vec2& p) {
     return std::abs(p.x() - window_center.x()) < half && std::abs(p.y() - window_center.y()) < half;
   };
+  const double longest = std::max(duration_s, unseen_s);
   // The hits kept, in their order. Each held hit has a slot of its own, so the kept ones go
   // back into the slots they had (their keys are those they were filed under).
   scratch_.clear();
@@ -155,8 +162,10 @@ void HitMemory::update(double stamp, double duration_s, const Pose2& laser_pose,
   for (size_t i = 0; i < list_.size(); ++i) {
     const Hit& h = list_[i];
     slots_[places_[i].slot] = Slot{};
-    if (h.stamp < stamp - duration_s || h.stamp > stamp || !in_window(h.point)) continue;
-    if (seenThrough(h, laser_pose, scan, beams)) continue;
+    if (h.stamp < stamp - longest || h.stamp > stamp || !in_window(h.point)) continue;
+    const Sight seen = sight(h, laser_pose, scan, beams);
+    if (seen == Sight::kThrough) continue;
+    if (seen == Sight::kSeen && h.stamp < stamp - duration_s) continue;
     scratch_.push_back(h);
     scratch_places_.push_back(places_[i]);
   }

@@ -49,6 +49,10 @@ const std::array kTable{
     ParamSpec{"memory", "grid and ellipses", "s",
               "How long hits are remembered (dropped earlier when a newer beam passes through)",
               ParamKind::kReal, 0.0, 30.0, &P::memory_s, {}},
+    ParamSpec{"unseen_memory", "grid and ellipses", "s",
+              "How long the footprint check remembers hits the laser does not see now (outside "
+              "its field of view, behind nearer ones); the grid keeps them for `memory`",
+              ParamKind::kReal, 0.0, 600.0, &P::unseen_memory_s, {}},
     ParamSpec{"blind_sectors", "grid and ellipses", "deg",
               "Sectors of the laser whose beams are skipped, as from:to pairs in degrees",
               ParamKind::kSectors, 0, 0, &P::blind_sectors, {}},

@@ -199,7 +199,22 @@ void Planner::integrateScan(double stamp, const LaserScan& scan, const Pose2& po
     fresh_.push_back({{laser.x + r * std::cos(a), laser.y + r * std::sin(a)}, stamp});
   }
   d.hits = static_cast<int>(fresh_.size());
-  memory_.update(stamp, params_.memory_s, laser, sanitized_, fresh_, pose.position());
+  memory_.update(stamp, params_.memory_s, params_.unseen_memory_s, laser, sanitized_, fresh_,
+                 pose.position());
+  // The grid is drawn from the hits of the last `memory` seconds; the footprint check and the
+  // escape know also the older ones the laser has not seen since (a turn's rear corners swing
+  // where a laser that does not see all round has not looked for a while).
+  grid_hits_.clear();
+  const auto held = memory_.hits();
+  const bool all_recent = std::all_of(held.begin(), held.end(), [&](const Hit& h) {
+    return h.stamp >= stamp - params_.memory_s;
+  });
+  if (!all_recent) {
+    for (const Hit& h : held) {
+      if (h.stamp >= stamp - params_.memory_s) grid_hits_.push_back(h);
+    }
+  }
+  grid_hits_all_ = all_recent;
 
   // The footprint check works on the raw hits of this scan and the remembered older ones.
   points_.clear();
@@ -222,7 +237,9 @@ void Planner::buildGrid(OccupancyGrid& grid, const Inflation& inflation, const P
   const GridPlacement place = placeGrid(params_, pose, travel_dir, speed);
   grid.reset(params_.grid_width_cells, params_.grid_height_cells, params_.cell_size_m,
              place.origin);
-  drawObstacles(params_, inflation, pose, memory_.hits(), params_.range_cutoff_m, grid, ellipses);
+  drawObstacles(params_, inflation, pose,
+                grid_hits_all_ ? memory_.hits() : std::span<const Hit>(grid_hits_),
+                params_.range_cutoff_m, grid, ellipses);
   // Where moving obstacles will be over the prediction horizon is no place to plan through.
   if (!movers_.empty()) {
     const double grow = std::max(params_.halfLength(), params_.halfWidth()) + inflation.l_sec;

@@ -22,11 +22,11 @@ TEST(HitMemory, OnePerCellAndExpiry) {
   m.reset(240, 0.05);
   const std::vector<Hit> fresh{{{1.01, 0.01}, 0.0}, {{1.02, 0.02}, 0.0}, {{2.0, 0.0}, 0.0}};
   LaserScan nothing = fan(std::nan(""));
-  m.update(0.0, 3.0, {0, 0, 0}, nothing, fresh, {0, 0});
+  m.update(0.0, 3.0, 0.0, {0, 0, 0}, nothing, fresh, {0, 0});
   EXPECT_EQ(m.hits().size(), 2u);  // the first two share a cell
-  m.update(2.0, 3.0, {0, 0, 0}, nothing, {}, {0, 0});
+  m.update(2.0, 3.0, 0.0, {0, 0, 0}, nothing, {}, {0, 0});
   EXPECT_EQ(m.hits().size(), 2u);
-  m.update(3.5, 3.0, {0, 0, 0}, nothing, {}, {0, 0});
+  m.update(3.5, 3.0, 0.0, {0, 0, 0}, nothing, {}, {0, 0});
   EXPECT_EQ(m.hits().size(), 0u);  // older than 3 s
 }
 
@@ -34,7 +34,7 @@ TEST(HitMemory, ForgetsAHitANewerBeamPassesThrough) {
   HitMemory m;
   m.reset(240, 0.05);
   const std::vector<Hit> fresh{{{1.0, 0.0}, 0.0}, {{0.0, 1.0}, 0.0}};
-  m.update(0.0, 5.0, {0, 0, 0}, fan(std::nan("")), fresh, {0, 0});
+  m.update(0.0, 5.0, 0.0, {0, 0, 0}, fan(std::nan("")), fresh, {0, 0});
   ASSERT_EQ(m.hits().size(), 2u);
   // Beams reach 3 m everywhere except around 90 degrees (blind: NaN): the hit ahead is gone,
   // the one on the left, unseen, stays.
@@ -42,19 +42,57 @@ TEST(HitMemory, ForgetsAHitANewerBeamPassesThrough) {
   for (size_t i = 0; i < s.angles.size(); ++i) {
     if (std::abs(s.angles[i] - M_PI / 2) < 0.1) s.ranges[i] = std::nan("");
   }
-  m.update(0.1, 5.0, {0, 0, 0}, s, {}, {0, 0});
+  m.update(0.1, 5.0, 0.0, {0, 0, 0}, s, {}, {0, 0});
   ASSERT_EQ(m.hits().size(), 1u);
   EXPECT_NEAR(m.hits()[0].point.y(), 1.0, 1e-12);
   // A beam that ends at the hit does not erase it.
-  m.update(0.2, 5.0, {0, 0, 0}, fan(1.0), {}, {0, 0});
+  m.update(0.2, 5.0, 0.0, {0, 0, 0}, fan(1.0), {}, {0, 0});
   EXPECT_EQ(m.hits().size(), 1u);
+}
+
+TEST(HitMemory, WhatTheLaserDoesNotSeeNowIsKeptForUnseenMemory) {
+  // A 180 degree laser facing +x, every beam returning at 1 m but those near +45 degrees (no
+  // reading). Hits: on the 1 m circle ahead (seen: a beam returns there), behind the robot
+  // (outside the field of view), 2 m ahead (behind the 1 m returns) and at 1.5 m on +45 degrees.
+  LaserScan s = LaserScan::uniform(181, M_PI, 10.0);
+  for (size_t i = 0; i < s.angles.size(); ++i) {
+    s.ranges[i] = std::abs(s.angles[i] - M_PI / 4) < 0.05 ? std::nan("") : 1.0;
+  }
+  const Vec2 diag{std::cos(M_PI / 4), std::sin(M_PI / 4)};
+  const std::vector<Hit> fresh{{{1.0, 0.0}, 0.0}, {{-1.0, 0.0}, 0.0}, {{2.0, 0.3}, 0.0},
+                               {1.5 * diag, 0.0}};
+  for (const double unseen : {30.0, 0.0}) {
+    SCOPED_TRACE(unseen);
+    HitMemory m;
+    m.reset(240, 0.05);
+    m.update(0.0, 3.0, unseen, {0, 0, 0}, s, fresh, {0, 0});
+    ASSERT_EQ(m.hits().size(), 4u);
+    m.update(2.9, 3.0, unseen, {0, 0, 0}, s, {}, {0, 0});
+    EXPECT_EQ(m.hits().size(), 4u);  // all younger than `memory`
+    m.update(3.1, 3.0, unseen, {0, 0, 0}, s, {}, {0, 0});
+    if (unseen == 0.0) {
+      EXPECT_EQ(m.hits().size(), 0u);  // as before: all older than `memory`
+      continue;
+    }
+    ASSERT_EQ(m.hits().size(), 3u);  // the seen one goes after `memory`, the unseen stay
+    for (const Hit& h : m.hits()) EXPECT_GT((h.point - Vec2{1.0, 0.0}).norm(), 0.5);
+    m.update(29.9, 3.0, unseen, {0, 0, 0}, s, {}, {0, 0});
+    EXPECT_EQ(m.hits().size(), 3u);
+    m.update(30.1, 3.0, unseen, {0, 0, 0}, s, {}, {0, 0});
+    EXPECT_EQ(m.hits().size(), 0u);  // and go after `unseen_memory`
+    // Seen through, an unseen hit goes at once, however young.
+    m.update(31.0, 3.0, unseen, {0, 0, 0}, s, fresh, {0, 0});
+    m.update(31.1, 3.0, unseen, {0, 0, 0}, fan(5.0), {}, {0, 0});
+    EXPECT_EQ(m.hits().size(), 0u);
+  }
 }
 
 TEST(HitMemory, DropsHitsOutsideTheWindow) {
   HitMemory m;
   m.reset(100, 0.05);  // 5 m window
-  m.update(0.0, 5.0, {0, 0, 0}, fan(std::nan("")), std::vector<Hit>{{{1.0, 0.0}, 0.0}}, {0, 0});
-  m.update(0.1, 5.0, {0, 0, 0}, fan(std::nan("")), {}, {4.0, 0});
+  m.update(0.0, 5.0, 0.0, {0, 0, 0}, fan(std::nan("")), std::vector<Hit>{{{1.0, 0.0}, 0.0}},
+           {0, 0});
+  m.update(0.1, 5.0, 0.0, {0, 0, 0}, fan(std::nan("")), {}, {4.0, 0});
   EXPECT_EQ(m.hits().size(), 0u);
 }
 
@@ -201,7 +239,7 @@ TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) {
                           pose.y + scan.ranges[i] * std::sin(a) + 0.01 * p.y()},
                          stamp});
       }
-      m.update(stamp, 3.0, pose, scan, fresh, pose.position());
+      m.update(stamp, 3.0, 0.0, pose, scan, fresh, pose.position());
       want.update(stamp, 3.0, pose, scan, fresh, pose.position());
       ASSERT_EQ(m.hits().size(), want.hits().size()) << "step " << step;
       for (size_t k = 0; k < want.hits().size(); ++k) {
@@ -244,10 +282,10 @@ TEST(HitMemory, HitsBetweenTwoBeamsAreJudgedByTheSameBeamAsBefore) {
         fresh.push_back(at(heading - M_PI - off));
         m.reset(320, 0.01);  // cells small enough for every hit to keep its own
         want.clear(0.01);
-        m.update(0.0, 3.0, laser, fan(std::nan("")), fresh, laser.position());
+        m.update(0.0, 3.0, 0.0, laser, fan(std::nan("")), fresh, laser.position());
         want.update(0.0, 3.0, laser, fan(std::nan("")), fresh, laser.position());
         ASSERT_EQ(m.hits().size(), want.hits().size());
-        m.update(0.1, 3.0, laser, scan, {}, laser.position());
+        m.update(0.1, 3.0, 0.0, laser, scan, {}, laser.position());
         want.update(0.1, 3.0, laser, scan, {}, laser.position());
         ASSERT_EQ(m.hits().size(), want.hits().size()) << "heading " << heading << ", " << off;
         for (size_t k = 0; k < want.hits().size(); ++k) {

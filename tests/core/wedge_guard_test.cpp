@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -353,6 +354,57 @@ TEST(SweptTrack, ThePlannerLetsABlindRobotBackUpAlongTheWayItCame) {
       EXPECT_LT(back.v, 0.0) << "along the track";
     } else {
       EXPECT_EQ(back.v, 0.0) << "never blind";
+    }
+  }
+}
+
+// A turn in place swings the rear corners through space a 180 degree laser last saw a while
+// ago (doorway_oblique_180_left15: a rear corner turned into the door post 3 s after the post
+// left the laser's view, when the memory had forgotten it). Hits the laser does not see now are
+// kept `unseen_memory` seconds for the checks: a person holding a clockwise turn turns the robot
+// until the post is a margin away, no farther. With unseen_memory = 0 (as before) the post is
+// forgotten and the robot turned into it.
+TEST(HitMemory, AnUnseenPostStopsATurnInPlaceLongAfterTheLaserLeftIt) {
+  test::SyntheticWorld w;
+  w.circles.push_back({{-0.17, 0.30}, 0.03});  // 5.5 cm beside the left side, near its rear
+  const Footprint fp = jackal();
+  ASSERT_GT(w.clearance(fp, {0, 0, 0}), 0.05);
+  ASSERT_LT(w.clearance(fp, {0, 0, -0.35}), 0.0);  // a clockwise turn of 20 degrees touches it
+  for (const double unseen : {30.0, 0.0}) {
+    SCOPED_TRACE(unseen);
+    Params p;
+    p.unseen_memory_s = unseen;
+    Planner planner(p);
+    LaserScan scan = LaserScan::uniform(360, M_PI, 10.0);  // the front half
+    const Target goal{{3.0, 0.0, 0.0}, false};
+    double t = 0.0;
+    // Facing +y the laser sees the post; it turns to +x over a second (the post leaves its view
+    // at about 35 degrees) and stands there for 4 s.
+    Pose2 pose;
+    for (int k = 0; k <= 50; ++k, t += 0.1) {
+      pose = {0.0, 0.0, std::max(0.0, M_PI / 2 * (1.0 - k / 10.0))};
+      w.scan(pose, scan);
+      planner.step(t, scan, pose, {}, goal);
+    }
+    // Then a person holds a clockwise turn for 2 s (the robot reaches what it is let at 4
+    // rad/s^2).
+    Velocity vel;
+    double least = w.clearance(fp, pose), turned = 0.0;
+    for (int k = 0; k < 20; ++k, t += 0.1) {
+      const Command cmd = planner.limit(pose, vel, {0.0, 0.0, -1.0});
+      const double omega = std::clamp(cmd.omega, vel.omega - 0.4, vel.omega + 0.4);
+      pose.theta += omega * 0.1;
+      turned += omega * 0.1;
+      vel.omega = omega;
+      least = std::min(least, w.clearance(fp, pose));
+      w.scan(pose, scan);
+      planner.step(t, scan, pose, vel, goal);
+    }
+    if (unseen > 0.0) {
+      EXPECT_GE(least, 0.02) << "turned " << turned << " rad";
+      EXPECT_LT(turned, -0.05) << "the turn was let go on until the post was near";
+    } else {
+      EXPECT_LT(least, 0.0) << "forgotten after `memory`: the flaw this fixes";
     }
   }
 }

@@ -17,17 +17,20 @@ struct Hit {
 
 /// Short-term memory of hits, binned one per cell of a world-aligned lattice: a newer hit
 /// replaces an older one in its cell, hits expire after a while, and a hit is forgotten as
-/// soon as a newer beam passes through it. Storage is a toroidal window that follows the
+/// soon as a newer beam passes through it. A hit the laser does not see now (outside its field
+/// of view, behind a nearer return, or on a beam with no reading) expires later than one it
+/// sees: what the robot cannot see it remembers. Storage is a toroidal window that follows the
 /// robot, so an update costs time in proportion to the hits held, and allocates nothing
 /// once warm.
 class HitMemory {
  public:
   /// Forgets everything and sets the lattice: `window` cells square, `cell_m` apart.
   void reset(int window_cells, double cell_m);
-  /// Forgets hits older than `stamp - duration_s` and those that `scan`, taken from
-  /// `laser_pose` at `stamp`, sees through; then adds `fresh` (this scan's hits).
-  void update(double stamp, double duration_s, const Pose2& laser_pose, const LaserScan& scan,
-              std::span<const Hit> fresh, const Vec2& window_center);
+  /// Forgets those hits that `scan`, taken from `laser_pose` at `stamp`, sees through; those
+  /// older than `stamp - duration_s` that it sees; and those older than `stamp -
+  /// max(duration_s, unseen_s)` that it does not see. Then adds `fresh` (this scan's hits).
+  void update(double stamp, double duration_s, double unseen_s, const Pose2& laser_pose,
+              const LaserScan& scan, std::span<const Hit> fresh, const Vec2& window_center);
   /// The hits held, one per cell.
   [[nodiscard]] std::span<const Hit> hits() const { return list_; }
   [[nodiscard]] double cellSize() const { return cell_; }
@@ -47,15 +50,21 @@ class HitMemory {
     bool uniform = false;
     bool full_circle = false;
     double spacing = 0.0;
-    bool fast = false;  // uniform, with spacings and angles seenThrough's fast path may use
+    bool fast = false;  // uniform, with spacings and angles sight's fast path may use
     double inv_spacing = 0.0;  // 1 / spacing, for the fast path
   };
+  // What a scan tells of a held hit's place.
+  enum class Sight {
+    kThrough,  // a valid return beyond it (by a tolerance): the place is free
+    kSeen,     // a return near it, or "nothing in range" (inf): the laser looks there
+    kUnseen,   // outside the field of view, behind a nearer return, or no reading (NaN, blind)
+  };
   [[nodiscard]] std::int64_t keyOf(const Vec2& p, int* slot) const;
-  [[nodiscard]] bool seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
-                                 const BeamIndex& beams) const;
-  // Whether beam i's return lies beyond range r (past the hit, by a tolerance).
-  [[nodiscard]] bool beyond(size_t i, double r, const LaserScan& scan,
+  [[nodiscard]] Sight sight(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
                             const BeamIndex& beams) const;
+  // What beam i's return tells of the place at range r.
+  [[nodiscard]] Sight sightOnBeam(size_t i, double r, const LaserScan& scan,
+                                  const BeamIndex& beams) const;
 
   int window_ = 0;
   double cell_ = 0.05;

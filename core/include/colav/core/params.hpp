@@ -68,6 +68,7 @@ struct Params {
   double cell_size_m = 0.05;
   double range_cutoff_m = 0.0;
   double memory_s = 3.0;
+  double unseen_memory_s = 30.0;  ///< hits the laser does not see now: for the checks, not the grid
   std::vector<AngleSector> blind_sectors;
 
   // Search.

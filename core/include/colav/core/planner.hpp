@@ -202,6 +202,8 @@ class Planner {
   StepResult result_;
   OccupancyGrid narrow_grid_;
   HitMemory memory_;
+  std::vector<Hit> grid_hits_;  // the memory's hits of the last `memory` s, unless all are
+  bool grid_hits_all_ = true;   // all the memory's hits are (the grid draws memory_.hits())
   GridAStar astar_;
   GridAStar narrow_astar_;  // the retry's, so that both searches can go on by turns
   RotationSearch rotation_;
