@@ -130,8 +130,8 @@ void gridFloor(benchmark::State& state, size_t world, GridHits which) {
   state.counters["occupied_share"] = occupiedShare(grid);
 }
 
-// The planner's path search (GridAStar; `Search` = JumpPointSearch: the same costs by jump points)
-// from the robot's cell to a far reachable cell.
+// A path search from the robot's cell to a far reachable cell: `astar` plain A* (GridAStar),
+// `astar_jps` the planner's (JumpPointSearch: the same costs by jump points).
 template <class Search>
 void astarStage(benchmark::State& state, size_t world) {
   const StageInputs& in = stageInputs(world);

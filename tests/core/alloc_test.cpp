@@ -68,7 +68,7 @@ TEST(Allocation, WarmAStarAllocatesNothing) {
   EXPECT_EQ(counting.count(), 0);
 }
 
-// JumpPointSearch (not yet the planner's), warmed by one search that jump points answer: the
+// The planner's search (JumpPointSearch), warmed by one search that jump points answer: the
 // searches that fall back on plain A* (an unreachable goal, a bound reached between jump points)
 // allocate nothing either, nor do a way out of the grid, a bound and a resume.
 TEST(Allocation, WarmJumpPointSearchAllocatesNothing) {

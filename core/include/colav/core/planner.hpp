@@ -11,6 +11,7 @@
 #include "colav/core/evasion.hpp"
 #include "colav/core/footprint_check.hpp"
 #include "colav/core/grid_astar.hpp"
+#include "colav/core/jump_point_search.hpp"
 #include "colav/core/grid_builder.hpp"
 #include "colav/core/hit_memory.hpp"
 #include "colav/core/motion_search.hpp"
@@ -152,7 +153,7 @@ class Planner {
     bool aim_in_grid = false;  ///< the aim is the target itself, in the grid
     /// A way of a longer total would not be taken: the search may give up beyond it.
     double max_total_m = std::numeric_limits<double>::infinity();
-    GridAStar* astar = nullptr;
+    JumpPointSearch* astar = nullptr;
     bool resume = false;  ///< go on with astar's last search, which gave up, to max_total_m
   };
   struct PathSearch {
@@ -204,8 +205,8 @@ class Planner {
   HitMemory memory_;
   std::vector<Hit> grid_hits_;  // the memory's hits of the last `memory` s, unless all are
   bool grid_hits_all_ = true;   // all the memory's hits are (the grid draws memory_.hits())
-  GridAStar astar_;
-  GridAStar narrow_astar_;  // the retry's, so that both searches can go on by turns
+  JumpPointSearch astar_;
+  JumpPointSearch narrow_astar_;  // the retry's, so that both searches can go on by turns
   RotationSearch rotation_;
   TranslationSearch translation_;
   SafetyFilter safety_;
