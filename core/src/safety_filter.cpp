@@ -2,10 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 
 #include "colav/core/motion_search.hpp"
 
 namespace colav::core {
+namespace {
+
+// Whether candidates[i] equals one of those before it.
+template <size_t N>
+bool triedBefore(const Command (&candidates)[N], size_t i) {
+  for (size_t k = 0; k < i; ++k) {
+    const Command& a = candidates[k];
+    const Command& b = candidates[i];
+    if (a.v == b.v && a.vy == b.vy && a.omega == b.omega) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 SweepSettings sweepSettings(const SafetyInput& in, double hold_s) {
   const Params& p = *in.params;
   SweepSettings s;
@@ -93,10 +110,14 @@ SafetyVerdict SafetyFilter::check(const SafetyInput& in, const Command& wanted) 
   // either left BARN fields stuck with barn.yaml (288 and 294; 192).
   SafetyVerdict out;
   const bool turn_only = w != 0.0 && wanted.v == 0.0 && wanted.vy == 0.0;
-  for (const Command& c : candidates) {
+  for (size_t i = 0; i < std::size(candidates); ++i) {
+    const Command& c = candidates[i];
     const bool creep = c.v == ev || c.v == -ev;
     if (creep && (!turn_only || !creepFits(in, c.v) || !backAllowed(in, c))) continue;
     if (c.isZero() && turn_only && p.drive != DriveType::kOmni) break;
+    // A candidate the same as one swept before fails again (a turn on the spot is the first
+    // four): sweeping it again is the same answer at the cost of a fine sweep near obstacles.
+    if (triedBefore(candidates, i)) continue;
     if (passes(in, c, &out.sweep)) {
       out.command = c;
       return out;
@@ -127,7 +148,9 @@ bool SafetyFilter::limit(const SafetyInput& in, const Command& c0, SafetyVerdict
                                 {c0.v * f, c0.vy * f, 0.0}};
   *out = {};
   SweepResult sweep;
-  for (const Command& c : candidates) {
+  for (size_t i = 0; i < std::size(candidates); ++i) {
+    const Command& c = candidates[i];
+    if (triedBefore(candidates, i)) continue;  // failed already
     if (passes(in, c, &sweep)) {
       out->command = c;
       out->sweep = sweep;
