@@ -126,9 +126,11 @@ HitMemory::Sight HitMemory::sightOnBeam(size_t i, double r, const LaserScan& sca
   // Infinity and "beyond range" say the laser looks there and met nothing: seen, as a return.
   if (std::isnan(ri) || ri <= 0.0) return Sight::kUnseen;
   if (!std::isfinite(ri) || ri > scan.max_range_m) return Sight::kSeen;
+  // A return before the hit sees something nearer in its way: the hit's place is not seen, but
+  // what is nearer in that direction is, and it is what a footprint turning there meets first
+  // (a laser that sees all round keeps nothing longer).
   const double tolerance = 2.0 * cell_ + r * beams.spacing;
-  if (ri > r + tolerance) return Sight::kThrough;
-  return ri < r - tolerance ? Sight::kUnseen : Sight::kSeen;
+  return ri > r + tolerance ? Sight::kThrough : Sight::kSeen;
 }
 
 void HitMemory::update(double stamp, double duration_s, double unseen_s, const Pose2& laser_pose,

@@ -51,7 +51,7 @@ const std::array kTable{
               ParamKind::kReal, 0.0, 30.0, &P::memory_s, {}},
     ParamSpec{"unseen_memory", "grid and ellipses", "s",
               "How long the footprint check remembers hits the laser does not see now (outside "
-              "its field of view, behind nearer ones); the grid keeps them for `memory`",
+              "its field of view, or on beams with no reading); the grid keeps them for `memory`",
               ParamKind::kReal, 0.0, 600.0, &P::unseen_memory_s, {}},
     ParamSpec{"blind_sectors", "grid and ellipses", "deg",
               "Sectors of the laser whose beams are skipped, as from:to pairs in degrees",

@@ -13,7 +13,7 @@ grid_height: 200                  # cells, whole number in [20, 1000]. Occupancy
 cell_size: 0.05                   # m, in [0.01, 0.5]. Edge length of one grid cell
 range_cutoff: 0                   # m, in [0, 100]. Readings farther than this are left out of the grid (the footprint check still sees them); 0 uses the grid's reach
 memory: 3                         # s, in [0, 30]. How long hits are remembered (dropped earlier when a newer beam passes through)
-unseen_memory: 30                 # s, in [0, 600]. How long the footprint check remembers hits the laser does not see now (outside its field of view, behind nearer ones); the grid keeps them for `memory`
+unseen_memory: 30                 # s, in [0, 600]. How long the footprint check remembers hits the laser does not see now (outside its field of view, or on beams with no reading); the grid keeps them for `memory`
 blind_sectors: []                 # deg, a list of [from, to] pairs. Sectors of the laser whose beams are skipped, as from:to pairs in degrees
 
 # --- robot ---

@@ -52,8 +52,9 @@ TEST(HitMemory, ForgetsAHitANewerBeamPassesThrough) {
 
 TEST(HitMemory, WhatTheLaserDoesNotSeeNowIsKeptForUnseenMemory) {
   // A 180 degree laser facing +x, every beam returning at 1 m but those near +45 degrees (no
-  // reading). Hits: on the 1 m circle ahead (seen: a beam returns there), behind the robot
-  // (outside the field of view), 2 m ahead (behind the 1 m returns) and at 1.5 m on +45 degrees.
+  // reading). Hits: on the 1 m circle ahead (seen: a beam returns there), 2 m ahead (behind the
+  // 1 m returns: what is in its way is seen), behind the robot (outside the field of view) and
+  // at 1.5 m on +45 degrees (no reading).
   LaserScan s = LaserScan::uniform(181, M_PI, 10.0);
   for (size_t i = 0; i < s.angles.size(); ++i) {
     s.ranges[i] = std::abs(s.angles[i] - M_PI / 4) < 0.05 ? std::nan("") : 1.0;
@@ -74,10 +75,10 @@ TEST(HitMemory, WhatTheLaserDoesNotSeeNowIsKeptForUnseenMemory) {
       EXPECT_EQ(m.hits().size(), 0u);  // as before: all older than `memory`
       continue;
     }
-    ASSERT_EQ(m.hits().size(), 3u);  // the seen one goes after `memory`, the unseen stay
-    for (const Hit& h : m.hits()) EXPECT_GT((h.point - Vec2{1.0, 0.0}).norm(), 0.5);
+    ASSERT_EQ(m.hits().size(), 2u);  // the seen ones go after `memory`, the unseen stay
+    for (const Hit& h : m.hits()) EXPECT_TRUE(h.point.x() < 0.0 || h.point.y() > 1.0);
     m.update(29.9, 3.0, unseen, {0, 0, 0}, s, {}, {0, 0});
-    EXPECT_EQ(m.hits().size(), 3u);
+    EXPECT_EQ(m.hits().size(), 2u);
     m.update(30.1, 3.0, unseen, {0, 0, 0}, s, {}, {0, 0});
     EXPECT_EQ(m.hits().size(), 0u);  // and go after `unseen_memory`
     // Seen through, an unseen hit goes at once, however young.

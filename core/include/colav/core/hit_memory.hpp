@@ -17,9 +17,9 @@ struct Hit {
 
 /// Short-term memory of hits, binned one per cell of a world-aligned lattice: a newer hit
 /// replaces an older one in its cell, hits expire after a while, and a hit is forgotten as
-/// soon as a newer beam passes through it. A hit the laser does not see now (outside its field
-/// of view, behind a nearer return, or on a beam with no reading) expires later than one it
-/// sees: what the robot cannot see it remembers. Storage is a toroidal window that follows the
+/// soon as a newer beam passes through it. A hit the laser does not look at now (outside its
+/// field of view, or on a beam with no reading) expires later than one it looks at: what the
+/// robot cannot see it remembers. Storage is a toroidal window that follows the
 /// robot, so an update costs time in proportion to the hits held, and allocates nothing
 /// once warm.
 class HitMemory {
@@ -56,8 +56,8 @@ class HitMemory {
   // What a scan tells of a held hit's place.
   enum class Sight {
     kThrough,  // a valid return beyond it (by a tolerance): the place is free
-    kSeen,     // a return near it, or "nothing in range" (inf): the laser looks there
-    kUnseen,   // outside the field of view, behind a nearer return, or no reading (NaN, blind)
+    kSeen,     // a return near it or before it, or "nothing in range" (inf): the laser looks
+    kUnseen,   // outside the field of view, or no reading (NaN, blind)
   };
   [[nodiscard]] std::int64_t keyOf(const Vec2& p, int* slot) const;
   [[nodiscard]] Sight sight(const Hit& h, const Pose2& laser_pose, const LaserScan& scan,
