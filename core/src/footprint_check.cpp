@@ -68,6 +68,39 @@ double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2>
   return best;
 }
 
+// clearanceAt over points sorted by their distance `from[i]` to a place the pose is `moved`
+// from: the footprint is at least from[i] - moved - circumradius from point i, so once that
+// exceeds the best so far no later point can beat it, and the loop ends there. The same value
+// as clearanceAt's over the same points (a minimum does not depend on the order; the points
+// passed over are farther than the best, by a slack above rounding).
+double clearanceAtSorted(const Footprint& fp, const Pose2& pose, std::span<const Vec2> points,
+                         std::span<const double> from, double moved) {
+  double best = std::numeric_limits<double>::infinity();
+  const double circ = fp.isCircle() ? fp.radius : fp.circumradius();
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double hl = fp.half_length, hw = fp.half_width;
+  constexpr double kSlack = 1e-9;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (from[i] - moved > circ + best + kSlack) break;
+    const double dx = points[i].x() - pose.x, dy = points[i].y() - pose.y;
+    double d;
+    if (fp.isCircle()) {
+      d = std::sqrt(dx * dx + dy * dy) - fp.radius;
+    } else {
+      const double u = std::abs(c * dx + s * dy) - hl;
+      const double w = std::abs(-s * dx + c * dy) - hw;
+      if (u <= 0.0 && w <= 0.0) {
+        d = std::max(u, w);
+      } else {
+        const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
+        d = std::sqrt(uu * uu + ww * ww);
+      }
+    }
+    best = std::min(best, d);
+  }
+  return best;
+}
+
 }  // namespace
 
 Footprint footprintOf(const Params& params) {
@@ -166,7 +199,27 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     vel = next;
     t += dt;
     ++out.samples;
-    double c1 = clearanceAt(fp, pose, near);
+    // A long sweep (fine steps near an obstacle, a turn on the spot) visits the points nearest
+    // the start first and stops where the rest are too far to matter.
+    if (out.samples == sort_after_) {
+      by_distance_.clear();
+      for (const Vec2& p : near) {
+        const double r = (p - start.position()).norm();
+        if (std::isfinite(r)) by_distance_.push_back({r, p});  // clearanceAt passes NaN over
+      }
+      std::sort(by_distance_.begin(), by_distance_.end(),
+                [](const auto& a, const auto& b) { return a.first < b.first; });
+      sorted_.clear();
+      sorted_from_.clear();
+      for (const auto& [r, p] : by_distance_) {
+        sorted_.push_back(p);
+        sorted_from_.push_back(r);
+      }
+    }
+    double c1 = out.samples >= sort_after_
+                    ? clearanceAtSorted(fp, pose, sorted_, sorted_from_,
+                                        std::hypot(pose.x - start.x, pose.y - start.y))
+                    : clearanceAt(fp, pose, near);
     if (!movers.empty()) c1 = std::min(c1, clearanceToMovers(fp, pose, t, movers));
     worst = std::min({worst, c1, 0.5 * (last_clearance + c1 - moved)});
     last_clearance = c1;

@@ -126,5 +126,53 @@ TEST(FootprintCheck, TheClearanceIsTheSameDoubleAsPointByPoint) {
   }
 }
 
+// Long sweeps look at their points nearest first and stop where the rest are too far to
+// matter (FootprintChecker::setSortAfter): every result must be the same double as when they
+// look at every point. Turns on the spot and creeps among points a few centimetres away (fine
+// steps, hundreds of samples), fast drives at points, with a command in flight, a NaN now and
+// then.
+TEST(FootprintCheck, ALongSweepGivesTheSameResultsNearestFirst) {
+  std::uint64_t state = 11;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  FootprintChecker sorted, every;
+  every.setSortAfter(std::numeric_limits<int>::max());
+  Footprint round;
+  round.radius = 0.3;
+  int long_sweeps = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Footprint fp = k % 4 == 3 ? round : jackal();
+    const Pose2 pose{uniform(-1, 1), uniform(-1, 1), uniform(-M_PI, M_PI)};
+    std::vector<Vec2> points(static_cast<size_t>(20 + k % 400));
+    for (Vec2& p : points) {
+      const double r = uniform(0.0, 1.0) < 0.3 ? uniform(0.3, 0.45) : uniform(0.3, 4.0);
+      const double a = uniform(-M_PI, M_PI);
+      p = {pose.x + r * std::cos(a), pose.y + r * std::sin(a)};
+    }
+    if (k % 53 == 0) points[1].y() = std::nan("");
+    const double kind = uniform(0.0, 1.0);
+    const Command c = kind < 0.4   ? Command{0.0, 0.0, uniform(-2.0, 2.0)}
+                      : kind < 0.7 ? Command{uniform(-0.2, 0.2), 0.0, uniform(-1.0, 1.0)}
+                                   : Command{uniform(0.0, 2.0), 0.0, uniform(-1.0, 1.0)};
+    const Velocity v{uniform(0.0, 1.0) < 0.5 ? 0.0 : uniform(-0.5, 1.5), 0.0, uniform(-1, 1)};
+    SweepSettings s;
+    s.latency_s = 0.05;
+    s.previous = {uniform(0.0, 1.0), 0.0, uniform(-1.0, 1.0)};
+    const SweepResult a = sorted.sweep(fp, pose, v, c, s, points);
+    const SweepResult b = every.sweep(fp, pose, v, c, s, points);
+    ASSERT_EQ(a.samples, b.samples) << k;
+    EXPECT_EQ(a.clearance_now, b.clearance_now) << k;
+    EXPECT_EQ(a.min_clearance, b.min_clearance) << k;
+    EXPECT_EQ(a.final_clearance, b.final_clearance) << k;
+    EXPECT_EQ(a.stop_pose.x, b.stop_pose.x) << k;
+    EXPECT_EQ(a.stop_pose.theta, b.stop_pose.theta) << k;
+    EXPECT_EQ(a.stop_time_s, b.stop_time_s) << k;
+    long_sweeps += a.samples >= 50 ? 1 : 0;
+  }
+  EXPECT_GT(long_sweeps, 300);  // the case it is for
+}
+
 }  // namespace
 }  // namespace colav::core

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "colav/core/geometry.hpp"
@@ -76,8 +77,16 @@ class FootprintChecker {
                                   const SweepSettings& settings, std::span<const Vec2> points,
                                   std::span<const MovingDisc> movers = {});
 
+  /// From this many samples on, a sweep looks at its points nearest first, and stops where the
+  /// rest are too far to matter: the same results, sooner (a test compares it with never).
+  void setSortAfter(int samples) { sort_after_ = samples; }
+
  private:
+  int sort_after_ = 8;
   std::vector<Vec2> near_;
+  std::vector<std::pair<double, Vec2>> by_distance_;  // near_ with its distances to the start
+  std::vector<Vec2> sorted_;                          // ...sorted by them
+  std::vector<double> sorted_from_;
 };
 
 /// A command passes when the clearance never falls below min(margin, current clearance):
