@@ -68,35 +68,41 @@ double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2>
   return best;
 }
 
-// clearanceAt over points sorted by their distance `from[i]` to a place the pose is `moved`
-// from: the footprint is at least from[i] - moved - circumradius from point i, so once that
-// exceeds the best so far no later point can beat it, and the loop ends there. The same value
-// as clearanceAt's over the same points (a minimum does not depend on the order; the points
-// passed over are farther than the best, by a slack above rounding).
-double clearanceAtSorted(const Footprint& fp, const Pose2& pose, std::span<const Vec2> points,
-                         std::span<const double> from, double moved) {
+// clearanceAt over points filed in rings by their distance `from[i]` to a place the pose is
+// `moved` from (ring k holds points[ring_start[k] .. ring_start[k + 1]), all at least k * width
+// away): the footprint is at least from[i] - moved - circumradius from point i, so a point that
+// far beyond the best so far cannot beat it, and once a whole ring is, no later one can either.
+// The same value as clearanceAt's over the same points (a minimum does not depend on the order;
+// the points passed over are farther than the best, by a slack above rounding).
+double clearanceInRings(const Footprint& fp, const Pose2& pose, std::span<const Vec2> points,
+                        std::span<const double> from, std::span<const int> ring_start,
+                        double width, double moved) {
   double best = std::numeric_limits<double>::infinity();
   const double circ = fp.isCircle() ? fp.radius : fp.circumradius();
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   const double hl = fp.half_length, hw = fp.half_width;
   constexpr double kSlack = 1e-9;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (from[i] - moved > circ + best + kSlack) break;
-    const double dx = points[i].x() - pose.x, dy = points[i].y() - pose.y;
-    double d;
-    if (fp.isCircle()) {
-      d = std::sqrt(dx * dx + dy * dy) - fp.radius;
-    } else {
-      const double u = std::abs(c * dx + s * dy) - hl;
-      const double w = std::abs(-s * dx + c * dy) - hw;
-      if (u <= 0.0 && w <= 0.0) {
-        d = std::max(u, w);
+  for (size_t k = 0; k + 1 < ring_start.size(); ++k) {
+    if (static_cast<double>(k) * width - moved > circ + best + kSlack) break;
+    for (int i = ring_start[k]; i < ring_start[k + 1]; ++i) {
+      const auto u_i = static_cast<size_t>(i);
+      if (from[u_i] - moved > circ + best + kSlack) continue;
+      const double dx = points[u_i].x() - pose.x, dy = points[u_i].y() - pose.y;
+      double d;
+      if (fp.isCircle()) {
+        d = std::sqrt(dx * dx + dy * dy) - fp.radius;
       } else {
-        const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
-        d = std::sqrt(uu * uu + ww * ww);
+        const double u = std::abs(c * dx + s * dy) - hl;
+        const double w = std::abs(-s * dx + c * dy) - hw;
+        if (u <= 0.0 && w <= 0.0) {
+          d = std::max(u, w);
+        } else {
+          const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
+          d = std::sqrt(uu * uu + ww * ww);
+        }
       }
+      best = std::min(best, d);
     }
-    best = std::min(best, d);
   }
   return best;
 }
@@ -118,6 +124,34 @@ double clearanceToMovers(const Footprint& fp, const Pose2& pose, double t,
   for (const MovingDisc& m : movers)
     best = std::min(best, fp.distanceTo(pose, m.at(t)) - m.radiusAt(t));
   return best;
+}
+
+void FootprintChecker::fileInRings(const Vec2& center, std::span<const Vec2> points,
+                                   double reach) {
+  // A counting sort by distance into kRings rings of equal width out to `reach` (farther, and
+  // NaN, points are not filed: clearanceAt passes NaN over, and none lies beyond `reach`).
+  constexpr int kRings = 32;
+  ring_width_ = std::max(reach, 1e-9) / kRings;
+  ring_start_.assign(kRings + 1, 0);
+  ring_of_.clear();
+  from_.clear();
+  for (const Vec2& p : points) {
+    const double r = (p - center).norm();
+    const int k = std::isfinite(r) ? std::min(static_cast<int>(r / ring_width_), kRings - 1) : -1;
+    ring_of_.push_back(k);
+    from_.push_back(r);
+    if (k >= 0) ++ring_start_[static_cast<size_t>(k) + 1];
+  }
+  for (int k = 0; k < kRings; ++k) ring_start_[k + 1] += ring_start_[k];
+  ringed_.resize(static_cast<size_t>(ring_start_[kRings]));
+  ringed_from_.resize(ringed_.size());
+  fill_ = ring_start_;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (ring_of_[i] < 0) continue;
+    const auto at = static_cast<size_t>(fill_[static_cast<size_t>(ring_of_[i])]++);
+    ringed_[at] = points[i];
+    ringed_from_[at] = from_[i];
+  }
 }
 
 SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
@@ -201,24 +235,10 @@ SweepResult FootprintChecker::sweep(const Footprint& fp, const Pose2& start,
     ++out.samples;
     // A long sweep (fine steps near an obstacle, a turn on the spot) visits the points nearest
     // the start first and stops where the rest are too far to matter.
-    if (out.samples == sort_after_) {
-      by_distance_.clear();
-      for (const Vec2& p : near) {
-        const double r = (p - start.position()).norm();
-        if (std::isfinite(r)) by_distance_.push_back({r, p});  // clearanceAt passes NaN over
-      }
-      std::sort(by_distance_.begin(), by_distance_.end(),
-                [](const auto& a, const auto& b) { return a.first < b.first; });
-      sorted_.clear();
-      sorted_from_.clear();
-      for (const auto& [r, p] : by_distance_) {
-        sorted_.push_back(p);
-        sorted_from_.push_back(r);
-      }
-    }
+    if (out.samples == sort_after_) fileInRings(start.position(), near, keep);
     double c1 = out.samples >= sort_after_
-                    ? clearanceAtSorted(fp, pose, sorted_, sorted_from_,
-                                        std::hypot(pose.x - start.x, pose.y - start.y))
+                    ? clearanceInRings(fp, pose, ringed_, ringed_from_, ring_start_, ring_width_,
+                                       std::hypot(pose.x - start.x, pose.y - start.y))
                     : clearanceAt(fp, pose, near);
     if (!movers.empty()) c1 = std::min(c1, clearanceToMovers(fp, pose, t, movers));
     worst = std::min({worst, c1, 0.5 * (last_clearance + c1 - moved)});

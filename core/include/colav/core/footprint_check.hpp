@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "colav/core/geometry.hpp"
@@ -83,10 +82,14 @@ class FootprintChecker {
 
  private:
   int sort_after_ = 8;
+  // Files `points` into rings by distance from `center` (ringed_, ring_start_).
+  void fileInRings(const Vec2& center, std::span<const Vec2> points, double reach);
   std::vector<Vec2> near_;
-  std::vector<std::pair<double, Vec2>> by_distance_;  // near_ with its distances to the start
-  std::vector<Vec2> sorted_;                          // ...sorted by them
-  std::vector<double> sorted_from_;
+  std::vector<Vec2> ringed_;        // near_ by rings of distance from the start, nearest first
+  std::vector<double> ringed_from_;  // ...and each one's distance
+  std::vector<int> ring_start_, fill_, ring_of_;
+  std::vector<double> from_;
+  double ring_width_ = 0.0;
 };
 
 /// A command passes when the clearance never falls below min(margin, current clearance):
