@@ -78,6 +78,9 @@ HitMemory::Sight HitMemory::sight(const Hit& h, const Pose2& laser_pose, const L
   if (!beams.sorted || n < 2) return Sight::kUnseen;
   const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
   const double r = std::sqrt(dx * dx + dy * dy);
+  if (beams.cone && dx * beams.back_x + dy * beams.back_y > r * beams.cos_half) {
+    return Sight::kUnseen;  // behind the laser, well outside its field of view
+  }
   if (beams.fast && r > 1e-6 && r < 1e6) {
     // The beam found without std::atan2 wherever that gives the exact path's beam. The bearing
     // here is within 1e-13 rad of the exact one (atan2Near's error and a few roundings of
@@ -151,6 +154,18 @@ void HitMemory::update(double stamp, double duration_s, double unseen_s, const P
     beams.fast = beams.uniform && beams.spacing >= 1e-4 && beams.spacing <= 1.0 &&
                  std::abs(laser_pose.theta) < 64.0 && std::abs(scan.angles.front()) < 64.0;
     beams.inv_spacing = beams.fast ? 1.0 / beams.spacing : 0.0;
+    // The field of view, half a spacing beyond the end beams, within (-pi, pi] as sight's
+    // bearings are: outside it, sight's every path finds no beam.
+    const double lo = scan.angles.front() - 0.5 * beams.spacing;
+    const double hi = scan.angles.back() + 0.5 * beams.spacing;
+    const double half_angle = M_PI - 0.5 * (hi - lo) - 1e-6;
+    if (beams.fast && !beams.full_circle && lo > -M_PI && hi < M_PI && half_angle > 0.0) {
+      const double back = laser_pose.theta + 0.5 * (lo + hi) + M_PI;
+      beams.cone = true;
+      beams.back_x = std::cos(back);
+      beams.back_y = std::sin(back);
+      beams.cos_half = std::cos(half_angle);
+    }
   }
   const double half = 0.5 * window_ * cell_ - cell_;
   auto in_window = [&](const Vec2& p) {

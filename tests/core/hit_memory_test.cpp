@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -110,8 +111,10 @@ class ReferenceMemory {
     list_.clear();
   }
 
+  // With unseen_s (HitMemory's rule since 4b66d30): a hit the scan does not look at, found by
+  // the plain atan2 path alone, stays until max(duration_s, unseen_s).
   void update(double stamp, double duration_s, const Pose2& laser_pose, const LaserScan& scan,
-              const std::vector<Hit>& fresh, const Vec2& window_center) {
+              const std::vector<Hit>& fresh, const Vec2& window_center, double unseen_s = 0.0) {
     const size_t n = scan.angles.size();
     sorted_ = n >= 2 && std::is_sorted(scan.angles.begin(), scan.angles.end());
     uniform_ = full_circle_ = false;
@@ -135,8 +138,13 @@ class ReferenceMemory {
       int slot = 0;
       (void)keyOf(h.point, &slot);
       slots_[slot] = Slot{};
-      if (h.stamp < stamp - duration_s || h.stamp > stamp || !in_window(h.point)) continue;
-      if (seenThrough(h, laser_pose, scan)) continue;
+      if (h.stamp < stamp - std::max(duration_s, unseen_s) || h.stamp > stamp ||
+          !in_window(h.point)) {
+        continue;
+      }
+      const Seen seen = sight(h, laser_pose, scan);
+      if (seen == Seen::kThrough) continue;
+      if (seen == Seen::kLooked && h.stamp < stamp - duration_s) continue;
       scratch_.push_back(h);
     }
     list_.clear();
@@ -176,9 +184,10 @@ class ReferenceMemory {
     *slot = static_cast<int>(sy * w + sx);
     return (gx + (std::int64_t{1} << 31)) << 32 | ((gy + (std::int64_t{1} << 31)) & 0xffffffff);
   }
-  bool seenThrough(const Hit& h, const Pose2& laser_pose, const LaserScan& scan) const {
+  enum class Seen { kThrough, kLooked, kNot };
+  Seen sight(const Hit& h, const Pose2& laser_pose, const LaserScan& scan) const {
     const size_t n = scan.angles.size();
-    if (!sorted_ || n < 2) return false;
+    if (!sorted_ || n < 2) return Seen::kNot;
     const double dx = h.point.x() - laser_pose.x, dy = h.point.y() - laser_pose.y;
     const double r = std::sqrt(dx * dx + dy * dy);
     const double bearing = wrapAngle(std::atan2(dy, dx) - laser_pose.theta);
@@ -187,17 +196,18 @@ class ReferenceMemory {
       long k = std::lround((bearing - scan.angles.front()) / spacing_);
       const long count = static_cast<long>(n);
       if (full_circle_) k = ((k % count) + count) % count;
-      if (k < 0 || k >= count) return false;
+      if (k < 0 || k >= count) return Seen::kNot;
       i = static_cast<size_t>(k);
     } else {
       const auto it = std::lower_bound(scan.angles.begin(), scan.angles.end(), bearing);
       i = static_cast<size_t>(it - scan.angles.begin());
       if (i == n || (i > 0 && bearing - scan.angles[i - 1] < scan.angles[i] - bearing)) --i;
     }
-    if (std::abs(wrapAngle(scan.angles[i] - bearing)) > 0.5 * spacing_ + 1e-9) return false;
+    if (std::abs(wrapAngle(scan.angles[i] - bearing)) > 0.5 * spacing_ + 1e-9) return Seen::kNot;
     const double ri = scan.ranges[i];
-    if (!std::isfinite(ri) || ri <= 0.0 || ri > scan.max_range_m) return false;
-    return ri > r + 2.0 * cell_ + r * spacing_;
+    if (std::isnan(ri) || ri <= 0.0) return Seen::kNot;
+    if (!std::isfinite(ri) || ri > scan.max_range_m) return Seen::kLooked;
+    return ri > r + 2.0 * cell_ + r * spacing_ ? Seen::kThrough : Seen::kLooked;
   }
 
   int window_;
@@ -208,9 +218,10 @@ class ReferenceMemory {
   std::vector<Hit> list_, scratch_;
 };
 
-TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) {
-  // A robot wandering among random points with a full-circle, a front-half and an uneven scan,
-  // in a window small enough for cells to alias: every update must hold exactly the old hits.
+// A robot wandering among random points with a full-circle, a front-half, a 270-degree and an
+// uneven scan, in a window small enough for cells to alias, beams with no reading (NaN) and
+// with nothing in range (inf): every update must hold exactly the reference's hits.
+void wanderAndCompare(double unseen_s, int steps) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Vec2> world;
@@ -218,20 +229,23 @@ TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) {
   LaserScan uneven = LaserScan::uniform(180, M_PI, 8.0);
   for (size_t i = 1; i + 1 < uneven.angles.size(); ++i) uneven.angles[i] += 0.004 * (u(rng) - 0.5);
   const LaserScan scans[] = {LaserScan::uniform(360, 2 * M_PI, 8.0),
-                             LaserScan::uniform(181, M_PI, 8.0), uneven};
+                             LaserScan::uniform(181, M_PI, 8.0),
+                             LaserScan::uniform(541, 1.5 * M_PI, 8.0), uneven};
   for (const LaserScan& proto : scans) {
     HitMemory m;
     m.reset(160, 0.05);
     ReferenceMemory want(160);
     Pose2 pose{0, 0, 0};
-    for (int step = 0; step < 150; ++step) {
+    for (int step = 0; step < steps; ++step) {
       const double stamp = 0.1 * step;
       pose = {pose.x + 0.08 * std::cos(pose.theta), pose.y + 0.08 * std::sin(pose.theta),
               pose.theta + 0.3 * (u(rng) - 0.5) + (step % 50 == 0 ? 8.0 : 0.0)};
       LaserScan scan = proto;
       std::vector<Hit> fresh;
       for (size_t i = 0; i < scan.angles.size(); ++i) {
-        scan.ranges[i] = i % 17 == 0 ? std::nan("") : 0.5 + 7.0 * u(rng);
+        scan.ranges[i] = i % 17 == 0   ? std::nan("")
+                         : i % 23 == 0 ? std::numeric_limits<double>::infinity()
+                                       : 0.5 + 7.0 * u(rng);
         if (!std::isfinite(scan.ranges[i])) continue;
         if (u(rng) < 0.7) continue;  // most beams pass through: a moving, thinning world
         const double a = pose.theta + scan.angles[i];
@@ -240,8 +254,8 @@ TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) {
                           pose.y + scan.ranges[i] * std::sin(a) + 0.01 * p.y()},
                          stamp});
       }
-      m.update(stamp, 3.0, 0.0, pose, scan, fresh, pose.position());
-      want.update(stamp, 3.0, pose, scan, fresh, pose.position());
+      m.update(stamp, 3.0, unseen_s, pose, scan, fresh, pose.position());
+      want.update(stamp, 3.0, pose, scan, fresh, pose.position(), unseen_s);
       ASSERT_EQ(m.hits().size(), want.hits().size()) << "step " << step;
       for (size_t k = 0; k < want.hits().size(); ++k) {
         ASSERT_EQ(m.hits()[k].point, want.hits()[k].point) << "step " << step << ", hit " << k;
@@ -251,6 +265,11 @@ TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) {
   }
 }
 
+TEST(HitMemory, KeepsTheSameHitsInTheSameOrderAsBefore) { wanderAndCompare(0.0, 150); }
+
+// The same with unseen hits kept 30 s: what the fast paths (and the cone behind a laser that
+// does not see all round) call unseen, the plain atan2 path does too.
+TEST(HitMemory, KeepsTheUnseenHitsThePlainPathWould) { wanderAndCompare(30.0, 400); }
 
 TEST(HitMemory, HitsBetweenTwoBeamsAreJudgedByTheSameBeamAsBefore) {
   // Hits at bearings half-way between two beams, and a hair either side, and around +-pi, from

@@ -52,6 +52,11 @@ class HitMemory {
     double spacing = 0.0;
     bool fast = false;  // uniform, with spacings and angles sight's fast path may use
     double inv_spacing = 0.0;  // 1 / spacing, for the fast path
+    // Behind a laser that does not see all round: the cone, about the direction (back_x,
+    // back_y), of half-angle acos(cos_half) less than every bearing outside the field of view
+    // by 1e-6 rad. A hit inside it is unseen without finding its beam.
+    bool cone = false;
+    double back_x = 0.0, back_y = 0.0, cos_half = 1.0;
   };
   // What a scan tells of a held hit's place.
   enum class Sight {
