@@ -12,6 +12,8 @@
 #include <vector>
 #include <utility>
 
+#include "colav/core/fast_atan2.hpp"
+
 namespace colav::sim {
 namespace {
 
@@ -612,7 +614,11 @@ void World::castFan(const Vec2& origin, const std::vector<double>& angles, doubl
     double centre = 0.0, half = 0.0;
     const bool all = dist <= grown;
     if (!all) {
-      centre = std::remainder(std::atan2(to.y(), to.x()) - angles[0], 2.0 * M_PI) / spacing;
+      // The bearing within 1e-14 rad (atan2Near), brought to within about half a turn of the
+      // first ray by whole turns: a ray's worth off would still do, for the range takes a ray
+      // more each side, and the turns before and after.
+      const double rel = core::atan2Near(to.y(), to.x()) - angles[0];
+      centre = (rel - 2.0 * M_PI * std::nearbyint(rel * (0.5 / M_PI))) / spacing;
       half = std::asin(std::min(1.0, grown / dist)) / spacing;
     }
     for (int turn = -1; turn <= 1; ++turn) {
