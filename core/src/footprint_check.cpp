@@ -14,6 +14,16 @@ double approach(double from, double to, double max_delta) {
   return from + std::clamp(to - from, -max_delta, max_delta);
 }
 
+// Signed distance from a box of half sides (hl, hw), turned by (cos, sin) = (c, s), to a point
+// (dx, dy) from its centre.
+inline double boxDistance(double c, double s, double hl, double hw, double dx, double dy) {
+  const double u = std::abs(c * dx + s * dy) - hl;
+  const double w = std::abs(-s * dx + c * dy) - hw;
+  if (u <= 0.0 && w <= 0.0) return std::max(u, w);
+  const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
+  return std::sqrt(uu * uu + ww * ww);
+}
+
 // Smallest signed distance from the footprint at `pose` to the points. The hot loop of the
 // check: trigonometry once per pose, and points that cannot beat the best so far are skipped on
 // their squared centre distance.
@@ -34,16 +44,7 @@ double clearanceAt(const Footprint& fp, const Pose2& pose, std::span<const Vec2>
     const double dx = p.x() - pose.x, dy = p.y() - pose.y;
     const double reach = circ + best;
     if (best > 0 && dx * dx + dy * dy > reach * reach) return;
-    const double u = std::abs(c * dx + s * dy) - hl;
-    const double w = std::abs(-s * dx + c * dy) - hw;
-    double d;
-    if (u <= 0.0 && w <= 0.0) {
-      d = std::max(u, w);
-    } else {
-      const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
-      d = std::sqrt(uu * uu + ww * ww);
-    }
-    best = std::min(best, d);
+    best = std::min(best, boxDistance(c, s, hl, hw, dx, dy));
   };
   size_t i = 0;
 #if defined(__SSE2__)
@@ -88,19 +89,8 @@ double clearanceInRings(const Footprint& fp, const Pose2& pose, std::span<const 
       const auto u_i = static_cast<size_t>(i);
       if (from[u_i] - moved > circ + best + kSlack) continue;
       const double dx = points[u_i].x() - pose.x, dy = points[u_i].y() - pose.y;
-      double d;
-      if (fp.isCircle()) {
-        d = std::sqrt(dx * dx + dy * dy) - fp.radius;
-      } else {
-        const double u = std::abs(c * dx + s * dy) - hl;
-        const double w = std::abs(-s * dx + c * dy) - hw;
-        if (u <= 0.0 && w <= 0.0) {
-          d = std::max(u, w);
-        } else {
-          const double uu = std::max(u, 0.0), ww = std::max(w, 0.0);
-          d = std::sqrt(uu * uu + ww * ww);
-        }
-      }
+      const double d = fp.isCircle() ? std::sqrt(dx * dx + dy * dy) - fp.radius
+                                     : boxDistance(c, s, hl, hw, dx, dy);
       best = std::min(best, d);
     }
   }
