@@ -432,10 +432,10 @@ const MotionPlan& TranslationSearch::search(const TranslationGoal& goal, double 
   // obstacle, crept up to, leaves it a plateau of thousands), the search with the braking
   // envelope's bound takes over with the rest of the budget and finds a plan of the fewest steps
   // in a hundred or so. Among equally short plans the two need not pick the same: with 150 here,
-  // one drive of the suite (thesis_laser) took another plan once and ended stuck against a wall,
-  // and BARN's barn_138 (barn.yaml) ended stuck; with 250 the suite, BARN 50 under 9 settings
-  // and 96 door drives reach as with 500 (docs/algorithm.md 11), and the Intel log's slowest
-  // cycles, which ran the 500 first, cost less.
+  // one drive of the suite (thesis_laser) took another plan once and ended stuck against a wall
+  // (the Intel log's commands stayed the same); with 500 every drive of the suite and BARN is as
+  // before.
+  static constexpr int kPlainNodes = 500;
   bool reached = false, cut = false;
   const TranslationHeuristic plain(goal, lim, max_depth, envelope_, false);
   int end = latticeSearch(buffers_, 0, j0, max_depth, std::min(lim.max_nodes, kPlainNodes),

@@ -352,10 +352,10 @@ int fewestSteps(const TranslationGoal& goal, double v0, const std::vector<double
 
 TEST(MotionSearch, TranslationPlansAreAsBeforeUnlessTheOldSearchWasSlow) {
   // Random goals, half of them right before the obstacle, where the old heuristic spent most of
-  // its budget. Where the old search took at most TranslationSearch::kPlainNodes nodes the plan
-  // is the same to the bit; where it took more, the plan is as short as the lattice allows (the
-  // old search's weight let it end a step late now and then), reaches wherever the old one did,
-  // and costs far fewer nodes. Every plan keeps every rule.
+  // its budget. Where the old search took at most 500 nodes the plan is the same to the bit;
+  // where it took more, the plan is as short as the lattice allows (the old search's weight let
+  // it end a step late now and then), reaches wherever the old one did, and costs far fewer
+  // nodes. Every plan keeps every rule.
   std::mt19937 rng(33);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   TranslationSearch search;
@@ -369,7 +369,7 @@ TEST(MotionSearch, TranslationPlansAreAsBeforeUnlessTheOldSearchWasSlow) {
     std::vector<double> omegas(static_cast<size_t>(trial % 12), 3.0 * u(rng));
     const OldPlan before = oldTranslation(g, v0, omegas, lim);
     const MotionPlan& now = search.search(g, v0, omegas, lim);
-    if (before.expansions <= TranslationSearch::kPlainNodes) {
+    if (before.expansions <= 500) {
       ASSERT_EQ(now.velocities, before.velocities) << "trial " << trial;
       ASSERT_EQ(now.reached, before.reached);
       ASSERT_EQ(now.expansions, before.expansions);
@@ -409,8 +409,7 @@ TEST(MotionSearch, TranslationPlansAreAsBeforeUnlessTheOldSearchWasSlow) {
   }
   EXPECT_GT(same, 100);
   EXPECT_GT(slow, 20);
-  // The old search's slow cases ran to thousands of nodes; now kPlainNodes and a few hundred
-  // more.
+  // The old search's slow cases ran to thousands of nodes; now 500 and a few hundred more.
   EXPECT_GT(old_worst, 2500);
   EXPECT_LT(new_worst, 1000);
 }
@@ -431,7 +430,7 @@ TEST(MotionSearch, AGoalRightBeforeTheObstacleIsFoundWithoutAPlateau) {
   ASSERT_TRUE(plan.reached);
   EXPECT_EQ(static_cast<int>(plan.velocities.size()), fewestSteps(g, 2.0 / 15.0, omegas, lim));
   EXPECT_EQ(plan.velocities.size(), 26u);
-  EXPECT_LT(plan.expansions, TranslationSearch::kPlainNodes + 200);  // the old, then the bounded
+  EXPECT_LT(plan.expansions, 500 + 200);  // the old search's 500, then the bounded one
   EXPECT_GT(oldTranslation(g, 2.0 / 15.0, omegas, lim).expansions, 3000);
 }
 

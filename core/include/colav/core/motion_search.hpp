@@ -83,9 +83,6 @@ struct TranslationGoal {
 /// step and can brake before the obstacle: v*T_react + v^2/(2*acc_v) <= hit - s - margin.
 class TranslationSearch {
  public:
-  /// The search as it first was (the plain heuristic) runs this many nodes; still at it, the
-  /// search with the braking envelope's bound takes over with the rest of the budget.
-  static constexpr int kPlainNodes = 250;
   /// The plan stays valid until the next search.
   const MotionPlan& search(const TranslationGoal& goal, double v0,
                            const std::vector<double>& omegas, const MotionLimits& limits);
