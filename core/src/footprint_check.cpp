@@ -79,7 +79,7 @@ double clearanceInRings(const Footprint& fp, const Pose2& pose, std::span<const 
                         std::span<const double> from, std::span<const int> ring_start,
                         double width, double moved) {
   double best = std::numeric_limits<double>::infinity();
-  const double circ = fp.isCircle() ? fp.radius : fp.circumradius();
+  const double circ = fp.circumradius();
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   const double hl = fp.half_length, hw = fp.half_width;
   constexpr double kSlack = 1e-9;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <optional>
 
@@ -204,17 +205,13 @@ void Planner::integrateScan(double stamp, const LaserScan& scan, const Pose2& po
   // The grid is drawn from the hits of the last `memory` seconds; the footprint check and the
   // escape know also the older ones the laser has not seen since (a turn's rear corners swing
   // where a laser that does not see all round has not looked for a while).
-  grid_hits_.clear();
   const auto held = memory_.hits();
-  const bool all_recent = std::all_of(held.begin(), held.end(), [&](const Hit& h) {
-    return h.stamp >= stamp - params_.memory_s;
-  });
-  if (!all_recent) {
-    for (const Hit& h : held) {
-      if (h.stamp >= stamp - params_.memory_s) grid_hits_.push_back(h);
-    }
+  const auto older = [since = stamp - params_.memory_s](const Hit& h) { return h.stamp < since; };
+  grid_hits_all_ = std::none_of(held.begin(), held.end(), older);
+  grid_hits_.clear();
+  if (!grid_hits_all_) {
+    std::remove_copy_if(held.begin(), held.end(), std::back_inserter(grid_hits_), older);
   }
-  grid_hits_all_ = all_recent;
 
   // The footprint check works on the raw hits of this scan and the remembered older ones.
   points_.clear();
